@@ -1,0 +1,53 @@
+# litterlab: `make figures` and `make test` are the whole quickstart.
+# Every target creates .venv and installs the pinned stack on first use.
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+PYTEST := $(BIN)/python -m pytest -p no:dash
+
+.PHONY: install figures test test-fast lab bench lint format contract freeze clean
+
+install: $(STAMP)
+
+$(STAMP): environment.txt pyproject.toml scripts/system-deps.sh
+	bash scripts/system-deps.sh
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip==26.3
+	$(BIN)/python -m pip install -q -r environment.txt
+	$(BIN)/python -m pip install -q --no-deps --no-build-isolation -e .
+	touch $(STAMP)
+
+figures: $(STAMP)
+	$(BIN)/litterlab figures
+
+test: $(STAMP)
+	$(PYTEST) tests notebooks --nbval-lax --nbval-current-env
+	@if [ -f ../shared/contract_check.py ]; then $(BIN)/python ../shared/contract_check.py; fi
+
+test-fast: $(STAMP)
+	$(PYTEST) tests -m "not slow"
+
+lab: $(STAMP)
+	$(BIN)/jupyter lab --notebook-dir=notebooks $(if $(filter 0,$(shell id -u)),--allow-root,)
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/run.py
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+format: $(STAMP)
+	$(BIN)/ruff format .
+	$(BIN)/ruff check --fix .
+
+contract: $(STAMP)
+	$(BIN)/python ../shared/contract_check.py
+
+freeze: $(STAMP)
+	$(BIN)/python -m pip freeze --exclude-editable | sed 's/^torch==\(.*\)+cpu/torch==\1/' > environment.txt.new
+	@echo "wrote environment.txt.new; keep the header comments of environment.txt when you move it over"
+
+clean:
+	rm -rf $(VENV) .pytest_cache .ruff_cache build *.egg-info

@@ -1,0 +1,171 @@
+"""The ``litterlab`` command line.
+
+Bad input exits with status 2 and one line on stderr naming the problem, never a traceback.
+Start-up stays light: model-mode commands import neither torch nor open3d.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line and exit status 2."""
+
+    def error(self, message):
+        self.exit(2, f"litterlab: error: {message} (see '{self.prog} --help')\n")
+
+
+def _floats(text: str, n: int, what: str) -> tuple[float, ...]:
+    try:
+        vals = tuple(float(t) for t in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{what} must be {n} comma-separated numbers, got {text!r}") from None
+    if len(vals) != n or not all(math.isfinite(x) for x in vals):
+        raise argparse.ArgumentTypeError(f"{what} must be {n} comma-separated finite numbers, got {text!r}")
+    return vals
+
+
+def _bounds(text: str) -> tuple[float, float]:
+    return _floats(text, 2, "--bounds")
+
+
+def _add_episode_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--scene", default="scene1", help="scene1, scene2, or a scene JSON file (default scene1)")
+    p.add_argument("--planner", choices=("active", "lawnmower"), default="active")
+    p.add_argument("--sensors", default="camera,sonar", help="comma-separated: camera, sonar (default both)")
+    p.add_argument("--alpha", type=float, default=5.0, help="exploitation weight of eq. (6) (default 5)")
+    p.add_argument("--bounds", type=_bounds, default=(0.7, 0.95), help="exploitation interval b_lo,b_hi")
+    p.add_argument(
+        "--spacing",
+        type=float,
+        default=None,
+        help="waypoint grid (active, default 6 m) or lane spacing (lawnmower, default 12 m)",
+    )
+    p.add_argument("--n-yaw", type=int, default=8, help="yaws per active waypoint (default 8)")
+    p.add_argument(
+        "--utility",
+        choices=("paper", "informative"),
+        default="paper",
+        help="phi(w) of eq. (6): every voxel in the frustum (paper) or only where the tables are "
+        "informative (default: paper)",
+    )
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--measurement", choices=("model", "pipeline"), default="model")
+    p.add_argument("--max-distance", type=float, default=300.0, help="stop after this distance (m)")
+
+
+def _planner(args):
+    from .planners import ActivePlanner, Lawnmower
+
+    if args.planner == "lawnmower":
+        return Lawnmower(spacing=12.0 if args.spacing is None else args.spacing)
+    return ActivePlanner(
+        alpha=args.alpha,
+        bounds=args.bounds,
+        spacing=6.0 if args.spacing is None else args.spacing,
+        n_yaw=args.n_yaw,
+        utility=args.utility,
+    )
+
+
+def _scene(spec: str):
+    from .experiments import resolve_scene
+
+    scenes = resolve_scene(spec)
+    if len(scenes) != 1:
+        raise ValueError(f"--scene names one scene; {spec!r} gives {len(scenes)}")
+    return scenes[0]
+
+
+def cmd_episode(args) -> int:
+    from .episode import run_episode
+
+    res = run_episode(
+        _scene(args.scene),
+        _planner(args),
+        sensors=args.sensors.split(","),
+        measurement=args.measurement,
+        seed=args.seed,
+        max_distance=args.max_distance,
+        keep_map=False,
+    )
+    d = res.to_dict()
+    if args.json:
+        print(json.dumps(d))
+    else:
+        dist_all = "not all found" if d["distance_all_found"] is None else f"all found at {d['distance_all_found']} m"
+        print(
+            f"{res.planner['planner']} on {args.scene}: {d['n_found']}/{d['n_objects']} objects, {dist_all}; "
+            f"travelled {d['distance']} m, ended: {d['end_reason']} ({d['wall_time_s']} s)"
+        )
+    return 0
+
+
+def cmd_compare(args) -> int:
+    from .experiments import STRATEGIES, compare, ratio_table, resolve_scene, summarise
+
+    scenes = [s for spec in args.scenes.split(",") for s in resolve_scene(spec)]
+    names = args.strategies.split(",")
+    unknown = [n for n in names if n not in STRATEGIES]
+    if unknown:
+        raise ValueError(f"--strategies: unknown {unknown}; choose from {list(STRATEGIES)}")
+    if not 1 <= args.seeds <= 10_000:
+        raise ValueError(f"--seeds must be in [1, 10000], got {args.seeds}")
+    rows = compare(
+        scenes,
+        {n: STRATEGIES[n] for n in names},
+        seeds=range(args.seeds),
+        sensors=args.sensors.split(","),
+        progress=not args.json,
+    )
+    summary = summarise(rows)
+    if args.json:
+        print(json.dumps({"summary": summary, "ratios": ratio_table(summary) if "lawnmower" in names else []}))
+        return 0
+    print(f"{'scene':<12} {'strategy':<20} {'median m':>9} {'IQR m':>15} {'all found':>10}")
+    for s in summary:
+        print(
+            f"{s['scene']:<12} {s['strategy']:<20} {s['median']:>9.1f} {s['q1']:>7.1f}-{s['q3']:<7.1f} "
+            f"{s['all_found']:>5}/{s['n']}"
+        )
+    if "lawnmower" in names:
+        print("\nmedian distance to find all, relative to the lawnmower:")
+        for r in ratio_table(summary):
+            print(f"  {r['scene']:<12} {r['strategy']:<20} {r['ratio']:.2f}")
+    return 0
+
+
+def main(argv=None) -> int:
+    parser = _Parser(prog="litterlab", description="Active mapping of underwater litter with camera-sonar fusion.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("episode", help="run one search episode and report when each object was found")
+    _add_episode_args(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=cmd_episode)
+
+    p = sub.add_parser("compare", help="planners side by side over scenes and seeds (model mode)")
+    p.add_argument("--scenes", default="scene1,scene2,random:5", help="comma-separated scene specs")
+    p.add_argument("--strategies", default="active-paper,active-informative,lawnmower")
+    p.add_argument("--seeds", type=int, default=10)
+    p.add_argument("--sensors", default="camera,sonar")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_compare)
+
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ValueError as e:
+        print(f"litterlab: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("litterlab: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

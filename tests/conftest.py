@@ -1,0 +1,37 @@
+import numpy as np
+import pytest
+
+import litterlab as ll
+
+SMALL = {
+    "name": "small",
+    "bounds": [[5, 38], [0, 24]],
+    "depth": -18.0,
+    "seafloor": {"z": -21.0, "relief": 0.2, "seed": 1},
+    "objects": [
+        {"class": "cube", "center": [14.0, 6.0], "size": 0.5},
+        {"class": "sphere", "center": [30.0, 18.0], "size": 0.5},
+    ],
+}
+
+
+@pytest.fixture
+def small_dict():
+    import copy
+
+    return copy.deepcopy(SMALL)
+
+
+@pytest.fixture(scope="session")
+def scene1():
+    return ll.Scene.paper("scene1")
+
+
+@pytest.fixture(scope="session")
+def small():
+    return ll.Scene.from_dict(SMALL)
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(0)

@@ -1,0 +1,77 @@
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXE = str(Path(sys.executable).with_name("litterlab"))
+
+
+def run(*args, timeout=120):
+    return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=timeout)
+
+
+def test_episode_json(tmp_path, small_dict):
+    p = tmp_path / "s.json"
+    p.write_text(json.dumps(small_dict))
+    out = run("episode", "--scene", str(p), "--planner", "active", "--sensors", "camera,sonar", "--seed", "0", "--json")
+    assert out.returncode == 0, out.stderr
+    r = json.loads(out.stdout)
+    assert r["n_objects"] == 2 and len(r["found_at"]) == 2
+    assert set(r) >= {"found_at", "n_found", "n_objects", "distance_all_found", "distance"}
+    human = run("episode", "--scene", str(p), "--planner", "lawnmower", "--max-distance", "5")
+    assert human.returncode == 0 and "lawnmower" in human.stdout
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--alpha", "-1"],
+        ["--bounds", "0.9,0.5"],
+        ["--bounds", "x"],
+        ["--bounds", "0.1,nan"],
+        ["--scene", "nope.json"],
+        ["--sensors", "camera,lidar"],
+        ["--planner", "spiral"],
+        ["--measurement", "pipeline"],
+        ["--spacing", "0"],
+        ["--seed", "-3"],
+        ["--n-yaw", "0"],
+        ["--max-distance", "inf"],
+        ["--scene", "random:x"],
+        ["--utility", "best"],
+    ],
+)
+def test_bad_input_exits_2_without_traceback(args):
+    out = run("episode", *args, "--json")
+    assert out.returncode == 2, out
+    text = out.stdout + out.stderr
+    assert "Traceback" not in text
+    assert len(out.stderr.strip().splitlines()) == 1 and out.stderr.startswith("litterlab: error:")
+
+
+def test_bad_scene_file_exits_2(tmp_path):
+    p = tmp_path / "s.json"
+    p.write_text('{"bounds": [[5, 38], [0, 24]], "objects": [{"class": "tyre", "center": [9, 9]}]}')
+    out = run("episode", "--scene", str(p))
+    assert out.returncode == 2 and "class" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_model_mode_imports_neither_torch_nor_open3d():
+    code = (
+        "import sys, io, contextlib; from litterlab.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()): main(['episode', '--max-distance', '3', '--json'])\n"
+        "bad = [m for m in ('torch', 'open3d', 'matplotlib') if m in sys.modules]\n"
+        "assert not bad, bad"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+
+
+def test_compare_small():
+    out = run("compare", "--scenes", "scene1", "--seeds", "1", "--json")
+    assert out.returncode == 0, out.stderr
+    r = json.loads(out.stdout)
+    assert {s["strategy"] for s in r["summary"]} == {"active-paper", "active-informative", "lawnmower"}
+    assert all(x["ratio"] < 1 for x in r["ratios"])

@@ -1,0 +1,114 @@
+import math
+
+import numpy as np
+import pytest
+
+import litterlab as ll
+from litterlab.episode import CLOCK_HZ, SPEED
+
+
+def test_same_seed_same_episode(small):
+    a = ll.run_episode(small, ll.ActivePlanner(), seed=3)
+    b = ll.run_episode(small, ll.ActivePlanner(), seed=3)
+    c = ll.run_episode(small, ll.ActivePlanner(), seed=4)
+    assert np.array_equal(a.found_at, b.found_at, equal_nan=True) and np.array_equal(a.path, b.path)
+    assert np.array_equal(a.final_map.logodds, b.final_map.logodds)
+    assert not np.array_equal(a.final_map.logodds, c.final_map.logodds)
+
+
+def test_result_contract(small):
+    res = ll.run_episode(small, ll.ActivePlanner(), sensors=("camera", "sonar"), measurement="model", seed=0)
+    assert res.found_at.shape == (2,) and res.path.ndim == 2 and res.path.shape[1] == 3
+    assert res.end_reason in ll.episode.END_REASONS
+    d = res.to_dict()
+    for k in ("found_at", "n_found", "n_objects", "distance_all_found", "distance"):
+        assert k in d
+    assert np.isfinite(res.final_map.logodds).all()
+    b = res.final_map.b
+    assert ((b > 0) & (b < 1)).all()
+
+
+@pytest.mark.parametrize("planner", [ll.ActivePlanner(), ll.Lawnmower()], ids=["active", "lawnmower"])
+def test_finds_the_paper_scene(scene1, planner):
+    res = ll.run_episode(scene1, planner, seed=0)
+    assert res.end_reason == "all_found" and res.n_found == 11
+    assert res.distance == pytest.approx(res.distance_all_found)
+
+
+def test_distance_is_distance_translated(small):
+    res = ll.run_episode(small, ll.Lawnmower(), seed=0, max_distance=50.0)
+    steps = np.hypot(*np.diff(res.path[:, :2], axis=0).T)
+    assert steps.sum() == pytest.approx(res.distance, abs=SPEED / CLOCK_HZ * 4)
+    # the UUV never moves faster than 0.7 m/s between samples
+    assert steps.max() <= SPEED / CLOCK_HZ * 3 + 1e-9
+
+
+def test_sensor_rates_and_order(small):
+    res = ll.run_episode(small, ll.Lawnmower(), seed=0, max_distance=20.0)
+    n = res.n_samples
+    assert list(n) == ["sonar", "camera"]  # sonar first in every cycle
+    assert n["sonar"] / n["camera"] == pytest.approx(20 / 15, rel=0.01)
+    only = ll.run_episode(small, ll.Lawnmower(), sensors=("sonar",), seed=0, max_distance=20.0)
+    assert list(only.n_samples) == ["sonar"]
+
+
+def test_max_distance_is_respected(scene1):
+    res = ll.run_episode(scene1, ll.Lawnmower(), seed=0, max_distance=10.0)
+    assert res.end_reason == "max_distance" and res.distance == pytest.approx(10.0)
+    assert res.n_found < 11
+
+
+def test_a_search_without_progress_ends_and_says_so(small):
+    edges_r, edges_b = np.arange(0, 31.0), np.radians(np.arange(-60, 61, 5.0))
+    blind = ll.SensorModel("sonar", edges_r, edges_b, np.full((30, 24), 0.3), np.full((30, 24), 0.3))
+    res = ll.run_episode(small, ll.ActivePlanner(), sensors=("sonar",), models={"sonar": blind}, seed=0)
+    assert res.end_reason == "stalled" and res.n_found == 0
+    assert len(res.waypoints) <= 10
+
+
+def test_empty_scene_is_searched_not_declared_done(small_dict):
+    small_dict["objects"] = []
+    res = ll.run_episode(ll.Scene.from_dict(small_dict), ll.Lawnmower(), seed=0)
+    assert res.end_reason == "plan_complete" and res.distance > 100
+    assert math.isnan(res.distance_all_found)
+
+
+def test_pipeline_mode_says_what_it_needs(small):
+    with pytest.raises(ValueError, match="simulator"):
+        ll.run_episode(small, ll.ActivePlanner(), measurement="pipeline")
+
+
+@pytest.mark.parametrize(
+    ("kw", "msg"),
+    [
+        ({"sensors": ("camera", "lidar")}, "sensors"),
+        ({"sensors": ()}, "sensors"),
+        ({"measurement": "oracle"}, "measurement"),
+        ({"seed": -1}, "seed"),
+        ({"max_distance": float("nan")}, "max_distance"),
+        ({"start": (5, 0, float("inf"))}, "start"),
+    ],
+)
+def test_bad_episode_arguments(small, kw, msg):
+    with pytest.raises(ValueError, match=msg):
+        ll.run_episode(small, ll.ActivePlanner(), **kw)
+
+
+def test_found_curve(small):
+    res = ll.run_episode(small, ll.ActivePlanner(), seed=0)
+    d, n = res.found_curve()
+    assert d[0] == 0 and n[0] == 0 and n[-1] == res.n_found and d[-1] == res.distance
+    assert (np.diff(d) >= 0).all() and (np.diff(n) >= 0).all()
+
+
+@pytest.mark.slow
+def test_long_runs_stay_finite_and_repeatable():
+    for k in range(6):
+        scene = ll.Scene.random(seed=100 + k)
+        a = ll.run_episode(scene, ll.ActivePlanner(), seed=k)
+        b = ll.run_episode(scene, ll.ActivePlanner(), seed=k)
+        assert np.array_equal(a.found_at, b.found_at, equal_nan=True)
+        lo = a.final_map.logodds
+        assert np.isfinite(lo).all()
+        bb = a.final_map.b
+        assert ((bb > 0) & (bb < 1)).all()

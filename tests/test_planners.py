@@ -1,0 +1,155 @@
+import math
+
+import numpy as np
+import pytest
+
+import litterlab as ll
+from litterlab.planners import candidate_fov, encode_runs, waypoint_grid
+from litterlab.sensors import make_sensor
+
+
+def _setup(scene, names=("camera", "sonar")):
+    vmap = ll.VoxelMap.from_scene(scene)
+    sensors = {n: make_sensor(n) for n in names}
+    models = {n: ll.SensorModel.load(n) for n in names}
+    return vmap, sensors, models
+
+
+def test_waypoint_grids_match_the_paper(scene1):
+    assert len(waypoint_grid(scene1, 6.0, 8)) == 6 * 5 * 8
+    g3 = waypoint_grid(scene1, 3.0, 8)
+    assert len(g3) == 12 * 9 * 8 == 864
+    assert g3[:, 0].min() == 5 and g3[:, 0].max() == 38 and g3[:, 1].max() == 24
+    assert np.allclose(np.unique(g3[:, 2]), np.radians(np.arange(0, 360, 45)))
+
+
+def test_run_length_encoding_round_trip(rng):
+    masks = rng.random((5, 3, 7, 11)) < 0.4
+    start, end, owner = encode_runs(masks)
+    values = rng.random((3, 7, 11))
+    layers, ny, nx = values.shape
+    prefix = np.zeros((layers, ny, nx + 1))
+    prefix[..., 1:] = np.cumsum(values, axis=-1)
+    got = np.bincount(owner, prefix.ravel()[end] - prefix.ravel()[start], minlength=5)
+    assert got == pytest.approx((masks * values).sum(axis=(1, 2, 3)))
+
+
+@pytest.mark.parametrize("utility", ["paper", "informative"])
+def test_scores_equal_brute_force(scene1, rng, utility):
+    vmap, sensors, models = _setup(scene1)
+    p = ll.ActivePlanner(utility=utility)
+    p.reset(scene1, vmap, sensors, models)
+    vmap.logodds[:] = rng.normal(0, 2, vmap.size)
+    scores, values = p.scores(vmap), p.values(vmap)
+    c = vmap.centers
+    for j in (0, 37, 150, 239):
+        x, y, yaw = p.candidates[j]
+        pose = ll.Pose(x, y, scene1.depth, yaw)
+        phi = np.zeros(vmap.size, bool)
+        for n, s in sensors.items():
+            inv = s.in_view(pose, c)
+            if utility == "informative":
+                r, th = s.range_bearing(pose, c)
+                inv &= models[n].informative(0.05)[models[n].bin_index(r, th)]
+            phi |= inv
+        # float32 geometry can flip a voxel exactly on a bin or FOV edge
+        assert abs(p.fov.counts[j] - phi.sum()) <= max(3, 1e-3 * phi.sum())
+        assert scores[j] == pytest.approx(values[phi].sum(), rel=2e-3, abs=5.0)
+
+
+def test_eq6_values():
+    p = ll.ActivePlanner(alpha=5.0, bounds=(0.7, 0.95))
+    vmap = ll.VoxelMap.from_scene(ll.Scene.paper("scene1"))
+    vmap.logodds[:3] = [0.0, math.log(0.8 / 0.2), math.log(0.99 / 0.01)]
+    v = p.values(vmap)[:3]
+    h = lambda b: -(b * math.log(b) + (1 - b) * math.log(1 - b))  # noqa: E731
+    assert v == pytest.approx([math.log(2), h(0.8) + 5.0, h(0.99)])
+
+
+def test_argmax_on_a_constructed_map(scene1):
+    vmap, sensors, models = _setup(scene1)
+    p = ll.ActivePlanner(alpha=5.0, utility="paper")
+    p.reset(scene1, vmap, sensors, models)
+    # resolved free seafloor everywhere, one likely-but-unconfirmed patch near (30, 6)
+    vmap.logodds[:] = math.log(0.001 / 0.999)
+    c = vmap.centers
+    patch = np.hypot(c[:, 0] - 30, c[:, 1] - 6) < 1.0
+    vmap.logodds[patch] = math.log(0.8 / 0.2)
+    wp = p.next_waypoint(vmap, ll.Pose(5, 0, -18, 0))
+    assert wp is not None
+    assert sensors["sonar"].in_view(wp, c[patch]).mean() > 0.9 or sensors["camera"].in_view(wp, c[patch]).mean() > 0.9
+    # its score is the patch's value plus the floor entropy it sees
+    j = int(
+        np.flatnonzero(
+            (p.candidates[:, 0] == wp.x) & (p.candidates[:, 1] == wp.y) & np.isclose(p.candidates[:, 2], wp.yaw)
+        )[0]
+    )
+    assert p.last_scores[j] == p.last_scores[np.isfinite(p.last_scores)].max()
+
+
+def test_ties_break_deterministically_towards_the_nearest(scene1):
+    vmap, sensors, models = _setup(scene1, ("sonar",))
+    p = ll.ActivePlanner(utility="paper")
+    p.reset(scene1, vmap, sensors, models)
+    p.fov.start[:] = 0
+    p.fov.end[:] = 0  # every candidate scores 0 ... except we need a positive best
+    p.fov.end[::7] = 1
+    picks = {p.next_waypoint(vmap, ll.Pose(20, 12, -18, 0)) for _ in range(3)}
+    assert len(picks) == 1
+
+
+def test_current_waypoint_is_never_chosen(scene1):
+    vmap, sensors, models = _setup(scene1)
+    p = ll.ActivePlanner()
+    p.reset(scene1, vmap, sensors, models)
+    first = p.next_waypoint(vmap, ll.Pose(5, 0, -18, 0))
+    again = p.next_waypoint(vmap, first)
+    assert (again.x, again.y, round(again.yaw, 9)) != (first.x, first.y, round(first.yaw, 9))
+
+
+def test_fov_is_cached_per_map(scene1):
+    vmap, sensors, models = _setup(scene1)
+    cands = waypoint_grid(scene1, 6.0, 8)
+    a = candidate_fov(vmap, cands, scene1.depth, sensors, models, "paper")
+    b = candidate_fov(ll.VoxelMap.from_scene(scene1), cands, scene1.depth, sensors, models, "paper")
+    assert a is b
+
+
+def test_lawnmower_covers_the_area(scene1):
+    vmap, sensors, models = _setup(scene1)
+    lm = ll.Lawnmower(spacing=12.0)
+    lm.reset(scene1, vmap, sensors, models)
+    wps = np.array([(w.x, w.y) for w in lm.waypoints])
+    lanes = sorted({round(w.y, 6) for w in lm.waypoints})
+    assert lanes == [0.0, 12.0, 24.0]  # 3 passes 12 m apart
+    assert wps[:, 0].min() == 5 and wps[:, 0].max() == 38
+    run = [w for w in lm.waypoints if w.yaw in (0.0, math.pi)]
+    assert len(run) == 5 and run[0].x == 38 and run[1].x == 38 and run[2].x == 5
+    # every voxel is in the sonar's view from some point of the path
+    c = vmap.centers
+    seen = np.zeros(vmap.size, bool)
+    for lane_y, (xa, xb), yaw in [(0, (5, 38), 0.0), (12, (38, 5), math.pi), (24, (5, 38), 0.0)]:
+        for x in np.linspace(xa, xb, 34):
+            seen |= sensors["sonar"].in_view(ll.Pose(x, lane_y, -18, yaw), c)
+    assert seen.mean() > 0.99
+
+
+@pytest.mark.parametrize(
+    ("kw", "field"),
+    [
+        ({"alpha": -1}, "alpha"),
+        ({"bounds": (0.95, 0.7)}, "bounds"),
+        ({"bounds": (0.0, 0.9)}, "b_lo"),
+        ({"bounds": (0.5, 1.0)}, "b_hi"),
+        ({"spacing": 0}, "spacing"),
+        ({"n_yaw": 0}, "n_yaw"),
+        ({"utility": "greedy"}, "utility"),
+        ({"alpha": float("nan")}, "alpha"),
+        ({"bounds": 0.7}, "bounds"),
+    ],
+)
+def test_bad_planner_parameters(kw, field):
+    with pytest.raises(ValueError, match=field):
+        ll.ActivePlanner(**kw)
+    with pytest.raises(ValueError, match="spacing"):
+        ll.Lawnmower(spacing=-12)

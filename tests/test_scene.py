@@ -1,0 +1,137 @@
+import json
+import math
+
+import numpy as np
+import pytest
+
+import litterlab as ll
+
+
+def test_paper_scenes_match_the_paper():
+    s1, s2 = ll.Scene.paper("scene1"), ll.Scene.paper("scene2")
+    for s in (s1, s2):
+        assert len(s.objects) == 11
+        assert s.bounds == ((5.0, 38.0), (0.0, 24.0)) and s.depth == -18.0
+    c = s1.object_centers()
+    classes = [o.cls for o in s1.objects]
+    # 4 cubes upper-left, 4 spheres upper-right, 3 cubes lower-right (paper §IV)
+    upper_left = (c[:, 0] < 21.5) & (c[:, 1] > 12)
+    upper_right = (c[:, 0] > 21.5) & (c[:, 1] > 12)
+    lower_right = (c[:, 0] > 21.5) & (c[:, 1] < 12)
+    assert [classes[i] for i in np.flatnonzero(upper_left)] == ["cube"] * 4
+    assert [classes[i] for i in np.flatnonzero(upper_right)] == ["sphere"] * 4
+    assert [classes[i] for i in np.flatnonzero(lower_right)] == ["cube"] * 3
+    # scene 2: every cluster along the top
+    assert (s2.object_centers()[:, 1] > 16).all()
+
+
+def test_objects_rest_on_the_seafloor(scene1):
+    for o in scene1.objects:
+        assert o.center[2] == pytest.approx(float(scene1.height(o.center[0], o.center[1])) + o.size / 2)
+
+
+def test_relief_is_gentle_and_bounded():
+    s = ll.Scene.from_dict(
+        {"bounds": [[0, 40], [0, 40]], "seafloor": {"z": -21, "relief": 0.3, "seed": 3}, "objects": []}
+    )
+    x, y = np.meshgrid(np.linspace(0, 40, 81), np.linspace(0, 40, 81))
+    z = s.height(x, y)
+    assert np.abs(z + 21).max() <= 0.3 + 1e-12
+    assert z.std() > 0.01  # there is relief
+    assert np.abs(np.diff(z, axis=1)).max() < 0.2  # no cliffs at 0.5 m spacing
+
+
+def test_json_round_trip(tmp_path, small_dict):
+    p = tmp_path / "s.json"
+    p.write_text(json.dumps(small_dict))
+    s = ll.Scene.from_json(p)
+    s.to_json(tmp_path / "again.json")
+    again = ll.Scene.from_json(tmp_path / "again.json")
+    assert again.to_dict() == s.to_dict()
+
+
+def test_point_cloud_seafloor(tmp_path, small_dict):
+    x, y = np.meshgrid(np.arange(0, 45, 1.0), np.arange(-5, 30, 1.0))
+    z = -21 + 0.01 * x
+    np.savetxt(tmp_path / "bathy.xyz", np.c_[x.ravel(), y.ravel(), z.ravel()])
+    small_dict["seafloor"] = {"points": "bathy.xyz"}
+    (tmp_path / "s.json").write_text(json.dumps(small_dict))
+    s = ll.Scene.from_json(tmp_path / "s.json")
+    assert float(s.height(20.5, 10.0)) == pytest.approx(-21 + 0.205, abs=1e-9)
+    assert s.objects[0].center[2] == pytest.approx(-21 + 0.14 + 0.25)
+
+
+def _with(d, **kw):
+    d = {**d, **kw}
+    return d
+
+
+def _obj(**kw):
+    return {"class": "cube", "center": [14.0, 6.0], "size": 0.5, **kw}
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (lambda d: _with(d, objects=[_obj(**{"class": "tyre"})]), "class"),
+        (lambda d: _with(d, objects=[_obj(center=[99, 9])]), "outside the area"),
+        (lambda d: _with(d, objects=[_obj(center=[5.1, 9])]), "outside the area"),
+        (lambda d: _with(d, objects=[_obj(size=-0.5)]), "size"),
+        (lambda d: _with(d, objects=[_obj(size=float("nan"))]), "size"),
+        (lambda d: _with(d, objects=[_obj(center=[float("inf"), 9])]), "center x"),
+        (lambda d: _with(d, objects=[_obj(center="here")]), "center"),
+        (lambda d: _with(d, objects=[_obj(), _obj(center=[14.2, 6.1])]), "overlap"),
+        (lambda d: _with(d, objects=[_obj(colour="red")]), "unknown keys"),
+        (lambda d: _with(d, objects="none"), "objects must be a list"),
+        (lambda d: _with(d, extra=1), "unknown keys"),
+        (lambda d: _with(d, bounds=[[38, 5], [0, 24]]), "bounds"),
+        (lambda d: _with(d, bounds=[5, 38]), "bounds"),
+        (lambda d: _with(d, depth=-20.8), "depth"),
+        (lambda d: _with(d, depth="deep"), "depth"),
+        (lambda d: _with(d, seafloor={"z": -21, "relief": -1}), "relief"),
+        (lambda d: _with(d, seafloor={"points": "missing.xyz"}), "not found"),
+        (lambda d: {k: v for k, v in d.items() if k != "objects"}, "objects"),
+        (lambda d: [1, 2], "JSON object"),
+    ],
+)
+def test_bad_scenes_are_clear_errors(small_dict, change, message):
+    with pytest.raises(ValueError, match=message):
+        ll.Scene.from_dict(change(small_dict))
+
+
+def test_bad_json_file(tmp_path):
+    p = tmp_path / "bad.json"
+    p.write_text("{not json")
+    with pytest.raises(ValueError, match="not valid JSON"):
+        ll.Scene.from_json(p)
+    with pytest.raises(ValueError, match="not found"):
+        ll.Scene.from_json(tmp_path / "absent.json")
+    with pytest.raises(ValueError, match="scene1"):
+        ll.Scene.paper("scene3")
+
+
+def test_random_scenes_are_deterministic_and_valid():
+    a, b, c = ll.Scene.random(seed=4), ll.Scene.random(seed=4), ll.Scene.random(seed=5)
+    assert a.to_dict() == b.to_dict()
+    assert a.to_dict() != c.to_dict()
+    for s in (a, c):
+        assert 9 <= len(s.objects) <= 12
+        (x0, x1), (y0, y1) = s.bounds
+        xy = s.object_centers()[:, :2]
+        assert ((xy[:, 0] > x0) & (xy[:, 0] < x1) & (xy[:, 1] > y0) & (xy[:, 1] < y1)).all()
+        d = np.linalg.norm(xy[:, None] - xy[None], axis=-1) + np.eye(len(xy)) * 99
+        assert d.min() > 0.5
+    big = ll.Scene.random(seed=1, bounds=((0, 66), (0, 48)), n_clusters=6)
+    assert big.area == pytest.approx(4 * 792)
+
+
+def test_huge_object_lists_are_validated_quickly(small_dict):
+    objs = [{"class": "cube", "center": [6 + (k % 30), 1 + (k // 30) * 0.75], "size": 0.3} for k in range(900)]
+    s = ll.Scene.from_dict(_with(small_dict, objects=objs))
+    assert len(s.objects) == 900
+    with pytest.raises(ValueError, match="at most"):
+        ll.Scene.from_dict(_with(small_dict, objects=objs * 2))
+
+
+def test_repr_names_the_counts(scene1):
+    assert "objects=11" in repr(scene1) and not math.isnan(scene1.area)

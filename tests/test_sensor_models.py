@@ -1,0 +1,95 @@
+import numpy as np
+import pytest
+
+import litterlab as ll
+from litterlab.sensor_models import PROB_MIN, SensorModel
+
+
+def test_analytic_tables_shape_the_sensors():
+    son, cam = SensorModel.load("sonar"), SensorModel.load("camera")
+    assert son.source == cam.source == "analytic"
+    for m in (son, cam):
+        assert (m.tp_table >= m.fp_table - 1e-12).all()
+        assert ((m.tp_table > 0) & (m.tp_table < 1)).all()
+    # the sonar out-reaches the camera, fades to no information well inside its 30 m frustum
+    assert son.reach() > cam.reach()
+    assert 15 <= son.reach() <= 22 and 4 <= cam.reach() <= 7
+    r = np.array([2.0, 10.0, 25.0])
+    assert np.all(np.diff(son.tp(r, np.zeros(3))) < 0)
+    assert son.tp(25.0, 0.0) == pytest.approx(son.fp(25.0, 0.0))
+    # and with bearing
+    assert son.tp(5.0, 0.0) > son.tp(5.0, np.radians(55))
+
+
+def test_no_information_outside_the_table():
+    m = SensorModel.load("camera")
+    r = np.array([50.0, 3.0, -1.0, np.nan])
+    th = np.array([0.0, 1.5, 0.0, 0.0])
+    assert np.array_equal(m.tp(r, th), m.fp(r, th))
+    assert m.bin_index(3.0, 0.0) < m.shape[0] * m.shape[1]
+
+
+def test_save_load_round_trip(tmp_path):
+    m = SensorModel.analytic("sonar")
+    m.meta["note"] = "test"
+    m.save(tmp_path / "sonar.npz")
+    back = SensorModel.load(tmp_path / "sonar.npz")
+    assert np.array_equal(back.tp_table, m.tp_table) and np.array_equal(back.fp_table, m.fp_table)
+    assert back.source == "analytic" and back.meta["note"] == "test"
+
+
+def test_calibrated_tables_become_the_default(tmp_path, monkeypatch):
+    (tmp_path / "sensor_models").mkdir()
+    m = SensorModel.analytic("camera")
+    SensorModel(
+        "camera",
+        m.range_edges,
+        m.bearing_edges,
+        m.tp_table,
+        m.fp_table,
+        source="calibrated",
+        counts_tp=np.ones(m.shape),
+        counts_fp=np.ones(m.shape),
+    ).save(tmp_path / "sensor_models" / "camera.npz")
+    monkeypatch.setenv("LITTERLAB_DATA", str(tmp_path))
+    assert SensorModel.load("camera").source == "calibrated"
+    assert SensorModel.load("sonar").source == "analytic"
+
+
+def test_bad_tables_are_rejected(tmp_path):
+    edges = np.arange(4.0)
+    with pytest.raises(ValueError, match="probabilities"):
+        SensorModel("sonar", edges, edges, np.full((3, 3), 1.2), np.full((3, 3), 0.1))
+    with pytest.raises(ValueError, match="probabilities"):
+        SensorModel("sonar", edges, edges, np.full((3, 3), np.nan), np.full((3, 3), 0.1))
+    with pytest.raises(ValueError, match="shape"):
+        SensorModel("sonar", edges, edges, np.full((2, 3), 0.5), np.full((3, 3), 0.1))
+    with pytest.raises(ValueError, match="increasing"):
+        SensorModel("sonar", edges[::-1], edges, np.full((3, 3), 0.5), np.full((3, 3), 0.1))
+    with pytest.raises(ValueError, match="sensor"):
+        SensorModel("lidar", edges, edges, np.full((3, 3), 0.5), np.full((3, 3), 0.1))
+    # exact 0 and 1 are clamped by the documented rule
+    m = SensorModel("sonar", edges, edges, np.ones((3, 3)), np.zeros((3, 3)))
+    assert m.tp_table.max() == 1 - PROB_MIN and m.fp_table.min() == PROB_MIN
+    assert np.isfinite(m.flat_lr_hit).all() and np.isfinite(m.flat_lr_miss).all()
+
+
+@pytest.mark.parametrize("content", [b"", b"not a zip", None])
+def test_corrupt_files_are_one_clear_error(tmp_path, content):
+    p = tmp_path / "m.npz"
+    if content is None:
+        np.savez(p, tp=np.zeros(3))  # valid npz, missing fields
+    else:
+        p.write_bytes(content)
+    with pytest.raises(ValueError, match="not a valid sensor model"):
+        SensorModel.load(p)
+    with pytest.raises(ValueError, match="not found"):
+        SensorModel.load(tmp_path / "absent.npz")
+
+
+def test_bins_finite_matches_bin_index():
+    m = ll.SensorModel.load("sonar")
+    rng = np.random.default_rng(1)
+    r = rng.uniform(-2, 35, 5000)
+    th = rng.uniform(-1.5, 1.5, 5000)
+    assert np.array_equal(m.bins_finite(r, th), m.bin_index(r, th))

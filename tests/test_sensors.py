@@ -1,0 +1,119 @@
+import math
+
+import numpy as np
+import pytest
+
+import litterlab as ll
+from litterlab.fov import LatticeView
+
+SENSORS = [ll.Camera.paper(), ll.Sonar.paper()]
+
+
+def floor_point(pose, forward, left=0.0, z=-20.9):
+    c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+    return [pose.x + c * forward - s * left, pose.y + s * forward + c * left, z]
+
+
+@pytest.mark.parametrize("sensor", SENSORS, ids=lambda s: s.name)
+@pytest.mark.parametrize("yaw", [0.0, 1.0, -2.5])
+def test_fov_ahead_behind_beyond(sensor, yaw):
+    pose = ll.Pose(20.0, 12.0, -18.0, yaw)
+    ahead = 4.0 if sensor.name == "camera" else 10.0
+    pts = np.array(
+        [
+            floor_point(pose, ahead),  # ahead, in view
+            floor_point(pose, -ahead),  # behind
+            floor_point(pose, sensor.max_range + 5),  # beyond range
+            floor_point(pose, 1.0, 10.0),  # far to port, outside the fan
+            floor_point(pose, ahead, 0.0, -10.0),  # far above the sensor, outside the vertical fan
+        ]
+    )
+    assert sensor.in_view(pose, pts).tolist() == [True, False, False, False, False]
+
+
+@pytest.mark.parametrize("sensor", SENSORS, ids=lambda s: s.name)
+def test_range_and_bearing(sensor):
+    pose = ll.Pose(20.0, 12.0, -18.0, math.pi / 2)  # facing north
+    origin, _ = sensor.mount(pose)
+    pts = np.array([[origin[0], origin[1] + 5, origin[2]], [origin[0] - 3, origin[1] + 3, origin[2]]])
+    r, th = sensor.range_bearing(pose, pts)
+    assert r == pytest.approx([5.0, math.hypot(3, 3)])
+    # in the pitched frame a level point straight ahead still has bearing 0; one to the west
+    # (port when facing north) has a positive bearing
+    assert th[0] == pytest.approx(0.0, abs=1e-12)
+    assert th[1] > 0
+
+
+def test_mount_offset_and_pitch():
+    son = ll.Sonar(offset=(1.0, 0.5, -0.2), pitch=math.radians(30))
+    pose = ll.Pose(10, 10, -18, math.pi / 2)
+    origin, rot = son.mount(pose)
+    assert origin == pytest.approx([10 - 0.5, 11.0, -18.2])
+    assert rot[:, 0] == pytest.approx([0, math.cos(math.radians(30)), -math.sin(math.radians(30))], abs=1e-12)
+    assert np.allclose(rot.T @ rot, np.eye(3))
+    # to_sensor agrees with the rotation matrix
+    p = np.array([[12.0, 15.0, -20.0]])
+    xs, ys, zs = son.to_sensor(pose, p[:, 0], p[:, 1], p[:, 2])
+    assert np.allclose(np.c_[xs, ys, zs], (p - origin) @ rot)
+
+
+def test_camera_projection_round_trip():
+    cam = ll.Camera.paper()
+    pose = ll.Pose(12.0, 7.0, -18.0, 0.4)
+    origin, rot = cam.mount(pose)
+    rays = cam.pixel_rays()
+    i, j = np.array([0, 60, 119, 30]), np.array([0, 80, 159, 140])
+    pts = origin + (rays[i, j] * np.array([[2.0], [3.5], [5.0], [1.0]])) @ rot.T
+    u, v = cam.project(pose, pts)
+    assert u == pytest.approx(j + 0.5) and v == pytest.approx(i + 0.5)
+    assert cam.in_view(pose, pts).all()
+    assert math.degrees(cam.hfov) == pytest.approx(75.18, abs=0.01)  # 4:3 with 60 deg vertical
+    u, _ = cam.project(pose, [origin - 3 * rot[:, 0]])
+    assert np.isnan(u).all()  # behind the camera
+
+
+def test_sonar_projection_hits_its_bin():
+    son = ll.Sonar.paper()
+    pose = ll.Pose(20.0, 12.0, -18.0, 0.0)
+    origin, rot = son.mount(pose)
+    for i, j in [(0, 0), (57, 13), (199, 95), (100, 48)]:
+        r, th = son.ranges[i], son.bearings[j]
+        p = origin + r * (rot @ np.array([math.cos(th), math.sin(th), 0.0]))
+        bi, bj = son.project(pose, p[None])
+        assert (bi[0], bj[0]) == (i, j)
+    bi, bj = son.project(pose, [origin + 40 * rot[:, 0]])
+    assert (bi[0], bj[0]) == (-1, -1)
+
+
+def test_bad_sensor_inputs():
+    with pytest.raises(ValueError, match=r"pose\.x"):
+        ll.Pose(float("nan"), 0, 0, 0)
+    with pytest.raises(ValueError, match="rate"):
+        ll.Sonar(rate=0)
+    with pytest.raises(ValueError, match="offset"):
+        ll.Camera(offset=(0, 0))
+    with pytest.raises(ValueError, match="points"):
+        ll.Sonar.paper().in_view(ll.Pose(0, 0, 0), np.zeros((4, 2)))
+
+
+@pytest.mark.parametrize("sensor", SENSORS, ids=lambda s: s.name)
+def test_lattice_query_equals_point_api(scene1, sensor):
+    m = ll.VoxelMap.from_scene(scene1)
+    view = LatticeView(m)
+    model = ll.SensorModel.load(sensor.name)
+    centers = m.centers
+    for pose in [
+        ll.Pose(20, 12, -18, 0.3),
+        ll.Pose(5, 0, -18, 0.0),
+        ll.Pose(38, 24, -18, 3.9),
+        ll.Pose(10, 20, -18.5, -1.2),
+    ]:
+        reach = sensor.max_range * 0.8
+        idx, bins = view.query(sensor, pose, reach, model)
+        r, th = sensor.range_bearing(pose, centers)
+        want = np.flatnonzero(sensor.in_view(pose, centers) & (r <= reach))
+        order = np.argsort(idx)
+        assert np.array_equal(idx[order], want)
+        # bins agree with the model's own lookup, but for float32 rounding at bin edges
+        agree = bins[order] == model.bin_index(r[want], th[want])
+        assert agree.mean() > 0.995

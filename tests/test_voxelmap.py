@@ -1,0 +1,114 @@
+import math
+
+import numpy as np
+import pytest
+
+import litterlab as ll
+from litterlab.voxelmap import CLAMP
+
+
+def test_band_layout(scene1):
+    m = ll.VoxelMap.from_scene(scene1)
+    assert m.shape == (3, 120, 165) and m.size == 59400
+    c = m.centers
+    floor = scene1.height(c[:, 0], c[:, 1])
+    above = c[:, 2] - floor
+    assert (above > 0).all() and (above <= 0.6 + 1e-9).all()  # the band is 0.6 m of seafloor
+    assert np.allclose(m.b, 0.5)
+    # centres sit on the global 0.2 m lattice, as OctoMap keys do
+    k = c / 0.2 - 0.5
+    assert np.allclose(k, np.round(k), atol=1e-9)
+    assert np.allclose(m.keys() * 0.2 + 0.1, c)
+
+
+def test_object_voxels_lie_inside_their_objects(scene1):
+    m = ll.VoxelMap.from_scene(scene1)
+    assert len(m.object_voxels) == 11
+    for o, idx in zip(scene1.objects, m.object_voxels, strict=True):
+        assert idx.size >= 4
+        assert o.contains(m.centers[idx]).all()
+    assert m.occupied.sum() == sum(ix.size for ix in m.object_voxels)
+
+
+def test_eq1_by_hand(small):
+    m = ll.VoxelMap.from_scene(small)
+    idx = np.array([0, 1, 2, 3])
+    z = np.array([True, False, True, False])
+    m.update(idx, z, np.full(4, 0.8), np.full(4, 0.1))
+    # b' = P(z|m=1) b / (P(z|m=0)(1-b) + P(z|m=1) b) with b = 0.5
+    assert m.b[0] == pytest.approx(0.8 / 0.9)
+    assert m.b[1] == pytest.approx(0.2 / 1.1)
+    # a second update starts from the first posterior
+    m.update(idx[:1], z[:1], np.array([0.6]), np.array([0.3]))
+    b = 0.8 / 0.9
+    assert m.b[0] == pytest.approx(0.6 * b / (0.3 * (1 - b) + 0.6 * b))
+    assert np.allclose(m.b[4:], 0.5)
+
+
+def test_fusion_order_is_commutative_in_value(small):
+    a, b = ll.VoxelMap.from_scene(small), ll.VoxelMap.from_scene(small)
+    idx, z = np.arange(10), np.arange(10) % 2 == 0
+    a.update(idx, z, np.full(10, 0.9), np.full(10, 0.2))  # sonar, then camera
+    a.update(idx, ~z, np.full(10, 0.7), np.full(10, 0.05))
+    b.update(idx, ~z, np.full(10, 0.7), np.full(10, 0.05))
+    b.update(idx, z, np.full(10, 0.9), np.full(10, 0.2))
+    assert np.allclose(a.b, b.b)
+
+
+def test_eq2_by_hand(small):
+    m = ll.VoxelMap.from_scene(small)
+    assert m.entropy()[0] == pytest.approx(math.log(2))
+    m.logodds[0] = math.log(0.9 / 0.1)
+    assert m.entropy()[0] == pytest.approx(-(0.9 * math.log(0.9) + 0.1 * math.log(0.1)))
+
+
+def test_clamping_keeps_probabilities_off_0_and_1(small):
+    m = ll.VoxelMap.from_scene(small)
+    idx = np.arange(5)
+    for _ in range(200):
+        m.update(idx, np.ones(5, bool), np.full(5, 0.99), np.full(5, 0.01))
+    assert np.allclose(m.b[idx], CLAMP[1]) and (m.b < 1).all()
+    for _ in range(400):
+        m.update(idx, np.zeros(5, bool), np.full(5, 0.99), np.full(5, 0.01))
+    assert np.allclose(m.b[idx], CLAMP[0]) and (m.b > 0).all()
+    assert np.isfinite(m.entropy()).all()
+    # a confident voxel can still be talked back: one contrary measurement moves it
+    before = m.b[0]
+    m.update(idx[:1], np.ones(1, bool), np.array([0.99]), np.array([0.01]))
+    assert m.b[0] > before
+
+
+def test_extreme_and_uninformative_tables(small):
+    m = ll.VoxelMap.from_scene(small)
+    m.update(np.arange(3), np.array([True, False, True]), np.array([1.0, 1.0, 0.3]), np.array([0.0, 0.0, 0.3]))
+    assert np.isfinite(m.logodds).all()
+    assert m.b[2] == pytest.approx(0.5)  # t_hat == f_hat: no information, no change
+    with pytest.raises(ValueError, match="shape"):
+        m.update(np.arange(3), np.ones(2, bool), np.full(3, 0.5), np.full(3, 0.5))
+
+
+def test_found_rule(small):
+    m = ll.VoxelMap.from_scene(small)
+    assert not m.found().any()
+    m.logodds[m.object_voxels[1][0]] = math.log(0.96 / 0.04)
+    assert m.found().tolist() == [False, True]
+    assert m.found(threshold=0.97).tolist() == [False, False]
+    free = np.flatnonzero(~m.occupied)[:100]
+    m.logodds[free] = 5.0  # litter-like belief where there is none does not "find" anything
+    assert m.found().tolist() == [False, True]
+
+
+def test_objects_need_a_voxel(small_dict):
+    small_dict["objects"] = [{"class": "cube", "center": [10, 10, -20.4], "size": 0.2}]
+    with pytest.raises(ValueError):
+        ll.VoxelMap.from_scene(ll.Scene.from_dict(small_dict))
+
+
+def test_open3d_export(small):
+    pytest.importorskip("open3d")
+    m = ll.VoxelMap.from_scene(small)
+    m.logodds[m.object_voxels[0]] = 3.0
+    pc = m.to_pointcloud(0.5)
+    assert len(pc.points) == m.object_voxels[0].size
+    vg = m.to_voxelgrid(0.5)
+    assert len(vg.get_voxels()) == m.object_voxels[0].size
