@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 PYTEST := $(BIN)/python -m pytest -p no:dash
 
-.PHONY: install figures test test-fast lab bench lint format contract freeze clean
+.PHONY: install figures test test-fast lab bench lint format contract freeze clean notebooks
 
 install: $(STAMP)
 
@@ -51,3 +51,6 @@ freeze: $(STAMP)
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache build *.egg-info
+
+notebooks: $(STAMP)
+	for f in notebooks/src/*.py; do $(BIN)/python scripts/make_notebook.py $$f && mv $${f%.py}.ipynb notebooks/; done

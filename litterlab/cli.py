@@ -139,6 +139,19 @@ def cmd_compare(args) -> int:
     return 0
 
 
+def cmd_figures(args) -> int:
+    from .figures import REGISTRY, make_figures
+
+    if args.list:
+        for spec in REGISTRY.values():
+            print(f"{spec.name:<28} {spec.caption}")
+        return 0
+    only = args.only.split(",") if args.only else None
+    for p in make_figures(only, recompute=args.recompute, out=args.out):
+        print(p)
+    return 0
+
+
 def main(argv=None) -> int:
     parser = _Parser(prog="litterlab", description="Active mapping of underwater litter with camera-sonar fusion.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -155,6 +168,13 @@ def main(argv=None) -> int:
     p.add_argument("--sensors", default="camera,sonar")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_compare)
+
+    p = sub.add_parser("figures", help="draw the paper's figures into figures/ (cached experiments)")
+    p.add_argument("--only", help="comma-separated figure names (see --list)")
+    p.add_argument("--list", action="store_true", help="list the registered figures")
+    p.add_argument("--recompute", action="store_true", help="rerun the experiments instead of using data/results/")
+    p.add_argument("--out", help="output folder (default figures/)")
+    p.set_defaults(func=cmd_figures)
 
     args = parser.parse_args(argv)
     try:

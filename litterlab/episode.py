@@ -105,6 +105,35 @@ class EpisodeResult:
             "wall_time_s": round(self.wall_time_s, 3),
         }
 
+    def to_record(self, path: bool = False) -> dict:
+        """Plain-data record for caches; with ``path``, the trajectory too (rounded to 1 mm)."""
+        rec = {
+            **self.to_dict(),
+            "found_at": [None if not math.isfinite(x) else float(x) for x in self.found_at],
+            "distance": float(self.distance),
+        }
+        if path:
+            rec["path"] = np.round(self.path, 3).tolist()
+            rec["waypoints"] = np.round(self.waypoints, 3).tolist()
+        return rec
+
+    @classmethod
+    def from_record(cls, rec: dict) -> EpisodeResult:
+        """Inverse of :meth:`to_record` (without the map)."""
+        return cls(
+            found_at=np.array([np.nan if x is None else x for x in rec["found_at"]], dtype=float),
+            path=np.array(rec.get("path", []), dtype=float).reshape(-1, 3),
+            distance=float(rec["distance"]),
+            end_reason=rec["end_reason"],
+            waypoints=np.array(rec.get("waypoints", []), dtype=float).reshape(-1, 3),
+            planner=rec["planner"],
+            sensors=tuple(rec["sensors"]),
+            measurement=rec["measurement"],
+            seed=int(rec["seed"]),
+            n_samples=rec["n_samples"],
+            wall_time_s=float(rec["wall_time_s"]),
+        )
+
 
 class _ModelMeasurement:
     """Model-mode sampling on the lattice for one sensor (vectorised over the voxels in view)."""

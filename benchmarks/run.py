@@ -1,0 +1,166 @@
+"""litterlab benchmarks: measured side by side in one run, written to benchmarks/results.json.
+
+    make bench        # or: .venv/bin/python benchmarks/run.py
+
+Each entry has the measured value, its target and whether it meets it. Times are medians of
+repeats on this machine; ratios compare two implementations measured in the same run.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import litterlab as ll
+from litterlab.fov import LatticeView
+from litterlab.planners import _FOV_CACHE, candidate_fov, waypoint_grid
+from litterlab.sensors import make_sensor
+
+OUT = Path(__file__).with_name("results.json")
+
+
+def timeit(fn, repeat: int = 7, number: int = 1) -> float:
+    """Median seconds per call."""
+    fn()  # warm
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        for _ in range(number):
+            fn()
+        times.append((time.perf_counter() - t) / number)
+    return statistics.median(times)
+
+
+def bench_update(vmap: ll.VoxelMap) -> dict:
+    """Eq. (1) as litterlab applies it (log-odds add + clamp) vs the raw numpy bound l[idx] += d."""
+    rng = np.random.default_rng(0)
+    idx = np.sort(rng.choice(vmap.size, 25_000, replace=False))  # a typical sonar sample
+    step = rng.normal(0, 1, idx.size).astype(np.float32)
+    raw = vmap.logodds.copy()
+
+    def ours():
+        vmap.add_logodds(idx, step)
+
+    def bound():
+        raw[idx] += step
+
+    t_ours, t_raw = timeit(ours, number=50), timeit(bound, number=50)
+    return {"update_ms": t_ours * 1e3, "raw_bound_ms": t_raw * 1e3, "update_vs_raw_bound": t_ours / t_raw}
+
+
+def bench_planner(scene: ll.Scene) -> dict:
+    vmap = ll.VoxelMap.from_scene(scene)
+    sensors = {n: make_sensor(n) for n in ("camera", "sonar")}
+    models = {n: ll.SensorModel.load(n) for n in sensors}
+    out = {}
+    for spacing in (6.0, 3.0):
+        p = ll.ActivePlanner(spacing=spacing)
+        _FOV_CACHE.clear()
+        t0 = time.perf_counter()
+        p.reset(scene, vmap, sensors, models)
+        t_pre = time.perf_counter() - t0
+        vmap.logodds[:] = np.random.default_rng(1).normal(0, 2, vmap.size)
+        t_step = timeit(lambda p=p: p.scores(vmap), number=20)
+        tag = f"{spacing:g}m"
+        out[f"planner_candidates_{tag}"] = len(p.candidates)
+        out[f"planner_precompute_s_{tag}"] = t_pre
+        out[f"planner_step_ms_{tag}"] = t_step * 1e3
+        out[f"planner_speedup_vs_recompute_{tag}"] = (t_pre + t_step) / t_step
+    # the naive step: the fields of view recomputed every step, as one would without the cache
+    cands = waypoint_grid(scene, 3.0, 8)
+    _FOV_CACHE.clear()
+    t = time.perf_counter()
+    candidate_fov(vmap, cands, scene.depth, sensors, models, "paper")
+    out["naive_step_recompute_s_3m"] = time.perf_counter() - t
+    return out
+
+
+def bench_fov(scene: ll.Scene) -> dict:
+    vmap = ll.VoxelMap.from_scene(scene)
+    view = LatticeView(vmap)
+    pose = ll.Pose(20.0, 12.0, -18.0, 0.3)
+    out = {}
+    for name in ("sonar", "camera"):
+        s, m = make_sensor(name), ll.SensorModel.load(name)
+        reach = m.reach(0.0)
+        t_lat = timeit(lambda s=s, m=m, reach=reach: view.query(s, pose, reach, m), number=50)
+        t_pts = timeit(lambda s=s, c=vmap.centers: s.in_view(pose, c), number=10)
+        out[f"fov_query_ms_{name}"] = t_lat * 1e3
+        out[f"fov_points_api_ms_{name}"] = t_pts * 1e3
+    return out
+
+
+def bench_episode(scene: ll.Scene) -> dict:
+    times = [ll.run_episode(scene, ll.ActivePlanner(), seed=k, keep_map=False).wall_time_s for k in range(3)]
+    lawn = [ll.run_episode(scene, ll.Lawnmower(), seed=k, keep_map=False).wall_time_s for k in range(2)]
+    return {"episode_model_s": statistics.median(times), "episode_model_lawnmower_s": statistics.median(lawn)}
+
+
+def bench_cli() -> dict:
+    exe = str(Path(sys.executable).with_name("litterlab"))
+    times = []
+    for _ in range(5):
+        t = time.perf_counter()
+        subprocess.run([exe, "episode", "--help"], capture_output=True, check=True)
+        times.append(time.perf_counter() - t)
+    return {"cli_start_s": statistics.median(times)}
+
+
+TARGETS = {  # name: (target, "<=" or ">=")
+    "planner_step_ms_3m": (5.0, "<="),
+    "episode_model_s": (2.0, "<="),
+    "cli_start_s": (1.0, "<="),
+    "update_vs_raw_bound": (2.0, "<="),
+}
+
+
+def main() -> int:
+    scene = ll.Scene.paper("scene1")
+    results: dict = {}
+    for part in (
+        lambda: bench_update(ll.VoxelMap.from_scene(scene)),
+        lambda: bench_planner(scene),
+        lambda: bench_fov(scene),
+        lambda: bench_episode(scene),
+        bench_cli,
+    ):
+        results.update(part())
+    report = {
+        "machine": {
+            "python": platform.python_version(),
+            "numpy": np.__version__,
+            "processor": platform.processor() or platform.machine(),
+            "cores": _cores(),
+        },
+        "results": {},
+    }
+    for k, v in results.items():
+        entry = {"value": round(float(v), 4)}
+        if k in TARGETS:
+            target, op = TARGETS[k]
+            entry.update(target=target, meets=bool(v <= target if op == "<=" else v >= target), op=op)
+        report["results"][k] = entry
+    OUT.write_text(json.dumps(report, indent=1) + "\n")
+    width = max(map(len, report["results"]))
+    for k, e in report["results"].items():
+        tgt = f"target {e['op']} {e['target']:g}: {'ok' if e['meets'] else 'MISSED'}" if "target" in e else ""
+        print(f"{k:<{width}}  {e['value']:>12.4g}  {tgt}")
+    print(f"wrote {OUT}")
+    return 0
+
+
+def _cores() -> int:
+    import os
+
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,292 @@
+"""The figure registry: every paper figure by name, computed once, cached, drawn by one function.
+
+``litterlab figures`` (and ``make figures``) writes ``figures/NAME.png`` and ``.pdf`` for each
+registered figure. Experiments behind the figures are cached as JSON under ``data/results/``
+(written atomically, with a key of everything they depend on), so redrawing takes seconds; a
+cache that is missing, corrupt or computed under other settings is recomputed, with a note.
+
+Experiments follow paper §IV. Measurement is model mode with the shipped sensor tables until
+the render-and-segment pipeline lands; every experiment figure says which tables it used.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from ._io import atomic_write, atomic_write_text
+from .episode import EpisodeResult, run_episode
+from .paths import data_dir, figures_dir
+from .planners import ActivePlanner, Lawnmower
+from .scene import Scene
+from .sensor_models import SensorModel
+
+N_SEEDS = 10
+
+
+@dataclass(frozen=True)
+class Run:
+    """One curve of an experiment: a planner and a sensor set."""
+
+    label: str
+    planner: str  # "active" or "lawnmower"
+    sensors: tuple[str, ...] = ("camera", "sonar")
+    spacing: float | None = None
+
+    def make_planner(self):
+        if self.planner == "lawnmower":
+            return Lawnmower(spacing=self.spacing or 12.0)
+        return ActivePlanner(spacing=self.spacing or 6.0)
+
+
+@dataclass(frozen=True)
+class Experiment:
+    name: str
+    scene: str
+    runs: tuple[Run, ...]
+    seeds: tuple[int, ...] = tuple(range(N_SEEDS))
+    measurement: str = "model"
+
+
+EXPERIMENTS = {
+    e.name: e
+    for e in (
+        Experiment("scene1_active_vs_lawnmower", "scene1", (Run("active", "active"), Run("lawnmower", "lawnmower"))),
+        Experiment(
+            "scene1_sensor_sets",
+            "scene1",
+            (
+                Run("fused", "active", ("camera", "sonar"), 3.0),
+                Run("sonar", "active", ("sonar",), 3.0),
+                Run("camera", "active", ("camera",), 3.0),
+            ),
+        ),
+        Experiment("scene2_active_vs_lawnmower", "scene2", (Run("active", "active"), Run("lawnmower", "lawnmower"))),
+    )
+}
+
+
+@dataclass
+class Results:
+    """Cached episodes of one experiment: ``episodes[label][k]`` for ``seeds[k]``."""
+
+    experiment: Experiment
+    episodes: dict[str, list[EpisodeResult]]
+    tables: dict[str, str] = field(default_factory=dict)  # sensor -> table source
+
+
+def _key(exp: Experiment) -> str:
+    h = hashlib.sha1(repr((exp, __version__)).encode())
+    for name in ("camera", "sonar"):
+        m = SensorModel.load(name)
+        h.update(m.flat_tp.tobytes() + m.flat_fp.tobytes())
+    return h.hexdigest()
+
+
+def cache_path(name: str) -> Path:
+    return data_dir() / "results" / f"{name}.json"
+
+
+def run_experiment(exp: Experiment, progress: bool = True) -> Results:
+    """Run every curve of ``exp`` for every seed (paths kept for the first seed)."""
+    scene = Scene.paper(exp.scene)
+    jobs = [(run, seed) for run in exp.runs for seed in exp.seeds]
+    if progress:
+        from tqdm.auto import tqdm
+
+        jobs = tqdm(jobs, desc=exp.name, unit="ep", file=sys.stderr)
+    episodes: dict[str, list[EpisodeResult]] = {r.label: [] for r in exp.runs}
+    for run, seed in jobs:
+        res = run_episode(
+            scene, run.make_planner(), sensors=run.sensors, measurement=exp.measurement, seed=seed, keep_map=False
+        )
+        episodes[run.label].append(EpisodeResult.from_record(res.to_record(path=seed == exp.seeds[0])))
+    return Results(exp, episodes, {n: SensorModel.load(n).source for n in ("camera", "sonar")})
+
+
+def load_results(name: str, recompute: bool = False, progress: bool = True) -> Results:
+    """Cached results of experiment ``name``; (re)computed when asked, missing, stale or corrupt."""
+    exp = EXPERIMENTS[name]
+    path, key = cache_path(name), _key(exp)
+    if not recompute and path.is_file():
+        try:
+            d = json.loads(path.read_text())
+            if d.get("key") == key:
+                eps = {lab: [EpisodeResult.from_record(r) for r in recs] for lab, recs in d["episodes"].items()}
+                return Results(exp, eps, d.get("tables", {}))
+            print(f"litterlab: {path.name} was computed under other settings; recomputing", file=sys.stderr)
+        except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
+            print(f"litterlab: {path} is corrupt ({e}); recomputing", file=sys.stderr)
+    res = run_experiment(exp, progress=progress)
+    payload = {
+        "key": key,
+        "experiment": name,
+        "version": __version__,
+        "tables": res.tables,
+        "episodes": {lab: [r.to_record(path=len(r.path) > 0) for r in eps] for lab, eps in res.episodes.items()},
+    }
+    atomic_write_text(path, json.dumps(payload, separators=(",", ":")))
+    return res
+
+
+# --------------------------------------------------------------------------- registry
+@dataclass(frozen=True)
+class FigureSpec:
+    name: str
+    caption: str
+    draw: Callable  # (recompute: bool, progress: bool) -> matplotlib Figure
+
+
+REGISTRY: dict[str, FigureSpec] = {}
+
+
+def register(name: str, caption: str):
+    def deco(fn):
+        REGISTRY[name] = FigureSpec(name, caption, fn)
+        return fn
+
+    return deco
+
+
+def _source_note(res: Results) -> str:
+    t = res.tables
+    return (
+        f"{res.experiment.measurement} mode; tables: sonar {t.get('sonar', '?')}, camera {t.get('camera', '?')}; "
+        f"{len(res.experiment.seeds)} seeds"
+    )
+
+
+def _found_figure(res: Results, title: str):
+    from .plots import COLORS, new_figure, plot_found_band, plot_found_vs_distance
+
+    fig, (a, b) = new_figure(2, width=3.7, sharey=True)
+    # Show up to where the slowest curve's upper quartile has found everything.
+    stats = found_stats(res)
+    longest = max(r.distance for eps in res.episodes.values() for r in eps)
+    top = min(longest, 1.1 * max(s["q3"] for s in stats.values()))
+    for run in res.experiment.runs:
+        eps = res.episodes[run.label]
+        plot_found_vs_distance(a, eps[0], color=COLORS[run.label], label=run.label)
+        plot_found_band(b, eps, color=COLORS[run.label], label=f"{run.label} (median, IQR)", max_distance=top)
+    n = len(Scene.paper(res.experiment.scene).objects)
+    for ax, sub in ((a, f"single run (seed {res.experiment.seeds[0]})"), (b, "over seeds")):
+        ax.set_xlabel("distance travelled (m)")
+        ax.set_title(sub)
+        ax.set_ylim(-0.3, n + 0.5)
+        ax.set_xlim(0, top)
+        ax.legend(loc="lower right")
+    a.set_ylabel("objects found")
+    fig.suptitle(f"{title}\n({_source_note(res)})", fontsize=9)
+    return fig
+
+
+@register("active_vs_lawnmower", "Active mapping vs lawnmower, both sensors, scene 1 (paper Fig. 7)")
+def fig_active_vs_lawnmower(recompute=False, progress=True):
+    return _found_figure(
+        load_results("scene1_active_vs_lawnmower", recompute, progress),
+        "Active mapping vs lawnmower, camera + sonar, scene 1",
+    )
+
+
+@register("trajectories", "UUV trajectories of the two strategies over scene 1 (paper Fig. 8)")
+def fig_trajectories(recompute=False, progress=True):
+    from .plots import COLORS, new_figure, plot_scene, plot_trajectory
+
+    res = load_results("scene1_active_vs_lawnmower", recompute, progress)
+    fig, (ax,) = new_figure(1, width=6.0, height=5.2)
+    plot_scene(ax, Scene.paper("scene1"))
+    for run in res.experiment.runs:
+        ep = res.episodes[run.label][0]
+        plot_trajectory(
+            ax, ep, color=COLORS[run.label], label=f"{run.label}: all found at {ep.distance_all_found:.1f} m"
+        )
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3, fontsize=8, frameon=False)
+    ax.set_title(f"Trajectories, seed {res.experiment.seeds[0]} ({_source_note(res)})", fontsize=9)
+    return fig
+
+
+@register("active_comparison", "Fused vs single-sensor active mapping, 3 m grid, scene 1 (paper Fig. 9)")
+def fig_active_comparison(recompute=False, progress=True):
+    return _found_figure(
+        load_results("scene1_sensor_sets", recompute, progress),
+        "Active mapping: fused vs sonar-only vs camera-only, 3 m grid",
+    )
+
+
+@register("scene2_active_vs_lawnmower", "Active mapping vs lawnmower on the second scenario (paper Fig. 10)")
+def fig_scene2(recompute=False, progress=True):
+    return _found_figure(
+        load_results("scene2_active_vs_lawnmower", recompute, progress),
+        "Active mapping vs lawnmower, scene 2 (clusters along the top)",
+    )
+
+
+def _table_figure(sensor: str):
+    from .plots import new_figure, plot_sensor_table
+
+    m = SensorModel.load(sensor)
+    fig, (a, b) = new_figure(2, width=3.8)
+    plot_sensor_table(a, m, "tp")
+    top = max(0.05, float(np.ceil(m.fp_table.max() * 20) / 20))
+    plot_sensor_table(b, m, "fp", vmax=top)
+    a.set_title(r"true positive $\hat t$")
+    b.set_title(rf"false alarm $\hat f$ (scale 0 to {top:g})")
+    fig.suptitle(f"{sensor} sensor model ({m.source} tables)", fontsize=10)
+    return fig
+
+
+@register("cam_heatmap", "Camera sensor model over range and bearing (paper Fig. 5)")
+def fig_cam_heatmap(recompute=False, progress=True):
+    return _table_figure("camera")
+
+
+@register("sonar_heatmap", "Sonar sensor model over range and bearing (paper Fig. 6)")
+def fig_sonar_heatmap(recompute=False, progress=True):
+    return _table_figure("sonar")
+
+
+def make_figures(
+    only: list[str] | None = None, recompute: bool = False, out: Path | None = None, progress: bool = True
+) -> list[Path]:
+    """Draw the registered figures (all, or ``only``) to ``out`` as PNG and PDF."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = list(REGISTRY) if not only else only
+    unknown = [n for n in names if n not in REGISTRY]
+    if unknown:
+        raise ValueError(f"unknown figure(s) {unknown}; registered: {list(REGISTRY)}")
+    out = Path(out) if out else figures_dir()
+    written = []
+    for name in names:
+        fig = REGISTRY[name].draw(recompute=recompute, progress=progress)
+        for ext in ("png", "pdf"):
+            written.append(atomic_write(out / f"{name}.{ext}", lambda p, e=ext, f=fig: f.savefig(p, format=e)))
+        plt.close(fig)
+    return written
+
+
+def found_stats(res: Results) -> dict[str, dict]:
+    """Per curve: median and IQR of the distance at which all objects were found, over seeds."""
+    out = {}
+    for label, eps in res.episodes.items():
+        d = np.array([e.distance_all_found if np.isfinite(e.distance_all_found) else np.inf for e in eps])
+        q1, med, q3 = np.quantile(d, [0.25, 0.5, 0.75], method="inverted_cdf")
+        out[label] = {
+            "single": float(eps[0].distance_all_found),
+            "median": float(med),
+            "q1": float(q1),
+            "q3": float(q3),
+            "all_found": int(np.isfinite(d).sum()),
+            "n": int(d.size),
+        }
+    return out

@@ -1,0 +1,154 @@
+"""Plot functions. Each takes an ``ax`` and data, draws, and returns what it drew; none computes.
+
+Computation lives in the rest of the package (DESIGN.md): these functions only draw results.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.patches import Circle, Rectangle
+
+from .episode import EpisodeResult
+from .scene import Scene
+from .sensor_models import SensorModel
+from .voxelmap import VoxelMap
+
+#: One colour per strategy or sensor set, used by every figure and notebook.
+COLORS = {
+    "active": "#1f77b4",
+    "lawnmower": "#d62728",
+    "fused": "#1f77b4",
+    "sonar": "#2ca02c",
+    "camera": "#ff7f0e",
+    "active-paper": "#1f77b4",
+    "active-informative": "#9467bd",
+}
+STYLE = {
+    "font.size": 10,
+    "axes.titlesize": 10,
+    "axes.labelsize": 10,
+    "legend.fontsize": 9,
+    "xtick.labelsize": 9,
+    "ytick.labelsize": 9,
+    "figure.dpi": 110,
+    "savefig.dpi": 200,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+}
+
+
+def plot_scene(ax: Axes, scene: Scene, start=(5.0, 0.0), legend: bool = True, filled: bool = True) -> Axes:
+    """Search area, litter objects (squares: cubes, circles: spheres) and the start.
+
+    ``filled=False`` draws the objects as outlines, to overlay them on a map.
+    """
+    (x0, x1), (y0, y1) = scene.bounds
+    ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ec="0.4", lw=1.0, ls="--"))
+    for o in scene.objects:
+        x, y, _ = o.center
+        fc = ("#8c564b" if o.cls == "cube" else "#e377c2") if filled else "none"
+        ec = "k" if filled else "w"
+        if o.cls == "cube":
+            ax.add_patch(Rectangle((x - o.size / 2, y - o.size / 2), o.size, o.size, fc=fc, ec=ec, lw=0.6))
+        else:
+            ax.add_patch(Circle((x, y), o.size / 2, fc=fc, ec=ec, lw=0.6))
+    ax.plot(*start, marker="*", ms=11, color="k", ls="none", label="start")
+    if legend:
+        ax.plot([], [], "s", color="#8c564b", mec="k", label="cube")
+        ax.plot([], [], "o", color="#e377c2", mec="k", label="sphere")
+    ax.set_xlim(x0 - 1.5, x1 + 1.5)
+    ax.set_ylim(y0 - 1.5, y1 + 1.5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m, east)")
+    ax.set_ylabel("y (m, north)")
+    return ax
+
+
+def plot_trajectory(
+    ax: Axes, result: EpisodeResult, color=None, label: str | None = None, waypoints: bool = True
+) -> list:
+    """The UUV's path from an episode, with the waypoints it reached and a cross where it stopped."""
+    path = result.path
+    lines = ax.plot(path[:, 0], path[:, 1], color=color, lw=1.6, label=label)
+    c = lines[0].get_color()
+    if waypoints and len(result.waypoints) and len(path):
+        wp = result.waypoints[:, :2]
+        reached = np.hypot(*(wp[:, None, :] - path[None, :, :2]).transpose(2, 0, 1)).min(axis=1) < 0.05
+        lines += ax.plot(wp[reached, 0], wp[reached, 1], "o", ms=4.5, color=c, mec="k", mew=0.5)
+    if len(path):
+        lines += ax.plot(path[-1, 0], path[-1, 1], "X", ms=8, color=c, mec="k", mew=0.6)
+    return lines
+
+
+def plot_found_vs_distance(ax: Axes, result: EpisodeResult, color=None, label: str | None = None, **kw) -> list:
+    """Objects found against distance travelled, as a step curve (one episode)."""
+    d, n = result.found_curve()
+    return ax.plot(d, n, color=color, label=label, lw=1.8, **kw)
+
+
+def found_quantiles(results: Sequence[EpisodeResult], grid: np.ndarray, q=(0.25, 0.5, 0.75)) -> np.ndarray:
+    """Quantiles over episodes of objects found at each distance of ``grid``: (len(q), len(grid))."""
+    counts = np.array(
+        [(np.sort(r.found_at[np.isfinite(r.found_at)])[None, :] <= grid[:, None]).sum(axis=1) for r in results]
+    )
+    return np.quantile(counts, q, axis=0, method="inverted_cdf")
+
+
+def plot_found_band(
+    ax: Axes, results: Sequence[EpisodeResult], color=None, label: str | None = None, max_distance: float | None = None
+) -> list:
+    """Median objects found against distance over several episodes, with the interquartile band."""
+    top = max_distance or max(r.distance for r in results)
+    grid = np.linspace(0, top, 600)
+    q1, med, q3 = found_quantiles(results, grid)
+    (line,) = ax.step(grid, med, where="post", color=color, lw=1.8, label=label)
+    band = ax.fill_between(grid, q1, q3, step="post", color=line.get_color(), alpha=0.2, lw=0)
+    return [line, band]
+
+
+def plot_occupancy(ax: Axes, vmap: VoxelMap, b: np.ndarray | None = None, cmap: str = "viridis", colorbar=True):
+    """Top view of the map: the highest occupancy in each column."""
+    b = vmap.b if b is None else b
+    top = np.asarray(b).reshape(vmap.shape).max(axis=0)
+    res = vmap.res
+    extent = (vmap.ix0 * res, (vmap.ix0 + vmap.nx) * res, vmap.iy0 * res, (vmap.iy0 + vmap.ny) * res)
+    im = ax.imshow(top, origin="lower", extent=extent, vmin=0, vmax=1, cmap=cmap, interpolation="nearest")
+    if colorbar:
+        ax.figure.colorbar(im, ax=ax, label="max occupancy b in column", shrink=0.8)
+    ax.set_xlabel("x (m, east)")
+    ax.set_ylabel("y (m, north)")
+    ax.set_aspect("equal")
+    return im
+
+
+def plot_sensor_table(
+    ax: Axes, model: SensorModel, table: str = "tp", cmap: str = "magma", colorbar=True, vmax: float = 1.0
+):
+    """A sensor model's table over range (x) and bearing (y), as the paper's Figs. 5-6."""
+    data = {"tp": model.tp_table, "fp": model.fp_table}[table]
+    im = ax.pcolormesh(
+        model.range_edges, np.degrees(model.bearing_edges), data.T, vmin=0, vmax=vmax, cmap=cmap, shading="flat"
+    )
+    if colorbar:
+        name = {"tp": r"$\hat t$ = P(z=1 | litter)", "fp": r"$\hat f$ = P(z=1 | seafloor)"}[table]
+        ax.figure.colorbar(im, ax=ax, label=name)
+    ax.set_xlabel("range (m)")
+    ax.set_ylabel("bearing (deg, + port)")
+    ax.grid(False)
+    return im
+
+
+def use_style() -> None:
+    """Apply the project's figure style (readable fonts, light grid) to matplotlib."""
+    plt.rcParams.update(STYLE)
+
+
+def new_figure(ncols: int = 1, width: float = 3.6, height: float = 2.9, **kw):
+    """A figure in the project's style, ``ncols`` panels side by side."""
+    use_style()
+    fig, axes = plt.subplots(1, ncols, figsize=(width * ncols, height), squeeze=False, layout="constrained", **kw)
+    return fig, list(axes[0])
