@@ -152,6 +152,19 @@ def cmd_figures(args) -> int:
     return 0
 
 
+def cmd_dataset(args) -> int:
+    from .sim.datasets import default_path, make_dataset
+
+    ds = make_dataset(args.sensor, args.split, args.n, seed=args.seed, progress=not args.quiet)
+    path = ds.save(args.out or default_path(args.sensor, args.split))
+    n_obj = len(ds.objects)
+    print(
+        f"wrote {path}: {len(ds)} {args.sensor} frames, {n_obj} objects, "
+        f"{int((ds.instance.reshape(len(ds), -1).max(axis=1) < 0).sum())} frames with no object in view"
+    )
+    return 0
+
+
 def main(argv=None) -> int:
     parser = _Parser(prog="litterlab", description="Active mapping of underwater litter with camera-sonar fusion.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -175,6 +188,15 @@ def main(argv=None) -> int:
     p.add_argument("--recompute", action="store_true", help="rerun the experiments instead of using data/results/")
     p.add_argument("--out", help="output folder (default figures/)")
     p.set_defaults(func=cmd_figures)
+
+    p = sub.add_parser("dataset", help="render a synthetic training set (frames + instance masks)")
+    p.add_argument("--sensor", choices=("camera", "sonar"), required=True)
+    p.add_argument("--split", choices=("train", "val", "test"), required=True)
+    p.add_argument("--n", type=int, required=True, help="number of frames")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", help="output .npz (default data/datasets/SENSOR_SPLIT.npz)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_dataset)
 
     args = parser.parse_args(argv)
     try:

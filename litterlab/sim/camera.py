@@ -1,0 +1,132 @@
+"""Underwater camera images by ray casting, with ground-truth instance masks.
+
+Image formation follows the revised underwater model of Akkaynak & Treibitz (CVPR 2018):
+
+    I_c = J_c * E_c * exp(-beta_D,c * d) + B_inf,c * (1 - exp(-beta_B,c * d))
+
+with ``J`` the surface albedo (a procedural sand texture on the seafloor, a per-object colour
+on the litter), ``E`` the irradiance from the UUV's lamp (cosine law, inverse-square fall-off,
+and the same attenuation on its way out) plus a little downwelling light, ``d`` the ray length, and per-channel attenuation
+``beta_D`` and backscatter ``beta_B`` that hit red hardest. ``turbidity`` scales both. Rays
+that miss everything see pure veiling light ``B_inf``. Shot and read noise follow, then a gamma
+curve and 8-bit quantisation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import _validate as v
+from ..scene import Scene
+from ..sensors import Camera, Pose
+from .world import world
+
+#: Per-channel (R, G, B) coefficients at turbidity 1, coastal water (1/m).
+BETA_D = np.array([0.35, 0.07, 0.10], dtype=np.float32)
+BETA_B = np.array([0.25, 0.06, 0.08], dtype=np.float32)
+B_INF = np.array([0.03, 0.15, 0.20], dtype=np.float32)
+LAMP = 12.0  # lamp strength: irradiance at 1 m, head-on
+AMBIENT = 0.05  # downwelling light at 18 m depth
+SAND = np.array([0.62, 0.55, 0.40], dtype=np.float32)
+#: Litter colours: plastic crates and buoys, picked per object from its index.
+CUBE_COLOURS = np.array([[0.85, 0.20, 0.15], [0.15, 0.35, 0.80], [0.90, 0.80, 0.20], [0.20, 0.65, 0.30]], np.float32)
+SPHERE_COLOURS = np.array([[0.95, 0.55, 0.10], [0.92, 0.92, 0.88], [0.85, 0.25, 0.55], [0.30, 0.75, 0.80]], np.float32)
+READ_NOISE, SHOT_NOISE = 0.012, 0.02
+
+
+@dataclass
+class CameraFrame:
+    """One camera frame: ``image`` (H, W, 3) uint8, ``instance`` (H, W) int (-1 background, else
+    the object's index in ``scene.objects``), ``label`` (H, W) uint8 (0 background, 1 cube,
+    2 sphere), ``depth`` (H, W) ray length (m, inf on a miss) and the pose it was taken from."""
+
+    image: np.ndarray
+    instance: np.ndarray
+    label: np.ndarray
+    depth: np.ndarray
+    pose: Pose
+
+
+def sand_texture(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Procedural sand: ripples plus two octaves of hashed value noise, in [0, 1]."""
+    ripples = 0.5 + 0.5 * np.sin(2.3 * x + 0.8 * np.sin(0.35 * y) + 0.4 * y)
+    fine = _value_noise(x * 4.0, y * 4.0)
+    grain = _value_noise(x * 15.0 + 17.0, y * 15.0 - 5.0)
+    return (0.45 * ripples**2 + 0.3 * fine + 0.25 * grain).astype(np.float32)
+
+
+def _value_noise(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    xi, yi = np.floor(x), np.floor(y)
+    fx, fy = x - xi, y - yi
+    fx, fy = fx * fx * (3 - 2 * fx), fy * fy * (3 - 2 * fy)
+
+    def h(a, b):
+        n = np.sin(a * 127.1 + b * 311.7) * 43758.5453
+        return n - np.floor(n)
+
+    top = h(xi, yi) * (1 - fx) + h(xi + 1, yi) * fx
+    bottom = h(xi, yi + 1) * (1 - fx) + h(xi + 1, yi + 1) * fx
+    return top * (1 - fy) + bottom * fy
+
+
+def object_albedo(scene: Scene) -> np.ndarray:
+    """(n_objects + 1, 3) albedo per object, last row unused (background)."""
+    rows = [(CUBE_COLOURS if o.cls == "cube" else SPHERE_COLOURS)[j % 4] for j, o in enumerate(scene.objects)]
+    return np.array([*rows, SAND], dtype=np.float32).reshape(-1, 3)
+
+
+def render_camera(
+    scene: Scene, pose: Pose, seed: int = 0, turbidity: float = 1.0, camera: Camera | None = None
+) -> CameraFrame:
+    """Render what the camera sees from UUV pose ``pose``.
+
+    Parameters
+    ----------
+    scene, pose
+        The world and the UUV's pose (the camera sits at its mount on the UUV).
+    seed : int
+        Seeds the sensor noise: same seed, same image.
+    turbidity : float
+        Multiplies attenuation and backscatter (1: coastal water; 0.3 clear; 3 murky).
+    camera : Camera, optional
+        Geometry and resolution; default ``Camera.paper()`` (160 x 120).
+    """
+    cam = camera or Camera.paper()
+    turbidity = v.finite("turbidity", turbidity, 0.0, 20.0)
+    seed = v.positive_int("seed", seed, 0, 2**63 - 1)
+    w = world(scene)
+    origin, rot = cam.mount(pose)
+    dirs = (cam.pixel_rays() @ rot.T).astype(np.float32)
+    t, obj, normals = w.cast(origin.astype(np.float32), dirs)
+    hit = np.isfinite(t)
+    d = np.where(hit, t, 0.0).astype(np.float32)
+    p = origin + dirs * d[..., None]
+
+    albedo = object_albedo(scene)[obj]  # obj == -1 picks the sand row
+    floor = hit & (obj < 0)
+    if floor.any():
+        tex = sand_texture(p[floor, 0], p[floor, 1])
+        albedo[floor] = SAND * (0.6 + 0.8 * tex[:, None])
+    cos_i = np.clip(-(normals * dirs).sum(axis=-1), 0.0, 1.0)[..., None]
+    bd, bb = BETA_D * turbidity, BETA_B * turbidity
+    # E: the lamp rides on the camera, so its light is attenuated on the way out as well.
+    fall = np.exp(-bd * d[..., None])
+    irradiance = LAMP * cos_i / np.maximum(d, 0.3)[..., None] ** 2 * fall + AMBIENT
+    direct = albedo * irradiance * fall
+    veil = B_INF * (1.0 - np.exp(-bb * np.where(hit, d, np.inf)[..., None]))
+    img = np.where(hit[..., None], direct, 0.0) + veil
+
+    rng = np.random.default_rng(seed)
+    img = img + rng.normal(0.0, 1.0, img.shape).astype(np.float32) * (READ_NOISE + SHOT_NOISE * np.sqrt(img))
+    img = np.clip(img, 0.0, 1.0) ** (1 / 2.2)
+    instance = np.where(hit, obj, -1)
+    label = w.label_of_object[np.where(instance >= 0, instance, -1)].astype(np.uint8)
+    return CameraFrame(
+        image=(img * 255 + 0.5).astype(np.uint8),
+        instance=instance.astype(np.int32),
+        label=label,
+        depth=np.where(hit, t, np.inf).astype(np.float32),
+        pose=pose,
+    )

@@ -1,0 +1,175 @@
+"""Synthetic training data: camera or sonar frames with instance masks, as the paper generated in
+MARUS — frames with no object, one object and several, both classes, objects at varied ranges
+and bearings (and sometimes cut by the image edge).
+
+Sample ``i`` of a split is drawn from its own seed sequence ``(seed, split, i)``, so a dataset is
+deterministic, and its first ``n`` samples do not depend on how many are generated.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .. import _validate as v
+from .._io import atomic_write
+from ..paths import data_dir
+from ..scene import Scene
+from ..sensors import Camera, Pose, Sonar
+from .camera import render_camera
+from .sonar import render_sonar
+
+SPLITS = {"train": 0, "val": 1, "test": 2}
+SENSORS = ("camera", "sonar")
+#: Horizontal distance and bearing ranges at which objects are placed (m, deg). The bearing
+#: range reaches past each sensor's half-FOV so some objects are cut by the image edge.
+PLACEMENT = {"camera": ((1.0, 8.0), 45.0), "sonar": ((3.0, 29.0), 64.0)}
+P_EMPTY, P_SINGLE = 0.2, 0.4
+MAX_OBJECTS = 5
+
+
+@dataclass
+class Dataset:
+    """Frames of one sensor and split: ``images``, ``instance`` (-1 background or object index
+    within the frame), ``label`` (0 background, 1 cube, 2 sphere), ``objects`` (one row per
+    object: frame, class label, range (m), bearing (rad), size (m)), and the settings."""
+
+    sensor: str
+    split: str
+    seed: int
+    images: np.ndarray
+    instance: np.ndarray
+    label: np.ndarray
+    objects: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.images)
+
+    def save(self, path) -> Path:
+        def write(tmp: Path):
+            with open(tmp, "wb") as fh:
+                np.savez_compressed(
+                    fh,
+                    images=self.images,
+                    instance=self.instance,
+                    label=self.label,
+                    objects=self.objects,
+                    sensor=np.array(self.sensor),
+                    split=np.array(self.split),
+                    seed=np.array(self.seed),
+                )
+
+        return atomic_write(Path(path), write)
+
+    @classmethod
+    def load(cls, path) -> Dataset:
+        path = Path(path)
+        if not path.is_file():
+            raise ValueError(f"dataset not found: {path} (make it with `litterlab dataset`)")
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                return cls(
+                    str(z["sensor"]),
+                    str(z["split"]),
+                    int(z["seed"]),
+                    z["images"],
+                    z["instance"],
+                    z["label"],
+                    z["objects"],
+                )
+        except (KeyError, ValueError, OSError, EOFError) as e:
+            raise ValueError(f"{path} is not a valid litterlab dataset: {e}") from None
+
+
+def default_path(sensor: str, split: str) -> Path:
+    return data_dir() / "datasets" / f"{sensor}_{split}.npz"
+
+
+def sample(sensor: str, split: str, seed: int, i: int):
+    """Scene, pose and render settings of sample ``i`` (deterministic)."""
+    rng = np.random.default_rng([seed, SPLITS[split], i])
+    yaw = float(rng.uniform(-math.pi, math.pi))
+    pose = Pose(0.0, 0.0, -18.0, yaw)
+    u = rng.uniform()
+    n = 0 if u < P_EMPTY else 1 if u < P_EMPTY + P_SINGLE else int(rng.integers(2, MAX_OBJECTS + 1))
+    (r_lo, r_hi), b_max = PLACEMENT[sensor]
+    placed: list[tuple[float, float]] = []
+    objects = []
+    for _ in range(n):
+        for _try in range(50):
+            r = rng.uniform(r_lo, r_hi)
+            b = math.radians(rng.uniform(-b_max, b_max))
+            x, y = r * math.cos(yaw + b), r * math.sin(yaw + b)
+            if all(math.hypot(x - a, y - c) > 1.0 for a, c in placed):
+                break
+        else:
+            continue
+        placed.append((x, y))
+        objects.append(
+            {
+                "class": ("cube", "sphere")[int(rng.integers(2))],
+                "center": [x, y],
+                "size": round(float(rng.uniform(0.4, 0.6)), 3),
+            }
+        )
+    reach = r_hi + 3
+    scene = Scene.from_dict(
+        {
+            "name": f"{sensor}-{split}-{i}",
+            "bounds": [[-reach, reach], [-reach, reach]],
+            "depth": -18.0,
+            "seafloor": {
+                "z": float(-21.0 + rng.uniform(-0.4, 0.4)),
+                "relief": float(rng.uniform(0.0, 0.4)),
+                "seed": int(rng.integers(2**31)),
+            },
+            "objects": objects,
+        }
+    )
+    settings = {"seed": int(rng.integers(2**31)), "turbidity": float(rng.uniform(0.5, 2.0))}
+    return scene, pose, settings
+
+
+def make_dataset(
+    sensor: str,
+    split: str,
+    n: int,
+    seed: int = 0,
+    progress: bool = True,
+    camera: Camera | None = None,
+    sonar: Sonar | None = None,
+) -> Dataset:
+    """Render ``n`` frames of ``sensor`` for ``split``."""
+    if sensor not in SENSORS:
+        raise ValueError(f"sensor must be one of {SENSORS}, got {sensor!r}")
+    if split not in SPLITS:
+        raise ValueError(f"split must be one of {tuple(SPLITS)}, got {split!r}")
+    n = v.positive_int("n", n, 1, 1_000_000)
+    seed = v.positive_int("seed", seed, 0, 2**32 - 1)
+    it = range(n)
+    if progress:
+        from tqdm.auto import tqdm
+
+        it = tqdm(it, desc=f"{sensor} {split}", unit="frame", file=sys.stderr)
+    images, instances, labels, rows = [], [], [], []
+    for i in it:
+        scene, pose, st = sample(sensor, split, seed, i)
+        if sensor == "camera":
+            f = render_camera(scene, pose, seed=st["seed"], turbidity=st["turbidity"], camera=camera)
+            s = camera or Camera.paper()
+        else:
+            f = render_sonar(scene, pose, seed=st["seed"], sonar=sonar)
+            s = sonar or Sonar.paper()
+        images.append(f.image)
+        instances.append(f.instance.astype(np.int16))
+        labels.append(f.label)
+        if scene.objects:
+            r, th = s.range_bearing(pose, scene.object_centers())
+            for j, o in enumerate(scene.objects):
+                rows.append((i, 1 if o.cls == "cube" else 2, r[j], th[j], o.size))
+    objects = np.array(rows, dtype=np.float32).reshape(-1, 5)
+    return Dataset(sensor, split, seed, np.stack(images), np.stack(instances), np.stack(labels), objects)

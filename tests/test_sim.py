@@ -1,0 +1,168 @@
+import math
+
+import numpy as np
+import pytest
+
+import litterlab as ll
+
+pytest.importorskip("open3d")
+from litterlab.sim.datasets import Dataset, make_dataset  # noqa: E402
+
+
+def scene_with(*objects, relief=0.0):
+    return ll.Scene.from_dict(
+        {
+            "name": "t",
+            "bounds": [[0, 40], [0, 30]],
+            "depth": -18.0,
+            "seafloor": {"z": -21.0, "relief": relief, "seed": 2},
+            "objects": [{"class": c, "center": [x, y], "size": s} for c, x, y, s in objects],
+        }
+    )
+
+
+POSE = ll.Pose(5.0, 15.0, -18.0, 0.0)  # facing +x
+
+
+def test_camera_sees_an_object_ahead():
+    cam = ll.Camera.paper()
+    origin, _ = cam.mount(POSE)
+    s = scene_with(("sphere", origin[0] + 3.5, 15.0, 0.5))
+    f = ll.sim.render_camera(s, POSE, seed=0)
+    assert f.image.shape == (120, 160, 3) and f.image.dtype == np.uint8
+    assert f.instance.shape == f.label.shape == (120, 160)
+    mask = f.instance == 0
+    assert mask.sum() > 50
+    assert (f.label[mask] == 2).all() and (f.label[~mask] == 0).all()
+    # the mask sits where the camera projects the object's centre
+    u, v = cam.project(POSE, [s.objects[0].center])
+    rows, cols = np.nonzero(mask)
+    assert abs(cols.mean() - u[0]) < 5 and abs(rows.mean() - v[0]) < 5
+
+
+def test_camera_occlusion():
+    s = scene_with(("cube", 9.0, 15.0, 2.0), ("sphere", 11.5, 15.0, 0.4))
+    f = ll.sim.render_camera(s, POSE, seed=0)
+    assert (f.instance == 0).sum() > 500
+    assert (f.instance == 1).sum() == 0  # hidden behind the big cube
+    alone = ll.sim.render_camera(scene_with(("sphere", 11.5, 15.0, 0.4)), POSE, seed=0)
+    assert (alone.instance == 0).sum() > 20
+
+
+def test_empty_scene_has_no_instances():
+    s = scene_with()
+    for f in (ll.sim.render_camera(s, POSE, seed=1), ll.sim.render_sonar(s, POSE, seed=1)):
+        assert (f.instance == -1).all() and (f.label == 0).all()
+
+
+def test_sonar_frame_layout():
+    f = ll.sim.render_sonar(scene_with(("cube", 15.0, 15.0, 0.5)), POSE, seed=0)
+    son = ll.Sonar.paper()
+    assert f.image.shape == f.instance.shape == f.label.shape == (son.n_ranges, son.n_beams)
+    assert len(f.ranges) == f.image.shape[0] and len(f.bearings) == f.image.shape[1]
+    assert np.all(np.diff(f.ranges) > 0) and np.all(np.diff(f.bearings) < 0)  # near first, port first
+
+
+@pytest.mark.parametrize(("x", "y"), [(15.0, 15.0), (20.0, 20.0), (12.0, 9.0), (26.0, 13.0)])
+def test_sonar_range_and_bearing_match_the_truth(x, y):
+    son = ll.Sonar.paper()
+    s = scene_with(("cube", x, y, 0.5))
+    f = ll.sim.render_sonar(s, POSE, seed=3)
+    rows, cols = np.nonzero(f.instance == 0)
+    assert rows.size >= 2
+    r_true, th_true = son.range_bearing(POSE, s.object_centers())
+    # the echo comes from the object's near faces: within its half-size plus one bin of its centre
+    assert abs(f.ranges[rows].mean() - r_true[0]) <= 0.25 * math.sqrt(3) + son.range_res
+    half_angle = math.atan2(0.25 * math.sqrt(2), r_true[0])
+    assert abs(f.bearings[cols].mean() - th_true[0]) <= half_angle + son.bearing_res
+    assert (f.label[rows, cols] == 1).all()
+    # the object is brighter than the seafloor at its range
+    obj = f.image[rows, cols].mean()
+    band = f.image[rows.min() : rows.max() + 1]
+    assert obj > np.median(band) + 40
+
+
+def test_sonar_acoustic_shadow_and_occlusion():
+    son = ll.Sonar.paper()
+    near = scene_with(("cube", 13.0, 15.0, 2.0))
+    both = scene_with(("cube", 13.0, 15.0, 2.0), ("cube", 15.5, 15.0, 0.4))
+    empty = scene_with()
+    f, fb, fe = (ll.sim.render_sonar(s, POSE, seed=0) for s in (near, both, empty))
+    assert (fb.instance == 1).sum() == 0  # the small cube lies in the big one's shadow
+    # behind the big cube (same beams, farther range) the seafloor echo is gone
+    rows, cols = np.nonzero(f.instance == 0)
+    beams = np.unique(cols)[1:-1]  # the beams the cube covers fully
+    far = slice(rows.max() + 3, rows.max() + 40)
+    assert f.echo[far][:, beams].sum() < 0.05 * fe.echo[far][:, beams].sum()
+    assert son.n_beams > beams.size
+
+
+def test_seeds():
+    s = scene_with(("cube", 15.0, 15.0, 0.5), ("sphere", 8.0, 15.5, 0.5))
+    for render in (ll.sim.render_camera, ll.sim.render_sonar):
+        a, b, c = render(s, POSE, seed=5), render(s, POSE, seed=5), render(s, POSE, seed=6)
+        assert np.array_equal(a.image, b.image) and np.array_equal(a.instance, b.instance)
+        assert not np.array_equal(a.image, c.image)
+
+
+def test_turbidity_and_distance_fade_the_camera():
+    cam = ll.Camera.paper()
+    origin, _ = cam.mount(POSE)
+
+    def contrast(dist, turbidity):
+        s = scene_with(("cube", origin[0] + dist, 15.0, 0.5))
+        f = ll.sim.render_camera(s, POSE, seed=0, turbidity=turbidity)
+        m = f.instance == 0
+        ring = np.zeros_like(m)
+        rows, cols = np.nonzero(m)
+        ring[max(rows.min() - 8, 0) : rows.max() + 8, max(cols.min() - 8, 0) : cols.max() + 8] = True
+        img = f.image.astype(float)
+        return np.abs(img[m].mean(axis=0) - img[ring & ~m].mean(axis=0)).sum()
+
+    assert contrast(3.0, 0.5) > contrast(3.0, 2.5)
+    assert contrast(3.0, 1.0) > contrast(6.5, 1.0)
+
+
+def test_red_fades_first():
+    cam = ll.Camera.paper()
+    origin, _ = cam.mount(POSE)
+    ratios = []
+    for dist in (2.5, 6.0):
+        s = scene_with(("sphere", origin[0] + dist, 15.0, 0.5))  # object 0 is orange: strong red
+        f = ll.sim.render_camera(s, POSE, seed=0)
+        px = f.image[f.instance == 0].astype(float).mean(axis=0)
+        ratios.append(px[0] / px[2])
+    assert ratios[0] > ratios[1]
+
+
+def test_fan_image():
+    f = ll.sim.render_sonar(scene_with(("cube", 15.0, 15.0, 0.5)), POSE, seed=0)
+    img, extent = ll.sim.fan_image(f, width=200)
+    assert img.shape[1] == 200 and np.isnan(img).any() and np.nanmax(img) > 100
+    assert extent[3] == pytest.approx(30.0)
+
+
+def test_datasets_are_deterministic(tmp_path):
+    a = make_dataset("camera", "train", 4, seed=7, progress=False)
+    b = make_dataset("camera", "train", 3, seed=7, progress=False)
+    assert np.array_equal(a.images[:3], b.images) and np.array_equal(a.instance[:3], b.instance)
+    other = make_dataset("camera", "val", 3, seed=7, progress=False)
+    assert not np.array_equal(other.images, b.images)
+    a.save(tmp_path / "c.npz")
+    back = Dataset.load(tmp_path / "c.npz")
+    assert np.array_equal(back.images, a.images) and back.sensor == "camera" and back.split == "train"
+    s = make_dataset("sonar", "test", 2, seed=1, progress=False)
+    assert s.images.shape[1:] == (200, 96)
+    with pytest.raises(ValueError, match="sensor"):
+        make_dataset("lidar", "train", 2)
+    with pytest.raises(ValueError, match="not a valid"):
+        (tmp_path / "bad.npz").write_bytes(b"x")
+        Dataset.load(tmp_path / "bad.npz")
+
+
+def test_datasets_mix_empty_single_and_several():
+    ds = make_dataset("sonar", "train", 30, seed=0, progress=False)
+    per_frame = np.bincount(ds.objects[:, 0].astype(int), minlength=len(ds))
+    assert (per_frame == 0).any() and (per_frame == 1).any() and (per_frame >= 2).any()
+    assert set(ds.objects[:, 1].astype(int)) == {1, 2}
+    assert ds.objects[:, 2].min() < 10 and ds.objects[:, 2].max() > 20  # ranges vary
