@@ -6,7 +6,7 @@ import pytest
 import litterlab as ll
 
 pytest.importorskip("open3d")
-from litterlab.sim.datasets import Dataset, make_dataset  # noqa: E402
+from litterlab.sim.datasets import Dataset, make_dataset
 
 
 def scene_with(*objects, relief=0.0):

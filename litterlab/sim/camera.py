@@ -6,10 +6,10 @@ Image formation follows the revised underwater model of Akkaynak & Treibitz (CVP
 
 with ``J`` the surface albedo (a procedural sand texture on the seafloor, a per-object colour
 on the litter), ``E`` the irradiance from the UUV's lamp (cosine law, inverse-square fall-off,
-and the same attenuation on its way out) plus a little downwelling light, ``d`` the ray length, and per-channel attenuation
-``beta_D`` and backscatter ``beta_B`` that hit red hardest. ``turbidity`` scales both. Rays
-that miss everything see pure veiling light ``B_inf``. Shot and read noise follow, then a gamma
-curve and 8-bit quantisation.
+and the same attenuation on its way out) plus a little downwelling light, ``d`` the ray length,
+and per-channel attenuation ``beta_D`` and backscatter ``beta_B`` that hit red hardest.
+``turbidity`` scales both. Rays that miss everything see pure veiling light ``B_inf``. Shot and
+read noise follow, then a gamma curve and 8-bit quantisation.
 """
 
 from __future__ import annotations

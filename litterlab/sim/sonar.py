@@ -1,17 +1,17 @@
 """Forward-looking sonar images by ray casting, with ground-truth instance masks.
 
 Each of the sonar's beams (across the 120 deg fan) is sampled by a few hundred rays across the
-60 deg vertical aperture (see ``_ray_dirs``); the first hit of every ray returns
-an echo
+60 deg vertical aperture (see ``_ray_dirs``); the first hit of every ray returns an echo
 
     e = reflectivity * (cos^2(incidence) + roughness) * exp(-2 alpha r)
 
 (MARUS's cos^2 incidence term, a small diffuse term for rough sand, two-way absorption),
 weighted so that the sum over the rays returning into a (range bin, beam) cell estimates the
 echo integrated over the beam's elevation. A time-varied gain ``(r / r0)^2`` then evens out the
-seafloor's fall-off with range, as real FLS apply. Because only the first hit per ray returns, the seafloor behind an object receives no
-rays: acoustic shadows fall out. Then multiplicative speckle (gamma-distributed intensity), an
-additive noise floor, gain and log compression to 8 bits, as real FLS images look.
+seafloor's fall-off with range, as real FLS apply. Because only the first hit per ray returns,
+the seafloor behind an object receives no rays: acoustic shadows fall out. Then multiplicative
+speckle (gamma-distributed intensity), an additive noise floor, gain and log compression to 8
+bits, as real FLS images look.
 
 Instance masks come from the hit ids: a cell belongs to object ``j`` if rays that hit ``j``
 return into it; small gaps between sampled rays are closed per object (the paper used the
@@ -177,7 +177,7 @@ def fan_image(
     son = sonar or Sonar.paper()
     data = frame.image if values is None else values
     half = son.max_range * math.sin(son.hfov / 2)
-    height = int(round(width * son.max_range / (2 * half)))
+    height = round(width * son.max_range / (2 * half))
     x = np.linspace(-half, half, width)  # starboard (+x right)
     y = np.linspace(0, son.max_range, height)
     X, Y = np.meshgrid(x, y)

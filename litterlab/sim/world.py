@@ -36,7 +36,7 @@ class World:
         """First hits of rays: distance ``t`` (inf on a miss), object index (-1 floor or miss),
         and the unit surface normal at the hit (zeros on a miss)."""
         shape = dirs.shape[:-1]
-        rays = np.empty(shape + (6,), dtype=np.float32)
+        rays = np.empty((*shape, 6), dtype=np.float32)
         rays[..., :3] = origins
         rays[..., 3:] = dirs
         ans = self.raycaster.cast_rays(o3d.core.Tensor(rays))
