@@ -53,4 +53,4 @@ clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache build *.egg-info
 
 notebooks: $(STAMP)
-	for f in notebooks/src/*.py; do $(BIN)/python scripts/make_notebook.py $$f && mv $${f%.py}.ipynb notebooks/; done
+	$(BIN)/python scripts/make_notebook.py notebooks/src/*.py

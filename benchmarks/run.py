@@ -103,6 +103,17 @@ def bench_episode(scene: ll.Scene) -> dict:
     return {"episode_model_s": statistics.median(times), "episode_model_lawnmower_s": statistics.median(lawn)}
 
 
+def bench_sim(scene: ll.Scene) -> dict:
+    """Milliseconds per rendered frame at the default resolutions (camera 160x120, sonar 200x96)."""
+    import litterlab.sim as sim
+
+    poses = [ll.Pose(20.0, 4.0, -18.0, 0.0), ll.Pose(27.5, 5.0, -18.0, 0.3), ll.Pose(8.0, 16.0, -18.0, 0.6)]
+    sim.render_camera(scene, poses[0])  # builds and caches the ray-casting scene
+    cam = statistics.median(timeit(lambda p=p: sim.render_camera(scene, p), number=10) for p in poses)
+    son = statistics.median(timeit(lambda p=p: sim.render_sonar(scene, p), number=10) for p in poses)
+    return {"camera_frame_ms": cam * 1e3, "sonar_frame_ms": son * 1e3}
+
+
 def bench_cli() -> dict:
     exe = str(Path(sys.executable).with_name("litterlab"))
     times = []
@@ -118,6 +129,8 @@ TARGETS = {  # name: (target, "<=" or ">=")
     "episode_model_s": (2.0, "<="),
     "cli_start_s": (1.0, "<="),
     "update_vs_raw_bound": (2.0, "<="),
+    "camera_frame_ms": (10.0, "<="),
+    "sonar_frame_ms": (20.0, "<="),
 }
 
 
@@ -129,6 +142,7 @@ def main() -> int:
         lambda: bench_planner(scene),
         lambda: bench_fov(scene),
         lambda: bench_episode(scene),
+        lambda: bench_sim(scene),
         bench_cli,
     ):
         results.update(part())

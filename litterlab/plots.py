@@ -142,6 +142,38 @@ def plot_sensor_table(
     return im
 
 
+def plot_camera_frame(ax: Axes, frame, masks: bool = True, title: str | None = None):
+    """A camera frame with its ground-truth instance outlines."""
+    im = ax.imshow(frame.image)
+    if masks and (frame.instance >= 0).any():
+        for j in np.unique(frame.instance[frame.instance >= 0]):
+            ax.contour(frame.instance == j, levels=[0.5], colors="w", linewidths=0.8)
+    ax.set_axis_off()
+    if title:
+        ax.set_title(title)
+    return im
+
+
+def plot_sonar_fan(ax: Axes, frame, sonar=None, masks: bool = True, title: str | None = None, cmap="copper"):
+    """A sonar frame as a fan (port left, range up) with its ground-truth instance outlines."""
+    from .sensors import Sonar
+
+    son = sonar or Sonar.paper()
+    img, extent = son.to_fan(frame.image)
+    im = ax.imshow(img, extent=extent, origin="lower", cmap=cmap, vmin=0, vmax=230)
+    if masks and (frame.instance >= 0).any():
+        inst, _ = son.to_fan((frame.instance >= 0).astype(float))
+        ax.contour(np.nan_to_num(inst), levels=[0.5], extent=extent, colors="c", linewidths=0.8)
+    ax.set_facecolor("0.85")
+    ax.set_xlabel("across (m, starboard +)")
+    ax.set_ylabel("ahead (m)")
+    ax.set_aspect("equal")
+    ax.grid(False)
+    if title:
+        ax.set_title(title)
+    return im
+
+
 def use_style() -> None:
     """Apply the project's figure style (readable fonts, light grid) to matplotlib."""
     plt.rcParams.update(STYLE)

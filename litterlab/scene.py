@@ -138,7 +138,7 @@ def load_points(path: Path) -> np.ndarray:
         except (ValueError, IndexError) as e:
             raise ValueError(f"cannot read {path} as x y z text: {e}") from None
     elif suffix == ".ply":
-        import open3d as o3d  # lazily: only point-cloud scenes pay for it
+        from ._o3d import open3d as o3d  # lazily: only point-cloud scenes pay for it
 
         pts = np.asarray(o3d.io.read_point_cloud(str(path)).points, dtype=float)
         if len(pts) == 0:

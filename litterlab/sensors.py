@@ -269,6 +269,25 @@ class Sonar(Sensor):
         bad = (i < 0) | (i >= self.n_ranges) | (j < 0) | (j >= self.n_beams)
         return np.where(bad, -1, i), np.where(bad, -1, j)
 
+    def to_fan(self, polar: np.ndarray, width: int = 480) -> tuple[np.ndarray, tuple[float, float, float, float]]:
+        """A polar image (range bins x beams) resampled to a fan seen from above, sonar pointing up
+        the page, port on the left. Returns the image (NaN outside the fan) and its ``extent``
+        (left, right, bottom, top) in metres for ``imshow(..., extent=extent, origin="lower")``.
+        """
+        polar = np.asarray(polar)
+        if polar.shape[:2] != (self.n_ranges, self.n_beams):
+            raise ValueError(f"polar image must be {self.n_ranges} x {self.n_beams}, got {polar.shape}")
+        half = self.max_range * math.sin(self.hfov / 2)
+        height = round(width * self.max_range / (2 * half))
+        X, Y = np.meshgrid(np.linspace(-half, half, width), np.linspace(0, self.max_range, height))
+        r, th = np.hypot(X, Y), np.arctan2(-X, Y)  # +x is starboard; bearing is + to port
+        i = np.floor((r - self.min_range) / self.range_res).astype(int)
+        j = np.floor((self.hfov / 2 - th) / self.bearing_res).astype(int)
+        inside = (i >= 0) & (i < self.n_ranges) & (j >= 0) & (j < self.n_beams)
+        out = np.full(X.shape, np.nan)
+        out[inside] = polar[i[inside], j[inside]]
+        return out, (-half, half, 0.0, self.max_range)
+
     def describe(self) -> dict:
         return {
             **super().describe(),

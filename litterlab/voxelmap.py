@@ -211,8 +211,9 @@ class VoxelMap:
     # ----------------------------------------------------------------- export
     def to_pointcloud(self, threshold: float = 0.5):
         """Voxels with ``b > threshold`` as an open3d point cloud coloured by occupancy."""
-        import open3d as o3d
         from matplotlib import colormaps
+
+        from ._o3d import open3d as o3d
 
         b = self.b
         keep = b > threshold
@@ -222,7 +223,7 @@ class VoxelMap:
 
     def to_voxelgrid(self, threshold: float = 0.5):
         """Voxels with ``b > threshold`` as an open3d ``VoxelGrid`` of edge ``res``."""
-        import open3d as o3d
+        from ._o3d import open3d as o3d
 
         return o3d.geometry.VoxelGrid.create_from_point_cloud(self.to_pointcloud(threshold), voxel_size=self.res)
 

@@ -1,50 +1,41 @@
-"""Build a notebook from a compact cell list and execute it in place (used to author notebooks/).
+"""Build the committed notebooks from their paired sources and execute them.
 
-    python scripts/make_notebook.py notebooks/00_quickstart.py
+    python scripts/make_notebook.py notebooks/src/00_quickstart.py [...]
 
-A source file holds cells separated by lines ``# %% [markdown]`` or ``# %%``; the notebook is
-written next to it (same stem, .ipynb), executed top to bottom, with widget state stripped.
+Sources are jupytext "percent" scripts (cells separated by ``# %%``, markdown cells by
+``# %% [markdown]``, magics commented out as ``# %magic``), so they diff and lint as code. Each
+is converted with jupytext, executed top to bottom in a fresh kernel, stripped of execution
+timing and widget state, and written to ``notebooks/NAME.ipynb``.
 """
 
 import sys
+import time
 from pathlib import Path
 
+import jupytext
 import nbformat
 from nbclient import NotebookClient
 
-
-def parse(text: str):
-    cells, kind, buf = [], None, []
-    for line in text.splitlines():
-        if line.startswith("# %%"):
-            if kind is not None:
-                cells.append((kind, "\n".join(buf).strip("\n")))
-            kind, buf = ("markdown" if "[markdown]" in line else "code"), []
-        else:
-            buf.append(
-                line[2:]
-                if kind == "markdown" and line.startswith("# ")
-                else ("" if kind == "markdown" and line == "#" else line)
-            )
-    if kind is not None:
-        cells.append((kind, "\n".join(buf).strip("\n")))
-    return cells
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def build(src: Path) -> Path:
-    nb = nbformat.v4.new_notebook()
+    nb = jupytext.read(src)
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
-    for kind, text in parse(src.read_text()):
-        nb.cells.append(nbformat.v4.new_markdown_cell(text) if kind == "markdown" else nbformat.v4.new_code_cell(text))
-    NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(src.parent)}}).execute()
-    nb.metadata.pop("widgets", None)
-    for c in nb.cells:
-        c.metadata.pop("execution", None)
-    out = src.with_suffix(".ipynb")
+    nb.metadata.pop("jupytext", None)
+    t = time.perf_counter()
+    NotebookClient(
+        nb, timeout=900, kernel_name="python3", resources={"metadata": {"path": str(ROOT / "notebooks")}}
+    ).execute()
+    nb.metadata.pop("widgets", None)  # stale widget state breaks rendering on GitHub and nbviewer
+    for cell in nb.cells:
+        cell.metadata.pop("execution", None)
+    out = ROOT / "notebooks" / f"{src.stem}.ipynb"
     nbformat.write(nb, out)
+    print(f"{out.relative_to(ROOT)}: executed in {time.perf_counter() - t:.1f} s, {out.stat().st_size / 1024:.0f} KiB")
     return out
 
 
 if __name__ == "__main__":
     for arg in sys.argv[1:]:
-        print(build(Path(arg)))
+        build(Path(arg).resolve())

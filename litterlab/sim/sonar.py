@@ -168,24 +168,6 @@ def _instance_mask(cell: np.ndarray, obj: np.ndarray, shape: tuple[int, int]) ->
 def fan_image(
     frame: SonarFrame, sonar: Sonar | None = None, width: int = 480, values: np.ndarray | None = None
 ) -> tuple[np.ndarray, tuple[float, float, float, float]]:
-    """The polar frame resampled to a fan in Cartesian coordinates (forward up, port left).
-
-    Returns the image (NaN outside the fan) and its ``extent`` (left, right, bottom, top) in
-    metres for ``imshow(..., extent=extent, origin="lower")``. ``values`` resamples another
-    polar array of the frame's shape (e.g. ``frame.instance``) instead of the image.
-    """
-    son = sonar or Sonar.paper()
-    data = frame.image if values is None else values
-    half = son.max_range * math.sin(son.hfov / 2)
-    height = round(width * son.max_range / (2 * half))
-    x = np.linspace(-half, half, width)  # starboard (+x right)
-    y = np.linspace(0, son.max_range, height)
-    X, Y = np.meshgrid(x, y)
-    r = np.hypot(X, Y)
-    th = np.arctan2(-X, Y)  # bearing, + port (left)
-    i = np.floor((r - son.min_range) / son.range_res).astype(int)
-    j = np.floor((son.hfov / 2 - th) / son.bearing_res).astype(int)
-    inside = (i >= 0) & (i < son.n_ranges) & (j >= 0) & (j < son.n_beams)
-    out = np.full(X.shape, np.nan)
-    out[inside] = data[i[inside], j[inside]]
-    return out, (-half, half, 0.0, son.max_range)
+    """The frame (or ``values`` of its shape, e.g. ``frame.instance``) as a Cartesian fan; see
+    :meth:`Sonar.to_fan`."""
+    return (sonar or Sonar.paper()).to_fan(frame.image if values is None else values, width)

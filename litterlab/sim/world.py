@@ -10,8 +10,8 @@ from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
-import open3d as o3d
 
+from .._o3d import open3d as o3d
 from ..scene import Scene
 
 #: How far the seafloor mesh extends beyond the search area (m): the sensors look past its edge.

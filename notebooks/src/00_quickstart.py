@@ -40,6 +40,7 @@ print(f"active needs {active.distance_all_found / lawn.distance_all_found:.2f} x
 # Where each went, and how fast each found the litter:
 
 # %%
+# %config InlineBackend.figure_formats = ["jpeg"]
 ll.plots.use_style()
 fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.8), layout="constrained", dpi=72)
 ll.plots.plot_scene(ax1, scene, legend=False)

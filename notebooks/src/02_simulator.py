@@ -1,0 +1,134 @@
+# %% [markdown]
+# # 02 · The simulator: what the camera and the sonar see
+#
+# The paper rendered its sensor images in the MARUS Unity simulator. litterlab has its own, on
+# open3d's `RaycastingScene`: the seafloor mesh comes from the known height field, each litter
+# object is a mesh with its instance index, and rays are cast from the sensor's mount on the UUV.
+# Every frame comes with its **ground-truth instance mask** — what the segmenter learns from.
+#
+# * **Camera** (160 × 120, 60° vertical FOV, pitched 45° down): underwater image formation after
+#   Akkaynak & Treibitz (2018), `I = J·E·e^(−β_D d) + B∞(1 − e^(−β_B d))`, with a lamp on the
+#   UUV, a sand texture, per-object albedo, shot and read noise, and a turbidity knob.
+# * **Forward-looking sonar** (120° × 60°, 30 m, 200 range bins × 96 beams): echoes from the
+#   first hit of a few hundred rays per beam, cos² incidence, absorption, time-varied gain,
+#   speckle and a noise floor. Only first hits return, so objects cast acoustic shadows.
+
+# %%
+import matplotlib.pyplot as plt
+import numpy as np
+
+import litterlab as ll
+
+# %config InlineBackend.figure_formats = ["jpeg"]
+ll.plots.use_style()
+scene = ll.Scene.paper("scene1")
+poses = {
+    "facing the lower-right cubes": ll.Pose(27.5, 5.0, -18.0, 0.0),
+    "turning towards them": ll.Pose(29.5, 3.0, -18.0, 1.2),
+    "upper-left cluster": ll.Pose(6.0, 16.0, -18.0, 0.6),
+}
+
+# %% [markdown]
+# ## The camera from three poses (instance outlines in white)
+
+# %%
+fig, axes = plt.subplots(1, 3, figsize=(10, 2.7), layout="constrained", dpi=72)
+for ax, (name, pose) in zip(axes, poses.items(), strict=True):
+    f = ll.sim.render_camera(scene, pose, seed=0)
+    ll.plots.plot_camera_frame(ax, f, title=name)
+
+# %% [markdown]
+# The frame carries the image, the instance map (−1 background, else the object's index in
+# `scene.objects`) and the class label map:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+f = ll.sim.render_camera(scene, poses["facing the lower-right cubes"], seed=0)
+print(f.image.shape, f.image.dtype, "objects in view:", [int(j) for j in np.unique(f.instance) if j >= 0])
+print("pixels per object:", {int(j): int((f.instance == j).sum()) for j in np.unique(f.instance) if j >= 0})
+
+# %% [markdown]
+# ## Range and turbidity
+#
+# Red light is absorbed first, so colours fade to blue-green with distance; turbidity scales both
+# the attenuation and the veiling backscatter. One orange buoy, moved away from the camera
+# (columns) in clearer or murkier water (rows):
+
+
+# %%
+def buoy_at(d):
+    return ll.Scene.from_dict(
+        {
+            "bounds": [[0, 40], [0, 30]],
+            "depth": -18.0,
+            "seafloor": {"z": -21.0, "relief": 0.1, "seed": 3},
+            "objects": [{"class": "sphere", "center": [5.4 + d, 15.0], "size": 0.5}],
+        }
+    )
+
+
+pose = ll.Pose(5.0, 15.0, -18.0, 0.0)
+fig, axes = plt.subplots(3, 3, figsize=(8, 4.9), layout="constrained", dpi=72)
+for i, turbidity in enumerate((0.4, 1.0, 2.5)):
+    for j, d in enumerate((2.0, 4.0, 6.5)):
+        f = ll.sim.render_camera(buoy_at(d), pose, seed=0, turbidity=turbidity)
+        ll.plots.plot_camera_frame(axes[i, j], f, masks=False, title=f"{d} m ahead, turbidity {turbidity}")
+
+# %% [markdown]
+# ## The sonar: polar frames and fans
+#
+# The raw frame is polar — rows are range bins (near first), columns are beams (port first).
+# The fan view resamples it to metres. Note the bright returns of the litter, the dark acoustic
+# shadow behind each object, the speckled seabed fading with range, and the dark near field
+# before the lower edge of the vertical aperture reaches the floor (about 4 m).
+
+# %%
+sonar_poses = {
+    "from the south": ll.Pose(20.0, 4.0, -18.0, 0.0),
+    "mid-area, yaw 23°": ll.Pose(22.0, 10.0, -18.0, 0.4),
+    "west edge": ll.Pose(5.0, 12.0, -18.0, 0.7),
+}
+fig, axes = plt.subplots(2, 3, figsize=(11, 6.2), layout="constrained", dpi=72)
+for k, (name, pose) in enumerate(sonar_poses.items()):
+    f = ll.sim.render_sonar(scene, pose, seed=0)
+    ll.plots.plot_sonar_fan(axes[0, k], f, title=name)
+    axes[1, k].imshow(
+        f.image,
+        aspect="auto",
+        origin="lower",
+        cmap="copper",
+        vmax=230,
+        extent=(0, f.image.shape[1], f.ranges[0], f.ranges[-1]),
+    )
+    axes[1, k].contour(
+        f.instance >= 0,
+        levels=[0.5],
+        colors="c",
+        linewidths=0.6,
+        origin="lower",
+        extent=(0, f.image.shape[1], f.ranges[0], f.ranges[-1]),
+    )
+    axes[1, k].set(xlabel="beam (port → starboard)", ylabel="range (m)")
+    axes[1, k].grid(False)
+
+# %% [markdown]
+# The ground truth agrees with the geometry: the cells labelled with an object sit at its range and
+# bearing (within a bin and the object's own size).
+
+# %%
+# NBVAL_CHECK_OUTPUT
+son = ll.Sonar.paper()
+pose = sonar_poses["from the south"]
+f = ll.sim.render_sonar(scene, pose, seed=0)
+r_true, th_true = son.range_bearing(pose, scene.object_centers())
+for j in np.unique(f.instance[f.instance >= 0]):
+    rows, cols = np.nonzero(f.instance == j)
+    print(
+        f"object {j}: mask at {f.ranges[rows].mean():5.1f} m, {np.degrees(f.bearings[cols].mean()):6.1f} deg;"
+        f" true centre {r_true[j]:5.1f} m, {np.degrees(th_true[j]):6.1f} deg"
+    )
+
+# %% [markdown]
+# **Datasets.** `litterlab dataset --sensor camera --split train --n 2000 --seed 0` renders
+# frames with no object, one, or several (both classes, varied range and bearing, some cut by
+# the image edge) into `data/datasets/camera_train.npz`; the next notebook trains on them.
