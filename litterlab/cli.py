@@ -165,6 +165,49 @@ def cmd_dataset(args) -> int:
     return 0
 
 
+def cmd_train(args) -> int:
+    from .detect.train import train_detector
+
+    if not 1 <= args.epochs <= 200:
+        raise ValueError(f"--epochs must be in [1, 200], got {args.epochs}")
+    sizes = {k: v for k, v in (("train", args.n_train), ("val", args.n_val), ("test", args.n_test)) if v}
+    for k, n in sizes.items():
+        if not 8 <= n <= 100_000:
+            raise ValueError(f"--n-{k} must be in [8, 100000], got {n}")
+    det, card = train_detector(
+        args.sensor,
+        sizes,
+        epochs=args.epochs,
+        seed=args.seed,
+        progress=not args.quiet,
+        skip_training=args.skip_training,
+    )
+    m = card["metrics"]
+    print(
+        f"{args.sensor}: trained {card['training']['epochs']} epochs in {card['train_minutes']:.1f} min; "
+        f"T = {det.temperature:g}"
+    )
+    for t, r in m.items():
+        print(f"  T={t}: AP50 {r['AP50']:.3f}, AP {r['AP']:.3f}, detections >= 0.8: {100 * r['share_above_0.8']:.0f} %")
+    return 0
+
+
+def cmd_calibrate(args) -> int:
+    from .calibrate import calibrate
+    from .sensor_models import default_path
+
+    try:
+        seeds = tuple(int(x) for x in args.seeds.split(","))
+    except ValueError:
+        raise ValueError(f"--seeds must be comma-separated integers, got {args.seeds!r}") from None
+    m = calibrate(args.sensor, seeds, progress=not args.quiet)
+    print(
+        f"wrote {default_path(args.sensor)}: {m}; t_hat >= 0.5 straight ahead out to {m.reach_ahead():.1f} m, "
+        f"{int(m.counts_tp.sum())} target-present and {int(m.counts_fp.sum())} empty frames"
+    )
+    return 0
+
+
 def main(argv=None) -> int:
     parser = _Parser(prog="litterlab", description="Active mapping of underwater litter with camera-sonar fusion.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -197,6 +240,27 @@ def main(argv=None) -> int:
     p.add_argument("--out", help="output .npz (default data/datasets/SENSOR_SPLIT.npz)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_dataset)
+
+    p = sub.add_parser("train", help="train a segmenter on the simulator's data (CPU, a few minutes)")
+    p.add_argument("--sensor", choices=("camera", "sonar"), required=True)
+    p.add_argument("--epochs", type=int, default=8)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--n-train", type=int, default=None, help="training frames (default 1500)")
+    p.add_argument("--n-val", type=int, default=None, help="validation frames (default 300)")
+    p.add_argument("--n-test", type=int, default=None, help="test frames (default 400)")
+    p.add_argument(
+        "--skip-training",
+        action="store_true",
+        help="keep the shipped weights; redo only the choice of T, the evaluation and the card",
+    )
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("calibrate", help="learn a sensor's t_hat/f_hat tables from sweeps (paper III-B)")
+    p.add_argument("--sensor", choices=("camera", "sonar"), required=True)
+    p.add_argument("--seeds", default="0,1,2,3", help="one target-present and one empty sweep per seed and class")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_calibrate)
 
     args = parser.parse_args(argv)
     try:

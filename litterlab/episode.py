@@ -12,8 +12,9 @@ Measurement modes:
 
 * ``"model"``: a voxel in view gets ``z ~ Bernoulli(t_hat)`` if its centre lies inside a true
   object, else ``z ~ Bernoulli(f_hat)``, at that voxel's range and bearing.
-* ``"pipeline"``: render the frame, segment it and project the masks (the paper's loop). It
-  needs the simulator and the trained detectors; until those exist it raises ``ValueError``.
+* ``"pipeline"``: the paper's loop: render the frame with the simulator, segment it with the
+  trained detector, and set ``z_i = 1`` for voxels whose centres project inside a kept mask
+  (:class:`_PipelineMeasurement`).
 """
 
 from __future__ import annotations
@@ -60,6 +61,7 @@ class EpisodeResult:
     leg_entropy: np.ndarray = field(default_factory=lambda: np.zeros(0))
     final_map: VoxelMap | None = None
     snapshots: list = field(default_factory=list)
+    timing: dict = field(default_factory=dict)  # pipeline mode: seconds in render/segment/project/update
 
     @property
     def n_objects(self) -> int:
@@ -155,6 +157,73 @@ class _ModelMeasurement:
         return idx.size
 
 
+class _PipelineMeasurement:
+    """The paper's loop for one sensor: render the frame at the sensor's pose, segment it, keep
+    instances with confidence >= 0.8, and for each voxel in view set ``z = 1`` iff its centre
+    projects inside a kept mask (camera: its pixel; sonar: its range/bearing cell); then eq. (1)
+    with the sensor's tables at the voxel's range and bearing."""
+
+    THRESHOLD = 0.8
+
+    def __init__(
+        self,
+        sensor: Sensor,
+        model: SensorModel,
+        view: LatticeView,
+        vmap: VoxelMap,
+        scene: Scene,
+        detector,
+        timing: dict,
+    ):
+        from . import sim
+
+        self.sensor, self.model, self.view, self.vmap, self.scene = sensor, model, view, vmap, scene
+        self.detector, self.timing = detector, timing
+        self.render = sim.render_camera if sensor.name == "camera" else sim.render_sonar
+        self.reach = min(sensor.max_range, model.reach(threshold=0.0))
+        self.no_info = model.flat_tp.size - 1
+        self.centers = vmap.centers
+        for k in ("render", "segment", "project", "update"):
+            timing.setdefault(k, 0.0)
+
+    def __call__(self, pose: Pose, rng: np.random.Generator) -> int:
+        tick = time.perf_counter
+        t0 = tick()
+        kw = {"camera": self.sensor} if self.sensor.name == "camera" else {"sonar": self.sensor}
+        frame = self.render(self.scene, pose, seed=int(rng.integers(2**31)), **kw)
+        t1 = tick()
+        kept = [i.mask for i in self.detector(frame.image) if i.score >= self.THRESHOLD]
+        t2 = tick()
+        idx, bins = self.view.query(self.sensor, pose, self.reach, self.model)
+        keep = bins != self.no_info
+        idx, bins = idx[keep], bins[keep]
+        z = np.zeros(idx.size, dtype=bool)
+        if kept:
+            mask = np.logical_or.reduce(kept)
+            z = _mask_lookup(self.sensor, pose, self.centers[idx], mask)
+        t3 = tick()
+        self.vmap.add_logodds(idx, self.model.log_ratio[bins + self.model.n_flat * z])
+        t4 = tick()
+        for k, dt in (("render", t1 - t0), ("segment", t2 - t1), ("project", t3 - t2), ("update", t4 - t3)):
+            self.timing[k] += dt
+        return idx.size
+
+
+def _mask_lookup(sensor: Sensor, pose: Pose, points: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Does each point project inside ``mask`` (camera pixel or sonar range/bearing cell)?"""
+    if sensor.name == "camera":
+        u, v = sensor.project(pose, points)
+        i = np.floor(np.nan_to_num(v, nan=-1.0)).astype(np.int64)
+        j = np.floor(np.nan_to_num(u, nan=-1.0)).astype(np.int64)
+    else:
+        i, j = sensor.project(pose, points)
+    h, w = mask.shape
+    ok = (i >= 0) & (i < h) & (j >= 0) & (j < w)
+    out = np.zeros(points.shape[0], dtype=bool)
+    out[ok] = mask[i[ok], j[ok]]
+    return out
+
+
 def run_episode(
     scene: Scene,
     planner: Planner,
@@ -170,6 +239,7 @@ def run_episode(
     stall_tol: float = 0.002,
     keep_map: bool = True,
     snapshot_every: int = 0,
+    detectors: dict | None = None,
 ) -> EpisodeResult:
     """Run one search episode.
 
@@ -201,16 +271,12 @@ def run_episode(
         Keep the final map on the result (``final_map``).
     snapshot_every : int
         If > 0, keep a copy of the occupancy ``b`` every that many legs (``snapshots``).
+    detectors : dict, optional
+        ``{sensor: Detector}`` for pipeline mode; default ``ll.detect.load_detector(sensor)``.
     """
     t_wall = time.perf_counter()
     if measurement not in MEASUREMENTS:
         raise ValueError(f"measurement must be one of {MEASUREMENTS}, got {measurement!r}")
-    if measurement == "pipeline":
-        raise ValueError(
-            "measurement='pipeline' (render, segment, project masks) needs the simulator and the "
-            "trained detectors, which this version of litterlab does not ship yet; "
-            "use measurement='model'"
-        )
     names = _sensor_names(sensors)
     seed = v.positive_int("seed", seed, 0, 2**63 - 1)
     max_distance = v.finite("max_distance", max_distance, 0.0, 1e6)
@@ -224,7 +290,18 @@ def run_episode(
 
     vmap = VoxelMap.from_scene(scene)
     view = LatticeView(vmap)
-    measure = {n: _ModelMeasurement(sensor_objs[n], models[n], view, vmap) for n in names}
+    timing: dict[str, float] = {}
+    if measurement == "model":
+        measure = {n: _ModelMeasurement(sensor_objs[n], models[n], view, vmap) for n in names}
+    else:
+        from .detect import load_detector
+
+        measure = {
+            n: _PipelineMeasurement(
+                sensor_objs[n], models[n], view, vmap, scene, (detectors or {}).get(n) or load_detector(n), timing
+            )
+            for n in names
+        }
     # Sonar first in every cycle (paper §III-C).
     order = [n for n in ("sonar", "camera") if n in names]
     period = {n: _ticks(sensor_objs[n].rate) for n in order}
@@ -293,6 +370,7 @@ def run_episode(
         leg_entropy=np.array(leg_entropy),
         final_map=vmap if keep_map else None,
         snapshots=snapshots,
+        timing=timing,
     )
 
 

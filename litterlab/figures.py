@@ -232,13 +232,21 @@ def _table_figure(sensor: str):
     from .plots import new_figure, plot_sensor_table
 
     m = SensorModel.load(sensor)
-    fig, (a, b) = new_figure(2, width=3.8)
-    plot_sensor_table(a, m, "tp")
-    top = max(0.05, float(np.ceil(m.fp_table.max() * 20) / 20))
-    plot_sensor_table(b, m, "fp", vmax=top)
-    a.set_title(r"true positive $\hat t$")
-    b.set_title(rf"false alarm $\hat f$ (scale 0 to {top:g})")
-    fig.suptitle(f"{sensor} sensor model ({m.source} tables)", fontsize=10)
+    counts = m.counts_tp is not None
+    fig, axes = new_figure(3 if counts else 2, width=3.6)
+    plot_sensor_table(axes[0], m, "tp")
+    info = m.tp_table != m.fp_table
+    top = max(0.05, float(np.ceil(m.fp_table[info].max() * 20) / 20)) if info.any() else 1.0
+    plot_sensor_table(axes[1], m, "fp", vmax=top)
+    axes[0].set_title(r"true positive $\hat t$")
+    axes[1].set_title(rf"false alarm $\hat f$ (scale 0 to {top:g})")
+    if counts:
+        im = axes[2].pcolormesh(m.range_edges, np.degrees(m.bearing_edges), m.counts_tp.T, cmap="Greys", shading="flat")
+        fig.colorbar(im, ax=axes[2], label="target-present frames per bin")
+        axes[2].set(xlabel="range (m)", ylabel="bearing (deg, + port)", title="samples behind each bin")
+        axes[2].grid(False)
+    note = f", T = {m.meta.get('temperature')}, {m.meta.get('n_frames')} frames" if m.source == "calibrated" else ""
+    fig.suptitle(f"{sensor} sensor model ({m.source} tables{note}); grey: no information", fontsize=10)
     return fig
 
 
@@ -290,3 +298,131 @@ def found_stats(res: Results) -> dict[str, dict]:
             "n": int(d.size),
         }
     return out
+
+
+# --------------------------------------------------------------------------- detection figures
+def detection_results(sensor: str, recompute: bool = False, progress: bool = True) -> dict:
+    """Test-split evaluation of the shipped detector (``data/results/detection_SENSOR.json``,
+    written by ``litterlab train``); recomputed from the shipped weights when asked or missing."""
+    path = data_dir() / "results" / f"detection_{sensor}.json"
+    if not recompute and path.is_file():
+        try:
+            return json.loads(path.read_text())
+        except json.JSONDecodeError as e:
+            print(f"litterlab: {path} is corrupt ({e}); recomputing", file=sys.stderr)
+    from .detect import load_detector
+    from .detect.train import DEFAULT_SIZES, evaluate, get_dataset
+
+    det = load_detector(sensor)
+    seed = det.card.get("dataset", {}).get("seed", 0)
+    test = get_dataset(sensor, "test", DEFAULT_SIZES["test"], seed=seed, progress=progress)
+    ev = evaluate(det, test, tuple(dict.fromkeys((1.0, det.temperature))))
+    atomic_write_text(path, json.dumps(ev))
+    return ev
+
+
+def _temperatures(ev: dict) -> tuple[str, str]:
+    keys = sorted(ev, key=float)
+    return keys[0], keys[-1]
+
+
+@register("confidence_histograms", "Confidence of the camera and sonar segmenters on test data (paper Fig. 2)")
+def fig_confidence(recompute=False, progress=True):
+    from .plots import new_figure
+
+    fig, axes = new_figure(2, width=3.7, sharey=False)
+    bins = np.linspace(0, 1, 26)
+    for ax, sensor in zip(axes, ("camera", "sonar"), strict=True):
+        ev = detection_results(sensor, recompute, progress)
+        t1, tc = _temperatures(ev)
+        for t, style in (
+            (t1, {"color": "0.55", "alpha": 0.6, "label": "T = 1"}),
+            (tc, {"histtype": "step", "lw": 1.8, "color": "C0", "label": f"T = {float(tc):g}"}),
+        ):
+            scores = [s for c in ev[t]["classes"].values() for s in c["scores_tp"] + c["scores_fp"]]
+            ax.hist(scores, bins=bins, **style)
+        ax.axvline(0.8, color="k", ls="--", lw=1, label="threshold 0.8")
+        ax.set_xlabel("detection confidence")
+        ax.set_ylabel("detections")
+        ax.set_title(f"{sensor}: {100 * ev[tc]['share_above_threshold']:.0f} % above 0.8 at T = {float(tc):g}")
+        ax.legend(loc="upper left")
+    return fig
+
+
+@register("pr_curves", "Precision-recall of the camera and sonar segmenters on test data, IoU >= 0.5 (paper Fig. 3)")
+def fig_pr(recompute=False, progress=True):
+    from .plots import new_figure
+
+    fig, axes = new_figure(2, width=3.7, sharey=True)
+    for ax, sensor in zip(axes, ("camera", "sonar"), strict=True):
+        ev = detection_results(sensor, recompute, progress)
+        _, tc = _temperatures(ev)
+        for (name, c), col in zip(ev[tc]["classes"].items(), ("#8c564b", "#e377c2"), strict=True):
+            ap = ev[tc]["coco"][name]["AP50"]
+            ax.plot(
+                [0, *c["recall"]],
+                [1, *c["precision"]],
+                color=col,
+                lw=1.8,
+                label=f"{name}: AP50 {ap:.2f} (n={c['n_gt']})",
+            )
+        ax.set_xlabel("recall")
+        ax.set_xlim(0, 1.02)
+        ax.set_ylim(0, 1.02)
+        ax.set_title(f"{sensor} (T = {float(tc):g})")
+        ax.legend(loc="lower left")
+    axes[0].set_ylabel("precision")
+    return fig
+
+
+@register("detection_outputs", "Segmenter outputs on test frames: masks, boxes, classes, scores (paper Fig. 4)")
+def fig_detection_outputs(recompute=False, progress=True):
+    from matplotlib.patches import Rectangle
+
+    from .detect import load_detector
+    from .detect.train import DEFAULT_SIZES, get_dataset
+    from .plots import new_figure
+
+    fig, axes = new_figure(2, width=4.2, height=3.4)
+    colours = {"cube": "#ff7f0e", "sphere": "#e377c2"}
+    for ax, sensor in zip(axes, ("camera", "sonar"), strict=True):
+        det = load_detector(sensor)
+        test = get_dataset(
+            sensor, "test", DEFAULT_SIZES["test"], seed=det.card.get("dataset", {}).get("seed", 0), progress=progress
+        )
+        # the test frame with the most objects in view (first such), so the figure shows several
+        counts = [len(np.unique(test.instance[i][test.instance[i] >= 0])) for i in range(len(test))]
+        i = int(np.argmax(counts))
+        img = test.images[i]
+        insts = det(img)
+        if sensor == "camera":
+            ax.imshow(img)
+        else:
+            ax.imshow(img, cmap="copper", aspect="auto", origin="lower", vmax=230)
+        for inst in insts:
+            overlay = np.zeros((*inst.mask.shape, 4))
+            overlay[inst.mask] = (*matplotlib_colour(colours[inst.label]), 0.45)
+            ax.imshow(
+                overlay, origin="lower" if sensor == "sonar" else "upper", aspect="auto" if sensor == "sonar" else None
+            )
+            c0, r0, c1, r1 = inst.box
+            ax.add_patch(Rectangle((c0 - 0.5, r0 - 0.5), c1 - c0, r1 - r0, fill=False, ec=colours[inst.label], lw=1.2))
+            ax.text(
+                c0,
+                r1 + 1 if sensor == "sonar" else r0 - 2,
+                f"{inst.label} {inst.score:.2f}",
+                color="w",
+                fontsize=7,
+                bbox={"fc": colours[inst.label], "ec": "none", "pad": 0.8, "alpha": 0.85},
+            )
+        ax.set_title(f"{sensor} test frame {i}: {len(insts)} detections, T = {det.temperature:g}")
+        ax.set_xlabel("beam (port to starboard)" if sensor == "sonar" else "pixel column")
+        ax.set_ylabel("range bin (near to far)" if sensor == "sonar" else "pixel row")
+        ax.grid(False)
+    return fig
+
+
+def matplotlib_colour(c) -> tuple[float, float, float]:
+    from matplotlib.colors import to_rgb
+
+    return to_rgb(c)

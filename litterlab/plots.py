@@ -128,11 +128,17 @@ def plot_occupancy(ax: Axes, vmap: VoxelMap, b: np.ndarray | None = None, cmap: 
 def plot_sensor_table(
     ax: Axes, model: SensorModel, table: str = "tp", cmap: str = "magma", colorbar=True, vmax: float = 1.0
 ):
-    """A sensor model's table over range (x) and bearing (y), as the paper's Figs. 5-6."""
+    """A sensor model's table over range (x) and bearing (y), as the paper's Figs. 5-6.
+
+    Bins without information (``t_hat == f_hat``: unsampled, or outside the sensor's view) are
+    left grey.
+    """
     data = {"tp": model.tp_table, "fp": model.fp_table}[table]
+    shown = np.ma.masked_where(model.tp_table == model.fp_table, data)
     im = ax.pcolormesh(
-        model.range_edges, np.degrees(model.bearing_edges), data.T, vmin=0, vmax=vmax, cmap=cmap, shading="flat"
+        model.range_edges, np.degrees(model.bearing_edges), shown.T, vmin=0, vmax=vmax, cmap=cmap, shading="flat"
     )
+    ax.set_facecolor("0.8")
     if colorbar:
         name = {"tp": r"$\hat t$ = P(z=1 | litter)", "fp": r"$\hat f$ = P(z=1 | seafloor)"}[table]
         ax.figure.colorbar(im, ax=ax, label=name)

@@ -138,9 +138,10 @@ class SensorModel:
         return float(self.range_edges[rows[-1] + 1]) if rows.size else 0.0
 
     def reach_ahead(self, level: float = 0.5) -> float:
-        """Largest range (m) straight ahead at which ``t_hat >= level`` (the "calibrated reach")."""
+        """Largest range (m) straight ahead at which ``t_hat >= level`` in an informative bin
+        (``t_hat > f_hat``): the "calibrated reach"."""
         j = int(np.clip(np.searchsorted(self.bearing_edges, 0.0, side="right") - 1, 0, self.shape[1] - 1))
-        rows = np.flatnonzero(self.tp_table[:, j] >= level)
+        rows = np.flatnonzero((self.tp_table[:, j] >= level) & (self.tp_table[:, j] > self.fp_table[:, j]))
         return float(self.range_edges[rows[-1] + 1]) if rows.size else 0.0
 
     # ------------------------------------------------------------------ files

@@ -34,7 +34,7 @@ def test_episode_json(tmp_path, small_dict):
         ["--scene", "nope.json"],
         ["--sensors", "camera,lidar"],
         ["--planner", "spiral"],
-        ["--measurement", "pipeline"],
+        ["--measurement", "sim"],
         ["--spacing", "0"],
         ["--seed", "-3"],
         ["--n-yaw", "0"],

@@ -73,9 +73,19 @@ def test_empty_scene_is_searched_not_declared_done(small_dict):
     assert math.isnan(res.distance_all_found)
 
 
-def test_pipeline_mode_says_what_it_needs(small):
-    with pytest.raises(ValueError, match="simulator"):
-        ll.run_episode(small, ll.ActivePlanner(), measurement="pipeline")
+def test_pipeline_episode_finds_an_object_ahead(small_dict):
+    pytest.importorskip("torch")
+    pytest.importorskip("open3d")
+    small_dict["objects"] = [{"class": "cube", "center": [13.0, 1.0], "size": 0.6}]
+    scene = ll.Scene.from_dict(small_dict)
+    res = ll.run_episode(scene, ll.Lawnmower(), measurement="pipeline", seed=0, max_distance=12.0)
+    assert res.n_found == 1 and res.found_at[0] < 12.0
+    assert set(res.timing) == {"render", "segment", "project", "update"} and all(t > 0 for t in res.timing.values())
+    # the map believes in litter where the cube is, not across the seafloor it saw
+    b = res.final_map.b
+    assert b[res.final_map.object_voxels[0]].max() > 0.95
+    seen = res.final_map.logodds != 0
+    assert np.median(b[seen & ~res.final_map.occupied]) < 0.5
 
 
 @pytest.mark.parametrize(

@@ -6,7 +6,7 @@ from litterlab.sensor_models import PROB_MIN, SensorModel
 
 
 def test_analytic_tables_shape_the_sensors():
-    son, cam = SensorModel.load("sonar"), SensorModel.load("camera")
+    son, cam = SensorModel.analytic("sonar"), SensorModel.analytic("camera")
     assert son.source == cam.source == "analytic"
     for m in (son, cam):
         assert (m.tp_table >= m.fp_table - 1e-12).all()
@@ -22,7 +22,7 @@ def test_analytic_tables_shape_the_sensors():
 
 
 def test_no_information_outside_the_table():
-    m = SensorModel.load("camera")
+    m = SensorModel.analytic("camera")
     r = np.array([50.0, 3.0, -1.0, np.nan])
     th = np.array([0.0, 1.5, 0.0, 0.0])
     assert np.array_equal(m.tp(r, th), m.fp(r, th))
@@ -93,3 +93,22 @@ def test_bins_finite_matches_bin_index():
     r = rng.uniform(-2, 35, 5000)
     th = rng.uniform(-1.5, 1.5, 5000)
     assert np.array_equal(m.bins_finite(r, th), m.bin_index(r, th))
+
+
+@pytest.mark.parametrize("sensor", ["camera", "sonar"])
+def test_shipped_calibrated_tables(sensor):
+    m = SensorModel.load(sensor)
+    assert m.source == "calibrated" and m.counts_tp is not None and m.meta["seeds"]
+    # no information outside the sensor's fan, nor where the sweep left a bin too thin
+    s = ll.sensors.make_sensor(sensor)
+    bc = (m.bearing_edges[:-1] + m.bearing_edges[1:]) / 2
+    outside = np.abs(bc) > s.hfov / 2
+    assert np.array_equal(m.tp_table[:, outside], m.fp_table[:, outside])
+    thin = (m.counts_tp < 8) | (m.counts_fp < 8)
+    assert np.array_equal(m.tp_table[thin], m.fp_table[thin])
+    assert (m.tp_table >= m.fp_table - 0.05).mean() > 0.95  # litter is seen more often than imagined
+
+
+def test_sonar_out_reaches_the_camera():
+    son, cam = SensorModel.load("sonar"), SensorModel.load("camera")
+    assert son.reach() > 2 * cam.reach()

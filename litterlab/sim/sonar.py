@@ -122,7 +122,8 @@ def render_sonar(scene: Scene, pose: Pose, seed: int = 0, sonar: Sonar | None = 
     cos_i = np.abs((normals * dirs).sum(axis=-1))
     refl = np.where(obj >= 0, REFLECTIVITY_OBJECT, REFLECTIVITY_FLOOR)
     echo = refl * (cos_i**2 + ROUGHNESS) * np.exp(-2 * ALPHA * t) * weight
-    rbin = ((t - son.min_range) / son.range_res).astype(np.int64)
+    # float32 ranges just under max_range can round up to the last edge: keep them in the last bin
+    rbin = np.minimum(((t - son.min_range) / son.range_res).astype(np.int64), son.n_ranges - 1)
     cell = rbin * son.n_beams + beam
     shape = (son.n_ranges, son.n_beams)
     energy = np.bincount(cell, weights=echo, minlength=shape[0] * shape[1]).reshape(shape)

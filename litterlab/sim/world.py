@@ -17,7 +17,7 @@ from ..scene import Scene
 #: How far the seafloor mesh extends beyond the search area (m): the sensors look past its edge.
 FLOOR_MARGIN = 32.0
 #: Seafloor mesh spacing inside the area and in the margin (m).
-FLOOR_STEP = (0.25, 1.0)
+FLOOR_STEP = (0.5, 1.5)
 SPHERE_RESOLUTION = 16
 _CACHE: OrderedDict[str, World] = OrderedDict()
 _CACHE_SIZE = 4

@@ -1,0 +1,48 @@
+"""Pipeline-mode episodes side by side with model mode (calibrated tables), scene 1, both sensors.
+
+    .venv/bin/python benchmarks/pipeline_episodes.py [n_seeds]
+
+Writes benchmarks/pipeline_episodes.json: per strategy and seed the distance at which all
+objects were found in each mode, and where a pipeline episode's time went.
+"""
+
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import litterlab as ll
+
+
+def main(n_seeds: int = 3) -> None:
+    scene = ll.Scene.paper("scene1")
+    out = {"tables": {s: ll.SensorModel.load(s).source for s in ("camera", "sonar")}, "runs": []}
+    for seed in range(n_seeds):
+        for name, make in (("active", ll.ActivePlanner), ("lawnmower", ll.Lawnmower)):
+            for mode in ("model", "pipeline"):
+                t = time.perf_counter()
+                r = ll.run_episode(scene, make(), measurement=mode, seed=seed, keep_map=False, max_distance=200.0)
+                row = {
+                    "strategy": name,
+                    "mode": mode,
+                    "seed": seed,
+                    "distance_all_found": r.distance_all_found,
+                    "n_found": r.n_found,
+                    "distance": r.distance,
+                    "end_reason": r.end_reason,
+                    "wall_s": time.perf_counter() - t,
+                    "timing": r.timing,
+                    "n_samples": r.n_samples,
+                }
+                out["runs"].append(row)
+                print(json.dumps(row), flush=True)
+    for name in ("active", "lawnmower"):
+        for mode in ("model", "pipeline"):
+            d = [r["distance_all_found"] for r in out["runs"] if r["strategy"] == name and r["mode"] == mode]
+            out[f"median_{name}_{mode}"] = statistics.median(x if x == x else float("inf") for x in d)
+    Path(__file__).with_name("pipeline_episodes.json").write_text(json.dumps(out, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 3)

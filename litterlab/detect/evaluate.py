@@ -1,0 +1,147 @@
+"""Evaluation the field's way: COCO mask AP with pycocotools (``COCOeval``, iouType "segm", RLE
+masks), per class, plus precision-recall over the confidence threshold at IoU >= 0.5 from our own
+greedy matching (cross-checked against COCOeval's AP@0.5), and confidence histograms.
+
+Ground truth below :data:`MIN_PIXELS` pixels (an object barely in view) is left out, as are
+detections that small; COCO's own area ranges are kept at "all".
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+from dataclasses import dataclass
+
+import numpy as np
+
+from .instances import LABELS, MIN_PIXELS, Instance
+
+
+@dataclass
+class GroundTruth:
+    image: int
+    class_id: int
+    mask: np.ndarray
+
+
+def ground_truth(instance: np.ndarray, label: np.ndarray, image: int) -> list[GroundTruth]:
+    """Objects of one frame from its instance and label maps (tiny ones left out)."""
+    out = []
+    for j in np.unique(instance[instance >= 0]):
+        m = instance == j
+        if m.sum() >= MIN_PIXELS:
+            out.append(GroundTruth(image, int(np.bincount(label[m]).argmax()), m))
+    return out
+
+
+def iou(a: np.ndarray, b: np.ndarray) -> float:
+    inter = np.logical_and(a, b).sum()
+    return float(inter / (np.logical_or(a, b).sum() or 1))
+
+
+def match(gts: list[list[GroundTruth]], dets: list[list[Instance]], class_id: int, thr: float = 0.5):
+    """Greedy matching by descending score, per image, one class.
+
+    Returns ``(scores, is_tp, n_gt)`` over all detections of that class.
+    """
+    scores, tps, n_gt = [], [], 0
+    for g, d in zip(gts, dets, strict=True):
+        gm = [x.mask for x in g if x.class_id == class_id]
+        n_gt += len(gm)
+        used = np.zeros(len(gm), bool)
+        for inst in sorted((x for x in d if x.class_id == class_id), key=lambda x: -x.score):
+            best, k = thr, -1
+            for i, m in enumerate(gm):
+                if not used[i]:
+                    o = iou(inst.mask, m)
+                    if o >= best:
+                        best, k = o, i
+            if k >= 0:
+                used[k] = True
+            scores.append(inst.score)
+            tps.append(k >= 0)
+    return np.array(scores, float), np.array(tps, bool), n_gt
+
+
+def pr_curve(scores: np.ndarray, is_tp: np.ndarray, n_gt: int):
+    """Precision and recall at every confidence threshold (descending scores)."""
+    order = np.argsort(-scores, kind="stable")
+    tp = np.cumsum(is_tp[order])
+    fp = np.cumsum(~is_tp[order])
+    recall = tp / max(n_gt, 1)
+    precision = tp / np.maximum(tp + fp, 1)
+    return precision, recall, scores[order]
+
+
+def average_precision(precision: np.ndarray, recall: np.ndarray) -> float:
+    """COCO's 101-point interpolated AP from a PR curve."""
+    if precision.size == 0:
+        return 0.0
+    p = np.maximum.accumulate(precision[::-1])[::-1]  # precision envelope
+    pts = np.linspace(0, 1, 101)
+    idx = np.searchsorted(recall, pts, side="left")
+    return float(np.where(idx < p.size, p[np.minimum(idx, p.size - 1)], 0.0).mean())
+
+
+def coco_ap(gts: list[list[GroundTruth]], dets: list[list[Instance]], shape: tuple[int, int]) -> dict:
+    """COCO mask AP via pycocotools: AP@0.5 and AP@[.5:.95] per class and overall."""
+    from pycocotools import mask as mask_util
+    from pycocotools.coco import COCO
+    from pycocotools.cocoeval import COCOeval
+
+    h, w = shape
+    images = [{"id": i, "height": h, "width": w} for i in range(len(gts))]
+    cats = [{"id": c, "name": n} for c, n in LABELS.items()]
+
+    def rle(m):
+        r = mask_util.encode(np.asfortranarray(m.astype(np.uint8)))
+        r["counts"] = r["counts"].decode("ascii")
+        return r
+
+    anns, k = [], 1
+    for g in gts:
+        for x in g:
+            anns.append(
+                {
+                    "id": k,
+                    "image_id": x.image,
+                    "category_id": x.class_id,
+                    "segmentation": rle(x.mask),
+                    "area": float(x.mask.sum()),
+                    "iscrowd": 0,
+                    "bbox": list(mask_util.toBbox(rle(x.mask)).astype(float)),
+                }
+            )
+            k += 1
+    results = [
+        {"image_id": i, "category_id": d.class_id, "segmentation": rle(d.mask), "score": d.score}
+        for i, ds in enumerate(dets)
+        for d in ds
+    ]
+    out = {}
+    with contextlib.redirect_stdout(io.StringIO()):
+        gt = COCO()
+        gt.dataset = {"images": images, "annotations": anns, "categories": cats}
+        gt.createIndex()
+        dt = gt.loadRes(results) if results else None
+        for c, name in [(None, "all"), *LABELS.items()]:
+            if dt is None:
+                out[name] = {"AP50": 0.0, "AP": 0.0}
+                continue
+            ev = COCOeval(gt, dt, "segm")
+            if c is not None:
+                ev.params.catIds = [c]
+            ev.evaluate()
+            ev.accumulate()
+            ev.summarize()
+            prec = ev.eval["precision"]  # [IoU thresholds, recall points, classes, areas, maxDets]
+            p50 = prec[0, :, :, 0, -1]
+            out[name] = {"AP50": _mean_valid(p50), "AP": _mean_valid(prec[:, :, :, 0, -1])}
+            if c is not None:
+                out[name]["precision_at_iou50"] = p50[:, 0].tolist()
+    return out
+
+
+def _mean_valid(a: np.ndarray) -> float:
+    a = a[a > -1]
+    return float(a.mean()) if a.size else 0.0

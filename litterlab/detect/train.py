@@ -1,0 +1,283 @@
+"""Training on CPU, temperature choice and the test-split evaluation behind the model card.
+
+``litterlab train --sensor camera|sonar`` renders the simulator's datasets if they are missing,
+trains a :class:`UNet` with class-weighted cross-entropy (litter covers well under 1 % of a sonar
+frame), keeps the weights of the epoch with the lowest validation loss (early stopping), picks
+the temperature, evaluates on the test split and writes ``data/models/SENSOR.pt`` and its card.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+import torch
+from torch import nn
+
+from ..sim.datasets import Dataset, default_path, make_dataset
+from .detector import SENSORS, Detector, save_detector
+from .evaluate import average_precision, coco_ap, ground_truth, match, pr_curve
+from .model import UNet, to_input
+
+DEFAULT_SIZES = {"train": 1500, "val": 300, "test": 400}
+#: Temperatures tried when choosing ``T`` (eq. 3).
+TEMPERATURES = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0)
+THRESHOLD = 0.8  # the paper's detection threshold
+
+
+def get_dataset(sensor: str, split: str, n: int, seed: int = 0, progress: bool = True) -> Dataset:
+    """The split from ``data/datasets/`` if it holds at least ``n`` frames of that seed, else rendered."""
+    path = default_path(sensor, split)
+    if path.is_file():
+        try:
+            ds = Dataset.load(path)
+            if ds.seed == seed and len(ds) >= n:
+                return _head(ds, n)
+        except ValueError as e:
+            print(f"litterlab: {e}; rendering it again", file=sys.stderr)
+    ds = make_dataset(sensor, split, n, seed=seed, progress=progress)
+    ds.save(path)
+    return ds
+
+
+def _head(ds: Dataset, n: int) -> Dataset:
+    keep = ds.objects[:, 0] < n
+    return Dataset(ds.sensor, ds.split, ds.seed, ds.images[:n], ds.instance[:n], ds.label[:n], ds.objects[keep])
+
+
+def class_weights(labels: np.ndarray) -> torch.Tensor:
+    """Inverse-frequency weights, square-root damped and capped, so rare litter pixels count."""
+    freq = np.bincount(labels.ravel(), minlength=3).astype(float) + 1.0
+    w = np.sqrt(freq[0] / freq)
+    return torch.tensor(np.clip(w, 1.0, 30.0), dtype=torch.float32)
+
+
+def train_model(
+    train: Dataset,
+    val: Dataset,
+    epochs: int = 8,
+    batch: int = 16,
+    lr: float = 2e-3,
+    seed: int = 0,
+    patience: int = 2,
+    progress: bool = True,
+    max_seconds: float | None = None,
+) -> tuple[UNet, dict]:
+    """Train a U-Net; returns the best-on-validation model and the history."""
+    torch.manual_seed(seed)
+    rng = np.random.default_rng(seed)
+    model = UNet(SENSORS[train.sensor])
+    opt = torch.optim.Adam(model.parameters(), lr=lr)
+    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=max(epochs, 1))
+    loss_fn = nn.CrossEntropyLoss(weight=class_weights(train.label))
+    x_val, y_val = to_input(val.images), torch.as_tensor(val.label.astype(np.int64))
+    history = {"train_loss": [], "val_loss": [], "epoch_s": []}
+    best, best_state, bad = math.inf, None, 0
+    t_start = time.perf_counter()
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(
+            total=epochs * math.ceil(len(train) / batch), desc=f"train {train.sensor}", unit="batch", file=sys.stderr
+        )
+    for _epoch in range(epochs):
+        t0 = time.perf_counter()
+        model.train()
+        order = rng.permutation(len(train))
+        losses = []
+        for k in range(0, len(order), batch):
+            idx = np.sort(order[k : k + batch])
+            x, y = to_input(train.images[idx]), torch.as_tensor(train.label[idx].astype(np.int64))
+            flip = torch.as_tensor(rng.uniform(size=len(idx)) < 0.5)  # mirror port/starboard
+            x[flip], y[flip] = x[flip].flip(-1), y[flip].flip(-1)
+            opt.zero_grad()
+            loss = loss_fn(model(x), y)
+            loss.backward()
+            opt.step()
+            losses.append(float(loss))
+            if bar is not None:
+                bar.update(1)
+                bar.set_postfix(loss=f"{np.mean(losses[-20:]):.3f}")
+        sched.step()
+        model.eval()
+        with torch.inference_mode():
+            v = float(
+                np.mean([float(loss_fn(model(x_val[k : k + 64]), y_val[k : k + 64])) for k in range(0, len(x_val), 64)])
+            )
+        history["train_loss"].append(float(np.mean(losses)))
+        history["val_loss"].append(v)
+        history["epoch_s"].append(time.perf_counter() - t0)
+        if v < best - 1e-4:
+            best, bad = v, 0
+            best_state = {k: t.clone() for k, t in model.state_dict().items()}
+        else:
+            bad += 1
+            if bad >= patience:
+                break
+        if max_seconds is not None and time.perf_counter() - t_start > max_seconds:
+            break
+    if bar is not None:
+        bar.close()
+    if best_state is not None:
+        model.load_state_dict(best_state)
+    history["epochs"] = len(history["val_loss"])
+    history["best_epoch"] = int(np.argmin(history["val_loss"])) + 1
+    history["train_s"] = time.perf_counter() - t_start
+    return model.eval(), history
+
+
+def detections(det: Detector, ds: Dataset, temperature: float, batch: int = 32):
+    """Ground truth and detections of every frame of ``ds`` at ``temperature``."""
+    gts = [ground_truth(ds.instance[i], ds.label[i], i) for i in range(len(ds))]
+    logits = np.concatenate([det.logits(ds.images[k : k + batch]) for k in range(0, len(ds), batch)])
+    from .instances import instances_from_logits
+
+    dets = [instances_from_logits(lg, temperature) for lg in logits]
+    return gts, dets, logits
+
+
+#: Overlap at which a detection counts as right when choosing ``T``. Sonar litter is a few cells
+#: across, where a one-cell boundary shift halves the IoU; what the map needs is that a kept
+#: detection lies on the object, so the choice of ``T`` uses a lenient 0.25 (AP keeps COCO's).
+CALIBRATION_IOU = 0.25
+
+
+def choose_temperature(det: Detector, val: Dataset, temperatures=TEMPERATURES) -> tuple[float, dict]:
+    """``T >= 1`` with the lowest Brier score of instance confidence against being right (IoU >=
+    :data:`CALIBRATION_IOU` with an object of its class) on the validation split: confidence that
+    reads as a probability of being right, which is what "confidence that looks like real
+    sensing" asks for."""
+    gts = [ground_truth(val.instance[i], val.label[i], i) for i in range(len(val))]
+    logits = np.concatenate([det.logits(val.images[k : k + 32]) for k in range(0, len(val), 32)])
+    from .instances import instances_from_logits
+
+    brier = {}
+    for t in temperatures:
+        dets = [instances_from_logits(lg, t) for lg in logits]
+        s, tp = [], []
+        for c in (1, 2):
+            sc, ok, _ = match(gts, dets, c, CALIBRATION_IOU)
+            s.append(sc)
+            tp.append(ok)
+        s, tp = np.concatenate(s), np.concatenate(tp)
+        brier[t] = float(np.mean((s - tp) ** 2)) if s.size else math.inf
+    best = min(brier, key=brier.get)
+    return best, brier
+
+
+def evaluate(det: Detector, test: Dataset, temperatures: tuple[float, ...]) -> dict:
+    """AP (COCO), PR curves, confidence histograms and the share above 0.8, per temperature."""
+    shape = test.images.shape[1:3]
+    gts = [ground_truth(test.instance[i], test.label[i], i) for i in range(len(test))]
+    logits = np.concatenate([det.logits(test.images[k : k + 32]) for k in range(0, len(test), 32)])
+    from .instances import instances_from_logits
+
+    out = {}
+    for t in temperatures:
+        dets = [instances_from_logits(lg, t) for lg in logits]
+        res = {"coco": coco_ap(gts, dets, shape), "classes": {}}
+        all_scores = np.array([d.score for ds in dets for d in ds])
+        for c, name in ((1, "cube"), (2, "sphere")):
+            s, tp, n_gt = match(gts, dets, c)
+            p, r, thr = pr_curve(s, tp, n_gt)
+            res["classes"][name] = {
+                "n_gt": n_gt,
+                "n_det": int(s.size),
+                "ap50_own": average_precision(p, r),
+                "precision": p.tolist(),
+                "recall": r.tolist(),
+                "threshold": thr.tolist(),
+                "scores_tp": s[tp].tolist(),
+                "scores_fp": s[~tp].tolist(),
+            }
+        res["share_above_threshold"] = float((all_scores >= THRESHOLD).mean()) if all_scores.size else 0.0
+        res["n_detections"] = int(all_scores.size)
+        out[str(t)] = res
+    return out
+
+
+def train_detector(
+    sensor: str,
+    sizes: dict | None = None,
+    epochs: int = 8,
+    seed: int = 0,
+    progress: bool = True,
+    save: bool = True,
+    max_seconds: float | None = None,
+    skip_training: bool = False,
+) -> tuple[Detector, dict]:
+    """The whole recipe behind ``litterlab train``: data, training, T, evaluation, card, files.
+
+    ``skip_training`` keeps the shipped weights (and their recorded training history) and redoes
+    only the choice of ``T``, the evaluation and the card.
+    """
+    sizes = {**DEFAULT_SIZES, **(sizes or {})}
+    splits = ("val", "test") if skip_training else ("train", "val", "test")
+    data = {s: get_dataset(sensor, s, sizes[s], seed=seed, progress=progress) for s in splits}
+    t0 = time.perf_counter()
+    if skip_training:
+        from .detector import load_detector
+
+        old = load_detector(sensor)
+        model, history = old.model, old.card["training"]
+        data["train"] = None
+        train_minutes = old.card.get("train_minutes")
+    else:
+        model, history = train_model(
+            data["train"], data["val"], epochs=epochs, seed=seed, progress=progress, max_seconds=max_seconds
+        )
+        train_minutes = (time.perf_counter() - t0) / 60
+    det = Detector(sensor, model, 1.0)
+    t_best, brier = choose_temperature(det, data["val"])
+    det.temperature = t_best
+    ev = evaluate(det, data["test"], tuple(dict.fromkeys((1.0, t_best))))
+    with torch.inference_mode():
+        x = data["test"].images[:1]
+        det.logits(x)
+        t1 = time.perf_counter()
+        for _ in range(20):
+            det(x[0])
+        infer_ms = (time.perf_counter() - t1) / 20 * 1e3
+    card = {
+        "sensor": sensor,
+        "architecture": f"U-Net widths {list(model.widths)}",
+        "parameters": int(sum(p.numel() for p in model.parameters())),
+        "dataset": {
+            "seed": seed,
+            "sizes": {s: (len(d) if d is not None else sizes[s]) for s, d in data.items()},
+            "command": f"litterlab dataset --sensor {sensor} --split SPLIT --n N --seed {seed}",
+        },
+        "image_shape": list(data["test"].images.shape[1:3]),
+        "training": {k: v for k, v in history.items()},
+        "train_minutes": train_minutes,
+        "temperature": t_best,
+        "temperature_brier_val": {str(k): v for k, v in brier.items()},
+        "metrics": {
+            t: {
+                "AP50": r["coco"]["all"]["AP50"],
+                "AP": r["coco"]["all"]["AP"],
+                "per_class": {n: r["coco"][n] for n in ("cube", "sphere")},
+                "share_above_0.8": r["share_above_threshold"],
+                "n_detections": r["n_detections"],
+            }
+            for t, r in ev.items()
+        },
+        "inference_ms_per_frame": infer_ms,
+        "torch": torch.__version__,
+    }
+    for r in card["metrics"].values():
+        for cls in r["per_class"].values():
+            cls.pop("precision_at_iou50", None)
+    det.card = card
+    if save:
+        save_detector(det)
+        import json
+
+        from .._io import atomic_write_text
+        from ..paths import data_dir
+
+        atomic_write_text(data_dir() / "results" / f"detection_{sensor}.json", json.dumps(ev))
+    return det, card

@@ -1,0 +1,126 @@
+# %% [markdown]
+# # 04 · Sensor models learned from sweeps
+#
+# The map update (eq. 1) needs, for each sensor, `t̂(r, θ) = P(z = 1 | litter)` and
+# `f̂(r, θ) = P(z = 1 | seafloor)` as functions of the range and bearing of a voxel from the
+# sensor. The paper learns them from data (§III-B): one object at a known spot, the UUV sweeping
+# around it — yaw rotations along a forward-backward line and circular orbits — and the same
+# motion replayed with the object removed. Every frame is segmented; the measurement is "the
+# target's class detected with confidence ≥ 0.8". Binned over range × bearing, the detection
+# frequency is `t̂` (object present) and `f̂` (empty scene).
+#
+# `litterlab calibrate --sensor sonar` does all of this and writes `data/sensor_models/sonar.npz`
+# (and the raw sweep record to `data/results/sweep_sonar.npz`). This notebook reads them.
+
+# %%
+import matplotlib.pyplot as plt
+import numpy as np
+
+import litterlab as ll
+from litterlab.calibrate import BINS, Sweep, sweep_path, sweep_poses, tables_from_sweep
+
+# %config InlineBackend.figure_formats = ["jpeg"]
+ll.plots.use_style()
+
+# %% [markdown]
+# ## How a sweep samples the geometry
+#
+# One sweep's poses around the target (the star), and where the target falls in each sensor's
+# range × bearing plane:
+
+# %%
+fig, axes = plt.subplots(1, 3, figsize=(11, 3.3), layout="constrained", dpi=72)
+for sensor, ax in (("sonar", axes[1]), ("camera", axes[2])):
+    s = ll.sensors.make_sensor(sensor)
+    poses = sweep_poses(sensor, np.random.default_rng(0))
+    if sensor == "sonar":
+        xy = np.array([(p.x, p.y) for p in poses])
+        axes[0].plot(xy[:, 0], xy[:, 1], ".", ms=2, alpha=0.5)
+        axes[0].plot(0, 0, "k*", ms=10)
+        axes[0].set(aspect="equal", xlabel="x (m)", ylabel="y (m)", title="sonar sweep poses")
+    rb = np.array([s.range_bearing(p, np.array([[0.0, 0.0, -20.75]])) for p in poses])[:, :, 0]
+    ax.plot(rb[:, 0], np.degrees(rb[:, 1]), ".", ms=2, alpha=0.4)
+    r_edges, b_edges = BINS[sensor]
+    ax.set(
+        xlim=(0, r_edges[-1]),
+        ylim=(b_edges[0] - 20, b_edges[-1] + 20),
+        xlabel="range (m)",
+        ylabel="bearing (deg)",
+        title=f"{sensor}: target geometry",
+    )
+    for b in (b_edges[0], b_edges[-1]):
+        ax.axhline(b, color="k", lw=0.8, ls="--")
+
+# %% [markdown]
+# ## The learned tables (paper Figs. 5 and 6)
+#
+# Bins with fewer than 8 samples, and bins outside the sensor's field of view, carry no
+# information (`t̂ = f̂`). Frequencies are Jeffreys-smoothed, `(k + ½)/(n + 1)`.
+
+# %%
+from litterlab.figures import REGISTRY
+
+REGISTRY["sonar_heatmap"].draw()
+
+# %%
+REGISTRY["cam_heatmap"].draw()
+
+# %% [markdown]
+# The sonar out-reaches the camera, as in the paper. Its *calibrated reach* is the farthest
+# range at which `t̂ ≥ 0.5` straight ahead:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+for sensor in ("sonar", "camera"):
+    m = ll.SensorModel.load(sensor)
+    print(
+        f"{sensor}: {m.source}, reach (t >= 0.5 ahead) {m.reach_ahead():.1f} m, "
+        f"informative (t - f > 0.05) out to {m.reach():.1f} m, "
+        f"mean f_hat {m.fp_table.mean():.3f}, frames {m.meta.get('n_frames')}"
+    )
+
+# %% [markdown]
+# ## What temperature does to the tables
+#
+# Every sweep frame was also scored at several temperatures (the network runs once per frame;
+# only eq. 3 is re-applied). A hotter `T` lowers confidences, so fewer detections pass 0.8:
+# `t̂` shrinks, most at long range where detections were marginal, and `f̂` falls too.
+
+# %%
+sweep = Sweep.load(sweep_path("sonar"))
+temps = sorted(sweep.detected_at)
+fig, axes = plt.subplots(1, len(temps), figsize=(3.0 * len(temps), 2.8), layout="constrained", dpi=72, sharey=True)
+for ax, t in zip(axes, temps, strict=True):
+    m = tables_from_sweep(sweep.at(t), t)
+    ll.plots.plot_sensor_table(ax, m, "tp", colorbar=False)
+    ax.set_title(f"sonar t_hat, T = {t:g}\nreach {m.reach_ahead():.0f} m")
+
+# %% [markdown]
+# ## Model mode and pipeline mode on the same episode
+#
+# *Model mode* draws each voxel's measurement from these tables; *pipeline mode* is the paper's
+# loop: render the frame, segment it, and set `z_i = 1` for voxels whose centres project inside
+# a kept mask. Both update the map with the same tables. One short lawnmower leg (12 m) on
+# scene 1 — enough to find the lower-right cluster — in each mode:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+scene = ll.Scene.paper("scene1")
+runs = {}
+for mode in ("model", "pipeline"):
+    runs[mode] = ll.run_episode(scene, ll.Lawnmower(), measurement=mode, seed=0, max_distance=36.0)
+    r = runs[mode]
+    print(
+        f"{mode:>8}: found {r.n_found}/11 by 36 m; first finds at",
+        np.round(np.sort(r.found_at[np.isfinite(r.found_at)])[:3], 1),
+        "m",
+    )
+t = runs["pipeline"].timing
+print("pipeline time split:", {k: f"{v:.1f} s" for k, v in t.items()})
+
+# %%
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.4), layout="constrained", dpi=72)
+for ax, (mode, r) in zip(axes, runs.items(), strict=True):
+    ll.plots.plot_occupancy(ax, r.final_map, colorbar=mode == "pipeline")
+    ll.plots.plot_scene(ax, scene, legend=False, filled=False)
+    ax.set_title(f"{mode} mode after 36 m")

@@ -1,0 +1,121 @@
+import numpy as np
+import pytest
+
+import litterlab as ll
+
+torch = pytest.importorskip("torch")
+from litterlab.detect import instances_from_logits, load_detector, softmax  # noqa: E402
+from litterlab.detect.evaluate import GroundTruth, average_precision, coco_ap, match, pr_curve  # noqa: E402
+from litterlab.detect.instances import Instance  # noqa: E402
+from litterlab.detect.train import class_weights, train_model  # noqa: E402
+from litterlab.sim.datasets import make_dataset  # noqa: E402
+
+
+def scene_with(*objects):
+    return ll.Scene.from_dict(
+        {
+            "bounds": [[0, 40], [0, 30]],
+            "depth": -18.0,
+            "seafloor": {"z": -21.0, "relief": 0.1, "seed": 4},
+            "objects": [{"class": c, "center": [x, y], "size": 0.5} for c, x, y in objects],
+        }
+    )
+
+
+POSE = ll.Pose(5.0, 15.0, -18.0, 0.0)
+
+
+def test_eq3_temperature():
+    logits = np.array([[[2.0]], [[0.5]], [[-1.0]]])
+    p1, p3 = softmax(logits, 1.0)[:, 0, 0], softmax(logits, 3.0)[:, 0, 0]
+    assert p1.sum() == pytest.approx(1) and p3.sum() == pytest.approx(1)
+    assert p1[0] == pytest.approx(np.exp(2) / (np.exp(2) + np.exp(0.5) + np.exp(-1)))
+    assert p3[0] < p1[0] and p3.argmax() == p1.argmax()
+
+
+def test_instances_from_logits():
+    lg = np.zeros((3, 20, 30))
+    lg[0] = 2.0
+    lg[1, 2:6, 3:8] = 6.0  # a cube blob
+    lg[2, 10:15, 20:26] = 5.0  # a sphere blob
+    lg[1, 18, 0] = 9.0  # one pixel: below MIN_PIXELS, dropped
+    inst = instances_from_logits(lg)
+    assert [i.label for i in inst] == ["cube", "sphere"] or [i.label for i in inst] == ["sphere", "cube"]
+    cube = next(i for i in inst if i.label == "cube")
+    assert cube.box == (3, 2, 8, 6) and cube.mask.sum() == 20
+    assert 0.9 < cube.score <= 1.0
+    hot = instances_from_logits(lg, temperature=4.0)
+    assert max(i.score for i in hot) < max(i.score for i in inst)
+
+
+def test_pr_and_ap_on_a_hand_made_case():
+    m = np.zeros((10, 10), bool)
+    a, b, c = m.copy(), m.copy(), m.copy()
+    a[0:3, 0:3] = True
+    b[5:9, 5:9] = True
+    c[0:3, 6:9] = True
+    gts = [[GroundTruth(0, 1, a), GroundTruth(0, 1, b)], [GroundTruth(1, 1, c)]]
+    dets = [
+        [Instance(a, "cube", 0.9, (0, 0, 3, 3)), Instance(c, "cube", 0.8, (6, 0, 9, 3))],  # TP, FP
+        [Instance(c, "cube", 0.7, (6, 0, 9, 3))],
+    ]  # TP
+    s, tp, n = match(gts, dets, 1)
+    assert n == 3 and tp.tolist() == [True, False, True]
+    p, r, _ = pr_curve(s, tp, n)
+    assert p == pytest.approx([1.0, 0.5, 2 / 3]) and r == pytest.approx([1 / 3, 1 / 3, 2 / 3])
+    # 101-point interpolated AP: precision 1 up to recall 1/3, 2/3 up to 2/3, 0 beyond
+    want = (34 * 1.0 + 33 * (2 / 3)) / 101
+    assert average_precision(p, r) == pytest.approx(want)
+    coco = coco_ap(gts, dets, (10, 10))
+    assert coco["cube"]["AP50"] == pytest.approx(want, abs=1e-6)
+
+
+def test_a_few_training_steps_lower_the_loss():
+    ds = make_dataset("camera", "train", 12, seed=3, progress=False)
+    val = make_dataset("camera", "val", 4, seed=3, progress=False)
+    w = class_weights(ds.label)
+    assert w[0] == 1 and (w[1:] >= 1).all()
+    _, hist = train_model(ds, val, epochs=3, batch=4, lr=3e-3, progress=False, patience=5)
+    assert hist["train_loss"][-1] < hist["train_loss"][0]
+
+
+@pytest.mark.parametrize("sensor", ["camera", "sonar"])
+def test_shipped_detectors(sensor):
+    det = load_detector(sensor)
+    assert det.temperature >= 1 and det.card["sensor"] == sensor
+    render = ll.sim.render_camera if sensor == "camera" else ll.sim.render_sonar
+    # an object in clear view, and nothing at all
+    cam = ll.Camera.paper()
+    ahead = cam.mount(POSE)[0][0] + (3.0 if sensor == "camera" else 9.0)
+    hits = [det(render(scene_with(("cube", ahead, 15.0)), POSE, seed=k).image) for k in range(3)]
+    assert sum(any(i.label == "cube" for i in h) for h in hits) >= 2
+    empty = [det(render(scene_with(), POSE, seed=k).image) for k in range(3)]
+    assert sum(len(e) for e in empty) <= 1
+    for h in hits:
+        for inst in h:
+            assert inst.mask.dtype == bool and 0 <= inst.score <= 1 and len(inst.box) == 4
+
+
+def test_temperature_lowers_the_top_confidence():
+    det = load_detector("camera")
+    img = ll.sim.render_camera(scene_with(("sphere", 8.4, 15.0)), POSE, seed=0).image
+    cold, hot = det(img, temperature=1.0), det(img, temperature=5.0)
+    assert cold and hot
+    assert max(i.score for i in hot) < max(i.score for i in cold)
+
+
+def test_bad_weights_are_one_clear_error(tmp_path):
+    with pytest.raises(ValueError, match="no trained"):
+        load_detector("camera", path=tmp_path / "absent.pt")
+    bad = tmp_path / "bad.pt"
+    bad.write_bytes(b"not a torch file")
+    with pytest.raises(ValueError, match="not a valid camera detector"):
+        load_detector("camera", path=bad)
+    from litterlab.detect.detector import weights_path
+
+    with pytest.raises(ValueError, match="not a valid sonar detector"):
+        load_detector("sonar", path=weights_path("camera"))  # mismatched: a camera model
+    with pytest.raises(ValueError, match="sensor"):
+        load_detector("lidar")
+    with pytest.raises(ValueError, match="channel"):
+        load_detector("sonar")(np.zeros((200, 96, 3), np.uint8))
