@@ -43,13 +43,15 @@ def test_distance_is_distance_translated(small):
     assert steps.max() <= SPEED / CLOCK_HZ * 3 + 1e-9
 
 
-def test_sensor_rates_and_order(small):
-    res = ll.run_episode(small, ll.Lawnmower(), seed=0, max_distance=20.0)
+def test_sensor_rates_and_order(small_dict):
+    small_dict["objects"] = []  # nothing to find: the run goes the whole distance
+    empty = ll.Scene.from_dict(small_dict)
+    res = ll.run_episode(empty, ll.Lawnmower(), seed=0, max_distance=20.0)
     n = res.n_samples
     assert list(n) == ["sonar", "camera"]  # sonar first in every cycle
     assert n["sonar"] / n["camera"] == pytest.approx(20 / 15, rel=0.01)
-    only = ll.run_episode(small, ll.Lawnmower(), sensors=("sonar",), seed=0, max_distance=20.0)
-    assert list(only.n_samples) == ["sonar"]
+    only = ll.run_episode(empty, ll.Lawnmower(), sensors=("sonar",), seed=0, max_distance=20.0)
+    assert list(only.n_samples) == ["sonar"] and only.n_samples["sonar"] == n["sonar"]
 
 
 def test_max_distance_is_respected(scene1):

@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 import json
+import pickle
 from pathlib import Path
 
 import numpy as np
@@ -95,9 +96,19 @@ def load_detector(sensor: str, temperature: float | None = None, path=None) -> D
             raise ValueError(f"it holds a {payload.get('sensor')!r} model with {payload.get('in_channels')} channels")
         model = UNet(payload["in_channels"], tuple(payload["widths"]))
         model.load_state_dict(payload["state_dict"])
-    except (RuntimeError, KeyError, TypeError, AttributeError, EOFError, OSError, ValueError) as e:
+    except (
+        RuntimeError,
+        KeyError,
+        TypeError,
+        AttributeError,
+        EOFError,
+        OSError,
+        ValueError,
+        pickle.UnpicklingError,
+    ) as e:
+        first = (str(e).strip().splitlines() or [type(e).__name__])[0][:160]
         raise ValueError(
-            f"{path} is not a valid {sensor} detector ({e}); retrain with `litterlab train --sensor {sensor}`"
+            f"{path} is not a valid {sensor} detector ({first}); retrain with `litterlab train --sensor {sensor}`"
         ) from None
     card_file = path.with_suffix(".json")
     card = json.loads(card_file.read_text()) if card_file.is_file() else {}

@@ -66,8 +66,12 @@ REGISTRY["sonar_heatmap"].draw()
 REGISTRY["cam_heatmap"].draw()
 
 # %% [markdown]
-# The sonar out-reaches the camera, as in the paper. Its *calibrated reach* is the farthest
-# range at which `t̂ ≥ 0.5` straight ahead:
+# The sonar out-reaches the camera, as in the paper, in the sense eq. (1) cares about: it is
+# informative (`t̂` well above `f̂`) across its whole 30 m frustum, the camera to its 8 m
+# visibility. But at the chosen `T = 1.5` the sonar's `t̂` never reaches 0.5: only a fifth of its
+# detections pass the 0.8 threshold (notebook 03), so its *calibrated reach* — the farthest range
+# with `t̂ ≥ 0.5` straight ahead — is zero, against the camera's 7.5 m. At `T = 1` it is 18 m
+# (below). Each sonar detection is still strong evidence: `f̂` is about 0.01.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -115,8 +119,12 @@ for mode in ("model", "pipeline"):
         np.round(np.sort(r.found_at[np.isfinite(r.found_at)])[:3], 1),
         "m",
     )
-t = runs["pipeline"].timing
-print("pipeline time split:", {k: f"{v:.1f} s" for k, v in t.items()})
+
+# %% [markdown]
+# Where the pipeline's time went (it varies from machine to machine):
+
+# %%
+print("pipeline time split:", {k: f"{v:.1f} s" for k, v in runs["pipeline"].timing.items()})
 
 # %%
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.4), layout="constrained", dpi=72)
