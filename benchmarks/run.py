@@ -114,6 +114,15 @@ def bench_sim(scene: ll.Scene) -> dict:
     return {"camera_frame_ms": cam * 1e3, "sonar_frame_ms": son * 1e3}
 
 
+def bench_pipeline(scene: ll.Scene) -> dict:
+    """Milliseconds per sensor sample of the pipeline loop, split by stage (a short lawnmower run)."""
+    r = ll.run_episode(scene, ll.Lawnmower(), measurement="pipeline", seed=0, max_distance=8.0, keep_map=False)
+    n = sum(r.n_samples.values())
+    out = {f"pipeline_frame_ms_{k}": v / n * 1e3 for k, v in r.timing.items()}
+    out["pipeline_frame_ms"] = sum(r.timing.values()) / n * 1e3
+    return out
+
+
 def bench_cli() -> dict:
     exe = str(Path(sys.executable).with_name("litterlab"))
     times = []
@@ -143,6 +152,7 @@ def main() -> int:
         lambda: bench_fov(scene),
         lambda: bench_episode(scene),
         lambda: bench_sim(scene),
+        lambda: bench_pipeline(scene),
         bench_cli,
     ):
         results.update(part())

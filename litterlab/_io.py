@@ -31,3 +31,28 @@ def atomic_write(path: Path, write: Callable[[Path], None]) -> Path:
 
 def atomic_write_text(path: Path, text: str) -> Path:
     return atomic_write(path, lambda p: p.write_text(text))
+
+
+def atomic_savez(path: Path, **arrays) -> Path:
+    """``np.savez_compressed`` to ``path``, atomically."""
+    import numpy as np
+
+    def write(tmp: Path):
+        with open(tmp, "wb") as fh:
+            np.savez_compressed(fh, **arrays)
+
+    return atomic_write(Path(path), write)
+
+
+def read_npz(path, what: str, hint: str = "") -> dict:
+    """All arrays of an ``.npz`` file, or one ``ValueError`` naming ``what`` is missing or unreadable."""
+    import numpy as np
+
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{what} not found: {path}" + (f" ({hint})" if hint else ""))
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+    except (ValueError, OSError, EOFError) as e:
+        raise ValueError(f"{path} is not a valid {what} (unreadable: {e})") from None

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _validate as v
-from ._io import atomic_write
+from ._io import atomic_savez, read_npz
 from .paths import data_dir
 from .scene import Scene
 from .sensor_models import SensorModel, default_path
@@ -87,33 +87,25 @@ class Sweep:
         }
         for t in sorted(self.detected_at):
             arrays[f"detected_T{t:g}"] = self.detected_at[t]
-
-        def write(tmp: Path):
-            with open(tmp, "wb") as fh:
-                np.savez_compressed(fh, **arrays)
-
-        return atomic_write(Path(path), write)
+        return atomic_savez(Path(path), **arrays)
 
     @classmethod
     def load(cls, path) -> Sweep:
-        path = Path(path)
-        if not path.is_file():
-            raise ValueError(f"sweep record not found: {path} (run `litterlab calibrate`)")
+        z = read_npz(path, "sweep record", "run `litterlab calibrate`")
         try:
-            with np.load(path, allow_pickle=False) as z:
-                temps = [float(t) for t in z["temperatures"]]
-                t = float(z["temperature"])
-                return cls(
-                    str(z["sensor"]),
-                    z["ranges"],
-                    z["bearings"],
-                    z["present"],
-                    z["detected"],
-                    [int(x) for x in z["seeds"]],
-                    None if np.isnan(t) else t,
-                    {tt: z[f"detected_T{tt:g}"] for tt in temps},
-                )
-        except (KeyError, ValueError, OSError, EOFError) as e:
+            temps = [float(t) for t in z["temperatures"]]
+            t = float(z["temperature"])
+            return cls(
+                str(z["sensor"]),
+                z["ranges"],
+                z["bearings"],
+                z["present"],
+                z["detected"],
+                [int(x) for x in z["seeds"]],
+                None if np.isnan(t) else t,
+                {tt: z[f"detected_T{tt:g}"] for tt in temps},
+            )
+        except (KeyError, ValueError) as e:
             raise ValueError(f"{path} is not a valid sweep record: {e}") from None
 
 

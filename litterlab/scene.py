@@ -113,9 +113,7 @@ class Seafloor:
     def from_dict(cls, d, base_dir: Path | None = None) -> Seafloor:
         if not isinstance(d, dict):
             raise ValueError(f"seafloor must be an object, got {type(d).__name__}")
-        unknown = set(d) - _FLOOR_KEYS
-        if unknown:
-            raise ValueError(f"seafloor has unknown keys {sorted(unknown)}; allowed: {sorted(_FLOOR_KEYS)}")
+        _check_keys("seafloor", d, _FLOOR_KEYS, ())
         if "points" in d:
             if not isinstance(d["points"], str):
                 raise ValueError("seafloor.points must be a file name (.xyz or .ply)")
@@ -208,12 +206,7 @@ class Scene:
         """Build and validate a scene from a dict in the JSON format."""
         if not isinstance(d, dict):
             raise ValueError(f"a scene must be a JSON object, got {type(d).__name__}")
-        unknown = set(d) - _SCENE_KEYS
-        if unknown:
-            raise ValueError(f"scene has unknown keys {sorted(unknown)}; allowed: {sorted(_SCENE_KEYS)}")
-        for key in ("bounds", "objects"):
-            if key not in d:
-                raise ValueError(f"scene lacks the required key {key!r}")
+        _check_keys("scene", d, _SCENE_KEYS, ("bounds", "objects"))
         name = d.get("name", "unnamed")
         if not isinstance(name, str):
             raise ValueError(f"name must be a string, got {name!r}")
@@ -343,6 +336,15 @@ class Scene:
             raise ValueError(f"objects[{pair[0]}] and objects[{pair[1]}] overlap")
 
 
+def _check_keys(where: str, d: dict, allowed: set, required: tuple) -> None:
+    unknown = set(d) - allowed
+    if unknown:
+        raise ValueError(f"{where} has unknown keys {sorted(unknown)}; allowed: {sorted(allowed)}")
+    for key in required:
+        if key not in d:
+            raise ValueError(f"{where} lacks the required key {key!r}")
+
+
 def _parse_bounds(b) -> tuple[tuple[float, float], tuple[float, float]]:
     try:
         (x0, x1), (y0, y1) = b
@@ -361,12 +363,7 @@ def _parse_object(i: int, o, floor: Seafloor) -> LitterObject:
     where = f"objects[{i}]"
     if not isinstance(o, dict):
         raise ValueError(f"{where} must be an object, got {type(o).__name__}")
-    unknown = set(o) - _OBJECT_KEYS
-    if unknown:
-        raise ValueError(f"{where} has unknown keys {sorted(unknown)}; allowed: {sorted(_OBJECT_KEYS)}")
-    for key in ("class", "center"):
-        if key not in o:
-            raise ValueError(f"{where} lacks the required key {key!r}")
+    _check_keys(where, o, _OBJECT_KEYS, ("class", "center"))
     klass = o["class"]
     if klass not in CLASSES:
         raise ValueError(f"{where}.class must be one of {CLASSES}, got {klass!r}")

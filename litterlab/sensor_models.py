@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._io import atomic_write
+from ._io import atomic_savez, read_npz
 from .paths import data_dir
 
 PROB_MIN = 1e-3
@@ -160,12 +160,7 @@ class SensorModel:
             arrays["counts_tp"] = self.counts_tp
         if self.counts_fp is not None:
             arrays["counts_fp"] = self.counts_fp
-
-        def write(tmp: Path):
-            with open(tmp, "wb") as fh:
-                np.savez_compressed(fh, **arrays)
-
-        return atomic_write(Path(path), write)
+        return atomic_savez(Path(path), **arrays)
 
     @classmethod
     def load(cls, name_or_path) -> SensorModel:
@@ -177,13 +172,8 @@ class SensorModel:
 
     @classmethod
     def from_file(cls, path) -> SensorModel:
-        path = Path(path)
-        if not path.is_file():
-            raise ValueError(f"sensor model file not found: {path}")
+        d = read_npz(path, "sensor model")
         try:
-            with np.load(path, allow_pickle=False) as z:
-                d = {k: z[k] for k in z.files}
-            meta = json.loads(str(d.get("meta", "{}")))
             return cls(
                 str(d["sensor"]),
                 d["range_edges"],
@@ -193,12 +183,12 @@ class SensorModel:
                 d.get("counts_tp"),
                 d.get("counts_fp"),
                 source=str(d["source"]),
-                meta=meta,
+                meta=json.loads(str(d.get("meta", "{}"))),
             )
         except ValueError as e:
             raise ValueError(f"{path} is not a valid sensor model: {e}") from None
-        except (KeyError, OSError, EOFError, json.JSONDecodeError) as e:
-            raise ValueError(f"{path} is not a valid sensor model (corrupt or missing field: {e})") from None
+        except (KeyError, json.JSONDecodeError) as e:
+            raise ValueError(f"{path} is not a valid sensor model (missing or bad field: {e})") from None
 
     # ------------------------------------------------------------------ analytic tables
     @classmethod

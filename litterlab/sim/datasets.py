@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import _validate as v
-from .._io import atomic_write
+from .._io import atomic_savez, read_npz
 from ..paths import data_dir
 from ..scene import Scene
 from ..sensors import Camera, Pose, Sonar
@@ -50,38 +50,25 @@ class Dataset:
         return len(self.images)
 
     def save(self, path) -> Path:
-        def write(tmp: Path):
-            with open(tmp, "wb") as fh:
-                np.savez_compressed(
-                    fh,
-                    images=self.images,
-                    instance=self.instance,
-                    label=self.label,
-                    objects=self.objects,
-                    sensor=np.array(self.sensor),
-                    split=np.array(self.split),
-                    seed=np.array(self.seed),
-                )
-
-        return atomic_write(Path(path), write)
+        return atomic_savez(
+            Path(path),
+            images=self.images,
+            instance=self.instance,
+            label=self.label,
+            objects=self.objects,
+            sensor=np.array(self.sensor),
+            split=np.array(self.split),
+            seed=np.array(self.seed),
+        )
 
     @classmethod
     def load(cls, path) -> Dataset:
-        path = Path(path)
-        if not path.is_file():
-            raise ValueError(f"dataset not found: {path} (make it with `litterlab dataset`)")
+        z = read_npz(path, "litterlab dataset", "make it with `litterlab dataset`")
         try:
-            with np.load(path, allow_pickle=False) as z:
-                return cls(
-                    str(z["sensor"]),
-                    str(z["split"]),
-                    int(z["seed"]),
-                    z["images"],
-                    z["instance"],
-                    z["label"],
-                    z["objects"],
-                )
-        except (KeyError, ValueError, OSError, EOFError) as e:
+            return cls(
+                str(z["sensor"]), str(z["split"]), int(z["seed"]), z["images"], z["instance"], z["label"], z["objects"]
+            )
+        except (KeyError, ValueError) as e:
             raise ValueError(f"{path} is not a valid litterlab dataset: {e}") from None
 
 
