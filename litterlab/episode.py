@@ -137,8 +137,8 @@ class EpisodeResult:
         )
 
 
-class _ModelMeasurement:
-    """Model-mode sampling on the lattice for one sensor (vectorised over the voxels in view)."""
+class _Measurement:
+    """What both measurement modes share: the voxels a sensor sample can inform, and eq. (1)."""
 
     def __init__(self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap):
         self.sensor, self.model, self.view, self.vmap = sensor, model, view, vmap
@@ -146,18 +146,28 @@ class _ModelMeasurement:
         self.reach = min(sensor.max_range, model.reach(threshold=0.0))
         self.no_info = model.flat_tp.size - 1
 
-    def __call__(self, pose: Pose, rng: np.random.Generator) -> int:
+    def in_view(self, pose: Pose) -> tuple[np.ndarray, np.ndarray]:
+        """Voxels in view from ``pose`` whose table bin carries information, and those bins."""
         idx, bins = self.view.query(self.sensor, pose, self.reach, self.model)
         keep = bins != self.no_info
-        idx, bins = idx[keep], bins[keep]
-        n = self.model.n_flat
-        p = self.model.p_detect[bins + n * self.vmap.occupied[idx]]
-        z = rng.random(idx.size, dtype=np.float32) < p
-        self.vmap.add_logodds(idx, self.model.log_ratio[bins + n * z])
+        return idx[keep], bins[keep]
+
+    def update(self, idx: np.ndarray, bins: np.ndarray, z: np.ndarray) -> None:
+        """Eq. (1) with the tables at each voxel's bin: add log(P(z | m=1) / P(z | m=0))."""
+        self.vmap.add_logodds(idx, self.model.log_ratio[bins + self.model.n_flat * z])
+
+
+class _ModelMeasurement(_Measurement):
+    """Model mode: ``z ~ Bernoulli(t_hat)`` inside true objects, ``Bernoulli(f_hat)`` elsewhere."""
+
+    def __call__(self, pose: Pose, rng: np.random.Generator) -> int:
+        idx, bins = self.in_view(pose)
+        p = self.model.p_detect[bins + self.model.n_flat * self.vmap.occupied[idx]]
+        self.update(idx, bins, rng.random(idx.size, dtype=np.float32) < p)
         return idx.size
 
 
-class _PipelineMeasurement:
+class _PipelineMeasurement(_Measurement):
     """The paper's loop for one sensor: render the frame at the sensor's pose, segment it, keep
     instances with confidence >= 0.8, and for each voxel in view set ``z = 1`` iff its centre
     projects inside a kept mask (camera: its pixel; sonar: its range/bearing cell); then eq. (1)
@@ -177,11 +187,9 @@ class _PipelineMeasurement:
     ):
         from . import sim
 
-        self.sensor, self.model, self.view, self.vmap, self.scene = sensor, model, view, vmap, scene
-        self.detector, self.timing = detector, timing
+        super().__init__(sensor, model, view, vmap)
+        self.scene, self.detector, self.timing = scene, detector, timing
         self.render = sim.render_camera if sensor.name == "camera" else sim.render_sonar
-        self.reach = min(sensor.max_range, model.reach(threshold=0.0))
-        self.no_info = model.flat_tp.size - 1
         self.centers = vmap.centers
         for k in ("render", "segment", "project", "update"):
             timing.setdefault(k, 0.0)
@@ -194,15 +202,12 @@ class _PipelineMeasurement:
         t1 = tick()
         kept = [i.mask for i in self.detector(frame.image) if i.score >= self.THRESHOLD]
         t2 = tick()
-        idx, bins = self.view.query(self.sensor, pose, self.reach, self.model)
-        keep = bins != self.no_info
-        idx, bins = idx[keep], bins[keep]
+        idx, bins = self.in_view(pose)
         z = np.zeros(idx.size, dtype=bool)
         if kept:
-            mask = np.logical_or.reduce(kept)
-            z = _mask_lookup(self.sensor, pose, self.centers[idx], mask)
+            z = _mask_lookup(self.sensor, pose, self.centers[idx], np.logical_or.reduce(kept))
         t3 = tick()
-        self.vmap.add_logodds(idx, self.model.log_ratio[bins + self.model.n_flat * z])
+        self.update(idx, bins, z)
         t4 = tick()
         for k, dt in (("render", t1 - t0), ("segment", t2 - t1), ("project", t3 - t2), ("update", t4 - t3)):
             self.timing[k] += dt
