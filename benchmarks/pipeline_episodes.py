@@ -19,7 +19,12 @@ def main(n_seeds: int = 3) -> None:
     scene = ll.Scene.paper("scene1")
     out = {"tables": {s: ll.SensorModel.load(s).source for s in ("camera", "sonar")}, "runs": []}
     for seed in range(n_seeds):
-        for name, make in (("active", ll.ActivePlanner), ("lawnmower", ll.Lawnmower)):
+        strategies = (
+            ("active-informative", lambda: ll.ActivePlanner(utility="informative")),
+            ("active-paper", lambda: ll.ActivePlanner(utility="paper")),
+            ("lawnmower", ll.Lawnmower),
+        )
+        for name, make in strategies:
             for mode in ("model", "pipeline"):
                 t = time.perf_counter()
                 r = ll.run_episode(scene, make(), measurement=mode, seed=seed, keep_map=False, max_distance=200.0)
@@ -37,11 +42,39 @@ def main(n_seeds: int = 3) -> None:
                 }
                 out["runs"].append(row)
                 print(json.dumps(row), flush=True)
-    for name in ("active", "lawnmower"):
+    for name in ("active-informative", "active-paper", "lawnmower"):
         for mode in ("model", "pipeline"):
             d = [r["distance_all_found"] for r in out["runs"] if r["strategy"] == name and r["mode"] == mode]
             out[f"median_{name}_{mode}"] = statistics.median(x if x == x else float("inf") for x in d)
     Path(__file__).with_name("pipeline_episodes.json").write_text(json.dumps(out, indent=1) + "\n")
+    write_readme_table(out)
+
+
+def write_readme_table(out: dict) -> None:
+    """Put the results table into README.md between its pipeline-table markers."""
+
+    def fmt(rows, key):
+        vals = [r[key] for r in rows]
+        return ", ".join("never" if v != v else f"{v:.1f}" for v in vals)
+
+    lines = [
+        "| strategy | model mode: all found at (m) | pipeline mode: all found at (m) | pipeline found | "
+        "pipeline wall time (s) |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for name in ("active-informative", "active-paper", "lawnmower"):
+        m = [r for r in out["runs"] if r["strategy"] == name and r["mode"] == "model"]
+        p = [r for r in out["runs"] if r["strategy"] == name and r["mode"] == "pipeline"]
+        lines.append(
+            f"| {name} | {fmt(m, 'distance_all_found')} | {fmt(p, 'distance_all_found')} | "
+            f"{', '.join(str(r['n_found']) for r in p)} of 11 | {fmt(p, 'wall_s')} |"
+        )
+    readme = Path(__file__).resolve().parent.parent / "README.md"
+    text = readme.read_text()
+    start = "<!-- pipeline-table: written by benchmarks/pipeline_episodes.py -->"
+    end = "<!-- /pipeline-table -->"
+    a, b = text.index(start) + len(start), text.index(end)
+    readme.write_text(text[:a] + "\n" + "\n".join(lines) + "\n" + text[b:])
 
 
 if __name__ == "__main__":

@@ -49,9 +49,8 @@ def _add_episode_args(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--utility",
         choices=("paper", "informative"),
-        default="paper",
-        help="phi(w) of eq. (6): every voxel in the frustum (paper) or only where the tables are "
-        "informative (default: paper)",
+        default="informative",
+        help="phi(w) of eq. (6): every voxel in the frustum (paper) or only where the tables are informative (default)",
     )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--measurement", choices=("model", "pipeline"), default="model")

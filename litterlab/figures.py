@@ -29,6 +29,8 @@ from .scene import Scene
 from .sensor_models import SensorModel
 
 N_SEEDS = 10
+#: Experiments (and detection evaluations) computed in this process, so ``--recompute`` runs each once.
+_FRESH: set[str] = set()
 
 
 @dataclass(frozen=True)
@@ -83,7 +85,9 @@ class Results:
 
 
 def _key(exp: Experiment) -> str:
-    h = hashlib.sha1(repr((exp, __version__)).encode())
+    # The planners' full settings (defaults included) and the tables decide the results.
+    planners = [r.make_planner().describe() for r in exp.runs]
+    h = hashlib.sha1(repr((exp, planners, __version__)).encode())
     for name in ("camera", "sonar"):
         m = SensorModel.load(name)
         h.update(m.flat_tp.tobytes() + m.flat_fp.tobytes())
@@ -115,6 +119,7 @@ def load_results(name: str, recompute: bool = False, progress: bool = True) -> R
     """Cached results of experiment ``name``; (re)computed when asked, missing, stale or corrupt."""
     exp = EXPERIMENTS[name]
     path, key = cache_path(name), _key(exp)
+    recompute = recompute and name not in _FRESH  # figures sharing an experiment rerun it once
     if not recompute and path.is_file():
         try:
             d = json.loads(path.read_text())
@@ -133,6 +138,7 @@ def load_results(name: str, recompute: bool = False, progress: bool = True) -> R
         "episodes": {lab: [r.to_record(path=len(r.path) > 0) for r in eps] for lab, eps in res.episodes.items()},
     }
     atomic_write_text(path, json.dumps(payload, separators=(",", ":")))
+    _FRESH.add(name)
     return res
 
 
@@ -278,7 +284,14 @@ def make_figures(
     for name in names:
         fig = REGISTRY[name].draw(recompute=recompute, progress=progress)
         for ext in ("png", "pdf"):
-            written.append(atomic_write(out / f"{name}.{ext}", lambda p, e=ext, f=fig: f.savefig(p, format=e)))
+            written.append(
+                atomic_write(
+                    out / f"{name}.{ext}",
+                    lambda p, e=ext, f=fig: f.savefig(
+                        p, format=e, metadata={"CreationDate": None} if e == "pdf" else None
+                    ),
+                )
+            )
         plt.close(fig)
     return written
 
@@ -305,6 +318,7 @@ def detection_results(sensor: str, recompute: bool = False, progress: bool = Tru
     """Test-split evaluation of the shipped detector (``data/results/detection_SENSOR.json``,
     written by ``litterlab train``); recomputed from the shipped weights when asked or missing."""
     path = data_dir() / "results" / f"detection_{sensor}.json"
+    recompute = recompute and f"detection_{sensor}" not in _FRESH
     if not recompute and path.is_file():
         try:
             return json.loads(path.read_text())
@@ -318,6 +332,7 @@ def detection_results(sensor: str, recompute: bool = False, progress: bool = Tru
     test = get_dataset(sensor, "test", DEFAULT_SIZES["test"], seed=seed, progress=progress)
     ev = evaluate(det, test, tuple(dict.fromkeys((1.0, det.temperature))))
     atomic_write_text(path, json.dumps(ev))
+    _FRESH.add(f"detection_{sensor}")
     return ev
 
 

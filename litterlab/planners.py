@@ -55,7 +55,8 @@ class RunLengthFOV:
         prefix = np.zeros((layers, ny, nx + 1))
         np.cumsum(values.reshape(self.shape), axis=-1, out=prefix[..., 1:])
         flat = prefix.ravel()
-        return np.bincount(self.owner, weights=flat[self.end] - flat[self.start], minlength=self.n_candidates)
+        out = np.bincount(self.owner, weights=flat[self.end] - flat[self.start], minlength=self.n_candidates)
+        return out.astype(float)  # bincount of no runs at all is integer
 
     def members(self, candidate: int) -> np.ndarray:
         """Map-storage indices of the voxels in one candidate's field of view."""
@@ -119,11 +120,13 @@ class ActivePlanner(Planner):
         Waypoint grid spacing (m).
     n_yaw : int
         Yaws per grid point, ``2 pi / n_yaw`` apart.
-    utility : {"paper", "informative"}
+    utility : {"informative", "paper"}
         ``"paper"``: ``phi(w)`` holds every voxel whose centre lies in a used sensor's frustum,
-        as eq. (6) is written. ``"informative"``: only voxels where the sensor's tables can tell
-        litter from seafloor (``t_hat - f_hat > informative_threshold``); a voxel beyond what
-        any sensor resolves from ``w`` cannot gain from visiting ``w``.
+        as eq. (6) is written. ``"informative"`` (default): only voxels where the sensor's tables
+        can tell litter from seafloor (``t_hat - f_hat > informative_threshold``); a voxel beyond
+        what any sensor resolves from ``w`` cannot gain from visiting ``w``. In pipeline mode on
+        scene 1 the paper's version shuttled between two waypoints for 100 m on one seed of three;
+        this one did not (README, "Results so far").
     informative_threshold : float
         See ``utility``.
     min_gain : float
@@ -138,7 +141,7 @@ class ActivePlanner(Planner):
         bounds=(0.7, 0.95),
         spacing: float = 6.0,
         n_yaw: int = 8,
-        utility: str = "paper",
+        utility: str = "informative",
         informative_threshold: float = 0.05,
         min_gain: float = 0.01,
     ):

@@ -63,9 +63,13 @@ def test_max_distance_is_respected(scene1):
 def test_a_search_without_progress_ends_and_says_so(small):
     edges_r, edges_b = np.arange(0, 31.0), np.radians(np.arange(-60, 61, 5.0))
     blind = ll.SensorModel("sonar", edges_r, edges_b, np.full((30, 24), 0.3), np.full((30, 24), 0.3))
-    res = ll.run_episode(small, ll.ActivePlanner(), sensors=("sonar",), models={"sonar": blind}, seed=0)
+    # eq. (6) as written still sees entropy in the frustum, moves, learns nothing, and stalls
+    res = ll.run_episode(small, ll.ActivePlanner(utility="paper"), sensors=("sonar",), models={"sonar": blind}, seed=0)
     assert res.end_reason == "stalled" and res.n_found == 0
     assert len(res.waypoints) <= 10
+    # the informative utility sees that no waypoint can teach it anything, and says so at once
+    res = ll.run_episode(small, ll.ActivePlanner(utility="informative"), sensors=("sonar",), models={"sonar": blind})
+    assert res.end_reason == "no_gain" and len(res.waypoints) == 0
 
 
 def test_empty_scene_is_searched_not_declared_done(small_dict):
