@@ -392,6 +392,7 @@ def fig_pr(recompute=False, progress=True):
 
 @register("detection_outputs", "Segmenter outputs on test frames: masks, boxes, classes, scores (paper Fig. 4)")
 def fig_detection_outputs(recompute=False, progress=True):
+    from matplotlib.colors import to_rgb
     from matplotlib.patches import Rectangle
 
     from .detect import load_detector
@@ -416,7 +417,7 @@ def fig_detection_outputs(recompute=False, progress=True):
             ax.imshow(img, cmap="copper", aspect="auto", origin="lower", vmax=230)
         for inst in insts:
             overlay = np.zeros((*inst.mask.shape, 4))
-            overlay[inst.mask] = (*matplotlib_colour(colours[inst.label]), 0.45)
+            overlay[inst.mask] = (*to_rgb(colours[inst.label]), 0.45)
             ax.imshow(
                 overlay, origin="lower" if sensor == "sonar" else "upper", aspect="auto" if sensor == "sonar" else None
             )
@@ -435,9 +436,3 @@ def fig_detection_outputs(recompute=False, progress=True):
         ax.set_ylabel("range bin (near to far)" if sensor == "sonar" else "pixel row")
         ax.grid(False)
     return fig
-
-
-def matplotlib_colour(c) -> tuple[float, float, float]:
-    from matplotlib.colors import to_rgb
-
-    return to_rgb(c)

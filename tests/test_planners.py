@@ -54,6 +54,8 @@ def test_scores_equal_brute_force(scene1, rng, utility):
             phi |= inv
         # float32 geometry can flip a voxel exactly on a bin or FOV edge
         assert abs(p.fov.counts[j] - phi.sum()) <= max(3, 1e-3 * phi.sum())
+        members = p.fov.members(j)
+        assert members.size == p.fov.counts[j] and np.isin(members, np.flatnonzero(phi)).mean() > 0.999
         assert scores[j] == pytest.approx(values[phi].sum(), rel=2e-3, abs=5.0)
 
 

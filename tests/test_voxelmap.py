@@ -112,3 +112,13 @@ def test_open3d_export(small):
     assert len(pc.points) == m.object_voxels[0].size
     vg = m.to_voxelgrid(0.5)
     assert len(vg.get_voxels()) == m.object_voxels[0].size
+
+
+def test_copy_and_reset(small):
+    m = ll.VoxelMap.from_scene(small)
+    m.logodds[:10] = 2.0
+    c = m.copy()
+    c.logodds[:10] = -2.0
+    assert (m.logodds[:10] == 2.0).all() and c.object_voxels is m.object_voxels
+    m.reset()
+    assert np.allclose(m.b, 0.5) and (c.logodds[:10] == -2.0).all()

@@ -129,16 +129,6 @@ def train_model(
     return model.eval(), history
 
 
-def detections(det: Detector, ds: Dataset, temperature: float, batch: int = 32):
-    """Ground truth and detections of every frame of ``ds`` at ``temperature``."""
-    gts = [ground_truth(ds.instance[i], ds.label[i], i) for i in range(len(ds))]
-    logits = np.concatenate([det.logits(ds.images[k : k + batch]) for k in range(0, len(ds), batch)])
-    from .instances import instances_from_logits
-
-    dets = [instances_from_logits(lg, temperature) for lg in logits]
-    return gts, dets, logits
-
-
 #: Overlap at which a detection counts as right when choosing ``T``. Sonar litter is a few cells
 #: across, where a one-cell boundary shift halves the IoU; what the map needs is that a kept
 #: detection lies on the object, so the choice of ``T`` uses a lenient 0.25 (AP keeps COCO's).
