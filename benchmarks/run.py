@@ -52,7 +52,24 @@ def bench_update(vmap: ll.VoxelMap) -> dict:
         raw[idx] += step
 
     t_ours, t_raw = timeit(ours, number=50), timeit(bound, number=50)
-    return {"update_ms": t_ours * 1e3, "raw_bound_ms": t_raw * 1e3, "update_vs_raw_bound": t_ours / t_raw}
+    out = {"update_ms": t_ours * 1e3, "raw_bound_ms": t_raw * 1e3, "update_vs_raw_bound": t_ours / t_raw}
+    try:
+        import pyoctomap
+    except ImportError:
+        return out
+    # The same voxels and log-odds steps through the OctoMap library: updateNode per voxel (its
+    # only way to apply a different value to each voxel; updateNodes applies one value to all).
+    tree = pyoctomap.OcTree(vmap.res)
+    pts = vmap.centers[idx].tolist()
+    steps = step.astype(float).tolist()
+
+    def octomap():
+        for pt, d in zip(pts, steps, strict=True):
+            tree.updateNode(pt, d, True)
+
+    t_oct = timeit(octomap, repeat=3)
+    out.update(octomap_update_ms=t_oct * 1e3, update_speedup_vs_octomap=t_oct / t_ours)
+    return out
 
 
 def bench_planner(scene: ll.Scene) -> dict:
@@ -138,6 +155,7 @@ TARGETS = {  # name: (target, "<=" or ">=")
     "episode_model_s": (2.0, "<="),
     "cli_start_s": (1.0, "<="),
     "update_vs_raw_bound": (2.0, "<="),
+    "update_speedup_vs_octomap": (50.0, ">="),
     "camera_frame_ms": (10.0, "<="),
     "sonar_frame_ms": (20.0, "<="),
 }

@@ -18,6 +18,7 @@ tighter [0.12, 0.97]; ours is wide enough not to bias eq. (2)'s entropy).
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -226,6 +227,33 @@ class VoxelMap:
         from ._o3d import open3d as o3d
 
         return o3d.geometry.VoxelGrid.create_from_point_cloud(self.to_pointcloud(threshold), voxel_size=self.res)
+
+    def to_octomap(self, path) -> Path:
+        """Write the map as an OctoMap file through the OctoMap library (pyoctomap).
+
+        ``.ot`` keeps every voxel's log-odds (full probabilities, readable with
+        ``OcTree.read``); ``.bt`` is OctoMap's pruned maximum-likelihood format for viewers such as
+        octovis. The lattice is OctoMap's own (key = floor(coord / res) + 2^15), so every voxel
+        lands in its own leaf. The binding has no insert of per-voxel values, so this loops over
+        voxels (export only; about 0.1 s for the paper's map).
+        """
+        import pyoctomap
+
+        from ._io import atomic_write
+
+        path = Path(path)
+        if path.suffix not in (".ot", ".bt"):
+            raise ValueError(f"OctoMap files end in .ot (probabilities) or .bt (binary), got {path.name}")
+        tree = pyoctomap.OcTree(self.res)
+        # OctoMap's default clamp is [0.12, 0.97]; keep ours so the file holds the map's values.
+        tree.setClampingThresMin(self.clamp[0])
+        tree.setClampingThresMax(self.clamp[1])
+        for point, value in zip(self.centers.tolist(), self.logodds.tolist(), strict=True):
+            tree.updateNode(point, float(value), True)
+        tree.updateInnerOccupancy()
+        if path.suffix == ".ot":
+            return atomic_write(path, lambda p: tree.write(str(p)))
+        return atomic_write(path, lambda p: tree.writeBinary(str(p)))
 
     def __repr__(self) -> str:
         return f"VoxelMap({self.n_layers}x{self.ny}x{self.nx} = {self.size} voxels of {self.res:g} m)"

@@ -122,3 +122,22 @@ def test_copy_and_reset(small):
     assert (m.logodds[:10] == 2.0).all() and c.object_voxels is m.object_voxels
     m.reset()
     assert np.allclose(m.b, 0.5) and (c.logodds[:10] == -2.0).all()
+
+
+def test_octomap_round_trip(small, tmp_path, rng):
+    pyoctomap = pytest.importorskip("pyoctomap")
+    m = ll.VoxelMap.from_scene(small)
+    m.logodds[:] = np.clip(rng.normal(0, 2, m.size), -6.9, 6.9)
+    path = m.to_octomap(tmp_path / "map.ot")
+    assert path.read_bytes().startswith(b"# Octomap OcTree file")
+    tree = pyoctomap.OcTree(0.1).read(str(path))
+    assert tree.getResolution() == pytest.approx(0.2) and tree.getNumLeafNodes() == m.size
+    c = m.centers
+    sample = np.arange(0, m.size, 113)
+    back = np.array([tree.search(tuple(c[i])).getLogOdds() for i in sample])
+    assert np.allclose(back, m.logodds[sample], atol=1e-5)  # same occupancy, voxel for voxel
+    bt = m.to_octomap(tmp_path / "map.bt")
+    viewer = pyoctomap.OcTree(0.2)
+    assert viewer.readBinary(str(bt)) and viewer.getNumLeafNodes() > 0
+    with pytest.raises(ValueError, match=r"\.ot"):
+        m.to_octomap(tmp_path / "map.xyz")
