@@ -193,12 +193,21 @@ def _found_figure(res: Results, title: str):
     return fig
 
 
-@register("active_vs_lawnmower", "Active mapping vs lawnmower, both sensors, scene 1 (paper Fig. 7)")
-def fig_active_vs_lawnmower(recompute=False, progress=True):
-    return _found_figure(
-        load_results("scene1_active_vs_lawnmower", recompute, progress),
-        "Active mapping vs lawnmower, camera + sonar, scene 1",
-    )
+def _register_found(name: str, caption: str, experiment: str, title: str) -> None:
+    """Register a found-vs-distance figure of one experiment."""
+
+    def draw(recompute=False, progress=True):
+        return _found_figure(load_results(experiment, recompute, progress), title)
+
+    register(name, caption)(draw)
+
+
+_register_found(
+    "active_vs_lawnmower",
+    "Active mapping vs lawnmower, both sensors, scene 1 (paper Fig. 7)",
+    "scene1_active_vs_lawnmower",
+    "Active mapping vs lawnmower, camera + sonar, scene 1",
+)
 
 
 @register("trajectories", "UUV trajectories of the two strategies over scene 1 (paper Fig. 8)")
@@ -218,20 +227,18 @@ def fig_trajectories(recompute=False, progress=True):
     return fig
 
 
-@register("active_comparison", "Fused vs single-sensor active mapping, 3 m grid, scene 1 (paper Fig. 9)")
-def fig_active_comparison(recompute=False, progress=True):
-    return _found_figure(
-        load_results("scene1_sensor_sets", recompute, progress),
-        "Active mapping: fused vs sonar-only vs camera-only, 3 m grid",
-    )
-
-
-@register("scene2_active_vs_lawnmower", "Active mapping vs lawnmower on the second scenario (paper Fig. 10)")
-def fig_scene2(recompute=False, progress=True):
-    return _found_figure(
-        load_results("scene2_active_vs_lawnmower", recompute, progress),
-        "Active mapping vs lawnmower, scene 2 (clusters along the top)",
-    )
+_register_found(
+    "active_comparison",
+    "Fused vs single-sensor active mapping, 3 m grid, scene 1 (paper Fig. 9)",
+    "scene1_sensor_sets",
+    "Active mapping: fused vs sonar-only vs camera-only, 3 m grid",
+)
+_register_found(
+    "scene2_active_vs_lawnmower",
+    "Active mapping vs lawnmower on the second scenario (paper Fig. 10)",
+    "scene2_active_vs_lawnmower",
+    "Active mapping vs lawnmower, scene 2 (clusters along the top)",
+)
 
 
 def _table_figure(sensor: str):
