@@ -119,12 +119,18 @@ def test_found_curve(small):
 
 @pytest.mark.slow
 def test_long_runs_stay_finite_and_repeatable():
-    for k in range(6):
+    """100 model-mode episodes on random layouts: the map stays finite and off 0 and 1, and the
+    same seed gives the same episode."""
+    first = {}
+    for k in range(100):
         scene = ll.Scene.random(seed=100 + k)
-        a = ll.run_episode(scene, ll.ActivePlanner(), seed=k)
-        b = ll.run_episode(scene, ll.ActivePlanner(), seed=k)
-        assert np.array_equal(a.found_at, b.found_at, equal_nan=True)
-        lo = a.final_map.logodds
-        assert np.isfinite(lo).all()
-        bb = a.final_map.b
-        assert ((bb > 0) & (bb < 1)).all()
+        res = ll.run_episode(scene, ll.ActivePlanner(), seed=k, max_distance=60.0)
+        lo, b = res.final_map.logodds, res.final_map.b
+        assert np.isfinite(lo).all() and ((b > 0) & (b < 1)).all()
+        assert res.end_reason in ll.episode.END_REASONS
+        if k % 10 == 0:
+            first[k] = (scene, res)
+    for k, (scene, res) in first.items():
+        again = ll.run_episode(scene, ll.ActivePlanner(), seed=k, max_distance=60.0)
+        assert np.array_equal(again.found_at, res.found_at, equal_nan=True)
+        assert np.array_equal(again.final_map.logodds, res.final_map.logodds)
