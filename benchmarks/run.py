@@ -140,6 +140,32 @@ def bench_pipeline(scene: ll.Scene) -> dict:
     return out
 
 
+def bench_scaling() -> dict:
+    """Episode time and peak memory at the paper's area x1, x4, x16 (random layouts, 3 clusters per
+    paper area), and the fitted exponent of time against voxel count."""
+    import tracemalloc
+
+    out, sizes, times = {}, [], []
+    for factor in (1, 2, 4):  # side scale: area x1, x4, x16
+        bounds = ((5.0, 5.0 + 33.0 * factor), (0.0, 24.0 * factor))
+        scene = ll.Scene.random(seed=7, bounds=bounds, n_clusters=3 * factor * factor)
+        tracemalloc.start()
+        t = time.perf_counter()
+        res = ll.run_episode(scene, ll.ActivePlanner(), seed=0, keep_map=True, max_distance=60.0 * factor)
+        dt = time.perf_counter() - t
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        area = factor * factor
+        out[f"scaling_area_x{area}_voxels"] = res.final_map.size
+        out[f"scaling_area_x{area}_episode_s"] = dt
+        out[f"scaling_area_x{area}_peak_mb"] = peak / 2**20
+        out[f"scaling_area_x{area}_found"] = res.n_found / max(res.n_objects, 1)
+        sizes.append(res.final_map.size)
+        times.append(dt)
+    out["scaling_time_exponent"] = float(np.polyfit(np.log(sizes), np.log(times), 1)[0])
+    return out
+
+
 def bench_cli() -> dict:
     exe = str(Path(sys.executable).with_name("litterlab"))
     times = []
@@ -171,6 +197,7 @@ def main() -> int:
         lambda: bench_episode(scene),
         lambda: bench_sim(scene),
         lambda: bench_pipeline(scene),
+        bench_scaling,
         bench_cli,
     ):
         results.update(part())
