@@ -27,11 +27,10 @@ from . import _validate as v
 from ._io import atomic_savez, read_npz
 from .paths import data_dir
 from .scene import Scene
-from .sensor_models import SensorModel, default_path
+from .sensor_models import DETECTION_THRESHOLD, SensorModel, default_path
 from .sensors import Pose, make_sensor
 
 MIN_SAMPLES = 8
-THRESHOLD = 0.8
 #: Table bins: range edges (m) and bearing edges (deg) per sensor.
 BINS = {
     "sonar": (np.arange(0.0, 30.0 + 1e-9, 2.0), np.arange(-60.0, 60.0 + 1e-9, 15.0)),
@@ -189,7 +188,7 @@ def run_sweeps(sensor: str, seeds=(0, 1, 2, 3), detector=None, progress: bool = 
             logits = det.logits(render(scene, pose, seed=frame_seed).image)[0]
             hits.append(
                 [
-                    any(i.label == klass and i.score >= THRESHOLD for i in instances_from_logits(logits, t))
+                    any(i.label == klass and i.score >= DETECTION_THRESHOLD for i in instances_from_logits(logits, t))
                     for t in temps
                 ]
             )
@@ -220,7 +219,7 @@ def tables_from_sweep(sweep: Sweep, temperature: float | None = None) -> SensorM
     tp = np.where(thin, fp, tp)
     meta = {
         "seeds": sweep.seeds,
-        "threshold": THRESHOLD,
+        "threshold": DETECTION_THRESHOLD,
         "min_samples": MIN_SAMPLES,
         "estimate": "(k + 1/2) / (n + 1)",
         "temperature": temperature,

@@ -29,7 +29,7 @@ from . import _validate as v
 from .fov import LatticeView
 from .planners import Planner
 from .scene import Scene
-from .sensor_models import SensorModel
+from .sensor_models import DETECTION_THRESHOLD, SensorModel
 from .sensors import Pose, Sensor, make_sensor
 from .voxelmap import VoxelMap
 
@@ -173,8 +173,6 @@ class _PipelineMeasurement(_Measurement):
     projects inside a kept mask (camera: its pixel; sonar: its range/bearing cell); then eq. (1)
     with the sensor's tables at the voxel's range and bearing."""
 
-    THRESHOLD = 0.8
-
     def __init__(
         self,
         sensor: Sensor,
@@ -200,7 +198,7 @@ class _PipelineMeasurement(_Measurement):
         kw = {"camera": self.sensor} if self.sensor.name == "camera" else {"sonar": self.sensor}
         frame = self.render(self.scene, pose, seed=int(rng.integers(2**31)), **kw)
         t1 = tick()
-        kept = [i.mask for i in self.detector(frame.image) if i.score >= self.THRESHOLD]
+        kept = [i.mask for i in self.detector(frame.image) if i.score >= DETECTION_THRESHOLD]
         t2 = tick()
         idx, bins = self.in_view(pose)
         z = np.zeros(idx.size, dtype=bool)

@@ -29,6 +29,9 @@ from ._io import atomic_savez, read_npz
 from .paths import data_dir
 
 PROB_MIN = 1e-3
+#: The paper's detection threshold: a detection counts as a measurement z = 1 at confidence >= 0.8,
+#: in the calibration sweeps and in the pipeline alike.
+DETECTION_THRESHOLD = 0.8
 SOURCES = ("analytic", "calibrated")
 _NO_INFO = 0.5
 

@@ -8,6 +8,7 @@ the temperature, evaluates on the test split and writes ``data/models/SENSOR.pt`
 
 from __future__ import annotations
 
+import json
 import math
 import sys
 import time
@@ -16,15 +17,18 @@ import numpy as np
 import torch
 from torch import nn
 
+from .._io import atomic_write_text
+from ..paths import data_dir
+from ..sensor_models import DETECTION_THRESHOLD
 from ..sim.datasets import Dataset, default_path, make_dataset
 from .detector import SENSORS, Detector, save_detector
 from .evaluate import average_precision, coco_ap, ground_truth, match, pr_curve
+from .instances import instances_from_logits
 from .model import UNet, to_input
 
 DEFAULT_SIZES = {"train": 1500, "val": 300, "test": 400}
 #: Temperatures tried when choosing ``T`` (eq. 3).
 TEMPERATURES = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0)
-THRESHOLD = 0.8  # the paper's detection threshold
 
 
 def get_dataset(sensor: str, split: str, n: int, seed: int = 0, progress: bool = True) -> Dataset:
@@ -135,15 +139,20 @@ def train_model(
 CALIBRATION_IOU = 0.25
 
 
+def truth_and_logits(det: Detector, ds: Dataset, batch: int = 32):
+    """Ground-truth objects of every frame of ``ds`` and the detector's logits for them (the
+    network runs once; instances at any ``T`` follow from the logits)."""
+    gts = [ground_truth(ds.instance[i], ds.label[i], i) for i in range(len(ds))]
+    logits = np.concatenate([det.logits(ds.images[k : k + batch]) for k in range(0, len(ds), batch)])
+    return gts, logits
+
+
 def choose_temperature(det: Detector, val: Dataset, temperatures=TEMPERATURES) -> tuple[float, dict]:
     """``T >= 1`` with the lowest Brier score of instance confidence against being right (IoU >=
     :data:`CALIBRATION_IOU` with an object of its class) on the validation split: confidence that
     reads as a probability of being right, which is what "confidence that looks like real
     sensing" asks for."""
-    gts = [ground_truth(val.instance[i], val.label[i], i) for i in range(len(val))]
-    logits = np.concatenate([det.logits(val.images[k : k + 32]) for k in range(0, len(val), 32)])
-    from .instances import instances_from_logits
-
+    gts, logits = truth_and_logits(det, val)
     brier = {}
     for t in temperatures:
         dets = [instances_from_logits(lg, t) for lg in logits]
@@ -161,10 +170,7 @@ def choose_temperature(det: Detector, val: Dataset, temperatures=TEMPERATURES) -
 def evaluate(det: Detector, test: Dataset, temperatures: tuple[float, ...]) -> dict:
     """AP (COCO), PR curves, confidence histograms and the share above 0.8, per temperature."""
     shape = test.images.shape[1:3]
-    gts = [ground_truth(test.instance[i], test.label[i], i) for i in range(len(test))]
-    logits = np.concatenate([det.logits(test.images[k : k + 32]) for k in range(0, len(test), 32)])
-    from .instances import instances_from_logits
-
+    gts, logits = truth_and_logits(det, test)
     out = {}
     for t in temperatures:
         dets = [instances_from_logits(lg, t) for lg in logits]
@@ -183,7 +189,7 @@ def evaluate(det: Detector, test: Dataset, temperatures: tuple[float, ...]) -> d
                 "scores_tp": s[tp].tolist(),
                 "scores_fp": s[~tp].tolist(),
             }
-        res["share_above_threshold"] = float((all_scores >= THRESHOLD).mean()) if all_scores.size else 0.0
+        res["share_above_threshold"] = float((all_scores >= DETECTION_THRESHOLD).mean()) if all_scores.size else 0.0
         res["n_detections"] = int(all_scores.size)
         out[str(t)] = res
     return out
@@ -264,10 +270,5 @@ def train_detector(
     det.card = card
     if save:
         save_detector(det)
-        import json
-
-        from .._io import atomic_write_text
-        from ..paths import data_dir
-
         atomic_write_text(data_dir() / "results" / f"detection_{sensor}.json", json.dumps(ev))
     return det, card
