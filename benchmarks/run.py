@@ -184,6 +184,9 @@ TARGETS = {  # name: (target, "<=" or ">=")
     "update_speedup_vs_octomap": (50.0, ">="),
     "camera_frame_ms": (10.0, "<="),
     "sonar_frame_ms": (20.0, "<="),
+    # Issue 5 asks for a pipeline episode on scene 1 under 90 s; a median active episode takes
+    # about 1500 sensor samples, so 30 ms per sample keeps it near half that budget.
+    "pipeline_frame_ms": (30.0, "<="),
 }
 
 

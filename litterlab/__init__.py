@@ -34,7 +34,7 @@ __all__ = [
     "run_episode",
 ]
 
-_LAZY = {"sim", "detect", "plots"}
+_LAZY = {"sim", "detect", "plots", "widgets", "figures", "experiments"}
 
 
 def __getattr__(name: str):

@@ -5,7 +5,8 @@ that range and bearing to it are sampled widely: yaw rotations at a series of st
 distances along a forward-backward line, and circular orbits at several radii with the heading
 offset from the target swept across the fan. The same motion is replayed in the empty scene.
 At every pose the sensor frame is rendered and segmented by the trained detector at its chosen
-temperature; the measurement is 1 if the target's class is detected with confidence >= 0.8.
+temperature; the measurement is 1 if litter is detected with confidence >= 0.8 (the instances'
+``litter`` confidence: the map and the paper's tables are per sensor, not per class).
 Binned over the target's range and bearing from the sensor, the detection frequency gives
 ``t_hat`` (present runs) and ``f_hat`` (empty runs).
 
@@ -180,7 +181,7 @@ def run_sweeps(sensor: str, seeds=(0, 1, 2, 3), detector=None, progress: bool = 
     r_max, b_max = BINS[sensor][0][-1], math.radians(BINS[sensor][1][-1])
     temps = tuple(sorted({*SWEEP_TEMPERATURES, det.temperature}))
     rows, hits = [], []
-    for present, empty, klass, pose, frame_seed in it:
+    for present, empty, _klass, pose, frame_seed in it:
         r, th = s.range_bearing(pose, present.object_centers())
         if r[0] > r_max or abs(th[0]) > b_max:
             continue  # outside the tables: such a frame could inform no bin
@@ -188,7 +189,7 @@ def run_sweeps(sensor: str, seeds=(0, 1, 2, 3), detector=None, progress: bool = 
             logits = det.logits(render(scene, pose, seed=frame_seed).image)[0]
             hits.append(
                 [
-                    any(i.label == klass and i.score >= DETECTION_THRESHOLD for i in instances_from_logits(logits, t))
+                    any(i.litter >= DETECTION_THRESHOLD for i in instances_from_logits(logits, t))
                     for t in temps
                 ]
             )

@@ -146,7 +146,7 @@ def cmd_figures(args) -> int:
             print(f"{spec.name:<28} {spec.caption}")
         return 0
     only = args.only.split(",") if args.only else None
-    for p in make_figures(only, recompute=args.recompute, out=args.out):
+    for p in make_figures(only, recompute=args.recompute, out=args.out, workers=args.workers):
         print(p)
     return 0
 
@@ -229,6 +229,9 @@ def main(argv=None) -> int:
     p.add_argument("--list", action="store_true", help="list the registered figures")
     p.add_argument("--recompute", action="store_true", help="rerun the experiments instead of using data/results/")
     p.add_argument("--out", help="output folder (default figures/)")
+    p.add_argument(
+        "--workers", type=int, default=1, help="processes for recomputed experiments (default 1; e.g. 2 on 2 cores)"
+    )
     p.set_defaults(func=cmd_figures)
 
     p = sub.add_parser("dataset", help="render a synthetic training set (frames + instance masks)")

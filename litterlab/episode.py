@@ -198,7 +198,7 @@ class _PipelineMeasurement(_Measurement):
         kw = {"camera": self.sensor} if self.sensor.name == "camera" else {"sonar": self.sensor}
         frame = self.render(self.scene, pose, seed=int(rng.integers(2**31)), **kw)
         t1 = tick()
-        kept = [i.mask for i in self.detector(frame.image) if i.score >= DETECTION_THRESHOLD]
+        kept = [i.mask for i in self.detector(frame.image) if i.litter >= DETECTION_THRESHOLD]
         t2 = tick()
         idx, bins = self.in_view(pose)
         z = np.zeros(idx.size, dtype=bool)

@@ -5,8 +5,10 @@ registered figure. Experiments behind the figures are cached as JSON under ``dat
 (written atomically, with a key of everything they depend on), so redrawing takes seconds; a
 cache that is missing, corrupt or computed under other settings is recomputed, with a note.
 
-Experiments follow paper §IV. Measurement is model mode with the shipped sensor tables until
-the render-and-segment pipeline lands; every experiment figure says which tables it used.
+Experiments follow paper §IV with the paper's full measurement loop (pipeline mode: render,
+segment, threshold at 0.8, project masks into z_i, update with the calibrated tables), each
+episode capped at :data:`MAX_DISTANCE`; every experiment figure says how it was measured.
+Recomputing all of them takes about an hour on 2 cores (``--workers 2``).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from . import _validate as v
 from ._io import atomic_write, atomic_write_text
 from .episode import EpisodeResult, run_episode
 from .paths import data_dir, figures_dir
@@ -29,6 +32,10 @@ from .scene import Scene
 from .sensor_models import SensorModel
 
 N_SEEDS = 10
+#: Episodes of the figure experiments stop here (m): past the lawnmower's whole 123 m plan.
+MAX_DISTANCE = 150.0
+#: Processes for recomputing experiments (``litterlab figures --recompute --workers N``).
+WORKERS = 1
 #: Experiments (and detection evaluations) computed in this process, so ``--recompute`` runs each once.
 _FRESH: set[str] = set()
 
@@ -54,7 +61,8 @@ class Experiment:
     scene: str
     runs: tuple[Run, ...]
     seeds: tuple[int, ...] = tuple(range(N_SEEDS))
-    measurement: str = "model"
+    measurement: str = "pipeline"
+    max_distance: float = MAX_DISTANCE
 
 
 EXPERIMENTS = {
@@ -98,25 +106,98 @@ def cache_path(name: str) -> Path:
     return data_dir() / "results" / f"{name}.json"
 
 
-def run_experiment(exp: Experiment, progress: bool = True) -> Results:
-    """Run every curve of ``exp`` for every seed (paths kept for the first seed)."""
-    scene = Scene.paper(exp.scene)
+def partial_path(name: str) -> Path:
+    """Episodes of an unfinished recompute, one JSON line each, so an interrupted run resumes."""
+    return data_dir() / "results" / f"{name}.partial.jsonl"
+
+
+def _episode_job(scene: str, run: Run, seed: int, measurement: str, max_distance: float, keep_path: bool) -> dict:
+    res = run_episode(
+        Scene.paper(scene),
+        run.make_planner(),
+        sensors=run.sensors,
+        measurement=measurement,
+        seed=seed,
+        keep_map=False,
+        max_distance=max_distance,
+    )
+    return res.to_record(path=keep_path)
+
+
+def _init_worker() -> None:
+    # One torch thread per process: the workers share the cores instead of fighting over them.
+    import torch
+
+    torch.set_num_threads(1)
+
+
+def _read_partial(path: Path, key: str) -> dict[tuple[str, int], dict]:
+    """Finished episodes recorded under ``key`` (a torn last line from a kill is skipped)."""
+    done = {}
+    if not path.is_file():
+        return done
+    for line in path.read_text().splitlines():
+        try:
+            d = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if d.get("key") == key:
+            done[(d["label"], int(d["seed"]))] = d["record"]
+    return done
+
+
+def run_experiment(exp: Experiment, progress: bool = True, workers: int = 1, key: str | None = None) -> Results:
+    """Run every curve of ``exp`` for every seed (paths kept for the first seed).
+
+    With ``key``, each finished episode is appended to :func:`partial_path` and episodes already
+    there under the same key are not run again: an interrupted recompute resumes where it
+    stopped. ``workers > 1`` runs episodes in that many processes; each episode depends only on
+    its seed, so the results are the same in any order.
+    """
     jobs = [(run, seed) for run in exp.runs for seed in exp.seeds]
+    log = partial_path(exp.name) if key else None
+    done = _read_partial(log, key) if log else {}
+    todo = [(r, s) for r, s in jobs if (r.label, s) not in done]
+    bar = None
     if progress:
         from tqdm.auto import tqdm
 
-        jobs = tqdm(jobs, desc=exp.name, unit="ep", file=sys.stderr)
-    episodes: dict[str, list[EpisodeResult]] = {r.label: [] for r in exp.runs}
-    for run, seed in jobs:
-        res = run_episode(
-            scene, run.make_planner(), sensors=run.sensors, measurement=exp.measurement, seed=seed, keep_map=False
-        )
-        episodes[run.label].append(EpisodeResult.from_record(res.to_record(path=seed == exp.seeds[0])))
+        bar = tqdm(total=len(jobs), initial=len(jobs) - len(todo), desc=exp.name, unit="ep", file=sys.stderr)
+
+    def finished(run: Run, seed: int, rec: dict) -> None:
+        done[(run.label, seed)] = rec
+        if log is not None:
+            log.parent.mkdir(parents=True, exist_ok=True)
+            with open(log, "a") as f:
+                f.write(json.dumps({"key": key, "label": run.label, "seed": seed, "record": rec}) + "\n")
+                f.flush()
+        if bar is not None:
+            bar.update(1)
+
+    args = [(exp.scene, r, s, exp.measurement, exp.max_distance, s == exp.seeds[0]) for r, s in todo]
+    if workers > 1 and len(todo) > 1:
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        with ProcessPoolExecutor(workers, initializer=_init_worker) as pool:
+            futures = {pool.submit(_episode_job, *a): a for a in args}
+            for fut in as_completed(futures):
+                a = futures[fut]
+                finished(a[1], a[2], fut.result())
+    else:
+        for a in args:
+            finished(a[1], a[2], _episode_job(*a))
+    if bar is not None:
+        bar.close()
+    episodes = {r.label: [EpisodeResult.from_record(done[(r.label, s)]) for s in exp.seeds] for r in exp.runs}
     return Results(exp, episodes, {n: SensorModel.load(n).source for n in ("camera", "sonar")})
 
 
-def load_results(name: str, recompute: bool = False, progress: bool = True) -> Results:
-    """Cached results of experiment ``name``; (re)computed when asked, missing, stale or corrupt."""
+def load_results(name: str, recompute: bool = False, progress: bool = True, workers: int | None = None) -> Results:
+    """Cached results of experiment ``name``; (re)computed when asked, missing, stale or corrupt.
+
+    The cache is replaced atomically only once every episode has finished, so an interrupted
+    recompute leaves the previous cache usable (and the next recompute resumes the partial log).
+    """
     exp = EXPERIMENTS[name]
     path, key = cache_path(name), _key(exp)
     recompute = recompute and name not in _FRESH  # figures sharing an experiment rerun it once
@@ -129,7 +210,7 @@ def load_results(name: str, recompute: bool = False, progress: bool = True) -> R
             print(f"litterlab: {path.name} was computed under other settings; recomputing", file=sys.stderr)
         except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
             print(f"litterlab: {path} is corrupt ({e}); recomputing", file=sys.stderr)
-    res = run_experiment(exp, progress=progress)
+    res = run_experiment(exp, progress=progress, workers=workers or WORKERS, key=key)
     payload = {
         "key": key,
         "experiment": name,
@@ -138,6 +219,7 @@ def load_results(name: str, recompute: bool = False, progress: bool = True) -> R
         "episodes": {lab: [r.to_record(path=len(r.path) > 0) for r in eps] for lab, eps in res.episodes.items()},
     }
     atomic_write_text(path, json.dumps(payload, separators=(",", ":")))
+    partial_path(name).unlink(missing_ok=True)
     _FRESH.add(name)
     return res
 
@@ -274,9 +356,16 @@ def fig_sonar_heatmap(recompute=False, progress=True):
 
 
 def make_figures(
-    only: list[str] | None = None, recompute: bool = False, out: Path | None = None, progress: bool = True
+    only: list[str] | None = None,
+    recompute: bool = False,
+    out: Path | None = None,
+    progress: bool = True,
+    workers: int = 1,
 ) -> list[Path]:
-    """Draw the registered figures (all, or ``only``) to ``out`` as PNG and PDF."""
+    """Draw the registered figures (all, or ``only``) to ``out`` as PNG and PDF; experiments
+    that are recomputed run their episodes in ``workers`` processes."""
+    global WORKERS
+    WORKERS = v.positive_int("workers", workers, 1, 256)
     import matplotlib
 
     matplotlib.use("Agg")

@@ -140,6 +140,21 @@ class SensorModel:
         rows = np.flatnonzero(info.any(axis=1))
         return float(self.range_edges[rows[-1] + 1]) if rows.size else 0.0
 
+    def truncated(self, reach: float) -> SensorModel:
+        """The same sensor resolving litter only out to ``reach`` m: bins that start at or
+        beyond it carry no information (``t_hat = f_hat``). For experiments over sensor reach."""
+        from . import _validate as v
+
+        reach = v.finite("reach", reach, 0.0, 1e4)
+        tp = self.tp_table.copy()
+        far = self.range_edges[:-1] >= reach
+        tp[far] = self.fp_table[far]
+        meta = {**self.meta, "truncated_at_m": reach}
+        return SensorModel(
+            self.sensor, self.range_edges, self.bearing_edges, tp, self.fp_table,
+            self.counts_tp, self.counts_fp, self.source, meta,
+        )
+
     def reach_ahead(self, level: float = 0.5) -> float:
         """Largest range (m) straight ahead at which ``t_hat >= level`` in an informative bin
         (``t_hat > f_hat``): the "calibrated reach"."""

@@ -51,7 +51,7 @@ def test_calibrate_writes_tables(tmp_data):
 def test_figure_cache_is_atomic_and_recomputed_when_corrupt(tmp_data, monkeypatch, capsys):
     from litterlab import figures
 
-    exp = figures.Experiment("tiny", "scene1", (figures.Run("active", "active"),), seeds=(0,))
+    exp = figures.Experiment("tiny", "scene1", (figures.Run("active", "active"),), seeds=(0,), measurement="model")
     monkeypatch.setitem(figures.EXPERIMENTS, "tiny", exp)
     a = figures.load_results("tiny", progress=False)
     path = figures.cache_path("tiny")
@@ -62,6 +62,66 @@ def test_figure_cache_is_atomic_and_recomputed_when_corrupt(tmp_data, monkeypatc
     c = figures.load_results("tiny", progress=False)
     assert "corrupt" in capsys.readouterr().err
     assert np.array_equal(c.episodes["active"][0].found_at, a.episodes["active"][0].found_at, equal_nan=True)
+
+
+def test_interrupted_recompute_keeps_the_old_cache_and_resumes(tmp_data, monkeypatch):
+    from litterlab import figures
+
+    exp = figures.Experiment(
+        "tiny2", "scene1", (figures.Run("active", "active"),), seeds=(0, 1, 2), measurement="model"
+    )
+    monkeypatch.setitem(figures.EXPERIMENTS, "tiny2", exp)
+    first = figures.load_results("tiny2", progress=False)
+    path = figures.cache_path("tiny2")
+    before = path.read_bytes()
+
+    calls = []
+    real = figures._episode_job
+
+    def dies_on_third(*a):
+        calls.append(a[2])
+        if len(calls) == 3:
+            raise KeyboardInterrupt  # Ctrl-C in the middle of a recompute
+        return real(*a)
+
+    monkeypatch.setattr(figures, "_episode_job", dies_on_third)
+    figures._FRESH.discard("tiny2")
+    with pytest.raises(KeyboardInterrupt):
+        figures.load_results("tiny2", recompute=True, progress=False)
+    assert path.read_bytes() == before  # the previous cache is untouched and still loads
+    assert (
+        figures.load_results("tiny2", progress=False).episodes["active"][2].distance
+        == first.episodes["active"][2].distance
+    )
+    assert len(figures.partial_path("tiny2").read_text().splitlines()) == 2
+
+    calls.clear()
+    monkeypatch.setattr(figures, "_episode_job", lambda *a: calls.append(a[2]) or real(*a))
+    again = figures.load_results("tiny2", recompute=True, progress=False)
+    assert calls == [2]  # the two finished episodes are not run again
+    assert [e.distance for e in again.episodes["active"]] == [e.distance for e in first.episodes["active"]]
+    assert not figures.partial_path("tiny2").exists()
+
+
+def test_a_torn_partial_log_line_is_skipped(tmp_data):
+    from litterlab import figures
+
+    log = figures.partial_path("x")
+    log.parent.mkdir(parents=True, exist_ok=True)
+    good = json.dumps({"key": "k", "label": "a", "seed": 0, "record": {"r": 1}})
+    log.write_text(good + "\n" + good[:20])  # killed mid-write
+    assert figures._read_partial(log, "k") == {("a", 0): {"r": 1}}
+    assert figures._read_partial(log, "other") == {}
+
+
+def test_experiment_results_do_not_depend_on_worker_count(tmp_data, monkeypatch):
+    from litterlab import figures
+
+    exp = figures.Experiment("tiny3", "scene2", (figures.Run("active", "active"),), seeds=(0, 1), measurement="model")
+    one = figures.run_experiment(exp, progress=False, workers=1)
+    two = figures.run_experiment(exp, progress=False, workers=2)
+    for a, b in zip(one.episodes["active"], two.episodes["active"], strict=True):
+        assert a.distance == b.distance and np.array_equal(a.found_at, b.found_at, equal_nan=True)
 
 
 def test_figures_cli_lists_and_draws(tmp_path):

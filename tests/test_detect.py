@@ -46,6 +46,27 @@ def test_instances_from_logits():
     assert 0.9 < cube.score <= 1.0
     hot = instances_from_logits(lg, temperature=4.0)
     assert max(i.score for i in hot) < max(i.score for i in inst)
+    assert cube.litter >= cube.score  # litter of any class is at least as likely as one class
+
+
+def test_litter_confidence_survives_class_confusion():
+    lg = np.zeros((3, 12, 12))
+    lg[0] = 1.0
+    lg[1, 2:8, 2:5] = 3.0  # cube barely ahead of sphere ...
+    lg[2, 2:8, 2:5] = 2.6  # ... so the class is uncertain, litter is not
+    (inst,) = instances_from_logits(lg)
+    assert inst.label == "cube" and inst.mask.sum() == 18
+    assert inst.score < 0.8 < inst.litter
+
+
+def test_pooled_logits_are_not_drowned_by_the_edge():
+    lg = np.zeros((3, 9, 9))
+    lg[0] = 0.0
+    lg[1, 2:7, 2:7] = 1.0  # a soft rim ...
+    lg[1, 3:6, 3:6] = 12.0  # ... around a sure core
+    (inst,) = instances_from_logits(lg)
+    rim_mean_prob = np.exp(1) / (np.exp(1) + 2)
+    assert inst.score > 0.9 > rim_mean_prob + 0.2
 
 
 def test_pr_and_ap_on_a_hand_made_case():

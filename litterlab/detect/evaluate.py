@@ -63,6 +63,14 @@ def match(gts: list[list[GroundTruth]], dets: list[list[Instance]], class_id: in
     return np.array(scores, float), np.array(tps, bool), n_gt
 
 
+def match_litter(gts: list[list[GroundTruth]], dets: list[list[Instance]], thr: float = 0.5):
+    """:func:`match` for litter of any class, by the instances' ``litter`` confidence: what the
+    map needs is that a kept detection lies on some object, whatever its class."""
+    g = [[GroundTruth(x.image, 1, x.mask) for x in gi] for gi in gts]
+    d = [[Instance(x.mask, "cube", x.litter, x.box, x.litter) for x in di] for di in dets]
+    return match(g, d, 1, thr)
+
+
 def pr_curve(scores: np.ndarray, is_tp: np.ndarray, n_gt: int):
     """Precision and recall at every confidence threshold (descending scores)."""
     order = np.argsort(-scores, kind="stable")

@@ -1,6 +1,21 @@
-"""From per-pixel logits to instances: connected components per class, each with a mask, a box,
-its class and a score — the mean softmax probability of its class over its pixels, at
-temperature ``T`` (eq. 3: ``P_c = exp(l_c / T) / sum_c' exp(l_c' / T)``).
+"""From per-pixel logits to instances, the way a two-stage detector scores a region.
+
+Each 8-connected blob of pixels whose argmax is one class is an instance of that class. Its
+logits are pooled over the blob (the mean per class), as Mask R-CNN's box head classifies one
+pooled region, and eq. (3) is applied to the pooled logits at temperature ``T``:
+``P_c = exp(l_c / T) / sum_c' exp(l_c' / T)``. That gives two confidences per instance:
+
+* ``score`` — the confidence ``P_c`` of its class (cube or sphere), the one the detection
+  figures (histograms, PR curves, AP) are about, as in the paper;
+* ``litter`` — ``1 - P_background``, the confidence that the blob is litter of any class. The map
+  asks "is there litter in this voxel", and the paper's tables are per sensor, not per class, so
+  this is the confidence that the 0.8 threshold applies to in the sweeps and the pipeline.
+
+Why pooled logits and not the mean per-pixel probability: sonar litter is a few cells across,
+mostly boundary pixels whose probabilities sit near 1/2; averaging probabilities lets the edge
+drown a sure interior, which no region classifier does. (Blobs of the foreground as a whole,
+labelled by their pooled logits, were tried too: sonar AP50 fell from 0.63 to 0.60 because
+neighbouring objects merge.)
 """
 
 from __future__ import annotations
@@ -20,12 +35,14 @@ _EIGHT = np.ones((3, 3), dtype=bool)
 @dataclass
 class Instance:
     """One detected object: ``mask`` (bool, image-shaped), ``label`` ("cube"/"sphere"),
-    ``score`` in [0, 1], ``box`` (col0, row0, col1, row1), exclusive ends."""
+    ``score`` (class confidence) and ``litter`` (confidence of litter of any class), both in
+    [0, 1], and ``box`` (col0, row0, col1, row1), exclusive ends."""
 
     mask: np.ndarray
     label: str
     score: float
     box: tuple[int, int, int, int]
+    litter: float = 1.0
 
     @property
     def class_id(self) -> int:
@@ -33,7 +50,7 @@ class Instance:
 
 
 def softmax(logits: np.ndarray, temperature: float = 1.0) -> np.ndarray:
-    """Eq. (3) over axis 0 of ``logits`` (classes, H, W)."""
+    """Eq. (3) over axis 0 of ``logits`` (classes, ...)."""
     z = logits / temperature
     z = z - z.max(axis=0, keepdims=True)
     e = np.exp(z)
@@ -41,9 +58,9 @@ def softmax(logits: np.ndarray, temperature: float = 1.0) -> np.ndarray:
 
 
 def instances_from_logits(logits: np.ndarray, temperature: float = 1.0, min_pixels: int = MIN_PIXELS) -> list[Instance]:
-    """Instances of one image's logits (classes, H, W), highest score first."""
-    prob = softmax(np.asarray(logits, dtype=np.float64), temperature)
-    cls = prob.argmax(axis=0)  # the temperature never changes the argmax: T only reshapes confidence
+    """Instances of one image's logits (classes, H, W), highest class score first."""
+    logits = np.asarray(logits, dtype=np.float64)
+    cls = logits.argmax(axis=0)  # the temperature never changes the argmax: T only reshapes confidence
     out = []
     for c, name in LABELS.items():
         comp, n = ndimage.label(cls == c, structure=_EIGHT)
@@ -51,11 +68,11 @@ def instances_from_logits(logits: np.ndarray, temperature: float = 1.0, min_pixe
             continue
         idx = np.arange(1, n + 1)
         sizes = ndimage.sum_labels(np.ones_like(comp), comp, idx)
-        scores = ndimage.mean(prob[c], comp, idx)
+        prob = softmax(np.stack([ndimage.mean(lg, comp, idx) for lg in logits]), temperature)  # (classes, n)
         for k, sl in enumerate(ndimage.find_objects(comp)):
             if sizes[k] < min_pixels:
                 continue
-            mask = comp == k + 1
-            out.append(Instance(mask, name, float(scores[k]), (sl[1].start, sl[0].start, sl[1].stop, sl[0].stop)))
+            box = (sl[1].start, sl[0].start, sl[1].stop, sl[0].stop)
+            out.append(Instance(comp == k + 1, name, float(prob[c, k]), box, float(1.0 - prob[0, k])))
     out.sort(key=lambda i: -i.score)
     return out

@@ -22,7 +22,7 @@ from ..paths import data_dir
 from ..sensor_models import DETECTION_THRESHOLD
 from ..sim.datasets import Dataset, default_path, make_dataset
 from .detector import SENSORS, Detector, save_detector
-from .evaluate import average_precision, coco_ap, ground_truth, match, pr_curve
+from .evaluate import average_precision, coco_ap, ground_truth, match, match_litter, pr_curve
 from .instances import instances_from_logits
 from .model import UNet, to_input
 
@@ -148,20 +148,14 @@ def truth_and_logits(det: Detector, ds: Dataset, batch: int = 32):
 
 
 def choose_temperature(det: Detector, val: Dataset, temperatures=TEMPERATURES) -> tuple[float, dict]:
-    """``T >= 1`` with the lowest Brier score of instance confidence against being right (IoU >=
-    :data:`CALIBRATION_IOU` with an object of its class) on the validation split: confidence that
-    reads as a probability of being right, which is what "confidence that looks like real
-    sensing" asks for."""
+    """``T >= 1`` with the lowest Brier score of the instances' litter confidence against being
+    right (IoU >= :data:`CALIBRATION_IOU` with an object of any class) on the validation split:
+    the confidence the map thresholds should read as a probability of being right, which is what
+    "confidence that looks like real sensing" asks for."""
     gts, logits = truth_and_logits(det, val)
     brier = {}
     for t in temperatures:
-        dets = [instances_from_logits(lg, t) for lg in logits]
-        s, tp = [], []
-        for c in (1, 2):
-            sc, ok, _ = match(gts, dets, c, CALIBRATION_IOU)
-            s.append(sc)
-            tp.append(ok)
-        s, tp = np.concatenate(s), np.concatenate(tp)
+        s, tp, _ = match_litter(gts, [instances_from_logits(lg, t) for lg in logits], CALIBRATION_IOU)
         brier[t] = float(np.mean((s - tp) ** 2)) if s.size else math.inf
     best = min(brier, key=brier.get)
     return best, brier
@@ -189,7 +183,12 @@ def evaluate(det: Detector, test: Dataset, temperatures: tuple[float, ...]) -> d
                 "scores_tp": s[tp].tolist(),
                 "scores_fp": s[~tp].tolist(),
             }
+        litter = np.array([d.litter for ds in dets for d in ds])
         res["share_above_threshold"] = float((all_scores >= DETECTION_THRESHOLD).mean()) if all_scores.size else 0.0
+        res["litter_share_above_threshold"] = float((litter >= DETECTION_THRESHOLD).mean()) if litter.size else 0.0
+        s, tp, _ = match_litter(gts, dets, CALIBRATION_IOU)
+        kept = s >= DETECTION_THRESHOLD
+        res["litter_precision_kept"] = float(tp[kept].mean()) if kept.any() else 0.0
         res["n_detections"] = int(all_scores.size)
         out[str(t)] = res
     return out
@@ -257,6 +256,8 @@ def train_detector(
                 "AP": r["coco"]["all"]["AP"],
                 "per_class": {n: r["coco"][n] for n in ("cube", "sphere")},
                 "share_above_0.8": r["share_above_threshold"],
+                "litter_share_above_0.8": r["litter_share_above_threshold"],
+                "litter_precision_kept": r["litter_precision_kept"],
                 "n_detections": r["n_detections"],
             }
             for t, r in ev.items()
