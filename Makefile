@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 PYTEST := $(BIN)/python -m pytest -p no:dash
 
-.PHONY: install figures test test-fast lab bench lint format contract freeze clean notebooks
+.PHONY: install figures test test-fast lab demo bench lint format contract freeze clean notebooks
 
 install: $(STAMP)
 
@@ -30,6 +30,10 @@ test-fast: $(STAMP)
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab --notebook-dir=notebooks $(if $(filter 0,$(shell id -u)),--allow-root,)
+
+# Teaching mode: notebook 08 as a Voila app (widgets and plots, no code) on http://localhost:8866
+demo: $(STAMP)
+	$(BIN)/voila notebooks/08_explore_alpha.ipynb --port=8866 --Voila.ip=0.0.0.0
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py

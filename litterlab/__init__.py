@@ -34,7 +34,7 @@ __all__ = [
     "run_episode",
 ]
 
-_LAZY = {"sim", "detect", "plots", "widgets", "figures", "experiments"}
+_LAZY = {"sim", "detect", "plots", "widgets", "figures", "experiments", "view3d"}
 
 
 def __getattr__(name: str):

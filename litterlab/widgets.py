@@ -2,7 +2,7 @@
 grid spacing, the sensor set and the sonar's reach; every change reruns a model-mode episode
 and redraws.
 
-Alpha moves on a log scale: on this map (0.5 m voxels) a waypoint's field of view holds
+Alpha moves on a roughly logarithmic scale: on this map (0.2 m voxels) a waypoint's field of view holds
 thousands of voxels of entropy up to ln 2 each, against a few dozen candidate voxels in
 ``[b_lo, b_hi]``, so the paper's alpha = 5 barely registers and the search only changes from a
 few hundred up (notebook 08 shows where).
@@ -32,6 +32,8 @@ from .planners import ActivePlanner
 from .scene import Scene
 from .sensor_models import SensorModel
 
+#: Alphas on the explorer's slider: roughly logarithmic, with the paper's 5 and with 0.
+ALPHAS = (0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0, 5000.0, 10000.0)
 #: Sensor sets offered by the explorer, by label.
 SENSOR_SETS = {"camera + sonar": ("camera", "sonar"), "sonar": ("sonar",), "camera": ("camera",)}
 
@@ -89,7 +91,8 @@ class ExplorerView:
         plots.use_style()
         self.scene = scene
         if fig is None:
-            fig = plt.figure(figsize=(9.6, 3.9), layout="constrained")
+            with plt.ioff():  # the explorer places the canvas itself; no second copy below the cell
+                fig = plt.figure(figsize=(9.6, 3.9), dpi=80, layout="constrained")
         self.fig = fig
         self.ax_map, self.ax_found = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.35, 1]})
         empty = VoxelMap.from_scene(scene)
@@ -131,12 +134,17 @@ class Explorer:
         self.settings = settings or Settings()
         self.view = ExplorerView(self.scene, fig)
         self.latencies: list[float] = []
+        self._cache: dict[Settings, EpisodeResult] = {}  # settings already seen redraw at once
         s = self.settings
         style = {"description_width": "110px"}
         lay = w.Layout(width="340px")
         self.controls = {
-            "alpha": w.FloatLogSlider(
-                value=s.alpha, base=10, min=-1, max=4, step=0.25, description="alpha", style=style, layout=lay
+            "alpha": w.SelectionSlider(
+                options=[(f"{x:g}", x) for x in sorted({*ALPHAS, s.alpha})],
+                value=s.alpha,
+                description="alpha",
+                style=style,
+                layout=lay,
             ),
             "b_lo": w.FloatSlider(
                 value=s.b_lo, min=0.5, max=0.9, step=0.05, description="b_lo", style=style, layout=lay
@@ -164,13 +172,14 @@ class Explorer:
             c.add_class(f"litterlab-{name.replace('_', '-')}")
         self.status.add_class("litterlab-status")
         canvas = self.view.fig.canvas
-        figure_widget = canvas if isinstance(canvas, w.DOMWidget) else w.Output()
-        if not isinstance(canvas, w.DOMWidget):  # inline backend: show the static figure once
-            with figure_widget:
-                from IPython.display import display
-
-                display(self.view.fig)
-        self.widget = w.VBox([w.HBox([w.VBox(list(self.controls.values())), self.status]), figure_widget])
+        # With ipympl (``%matplotlib widget``) the canvas is itself a widget and redraws live;
+        # with the inline backend the figure is shown once, as it stood, below the cell.
+        parts = [w.HBox([w.VBox(list(self.controls.values())), self.status])]
+        if isinstance(canvas, w.DOMWidget):
+            canvas.add_class("litterlab-figure")
+            canvas.header_visible = False
+            parts.append(canvas)
+        self.widget = w.VBox(parts)
         self.result = self._run()
 
     def set(self, **changes) -> EpisodeResult:
@@ -181,13 +190,17 @@ class Explorer:
     def _run(self) -> EpisodeResult | None:
         t = time.perf_counter()
         try:
-            res = explore_episode(self.scene, self.settings)
+            res = self._cache.get(self.settings) or explore_episode(self.scene, self.settings)
         except ValueError as e:
             self.status.value = f"<b style='color:#b00'>{e}</b>"
             return None
+        self._cache[self.settings] = res
+        t_ep = time.perf_counter() - t
         self.view.show(res)
         dt = time.perf_counter() - t
         self.latencies.append(dt)
-        self.status.value = f"<b>{summary(res)}</b><br>episode + redraw {dt * 1e3:.0f} ms"
+        self.status.value = (
+            f"<b>{summary(res)}</b><br>episode {t_ep * 1e3:.0f} ms + redraw {(dt - t_ep) * 1e3:.0f} ms"
+        )
         self.result = res
         return res

@@ -1,0 +1,170 @@
+"""The live widgets in a real browser: JupyterLab and Voilà serve ``08_explore_alpha``, headless
+Chromium from Debian's packages (driven by Playwright's client, never a downloaded browser) runs
+it, moves the alpha slider and checks that the summary and the plot changed.
+
+Needs the system packages ``chromium`` (``scripts/system-deps.sh`` installs it when root);
+skipped, saying why, without it.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+pytestmark = [pytest.mark.browser, pytest.mark.slow]
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOK = "08_explore_alpha.ipynb"
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+sync_api = pytest.importorskip("playwright.sync_api")
+if CHROMIUM is None:
+    pytest.skip("Debian's chromium is not installed (apt-get install chromium)", allow_module_level=True)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _wait_http(url: str, proc: subprocess.Popen, timeout: float = 90.0) -> None:
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        if proc.poll() is not None:
+            raise RuntimeError(f"server exited with {proc.returncode}: {proc.stdout.read()[-2000:]}")
+        try:
+            urllib.request.urlopen(url, timeout=2)
+            return
+        except OSError:
+            time.sleep(0.5)
+    raise TimeoutError(f"{url} did not answer in {timeout:.0f} s")
+
+
+def _server(args: list[str], url: str, cwd: Path):
+    # JupyterLab refuses to start as root without --allow-root, and CI runs as root (Voila has
+    # no such check and no such flag).
+    root = ["--allow-root"] if os.geteuid() == 0 and args[0] == "jupyterlab" else []
+    proc = subprocess.Popen(
+        [sys.executable, "-m", *args, *root],
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    try:
+        _wait_http(url, proc)
+    except Exception:
+        proc.kill()
+        raise
+    return proc
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with sync_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox", "--disable-gpu"])
+        yield b
+        b.close()
+
+
+@pytest.fixture
+def workdir(tmp_path):
+    # A copy, so that the servers' autosave never touches the committed notebook.
+    shutil.copy(ROOT / "notebooks" / NOTEBOOK, tmp_path / NOTEBOOK)
+    return tmp_path
+
+
+def _move_alpha_and_check(page) -> tuple[str, str]:
+    """Move alpha from the paper's 5 to 1000 with the keyboard, as a user would, and wait until
+    the summary and the figure both differ from before."""
+    status = page.locator(".litterlab-status")
+    sync_api.expect(status).to_contain_text("found", timeout=240_000)
+    figure = page.locator(".litterlab-figure").first
+    sync_api.expect(figure.locator("canvas").first).to_be_visible(timeout=60_000)
+    page.wait_for_timeout(1500)  # let the first image arrive
+    before_text, before_png = status.inner_text(), figure.screenshot()
+    # drag the handle to the 11th of the 14 stops: alpha = 1000
+    page.locator(".litterlab-alpha").first.scroll_into_view_if_needed()
+    track = page.locator(".litterlab-alpha .noUi-target").first.bounding_box()
+    hb = page.locator(".litterlab-alpha .noUi-handle").first.bounding_box()
+    y = hb["y"] + hb["height"] / 2
+    page.mouse.move(hb["x"] + hb["width"] / 2, y)
+    page.mouse.down()
+    page.mouse.move(track["x"] + track["width"] * 10 / 13, y, steps=8)
+    page.mouse.up()
+    sync_api.expect(page.locator(".litterlab-alpha .widget-readout")).to_have_text("1000", timeout=30_000)
+    t0 = time.time()
+    while time.time() - t0 < 120:
+        page.wait_for_timeout(1000)
+        after_text = status.inner_text()
+        if after_text.split("\n")[0] != before_text.split("\n")[0]:
+            break
+    page.wait_for_timeout(2000)  # the last redraw reaches the canvas
+    after_text, after_png = status.inner_text(), figure.screenshot()
+    assert after_text.split("\n")[0] != before_text.split("\n")[0], f"summary unchanged: {after_text!r}"
+    assert after_png != before_png, "the plot did not change when alpha moved"
+    return before_text, after_text
+
+
+def test_jupyterlab_runs_the_notebook_and_the_alpha_slider_redraws(browser, workdir):
+    port, token = _free_port(), "litterlab-test"
+    base = f"http://127.0.0.1:{port}"
+    proc = _server(
+        [
+            "jupyterlab",
+            "--no-browser",
+            f"--port={port}",
+            "--ServerApp.ip=127.0.0.1",
+            f"--IdentityProvider.token={token}",
+            "--LabApp.expose_app_in_browser=True",
+            f"--ServerApp.root_dir={workdir}",
+        ],
+        f"{base}/api/status?token={token}",
+        workdir,
+    )
+    try:
+        page = browser.new_page(viewport={"width": 1400, "height": 1000})
+        # JupyterLab may ask to rebuild for a prebuilt extension of a dependency (open3d pulls in
+        # dash's); that modal would swallow the clicks, so it is cancelled whenever it shows.
+        dialog = page.locator(".jp-Dialog")
+        page.add_locator_handler(dialog, lambda d: d.locator("button", has_text="Cancel").first.click())
+        page.goto(f"{base}/lab/tree/{NOTEBOOK}?token={token}")
+        page.wait_for_function("window.jupyterapp && document.querySelector('.jp-Notebook')", timeout=120_000)
+        page.wait_for_selector(".jp-Notebook-ExecutionIndicator, .jp-Toolbar", timeout=60_000)
+        page.wait_for_timeout(3000)  # kernel start
+        page.evaluate("window.jupyterapp.commands.execute('notebook:run-all-cells')")
+        # the last cell prints the latencies: every cell has run and the kernel is idle again
+        sync_api.expect(page.locator(".jp-OutputArea-output pre", has_text="latency per change")).to_be_visible(
+            timeout=300_000
+        )
+        before, after = _move_alpha_and_check(page)
+        assert "found" in after and before != after
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+
+
+def test_voila_demo_serves_the_widgets_and_they_respond(browser, workdir):
+    port = _free_port()
+    base = f"http://127.0.0.1:{port}"
+    proc = _server(
+        ["voila", NOTEBOOK, "--no-browser", f"--port={port}", "--Voila.ip=127.0.0.1"],
+        base,
+        workdir,
+    )
+    try:
+        page = browser.new_page(viewport={"width": 1400, "height": 1000})
+        page.goto(base, timeout=300_000)
+        assert page.locator(".jp-InputArea-editor, .CodeMirror, .cm-editor").count() == 0  # no code shown
+        before, after = _move_alpha_and_check(page)
+        assert before != after
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
