@@ -259,10 +259,12 @@ def _found_figure(res: Results, title: str):
     stats = found_stats(res)
     longest = max(r.distance for eps in res.episodes.values() for r in eps)
     top = min(longest, 1.1 * max(s["q3"] for s in stats.values()))
-    for run in res.experiment.runs:
+    for run, ls in zip(res.experiment.runs, ("-", "--", ":"), strict=False):
         eps = res.episodes[run.label]
-        plot_found_vs_distance(a, eps[0], color=COLORS[run.label], label=run.label)
-        plot_found_band(b, eps, color=COLORS[run.label], label=f"{run.label} (median, IQR)", max_distance=top)
+        plot_found_vs_distance(a, eps[0], color=COLORS[run.label], label=run.label, ls=ls)
+        plot_found_band(
+            b, eps, color=COLORS[run.label], label=f"{run.label} (median, IQR)", max_distance=top, ls=ls
+        )
     n = len(Scene.paper(res.experiment.scene).objects)
     for ax, sub in ((a, f"single run (seed {res.experiment.seeds[0]})"), (b, "over seeds")):
         ax.set_xlabel("distance travelled (m)")
@@ -305,7 +307,7 @@ def fig_trajectories(recompute=False, progress=True):
             ax, ep, color=COLORS[run.label], label=f"{run.label}: all found at {ep.distance_all_found:.1f} m"
         )
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3, fontsize=8, frameon=False)
-    ax.set_title(f"Trajectories, seed {res.experiment.seeds[0]} ({_source_note(res)})", fontsize=9)
+    ax.set_title(f"Trajectories, seed {res.experiment.seeds[0]}\n({_source_note(res)})", fontsize=9)
     return fig
 
 
@@ -389,6 +391,8 @@ def make_figures(
                 )
             )
         plt.close(fig)
+    if not only:  # the whole set: the results table goes with it
+        written.append(atomic_write_text(out / "results.md", results_markdown(False, progress)))
     return written
 
 
@@ -407,6 +411,96 @@ def found_stats(res: Results) -> dict[str, dict]:
             "n": int(d.size),
         }
     return out
+
+
+def found_by(eps: list[EpisodeResult], distance: float) -> np.ndarray:
+    """Objects found by ``distance`` (m) in each episode."""
+    return np.array([int((e.found_at <= distance).sum()) for e in eps])
+
+
+#: The paper's numbers (§IV), for the table beside ours.
+PAPER = {
+    "active_all_m": 27.0,
+    "lawnmower_all_m": 110.0,
+    "active_by_27": 11,
+    "lawnmower_by_27": 4,
+    "fusion_speedup": "roughly 2x",
+}
+
+
+def _m(x: float) -> str:
+    return f"{x:.1f} m" if np.isfinite(x) else "never"
+
+
+def _spread(st: dict) -> str:
+    never = st["n"] - st["all_found"]
+    tail = f"; {never} of {st['n']} never within {MAX_DISTANCE:.0f} m" if never else ""
+    return f"{_m(st['median'])} [{_m(st['q1'])}, {_m(st['q3'])}]{tail}"
+
+
+def results_rows(recompute: bool = False, progress: bool = True) -> list[tuple[str, str, str, str]]:
+    """The results table: (quantity, paper, ours single run, ours median [IQR] over seeds)."""
+    a = load_results("scene1_active_vs_lawnmower", recompute, progress)
+    st = found_stats(a)
+    rows = []
+    for lab in ("active", "lawnmower"):
+        rows.append(
+            (
+                f"scene 1: {lab}, distance to find all 11",
+                f"{PAPER[lab + '_all_m']:.0f} m",
+                _m(st[lab]["single"]),
+                _spread(st[lab]),
+            )
+        )
+    for lab in ("active", "lawnmower"):
+        k = found_by(a.episodes[lab], 27.0)
+        q1, med, q3 = np.quantile(k, [0.25, 0.5, 0.75], method="inverted_cdf")
+        rows.append(
+            (
+                f"scene 1: {lab}, objects found by 27 m",
+                str(PAPER[lab + "_by_27"]),
+                str(k[0]),
+                f"{med:g} [{q1:g}, {q3:g}]",
+            )
+        )
+    f = load_results("scene1_sensor_sets", recompute, progress)
+    sf = found_stats(f)
+    for lab in ("fused", "sonar", "camera"):
+        rows.append((f"scene 1, 3 m grid: {lab}, distance to find all", "", _m(sf[lab]["single"]), _spread(sf[lab])))
+    for lab in ("sonar", "camera"):
+        single = f.episodes[lab][0].distance_all_found / f.episodes["fused"][0].distance_all_found
+        ratio = sf[lab]["median"] / sf["fused"]["median"]
+        fmt = lambda x: f"{x:.2f}x" if np.isfinite(x) else "never all"  # noqa: E731
+        rows.append((f"speed-up of fusion over {lab} alone", PAPER["fusion_speedup"], fmt(single), fmt(ratio)))
+    b = load_results("scene2_active_vs_lawnmower", recompute, progress)
+    s2 = found_stats(b)
+    for lab in ("active", "lawnmower"):
+        rows.append(
+            (
+                f"scene 2: {lab}, distance to find all",
+                "active keeps its advantage" if lab == "active" else "",
+                _m(s2[lab]["single"]),
+                _spread(s2[lab]),
+            )
+        )
+    return rows
+
+
+def results_markdown(recompute: bool = False, progress: bool = True) -> str:
+    """``figures/results.md``: the paper's numbers beside ours, from the cached experiments."""
+    rows = results_rows(recompute, progress)
+    res = load_results("scene1_active_vs_lawnmower", False, False)
+    n = len(res.experiment.seeds)
+    lines = [
+        "| quantity | paper | ours, single run (seed 0) | ours, median [IQR] over " + f"{n} seeds |",
+        "|---|---|---|---|",
+        *(f"| {q} | {p} | {s} | {m} |" for q, p, s, m in rows),
+    ]
+    note = (
+        f"Pipeline mode (render, segment, threshold 0.8, masks to z_i, eq. 1 with the calibrated tables); "
+        f"episodes capped at {MAX_DISTANCE:.0f} m; written by `litterlab figures` from `data/results/`."
+    )
+    return "\n".join(["# Results: the paper's numbers beside ours", "", *lines, "", note, ""])
 
 
 # --------------------------------------------------------------------------- detection figures

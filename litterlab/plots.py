@@ -99,13 +99,18 @@ def found_quantiles(results: Sequence[EpisodeResult], grid: np.ndarray, q=(0.25,
 
 
 def plot_found_band(
-    ax: Axes, results: Sequence[EpisodeResult], color=None, label: str | None = None, max_distance: float | None = None
+    ax: Axes,
+    results: Sequence[EpisodeResult],
+    color=None,
+    label: str | None = None,
+    max_distance: float | None = None,
+    ls: str = "-",
 ) -> list:
     """Median objects found against distance over several episodes, with the interquartile band."""
     top = max_distance or max(r.distance for r in results)
     grid = np.linspace(0, top, 600)
     q1, med, q3 = found_quantiles(results, grid)
-    (line,) = ax.step(grid, med, where="post", color=color, lw=1.8, label=label)
+    (line,) = ax.step(grid, med, where="post", color=color, lw=1.8, label=label, ls=ls)
     band = ax.fill_between(grid, q1, q3, step="post", color=line.get_color(), alpha=0.2, lw=0)
     return [line, band]
 
@@ -190,3 +195,26 @@ def new_figure(ncols: int = 1, width: float = 3.6, height: float = 2.9, **kw):
     use_style()
     fig, axes = plt.subplots(1, ncols, figsize=(width * ncols, height), squeeze=False, layout="constrained", **kw)
     return fig, list(axes[0])
+
+
+def plot_candidate_scores(ax: Axes, candidates: np.ndarray, scores: np.ndarray, cmap: str = "magma"):
+    """Eq. (6) over the waypoint grid: at each grid point the best score over its yaws, with an
+    arrow for the best yaw and a ring around the waypoint the planner would pick."""
+    xy, inv = np.unique(candidates[:, :2], axis=0, return_inverse=True)
+    inv = inv.ravel()
+    best = np.full(len(xy), -np.inf)
+    np.maximum.at(best, inv, scores)
+    sc = ax.scatter(xy[:, 0], xy[:, 1], c=best, s=140, cmap=cmap, marker="s", edgecolors="0.3", linewidths=0.4)
+    for k in range(len(xy)):
+        members = np.flatnonzero(inv == k)
+        j = members[np.argmax(scores[members])]
+        ax.annotate(
+            "",
+            xy=(xy[k, 0] + 1.4 * np.cos(candidates[j, 2]), xy[k, 1] + 1.4 * np.sin(candidates[j, 2])),
+            xytext=(xy[k, 0], xy[k, 1]),
+            arrowprops={"arrowstyle": "-|>", "color": "w", "lw": 0.8},
+        )
+    pick = int(np.argmax(scores))
+    ax.plot(*candidates[pick, :2], "o", ms=18, mfc="none", mec="#17becf", mew=2, label="next waypoint")
+    ax.figure.colorbar(sc, ax=ax, label="eq. (6) score, best yaw", shrink=0.8)
+    return sc

@@ -135,6 +135,7 @@ class Explorer:
         self.view = ExplorerView(self.scene, fig)
         self.latencies: list[float] = []
         self._cache: dict[Settings, EpisodeResult] = {}  # settings already seen redraw at once
+        self._syncing = False
         s = self.settings
         style = {"description_width": "110px"}
         lay = w.Layout(width="340px")
@@ -168,7 +169,7 @@ class Explorer:
         }
         self.status = w.HTML()
         for name, c in self.controls.items():
-            c.observe(lambda ch, n=name: self.set(**{n: ch["new"]}), names="value")
+            c.observe(lambda ch, n=name: self._on_control(n, ch["new"]), names="value")
             c.add_class(f"litterlab-{name.replace('_', '-')}")
         self.status.add_class("litterlab-status")
         canvas = self.view.fig.canvas
@@ -182,10 +183,22 @@ class Explorer:
         self.widget = w.VBox(parts)
         self.result = self._run()
 
-    def set(self, **changes) -> EpisodeResult:
-        """Change settings as the controls would (bad values are reported in the status line)."""
+    def set(self, **changes) -> EpisodeResult | None:
+        """Change settings as the controls would, and move the controls to match (bad values are
+        reported in the status line and return None)."""
         self.settings = replace(self.settings, **changes)
+        self._syncing = True
+        try:
+            for name, value in changes.items():
+                if name in self.controls and self.controls[name].value != value:
+                    self.controls[name].value = value
+        finally:
+            self._syncing = False
         return self._run()
+
+    def _on_control(self, name: str, value) -> None:
+        if not self._syncing:
+            self.set(**{name: value})
 
     def _run(self) -> EpisodeResult | None:
         t = time.perf_counter()

@@ -5,9 +5,19 @@
 # downloadable weights exist here, so litterlab trains its own compact segmenter in plain torch
 # — one architecture, one model per sensor — and keeps the paper's interface: **instances, each
 # with a mask, a class and a score**. The network gives per-pixel logits `l_c` for
-# {background, cube, sphere}; instances are connected components of each class, and an
-# instance's score is the mean softmax probability of its class over its pixels, at temperature
-# `T` (eq. 3): `P_c = exp(l_c/T) / Σ exp(l_c'/T)`.
+# {background, cube, sphere}; instances are connected components of each class. Like Mask
+# R-CNN's box head, which classifies one pooled region, litterlab pools each instance's logits
+# over its mask and applies eq. (3) at temperature `T` to the pooled logits:
+# `P_c = exp(l_c/T) / Σ exp(l_c'/T)`. Two confidences come out:
+#
+# * `score = P_class` — how sure it is of *cube* or *sphere*: the paper's detection figures;
+# * `litter = 1 − P_background` — how sure it is that the blob is litter at all. The map only
+#   asks "is there litter here", and the paper's tables are per sensor, not per class, so the
+#   0.8 threshold of the sweeps and of the pipeline applies to this one.
+#
+# (A first version averaged per-pixel probabilities instead. Sonar litter is a few cells across,
+# mostly boundary pixels near ½, so the edge drowned a sure interior: only a fifth of sonar
+# detections passed 0.8, and the sonar's calibrated tables never reached `t̂ = 0.5`.)
 
 # %%
 
@@ -71,7 +81,9 @@ for s, d in dets.items():
         per = ", ".join(f"{k} {v['AP50']:.2f}" for k, v in m["per_class"].items())
         print(
             f"  T={float(t):g}: AP50 {m['AP50']:.3f} ({per}), AP {m['AP']:.3f}, "
-            f">= 0.8: {100 * m['share_above_0.8']:.0f} %"
+            f"class score >= 0.8: {100 * m['share_above_0.8']:.0f} %, "
+            f"litter >= 0.8: {100 * m['litter_share_above_0.8']:.0f} % (of those right: "
+            f"{100 * m['litter_precision_kept']:.0f} %)"
         )
 
 # %% [markdown]
@@ -97,9 +109,10 @@ REGISTRY["detection_outputs"].draw()
 # At `T = 1` the network is sure of almost everything it finds — too good to be true for real
 # underwater sensing, the paper's point. Dividing the logits by `T > 1` flattens the softmax:
 # the masks do not change (the argmax does not), but confidences spread out and fewer
-# detections pass the 0.8 threshold. litterlab picks the `T` whose confidences are best
-# calibrated on the validation split (lowest Brier score against "this detection is right"),
-# so that a score reads as a probability of being right:
+# detections pass the 0.8 threshold. litterlab picks the `T` whose litter confidences are best
+# calibrated on the validation split (lowest Brier score against "this detection lies on an
+# object", IoU ≥ 0.25), so that the confidence the map thresholds reads as a probability of
+# being right. The sonar, whose detections are right less often, gets the hotter `T`:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -108,7 +121,8 @@ for s, d in dets.items():
     print(s, "chosen T =", d.temperature, "| Brier by T:", {k: round(v, 4) for k, v in brier.items()})
 
 # %% [markdown]
-# Move `T` and watch the scores on one sonar frame, and the share of test detections above 0.8:
+# Move `T` and watch the litter confidences on one sonar frame, and the share of test detections
+# above 0.8:
 
 # %%
 # NBVAL_IGNORE_OUTPUT
@@ -121,17 +135,17 @@ test_logits = dets["sonar"].logits(test["sonar"].images[:120])
 
 def show(T=1.0):
     inst = ll.detect.instances_from_logits(logits, T)
-    scores = [i.score for d in test_logits for i in ll.detect.instances_from_logits(d, T)]
+    scores = [i.litter for d in test_logits for i in ll.detect.instances_from_logits(d, T)]
     _fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3), layout="constrained", dpi=72)
     a.imshow(sonar_frame, cmap="copper", aspect="auto", origin="lower", vmax=230)
     for i in inst:
         c0, _r0, _c1, r1 = i.box
-        a.text(c0, r1 + 2, f"{i.label} {i.score:.2f}", color="w", fontsize=8, bbox={"fc": "k", "alpha": 0.6, "pad": 1})
+        a.text(c0, r1 + 2, f"{i.litter:.2f}", color="w", fontsize=8, bbox={"fc": "k", "alpha": 0.6, "pad": 1})
     a.set_title(f"T = {T:.1f}")
     b.hist(scores, bins=np.linspace(0, 1, 21))
     b.axvline(0.8, color="k", ls="--")
     b.set(
-        xlabel="confidence",
+        xlabel="litter confidence",
         ylabel="detections",
         title=f"{100 * np.mean(np.array(scores) >= 0.8):.0f} % of test detections >= 0.8",
     )

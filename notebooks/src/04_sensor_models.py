@@ -5,9 +5,9 @@
 # `f̂(r, θ) = P(z = 1 | seafloor)` as functions of the range and bearing of a voxel from the
 # sensor. The paper learns them from data (§III-B): one object at a known spot, the UUV sweeping
 # around it — yaw rotations along a forward-backward line and circular orbits — and the same
-# motion replayed with the object removed. Every frame is segmented; the measurement is "the
-# target's class detected with confidence ≥ 0.8". Binned over range × bearing, the detection
-# frequency is `t̂` (object present) and `f̂` (empty scene).
+# motion replayed with the object removed. Every frame is segmented; the measurement is "litter
+# detected with confidence ≥ 0.8" (the instances' litter confidence, notebook 03). Binned over
+# range × bearing, the detection frequency is `t̂` (object present) and `f̂` (empty scene).
 #
 # `litterlab calibrate --sensor sonar` does all of this and writes `data/sensor_models/sonar.npz`
 # (and the raw sweep record to `data/results/sweep_sonar.npz`). This notebook reads them.
@@ -66,12 +66,11 @@ REGISTRY["sonar_heatmap"].draw()
 REGISTRY["cam_heatmap"].draw()
 
 # %% [markdown]
-# The sonar out-reaches the camera, as in the paper, in the sense eq. (1) cares about: it is
-# informative (`t̂` well above `f̂`) across its whole 30 m frustum, the camera to its 8 m
-# visibility. But at the chosen `T = 1.5` the sonar's `t̂` never reaches 0.5: only a fifth of its
-# detections pass the 0.8 threshold (notebook 03), so its *calibrated reach* — the farthest range
-# with `t̂ ≥ 0.5` straight ahead — is zero, against the camera's 7.5 m. At `T = 1` it is 18 m
-# (below). Each sonar detection is still strong evidence: `f̂` is about 0.01.
+# The sonar out-reaches the camera, as in the paper: its *calibrated reach* — the farthest range
+# with `t̂ ≥ 0.5` straight ahead — is 28 m against the camera's 8 m, and it is informative
+# (`t̂` well above `f̂`) across its whole frustum. Inside about 4 m it is blind (the near field
+# of the fan is below the seafloor's grazing angle). Each sonar detection is strong evidence:
+# `f̂` is about 0.01, so one detection takes a voxel from the prior 0.5 past 0.95.
 
 # %%
 # NBVAL_CHECK_OUTPUT

@@ -1,0 +1,102 @@
+# %% [markdown]
+# # 05 · Next-best-view search against the lawnmower
+#
+# The paper's first experiment (§IV, Figs. 7 and 8): both sensors, active search on a 6 m
+# waypoint grid with 8 yaws, against a lawnmower with 12 m lanes. Here we build one planning
+# step by hand, run both strategies live, and then read the full experiment — 10 seeds in the
+# paper's measurement loop (render → segment → masks → `z_i` → eq. 1) — from the cache that
+# `litterlab figures` keeps under `data/results/`.
+
+# %%
+import matplotlib.pyplot as plt
+import numpy as np
+
+import litterlab as ll
+from litterlab import figures
+
+# %config InlineBackend.figure_formats = ["jpeg"]
+ll.plots.use_style()
+scene = ll.Scene.paper("scene1")
+
+# %% [markdown]
+# ## One planning step by hand
+#
+# The candidates are every grid point × every yaw (`ActivePlanner.candidates`, `(x, y, ψ)`).
+# Their fields of view `φ(w)` are computed once per map and stored run-length encoded, so
+# scoring all of them is one pass over the per-voxel values `h_i + α I(b_i ∈ [b_lo, b_hi])`.
+# After the first leg the map has seen the area around the start; eq. (6) now prefers:
+
+# %%
+planner = ll.ActivePlanner(alpha=5.0, spacing=6.0)
+first = ll.run_episode(scene, planner, seed=0, max_legs=1, measurement="model")
+scores = planner.scores(first.final_map)
+fig, ax = plt.subplots(figsize=(7.5, 4.8), layout="constrained", dpi=72)
+ll.plots.plot_occupancy(ax, first.final_map, colorbar=False)
+ll.plots.plot_candidate_scores(ax, planner.candidates, scores)
+ll.plots.plot_scene(ax, scene, legend=False, filled=False)
+ax.legend(loc="lower right", fontsize=8)
+ax.set_title("eq. (6) after the first leg (model mode)")
+
+# %% [markdown]
+# Bright squares are grid points whose best yaw looks at much still-uncertain seafloor; the
+# arrows give that yaw. Near the start the map is resolved, so those points score low.
+#
+# ## Both strategies, live, in the paper's loop
+#
+# One active episode in pipeline mode (every sensor sample rendered and segmented; about 15 s
+# here). Where the time goes is recorded per stage:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+active = ll.run_episode(scene, ll.ActivePlanner(), measurement="pipeline", seed=0, keep_map=False)
+print(f"active: {active.n_found}/{active.n_objects} found, all by {active.distance_all_found:.1f} m")
+
+# %%
+# NBVAL_IGNORE_OUTPUT
+n = sum(active.n_samples.values())
+print(f"{n} sensor samples, wall {active.wall_time_s:.1f} s;", {k: f"{v / n * 1e3:.1f} ms" for k, v in active.timing.items()})
+
+# %% [markdown]
+# ## The experiment: 10 seeds, pipeline mode
+#
+# The paper shows one run per strategy. We show that run (seed 0, left) and the median with
+# its interquartile band over 10 seeds (right), each seed a different draw of sensor noise and
+# speckle:
+
+# %%
+figures.REGISTRY["active_vs_lawnmower"].draw()
+
+# %%
+figures.REGISTRY["trajectories"].draw()
+
+# %% [markdown]
+# The numbers beside the paper's (the same table as `figures/results.md`):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+for q, paper, single, spread in figures.results_rows(progress=False)[:4]:
+    print(f"{q:<45} paper {paper:>5} | ours: {single:>8}, median [IQR] {spread}")
+
+# %% [markdown]
+# Active search finds everything far sooner than the lawnmower, as in the paper — sooner even
+# than the paper's 27 m, because our sonar (with the segmenter of notebook 03) detects litter
+# reliably out to 28 m: from near the start, turning in place, it already sees all three
+# clusters, and one detection (`t̂ ≈ 0.9` against `f̂ ≈ 0.01`) confirms a voxel. The lawnmower
+# must first drive its lane until the upper clusters come into the fan. The scene was not tuned
+# to match the paper; notebook 06 shows what a shorter-reaching sonar does.
+#
+# ## Model mode: the cheaper approximation
+#
+# Model mode draws each voxel's measurement from the tables instead of rendering; it is 50×
+# faster but treats every sample as independent, so it is optimistic. Same tables, 10 seeds:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+rows = ll.experiments.compare(
+    [scene],
+    {"active": ll.ActivePlanner, "lawnmower": ll.Lawnmower},
+    seeds=range(10),
+    progress=False,
+)
+for s in ll.experiments.summarise(rows):
+    print(f"model mode, {s['strategy']:>9}: median {s['median']:.1f} m [{s['q1']:.1f}, {s['q3']:.1f}]")

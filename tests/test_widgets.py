@@ -1,0 +1,95 @@
+"""The explorer behind notebook 08, the 3D map view, and the results table."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np
+import pytest
+
+import litterlab as ll
+from litterlab.widgets import Explorer, Settings, explore_episode, summary
+
+
+@pytest.fixture(scope="module")
+def explorer():
+    return Explorer("scene1")
+
+
+def test_explorer_reruns_and_redraws_in_place(explorer):
+    first = explorer.result
+    image, path = explorer.view.image, explorer.view.path
+    res = explorer.set(alpha=1000.0)
+    assert res is not first and explorer.settings.alpha == 1000.0
+    # the same artists carry the new episode: nothing is re-created
+    assert explorer.view.image is image and explorer.view.path is path
+    assert np.array_equal(path.get_xdata(), res.path[:, 0])
+    assert res.distance != first.distance  # on scene 1 alpha = 1000 changes the search
+    assert summary(res) in explorer.status.value
+
+
+def test_explorer_controls_drive_it_and_revisits_are_cached(explorer):
+    explorer.controls["alpha"].value = 5.0
+    n = len(explorer.latencies)
+    explorer.controls["sonar_reach"].value = 12.0
+    assert explorer.settings.sonar_reach == 12.0 and len(explorer.latencies) == n + 1
+    again = explorer.set(sonar_reach=30.0)
+    assert again is explorer._cache[Settings()]  # seen before: no new episode
+
+
+def test_explorer_reports_bad_bounds_without_raising(explorer):
+    assert explorer.set(b_lo=0.96) is None
+    assert "b_lo < b_hi" in explorer.status.value
+    explorer.set(b_lo=0.7)
+
+
+def test_sonar_reach_truncates_the_tables():
+    son = ll.SensorModel.load("sonar")
+    cut = son.truncated(12.0)
+    near, far = son.range_edges[:-1] < 12.0, son.range_edges[:-1] >= 12.0
+    assert np.array_equal(cut.tp_table[near], son.tp_table[near])
+    assert np.array_equal(cut.tp_table[far], cut.fp_table[far])
+    assert cut.reach() <= 12.0 < son.reach()
+    with pytest.raises(ValueError):
+        son.truncated(float("nan"))
+
+
+def test_a_shorter_sonar_needs_longer_searches():
+    scene = ll.Scene.paper("scene1")
+    full = explore_episode(scene, Settings())
+    short = explore_episode(scene, Settings(sonar_reach=8.0))
+    assert short.distance_all_found > full.distance_all_found or not np.isfinite(short.distance_all_found)
+
+
+def test_render_map_draws_the_occupied_voxels():
+    scene = ll.Scene.paper("scene1")
+    res = explore_episode(scene, Settings())
+    img = ll.view3d.render_map(res.final_map, scene, size=(160, 100))
+    assert img.shape == (100, 160, 3) and np.isfinite(img).all() and 0 <= img.min() <= img.max() <= 1
+    empty = ll.view3d.render_map(ll.VoxelMap.from_scene(scene), scene, size=(160, 100))
+    assert not np.allclose(img, empty)  # the confirmed litter shows
+
+
+def test_candidate_scores_plot_marks_the_best_waypoint():
+    import matplotlib.pyplot as plt
+
+    scene = ll.Scene.paper("scene1")
+    planner = ll.ActivePlanner()
+    res = ll.run_episode(scene, planner, seed=0, max_legs=1)
+    scores = planner.scores(res.final_map)
+    fig, ax = plt.subplots()
+    ll.plots.plot_candidate_scores(ax, planner.candidates, scores)
+    ring = ax.lines[-1]
+    assert np.allclose([ring.get_xdata()[0], ring.get_ydata()[0]], planner.candidates[np.argmax(scores), :2])
+    plt.close(fig)
+
+
+def test_results_table_is_computed_from_the_cached_experiments():
+    from litterlab import figures
+
+    rows = figures.results_rows(progress=False)
+    assert len(rows) == 11 and all(len(r) == 4 for r in rows)
+    st = figures.found_stats(figures.load_results("scene1_active_vs_lawnmower", progress=False))
+    assert rows[0][2] == f"{st['active']['single']:.1f} m"
+    md = figures.results_markdown(progress=False)
+    assert md.count("\n|") == 13 and "paper" in md
