@@ -187,12 +187,7 @@ def run_sweeps(sensor: str, seeds=(0, 1, 2, 3), detector=None, progress: bool = 
             continue  # outside the tables: such a frame could inform no bin
         for scene, is_present in ((present, True), (empty, False)):
             logits = det.logits(render(scene, pose, seed=frame_seed).image)[0]
-            hits.append(
-                [
-                    any(i.litter >= DETECTION_THRESHOLD for i in instances_from_logits(logits, t))
-                    for t in temps
-                ]
-            )
+            hits.append([any(i.litter >= DETECTION_THRESHOLD for i in instances_from_logits(logits, t)) for t in temps])
             rows.append((r[0], th[0], is_present))
     a = np.array(rows, dtype=float).reshape(-1, 3)
     h = np.array(hits, dtype=bool).reshape(-1, len(temps))

@@ -207,6 +207,57 @@ def cmd_calibrate(args) -> int:
     return 0
 
 
+def _csv_list(text: str, conv, what: str) -> list:
+    try:
+        return [conv(t) for t in text.split(",") if t != ""]
+    except ValueError:
+        raise ValueError(f"--{what}: could not read {text!r}") from None
+
+
+def _pair(t: str) -> tuple[float, float]:
+    lo, hi = t.split(":")
+    return float(lo), float(hi)
+
+
+def cmd_sweep(args) -> int:
+    from pathlib import Path
+
+    from .sweep import PRESETS, SweepSpec, preset_path, preset_rows, sweep
+
+    if args.preset:
+        rows = preset_rows(args.preset, workers=args.workers, progress=not args.quiet)
+        out = preset_path(args.preset)
+    else:
+        if args.spec:
+            try:
+                spec = SweepSpec.from_dict(json.loads(Path(args.spec).read_text()))
+            except OSError as e:
+                raise ValueError(f"cannot read the sweep spec {args.spec}: {e.strerror}") from None
+            except json.JSONDecodeError as e:
+                raise ValueError(f"{args.spec} is not valid JSON: {e.msg} (line {e.lineno})") from None
+        else:
+            spec = SweepSpec(
+                scene=_csv_list(args.scene, str, "scene"),
+                planner=_csv_list(args.planner, str, "planner"),
+                alpha=_csv_list(args.alpha, float, "alpha"),
+                bounds=_csv_list(args.bounds, _pair, "bounds"),
+                spacing=_csv_list(args.spacing, float, "spacing") if args.spacing else [None],
+                n_yaw=_csv_list(args.n_yaw, int, "n-yaw"),
+                sensors=_csv_list(args.sensors, str, "sensors"),
+                measurement=_csv_list(args.measurement, str, "measurement"),
+                sonar_reach=_csv_list(args.sonar_reach, float, "sonar-reach"),
+                seeds=args.seeds,
+                max_distance=args.max_distance,
+            )
+        if not args.out:
+            raise ValueError("--out FILE.csv is needed (or --preset NAME, one of " + ", ".join(PRESETS) + ")")
+        out = Path(args.out)
+        rows = sweep(spec, out, workers=args.workers, dask=args.dask, progress=not args.quiet)
+    found = sum(r["n_found"] == r["n_objects"] for r in rows)
+    print(f"{len(rows)} episodes in {out} ({found} found every object)")
+    return 0
+
+
 def main(argv=None) -> int:
     parser = _Parser(prog="litterlab", description="Active mapping of underwater litter with camera-sonar fusion.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -257,6 +308,26 @@ def main(argv=None) -> int:
     )
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("sweep", help="parameter sweeps: episodes over a grid of settings, in parallel, resumable")
+    p.add_argument("--preset", help="a named sweep behind the sensitivity figures: alpha, bounds, layouts, reach")
+    p.add_argument("--spec", help="a JSON sweep spec (keys as the options below; lists or single values)")
+    p.add_argument("--scene", default="scene1", help="comma-separated: scene1, scene2, FILE.json, random:N")
+    p.add_argument("--planner", default="active", help="comma-separated: active, active-paper, lawnmower")
+    p.add_argument("--alpha", default="5", help="comma-separated alphas (default 5)")
+    p.add_argument("--bounds", default="0.7:0.95", help="comma-separated b_lo:b_hi pairs (default 0.7:0.95)")
+    p.add_argument("--spacing", default="", help="comma-separated grid/lane spacings (default 6 m / 12 m)")
+    p.add_argument("--n-yaw", default="8", help="comma-separated yaw counts (default 8)")
+    p.add_argument("--sensors", default="camera+sonar", help="comma-separated: camera+sonar, sonar, camera")
+    p.add_argument("--measurement", default="model", help="comma-separated: model, pipeline")
+    p.add_argument("--sonar-reach", default="30", help="comma-separated sonar reaches in m (tables cut beyond)")
+    p.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 per setting (default 3)")
+    p.add_argument("--max-distance", type=float, default=150.0, help="episode cap in m (default 150)")
+    p.add_argument("--out", help="result table (CSV, appended row by row; rerun to resume)")
+    p.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
+    p.add_argument("--dask", help="run on a Dask cluster: scheduler address, or 'local' for a LocalCluster")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("calibrate", help="learn a sensor's t_hat/f_hat tables from sweeps (paper III-B)")
     p.add_argument("--sensor", choices=("camera", "sonar"), required=True)

@@ -116,10 +116,15 @@ def summarise(rows: Sequence[Row]) -> list[dict]:
 
 
 def ratio_table(summary: Sequence[dict], baseline: str = "lawnmower") -> list[dict]:
-    """Each strategy's median divided by the baseline's on the same scene."""
+    """Each strategy's median divided by the baseline's on the same scene (1 where both are 0 m:
+    both found everything before moving, a tie)."""
     base = {s["scene"]: s["median"] for s in summary if s["strategy"] == baseline}
-    return [
-        {**s, "ratio": s["median"] / base[s["scene"]] if base.get(s["scene"]) else math.nan}
-        for s in summary
-        if s["strategy"] != baseline
-    ]
+
+    def ratio(med: float, b: float | None) -> float:
+        if b is None or not math.isfinite(b):
+            return math.nan
+        if b == 0.0:
+            return 1.0 if med == 0.0 else math.inf
+        return med / b
+
+    return [{**s, "ratio": ratio(s["median"], base.get(s["scene"]))} for s in summary if s["strategy"] != baseline]

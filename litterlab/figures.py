@@ -262,9 +262,7 @@ def _found_figure(res: Results, title: str):
     for run, ls in zip(res.experiment.runs, ("-", "--", ":"), strict=False):
         eps = res.episodes[run.label]
         plot_found_vs_distance(a, eps[0], color=COLORS[run.label], label=run.label, ls=ls)
-        plot_found_band(
-            b, eps, color=COLORS[run.label], label=f"{run.label} (median, IQR)", max_distance=top, ls=ls
-        )
+        plot_found_band(b, eps, color=COLORS[run.label], label=f"{run.label} (median, IQR)", max_distance=top, ls=ls)
     n = len(Scene.paper(res.experiment.scene).objects)
     for ax, sub in ((a, f"single run (seed {res.experiment.seeds[0]})"), (b, "over seeds")):
         ax.set_xlabel("distance travelled (m)")
@@ -626,3 +624,6 @@ def fig_detection_outputs(recompute=False, progress=True):
         ax.set_ylabel("range bin (near to far)" if sensor == "sonar" else "pixel row")
         ax.grid(False)
     return fig
+
+
+from . import sensitivity  # noqa: E402, F401  (registers the sensitivity figures)

@@ -151,8 +151,15 @@ class SensorModel:
         tp[far] = self.fp_table[far]
         meta = {**self.meta, "truncated_at_m": reach}
         return SensorModel(
-            self.sensor, self.range_edges, self.bearing_edges, tp, self.fp_table,
-            self.counts_tp, self.counts_fp, self.source, meta,
+            self.sensor,
+            self.range_edges,
+            self.bearing_edges,
+            tp,
+            self.fp_table,
+            self.counts_tp,
+            self.counts_fp,
+            self.source,
+            meta,
         )
 
     def reach_ahead(self, level: float = 0.5) -> float:

@@ -212,8 +212,6 @@ class Explorer:
         self.view.show(res)
         dt = time.perf_counter() - t
         self.latencies.append(dt)
-        self.status.value = (
-            f"<b>{summary(res)}</b><br>episode {t_ep * 1e3:.0f} ms + redraw {(dt - t_ep) * 1e3:.0f} ms"
-        )
+        self.status.value = f"<b>{summary(res)}</b><br>episode {t_ep * 1e3:.0f} ms + redraw {(dt - t_ep) * 1e3:.0f} ms"
         self.result = res
         return res

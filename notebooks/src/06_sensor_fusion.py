@@ -45,7 +45,8 @@ ax.set_title("informed voxels from the start, yaw 60 deg")
 # ## Order does not matter (up to the clamp)
 #
 # In log-odds, eq. (1) adds one term per measurement, so sonar-then-camera equals
-# camera-then-sonar — except where the clamp to `[b_min, b_max]` bites in between:
+# camera-then-sonar — except where the clamp to `[b_min, b_max]` bites in between. A sonar miss
+# at 12 m and a camera detection at 4 m, in both orders:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -55,8 +56,8 @@ t_c, f_c = cam.tp(4.0, 0.0), cam.fp(4.0, 0.0)
 for order in (("sonar", "camera"), ("camera", "sonar")):
     m = ll.VoxelMap.from_scene(scene)
     for s in order:
-        tp, fp = (t_s, f_s) if s == "sonar" else (t_c, f_c)
-        m.update(np.array([0]), np.array([True]), np.array([tp]), np.array([fp]))
+        tp, fp, z = (t_s, f_s, False) if s == "sonar" else (t_c, f_c, True)
+        m.update(np.array([0]), np.array([z]), np.array([tp]), np.array([fp]))
     print(" then ".join(order), f"-> b = {m.b[0]:.6f}")
 
 # %% [markdown]
@@ -105,6 +106,10 @@ for reach in reaches:
     print(f"sonar reach {reach:4.0f} m:  {row}   fused/sonar = {table[reach, 'fused'] / table[reach, 'sonar']:.2f}")
 
 # %% [markdown]
-# With a sonar that resolves litter only to 8–12 m, the camera's confirmations matter and
-# fusion beats either sensor; with the full-reach sonar the camera adds nothing. The paper's
-# "twice as fast" sits between — a statement about its sensors, not a constant of fusion.
+# With the full-reach sonar the camera adds nothing (fused/sonar ≈ 1). With the sonar cut to
+# 12 m, the camera's confirmations matter: fusion needs about 0.6× the sonar's distance — close
+# to the paper's "twice as fast". Cut to 8 m, these three seeds go the other way (fused 1.25×
+# the sonar's distance): with two short sensors the myopic planner's choices, not the sensing,
+# decide, and three seeds are few (notebook 09 sweeps this properly). The camera alone never
+# confirms all eleven within 150 m. "Fusion is twice as fast" is a statement about the paper's
+# sensors, not a constant of fusion.

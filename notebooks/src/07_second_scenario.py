@@ -74,7 +74,9 @@ ax.set(ylabel="active / lawnmower\n(distance to find all)", title="below 1: acti
 ax.legend(fontsize=8)
 
 # %% [markdown]
-# Active search wins on every layout tried here, but by how much depends on where the litter is
-# relative to the start and on how far the sonar sees: where every cluster is within the sonar's
-# reach of the lawnmower's first lane, the lawnmower sees everything almost as early, and the
-# advantage shrinks.
+# Active search is never worse than the lawnmower on these layouts, but by how much depends on
+# where the litter is relative to the start and how far the sonar sees. With the full-reach
+# sonar, two layouts are ties (ratio 1: both strategies confirm everything while turning at the
+# start, before moving a metre) and on random-4 the lawnmower's first lane sees almost as much
+# (0.74). With a 12 m sonar every layout needs travel, and active search wins on all five.
+# Notebook 09 repeats this over 20 layouts and a range of sonar reaches.

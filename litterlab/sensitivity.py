@@ -1,0 +1,183 @@
+"""Sensitivity figures the paper lacks, drawn from the preset sweeps (``litterlab sweep --preset``).
+
+``sensitivity_alpha``: distance to find all against alpha; ``sensitivity_bounds``: the same over
+``(b_lo, b_hi)``; ``random_layouts``: active against lawnmower on 20 random layouts;
+``reach_advantage``: active's advantage as the sonar's reach grows. All in model mode, from the
+committed tables ``data/results/sensitivity_*.csv`` (rerun or completed when missing).
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+
+import numpy as np
+
+from .figures import MAX_DISTANCE, register
+from .sweep import preset_rows
+
+NEVER = np.inf
+
+
+def _dist(r: dict) -> float:
+    d = r["distance_all_found"]
+    return d if np.isfinite(d) else NEVER
+
+
+def quartiles(values) -> tuple[float, float, float]:
+    """(q1, median, q3) of distances, never-found counted as +inf."""
+    q1, med, q3 = np.quantile(np.asarray(values, float), [0.25, 0.5, 0.75], method="inverted_cdf")
+    return float(q1), float(med), float(q3)
+
+
+def group(rows: list[dict], *keys: str) -> dict[tuple, list[float]]:
+    """Distances to find all, grouped by the values of ``keys``."""
+    out: dict[tuple, list[float]] = defaultdict(list)
+    for r in rows:
+        out[tuple(r[k] for k in keys)].append(_dist(r))
+    return dict(out)
+
+
+def _family(scene: str) -> str:
+    return "random layouts" if scene.startswith("random:") else scene
+
+
+def alpha_curves(rows: list[dict]) -> dict[tuple, dict]:
+    """Per (sonar_reach, sensors, scene family): alphas and the quartiles over scenes and seeds."""
+    by = defaultdict(lambda: defaultdict(list))
+    for r in rows:
+        by[r["sonar_reach"], r["sensors"], _family(r["scene"])][r["alpha"]].append(_dist(r))
+    out = {}
+    for key, per_alpha in by.items():
+        alphas = sorted(per_alpha)
+        out[key] = {"alpha": np.array(alphas), "q": np.array([quartiles(per_alpha[a]) for a in alphas])}
+    return out
+
+
+def ratio_by(rows: list[dict], key: str) -> dict[tuple, float]:
+    """Median active distance over median lawnmower distance, per (scene, ``key``)."""
+    g = group(rows, "scene", key, "planner")
+    out = {}
+    for (scene, k, planner), d in g.items():
+        if planner == "active":
+            lawn = quartiles(g[scene, k, "lawnmower"])[1]
+            out[scene, k] = quartiles(d)[1] / lawn if np.isfinite(lawn) and lawn > 0 else np.nan
+    return out
+
+
+def _show(d: np.ndarray) -> np.ndarray:
+    """Distances for plotting: never-found drawn at the cap."""
+    return np.where(np.isfinite(d), d, MAX_DISTANCE)
+
+
+@register("sensitivity_alpha", "Distance to find all against alpha, per sonar reach and sensor set (model mode)")
+def fig_alpha(recompute=False, progress=True):
+    from .plots import new_figure
+
+    curves = alpha_curves(preset_rows("alpha", recompute, progress=progress))
+    reaches = sorted({k[0] for k in curves}, reverse=True)
+    fig, axes = new_figure(len(reaches), width=4.2, height=3.3, sharey=True)
+    colors = {"scene1": "#1f77b4", "scene2": "#9467bd", "random layouts": "#7f7f7f"}
+    for ax, reach in zip(axes, reaches, strict=True):
+        for (r, sensors, fam), c in sorted(curves.items()):
+            if r != reach:
+                continue
+            x = c["alpha"] + 1.0
+            ls = "-" if sensors == "camera+sonar" else "--"
+            ax.plot(x, _show(c["q"][:, 1]), ls, marker="o", ms=3, color=colors[fam], label=f"{fam}, {sensors}")
+            ax.fill_between(x, _show(c["q"][:, 0]), _show(c["q"][:, 2]), color=colors[fam], alpha=0.12, lw=0)
+        ax.axvline(6.0, color="0.4", ls=":", lw=1)
+        ax.set(xscale="log", xlabel="alpha + 1", title=f"sonar reach {reach:g} m")
+    axes[0].set_ylabel("distance to find all (m)\n(median, IQR; top = never)")
+    axes[0].annotate(
+        "paper: alpha = 5",
+        (6.0, 0.97),
+        xycoords=("data", "axes fraction"),
+        fontsize=8,
+        color="0.35",
+        xytext=(3, -10),
+        textcoords="offset points",
+    )
+    axes[-1].legend(fontsize=7, loc="upper left")
+    fig.suptitle("Sensitivity to alpha (eq. 6), model mode, 3 seeds per layout", fontsize=10)
+    return fig
+
+
+@register("sensitivity_bounds", "Distance to find all over the exploitation interval (b_lo, b_hi) (model mode)")
+def fig_bounds(recompute=False, progress=True):
+    from .plots import new_figure
+
+    rows = preset_rows("bounds", recompute, progress=progress)
+    g = group(rows, "alpha", "b_lo", "b_hi")
+    alphas = sorted({k[0] for k in g})
+    los = sorted({k[1] for k in g})
+    his = sorted({k[2] for k in g})
+    fig, axes = new_figure(len(alphas), width=3.8, height=3.2)
+    vmax = max(_show(np.array([quartiles(d)[1] for d in g.values()])))
+    for ax, a in zip(axes, alphas, strict=True):
+        grid = np.full((len(los), len(his)), np.nan)
+        for i, lo in enumerate(los):
+            for j, hi in enumerate(his):
+                if (a, lo, hi) in g:
+                    grid[i, j] = _show(np.array([quartiles(g[a, lo, hi])[1]]))[0]
+        im = ax.imshow(grid, origin="lower", cmap="viridis_r", vmin=0, vmax=vmax, aspect="auto")
+        for i in range(len(los)):
+            for j in range(len(his)):
+                if np.isfinite(grid[i, j]):
+                    ax.text(j, i, f"{grid[i, j]:.0f}", ha="center", va="center", fontsize=8, color="w")
+        ax.set_xticks(range(len(his)), [f"{h:g}" for h in his])
+        ax.set_yticks(range(len(los)), [f"{lo:g}" for lo in los])
+        ax.set(xlabel="b_hi", ylabel="b_lo", title=f"alpha = {a:g}")
+        ax.grid(False)
+    fig.colorbar(im, ax=axes, label="median distance to find all (m)", shrink=0.85)
+    fig.suptitle("Scene 1, sonar reach 12 m, model mode, 3 seeds (paper: [0.7, 0.95])", fontsize=10)
+    return fig
+
+
+@register("random_layouts", "Active vs lawnmower on 20 random layouts, median over 3 seeds (model mode)")
+def fig_layouts(recompute=False, progress=True):
+    from .plots import new_figure
+
+    rows = preset_rows("layouts", recompute, progress=progress)
+    g = group(rows, "scene", "planner")
+    scenes = sorted({k[0] for k in g}, key=lambda s: int(s.split(":")[1]))
+    act = _show(np.array([quartiles(g[s, "active"])[1] for s in scenes]))
+    lawn = _show(np.array([quartiles(g[s, "lawnmower"])[1] for s in scenes]))
+    fig, (ax,) = new_figure(1, width=4.6, height=4.0)
+    top = 1.05 * max(act.max(), lawn.max())
+    ax.plot([0, top], [0, top], color="0.5", lw=0.8, ls="--", label="equal")
+    ax.scatter(lawn, act, s=24, color="#1f77b4", edgecolors="k", linewidths=0.4, label="one layout")
+    ax.set(
+        xlim=(0, top),
+        ylim=(0, top),
+        xlabel="lawnmower: distance to find all (m)",
+        ylabel="active: distance to find all (m)",
+        aspect="equal",
+    )
+    wins = int((act < lawn).sum())
+    ax.set_title(f"active shorter on {wins} of {len(scenes)} layouts", fontsize=9)
+    ax.legend(loc="upper left", fontsize=8)
+    return fig
+
+
+@register("reach_advantage", "Active's advantage over the lawnmower against sonar reach (model mode)")
+def fig_reach(recompute=False, progress=True):
+    from .plots import new_figure
+
+    rows = preset_rows("reach", recompute, progress=progress)
+    ratios = ratio_by(rows, "sonar_reach")
+    scenes = sorted({k[0] for k in ratios}, key=lambda s: (s.startswith("random"), s))
+    fig, (ax,) = new_figure(1, width=5.2, height=3.4)
+    for s in scenes:
+        reach = sorted(k[1] for k in ratios if k[0] == s)
+        y = [ratios[s, r] for r in reach]
+        style = {"lw": 2.0} if not s.startswith("random") else {"lw": 0.9, "alpha": 0.6}
+        ax.plot(reach, y, marker="o", ms=3, label=s, **style)
+    ax.axhline(1.0, color="k", lw=0.8, ls="--")
+    ax.set(
+        xlabel="sonar reach (m): calibrated tables cut beyond",
+        ylabel="active / lawnmower\n(median distance to find all)",
+    )
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=7, ncol=2)
+    ax.set_title("Below 1: active search wins; 3 seeds per point", fontsize=9)
+    return fig

@@ -1,0 +1,133 @@
+"""Parameter sweeps: expansion, identical rows however they run, resume, clear errors."""
+
+import json
+
+import pytest
+
+from litterlab.cli import main
+from litterlab.sweep import PRESETS, Job, SweepSpec, expand, read_rows, run_job, sweep
+
+SMALL = SweepSpec(scene=["scene1"], alpha=[5.0, 1000.0], seeds=2, max_distance=12.0)
+
+
+def _same(a: list[dict], b: list[dict]) -> bool:
+    drop = ("wall_time_s",)
+    return [{k: v for k, v in r.items() if k not in drop} for r in a] == [
+        {k: v for k, v in r.items() if k not in drop} for r in b
+    ]
+
+
+def test_expand_takes_the_product_and_does_not_repeat_lawnmowers():
+    spec = SweepSpec(scene=["scene1", "random:2"], planner=["active", "lawnmower"], alpha=[0.0, 5.0, 50.0], seeds=2)
+    jobs = expand(spec)
+    active = [j for j in jobs if j.planner == "active"]
+    lawn = [j for j in jobs if j.planner == "lawnmower"]
+    assert len(active) == 3 * 3 * 2 and len(lawn) == 3 * 2  # the lawnmower has no alpha
+    assert len({j.id for j in jobs}) == len(jobs)
+    assert {j.scene for j in jobs} == {"scene1", "random:0", "random:1"}
+    assert all(len(expand(p)) > 0 for p in PRESETS.values())
+
+
+@pytest.mark.parametrize(
+    "bad, msg",
+    [
+        ({"planner": ["nope"]}, "planner must be one of"),
+        ({"bounds": [(0.9, 0.8)]}, "b_lo < b_hi"),
+        ({"alpha": []}, "non-empty list"),
+        ({"alpha": [float("nan")]}, "alpha"),
+        ({"sensors": ["lidar"]}, "sensors must be one of"),
+        ({"scene": ["random:x"]}, "random:N"),
+        ({"seeds": 0}, "seeds"),
+        ({"sonar_reach": [-1.0]}, "sonar_reach"),
+    ],
+)
+def test_bad_specs_are_one_clear_error(bad, msg):
+    with pytest.raises(ValueError, match=msg):
+        expand(SweepSpec(**bad))
+
+
+def test_spec_from_json_rejects_unknown_keys_and_accepts_single_values():
+    with pytest.raises(ValueError, match="unknown sweep setting"):
+        SweepSpec.from_dict({"alpha": 5, "alfa": 3})
+    spec = SweepSpec.from_dict({"alpha": 5, "scene": "scene2", "seeds": [4, 7]})
+    assert [(j.scene, j.alpha, j.seed) for j in expand(spec)] == [("scene2", 5.0, 4), ("scene2", 5.0, 7)]
+
+
+def test_rows_are_the_same_in_one_process_and_in_two(tmp_path):
+    one = sweep(SMALL, tmp_path / "one.csv", workers=1, progress=False)
+    two = sweep(SMALL, tmp_path / "two.csv", workers=2, progress=False)
+    assert len(one) == 4 and _same(one, two)
+    back = {r["job"]: r for r in read_rows(tmp_path / "two.csv")}  # written in finishing order
+    assert _same([back[r["job"]] for r in one], one)
+    assert one[0]["found_at"] and isinstance(one[0]["found_at"], list)
+
+
+@pytest.mark.slow
+def test_rows_are_the_same_on_a_dask_local_cluster(tmp_path):
+    pytest.importorskip("dask.distributed")
+    local = sweep(SMALL, tmp_path / "local.csv", workers=1, progress=False)
+    dask = sweep(SMALL, tmp_path / "dask.csv", workers=2, dask="local", progress=False)
+    assert _same(local, dask)
+
+
+def test_a_killed_sweep_resumes_without_repeating_a_finished_episode(tmp_path):
+    out = tmp_path / "s.csv"
+    calls = []
+
+    def dies_on_third(job: Job) -> dict:
+        calls.append(job.id)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return run_job(job)
+
+    with pytest.raises(KeyboardInterrupt):
+        sweep(SMALL, out, workers=1, progress=False, job_fn=dies_on_third)
+    finished = {r["job"] for r in read_rows(out)}
+    assert len(finished) == 2
+    with open(out, "a") as f:
+        f.write("deadbeef,scene1,act")  # a write torn by the kill
+    calls.clear()
+    rows = sweep(SMALL, out, workers=1, progress=False, job_fn=lambda j: calls.append(j.id) or run_job(j))
+    assert len(calls) == 2 and not finished & set(calls)  # only the two that never finished ran
+    assert len(rows) == 4 and len(read_rows(out)) == 4
+    ref = sweep(SMALL, tmp_path / "ref.csv", workers=1, progress=False)
+    assert _same(rows, ref)
+
+
+def test_cli_sweep_writes_a_table_and_rejects_bad_input(tmp_path, capsys):
+    out = tmp_path / "c.csv"
+    assert main(["sweep", "--alpha", "5", "--seeds", "1", "--max-distance", "5", "--out", str(out), "--quiet"]) == 0
+    assert len(read_rows(out)) == 1
+    assert main(["sweep", "--bounds", "0.9:0.8", "--out", str(out)]) == 2
+    spec = tmp_path / "bad.json"
+    spec.write_text(json.dumps({"alpha": [1], "bogus": 1}))
+    assert main(["sweep", "--spec", str(spec), "--out", str(out)]) == 2
+    spec.write_text("{not json")
+    assert main(["sweep", "--spec", str(spec), "--out", str(out)]) == 2
+    assert main(["sweep", "--alpha", "5"]) == 2  # no --out
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and err.count("litterlab: error:") == 4
+
+
+def test_sensitivity_summaries_on_known_rows():
+    from litterlab import sensitivity
+
+    def row(scene, planner, d, **kw):
+        return {
+            "scene": scene,
+            "planner": planner,
+            "distance_all_found": d,
+            "sonar_reach": 30.0,
+            "sensors": "sonar",
+            "alpha": 5.0,
+            **kw,
+        }
+
+    rows = [row("scene1", "active", d) for d in (10.0, 20.0, 30.0)] + [
+        row("scene1", "lawnmower", d) for d in (40.0, 40.0, float("nan"))
+    ]
+    assert sensitivity.ratio_by(rows, "sonar_reach") == {("scene1", 30.0): 0.5}
+    q1, med, q3 = sensitivity.quartiles([10.0, 20.0, float("inf")])
+    assert (q1, med, q3) == (10.0, 20.0, float("inf"))
+    curves = sensitivity.alpha_curves(rows[:3])
+    assert list(curves) == [(30.0, "sonar", "scene1")] and curves[30.0, "sonar", "scene1"]["q"][0, 1] == 20.0
