@@ -90,6 +90,14 @@ def bench_planner(scene: ll.Scene) -> dict:
         out[f"planner_precompute_s_{tag}"] = t_pre
         out[f"planner_step_ms_{tag}"] = t_step * 1e3
         out[f"planner_speedup_vs_recompute_{tag}"] = (t_pre + t_step) / t_step
+    # non-myopic decisions (issue: under 50 ms on the 6 m grid): beam search over 2 and 3 waypoints
+    pose = ll.Pose(20.0, 12.0, scene.depth, 0.3)
+    for horizon in (2, 3):
+        p = ll.ActivePlanner(spacing=6.0, horizon=horizon)
+        p.reset(scene, vmap, sensors, models)
+        out[f"planner_decision_ms_6m_horizon{horizon}"] = (
+            timeit(lambda p=p: (setattr(p, "_first_best", None), p.next_waypoint(vmap, pose)), number=10) * 1e3
+        )
     # the naive step: the fields of view recomputed every step, as one would without the cache
     cands = waypoint_grid(scene, 3.0, 8)
     _FOV_CACHE.clear()
@@ -178,6 +186,8 @@ def bench_cli() -> dict:
 
 TARGETS = {  # name: (target, "<=" or ">=")
     "planner_step_ms_3m": (5.0, "<="),
+    "planner_decision_ms_6m_horizon2": (50.0, "<="),
+    "planner_decision_ms_6m_horizon3": (50.0, "<="),
     "episode_model_s": (2.0, "<="),
     "cli_start_s": (1.0, "<="),
     "update_vs_raw_bound": (2.0, "<="),

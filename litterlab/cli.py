@@ -46,11 +46,18 @@ def _add_episode_args(p: argparse.ArgumentParser) -> None:
         help="waypoint grid (active, default 6 m) or lane spacing (lawnmower, default 12 m)",
     )
     p.add_argument("--n-yaw", type=int, default=8, help="yaws per active waypoint (default 8)")
+    p.add_argument("--horizon", type=int, default=1, help="non-myopic: waypoints per planned sequence (default 1)")
     p.add_argument(
         "--utility",
         choices=("paper", "informative"),
         default="informative",
         help="phi(w) of eq. (6): every voxel in the frustum (paper) or only where the tables are informative (default)",
+    )
+    p.add_argument(
+        "--travel",
+        choices=("none", "exp", "relative"),
+        default="none",
+        help="distance-aware utility: gain*exp(-0.05 d) or gain/(d + 5 m); none = eq. (6) (default)",
     )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--measurement", choices=("model", "pipeline"), default="model")
@@ -68,6 +75,8 @@ def _planner(args):
         spacing=6.0 if args.spacing is None else args.spacing,
         n_yaw=args.n_yaw,
         utility=args.utility,
+        travel=args.travel,
+        horizon=args.horizon,
     )
 
 
@@ -310,10 +319,16 @@ def main(argv=None) -> int:
     p.set_defaults(func=cmd_train)
 
     p = sub.add_parser("sweep", help="parameter sweeps: episodes over a grid of settings, in parallel, resumable")
-    p.add_argument("--preset", help="a named sweep behind the sensitivity figures: alpha, bounds, layouts, reach")
+    p.add_argument(
+        "--preset", help="a named sweep behind the sensitivity figures: alpha, bounds, layouts, planners, reach"
+    )
     p.add_argument("--spec", help="a JSON sweep spec (keys as the options below; lists or single values)")
     p.add_argument("--scene", default="scene1", help="comma-separated: scene1, scene2, FILE.json, random:N")
-    p.add_argument("--planner", default="active", help="comma-separated: active, active-paper, lawnmower")
+    p.add_argument(
+        "--planner",
+        default="active",
+        help="comma-separated: lawnmower, active[-paper][-exp|-relative][-hN], e.g. active-h3-relative",
+    )
     p.add_argument("--alpha", default="5", help="comma-separated alphas (default 5)")
     p.add_argument("--bounds", default="0.7:0.95", help="comma-separated b_lo:b_hi pairs (default 0.7:0.95)")
     p.add_argument("--spacing", default="", help="comma-separated grid/lane spacings (default 6 m / 12 m)")

@@ -32,6 +32,10 @@ from .sensors import Pose, Sensor
 from .voxelmap import VoxelMap
 
 UTILITIES = ("paper", "informative")
+#: How the gain of eq. (6) is traded against the straight-line distance ``d`` (m) to a candidate:
+#: ``"none"`` (the paper), ``"exp"``: gain * exp(-lambda d) (nbvplanner's RRT value),
+#: ``"relative"``: gain / (d + d0) (mav_active_3d_planning's relative gain).
+TRAVEL = ("none", "exp", "relative")
 
 
 @dataclass
@@ -131,6 +135,20 @@ class ActivePlanner(Planner):
         See ``utility``.
     min_gain : float
         Stop (return None) once the best score falls below this fraction of the first step's.
+    travel : {"none", "exp", "relative"}
+        Distance-aware utility (beyond the paper, which ignores travel cost): the eq. (6) score
+        ``g`` of a candidate at distance ``d`` becomes ``g * exp(-travel_lambda * d)`` or
+        ``g / (d + travel_d0)``; ``"none"`` (default) is eq. (6) as written.
+    travel_lambda, travel_d0 : float
+        The rate (1/m) and the offset (m) of the two distance-aware utilities.
+    horizon, beam : int
+        Non-myopic planning (beyond the paper): with ``horizon > 1``, sequences of that many
+        waypoints are scored by the expected value gathered along them — after each waypoint
+        the voxels in its view take their *expected* value after one look (:meth:`expected_values`,
+        from the map's current beliefs and the strongest sensor's typical ``t_hat``/``f_hat``,
+        never the true map) — by beam search keeping the ``beam`` best partial sequences per
+        level; the UUV goes to the first waypoint of the best sequence and replans there.
+        ``horizon=1`` (default) is eq. (6).
     """
 
     name = "active"
@@ -144,6 +162,11 @@ class ActivePlanner(Planner):
         utility: str = "informative",
         informative_threshold: float = 0.05,
         min_gain: float = 0.01,
+        travel: str = "none",
+        travel_lambda: float = 0.05,
+        travel_d0: float = 5.0,
+        horizon: int = 1,
+        beam: int = 6,
     ):
         self.alpha = v.finite("alpha", alpha, 0.0, 1e6)
         self.bounds = v.bounds_pair("bounds", bounds)
@@ -154,6 +177,14 @@ class ActivePlanner(Planner):
         self.utility = utility
         self.informative_threshold = v.finite("informative_threshold", informative_threshold, 0.0, 1.0, hi_open=True)
         self.min_gain = v.finite("min_gain", min_gain, 0.0, 1.0)
+        if travel not in TRAVEL:
+            raise ValueError(f"travel must be one of {TRAVEL}, got {travel!r}")
+        self.travel = travel
+        self.travel_lambda = v.finite("travel_lambda", travel_lambda, 0.0, 100.0)
+        self.travel_d0 = v.finite("travel_d0", travel_d0, 0.0, 1e4, lo_open=True)
+        self.horizon = v.positive_int("horizon", horizon, 1, 5)
+        self.beam = v.positive_int("beam", beam, 1, 64)
+        self._look = (0.9, 0.01)
         self.candidates: np.ndarray | None = None
         self.fov: RunLengthFOV | None = None
         self._first_best: float | None = None
@@ -167,6 +198,13 @@ class ActivePlanner(Planner):
             "spacing": self.spacing,
             "n_yaw": self.n_yaw,
             "utility": self.utility,
+            # only when used, so that the paper's planner keeps its description (and caches)
+            **(
+                {"travel": self.travel, "travel_lambda": self.travel_lambda, "travel_d0": self.travel_d0}
+                if self.travel != "none"
+                else {}
+            ),
+            **({"horizon": self.horizon, "beam": self.beam} if self.horizon > 1 else {}),
         }
 
     def reset(self, scene, vmap, sensors, models) -> None:
@@ -176,6 +214,15 @@ class ActivePlanner(Planner):
             vmap, self.candidates, scene.depth, sensors, models, self.utility, self.informative_threshold
         )
         self._first_best = None
+        # The look assumed by the non-myopic expected update: the median informative bin of the
+        # sensor with the largest median t_hat - f_hat.
+        looks = []
+        for m in models.values():
+            info = m.tp_table - m.fp_table > self.informative_threshold
+            if info.any():
+                looks.append((float(np.median(m.tp_table[info])), float(np.median(m.fp_table[info]))))
+        if looks:
+            self._look = max(looks, key=lambda tf: tf[0] - tf[1])
 
     def values(self, vmap: VoxelMap) -> np.ndarray:
         """Per-voxel value of eq. (6): entropy plus ``alpha`` inside the exploitation interval."""
@@ -188,8 +235,69 @@ class ActivePlanner(Planner):
         """Eq. (6)'s objective for every candidate."""
         return self.fov.scores(self.values(vmap))
 
+    def expected_values(self, b: np.ndarray) -> np.ndarray:
+        """Per voxel, the expected eq. (6) value after one more look with ``t, f = self._look``:
+        ``sum_z P(z) [h(b | z) + alpha I(b | z in [b_lo, b_hi])]``."""
+        t, f = self._look
+        lo, hi = self.bounds
+        p1 = b * t + (1.0 - b) * f
+        out = np.zeros_like(b)
+        for pz, post in ((p1, b * t / p1), (1.0 - p1, b * (1.0 - t) / (1.0 - p1))):
+            post = np.clip(post, 1e-12, 1.0 - 1e-12)
+            h = -(post * np.log(post) + (1.0 - post) * np.log1p(-post))
+            out += pz * (h + self.alpha * ((post >= lo) & (post <= hi)))
+        return out
+
+    def _sequence_scores(self, vmap: VoxelMap, pose: Pose, first: np.ndarray) -> np.ndarray:
+        """Beam search: for every candidate, the best expected value of a ``horizon``-long
+        sequence starting there (``-inf`` for candidates outside the first beam)."""
+        v0 = self.values(vmap)
+        after = self.expected_values(vmap.b)
+        out = np.full(len(first), -np.inf)
+        order = np.argsort(-first, kind="stable")[: self.beam]
+        # a partial sequence: (first candidate, last candidate, total, values with its views looked at)
+        level = []
+        for c in order:
+            if not np.isfinite(first[c]):
+                continue
+            vals = v0.copy()
+            idx = self.fov.members(int(c))
+            vals[idx] = after[idx]
+            level.append((int(c), int(c), float(first[c]), vals))
+        for _ in range(self.horizon - 1):
+            nxt = []
+            for c0, last, total, vals in level:
+                s = self.fov.scores(vals)
+                if self.travel != "none":
+                    x, y, yaw = self.candidates[last]
+                    s = s * self.travel_weight(Pose(float(x), float(y), self.depth, float(yaw)))
+                s[last] = -np.inf
+                for c in np.argsort(-s, kind="stable")[: self.beam]:
+                    nxt.append((c0, int(c), total + float(s[c]), vals, int(c)))
+            nxt.sort(key=lambda q: -q[2])
+            level = []
+            for c0, last, total, vals, c in nxt[: self.beam]:
+                vals = vals.copy()
+                idx = self.fov.members(c)
+                vals[idx] = after[idx]
+                level.append((c0, last, total, vals))
+        for c0, _last, total, _vals in level:
+            out[c0] = max(out[c0], total)
+        return out
+
+    def travel_weight(self, pose: Pose) -> np.ndarray:
+        """Per candidate, the factor the distance-aware utility puts on eq. (6)'s gain."""
+        d = np.hypot(self.candidates[:, 0] - pose.x, self.candidates[:, 1] - pose.y)
+        if self.travel == "exp":
+            return np.exp(-self.travel_lambda * d)
+        if self.travel == "relative":
+            return 1.0 / (d + self.travel_d0)
+        return np.ones(len(d))
+
     def next_waypoint(self, vmap, pose):
         s = self.scores(vmap)
+        if self.travel != "none":
+            s = s * self.travel_weight(pose)
         # The waypoint the UUV is already at would not move it, and so would not change the map.
         here = (
             (np.abs(self.candidates[:, 0] - pose.x) < 1e-6)
@@ -203,6 +311,9 @@ class ActivePlanner(Planner):
             self._first_best = best
         if not np.isfinite(best) or best <= self.min_gain * self._first_best:
             return None
+        if self.horizon > 1:
+            s = self._sequence_scores(vmap, pose, s)
+            best = float(s.max())
         # Ties (equal scores up to rounding) go to the nearest candidate, then the lowest index.
         tied = np.flatnonzero(s >= best - 1e-9 * max(1.0, abs(best)))
         d = np.hypot(self.candidates[tied, 0] - pose.x, self.candidates[tied, 1] - pose.y)

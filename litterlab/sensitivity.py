@@ -59,9 +59,18 @@ def ratio_by(rows: list[dict], key: str) -> dict[tuple, float]:
     out = {}
     for (scene, k, planner), d in g.items():
         if planner == "active":
-            lawn = quartiles(g[scene, k, "lawnmower"])[1]
-            out[scene, k] = quartiles(d)[1] / lawn if np.isfinite(lawn) and lawn > 0 else np.nan
+            out[scene, k] = _ratio(quartiles(d)[1], quartiles(g[scene, k, "lawnmower"])[1])
     return out
+
+
+def _ratio(act: float, lawn: float) -> float:
+    """active / lawnmower: 1 for a tie (both 0 m, or both never), 0 where only the lawnmower
+    never found everything, inf where only the active planner never did."""
+    if act == lawn:
+        return 1.0
+    if not np.isfinite(lawn):
+        return 0.0
+    return act / lawn if lawn > 0 else np.inf
 
 
 def _show(d: np.ndarray) -> np.ndarray:
@@ -98,7 +107,10 @@ def fig_alpha(recompute=False, progress=True):
         textcoords="offset points",
     )
     axes[-1].legend(fontsize=7, loc="upper left")
-    fig.suptitle("Sensitivity to alpha (eq. 6), model mode, 3 seeds per layout", fontsize=10)
+    fig.suptitle(
+        "Sensitivity to alpha (eq. 6), model mode, 3 seeds per layout; solid: camera + sonar, dashed: sonar alone",
+        fontsize=10,
+    )
     return fig
 
 
@@ -133,28 +145,35 @@ def fig_bounds(recompute=False, progress=True):
     return fig
 
 
-@register("random_layouts", "Active vs lawnmower on 20 random layouts, median over 3 seeds (model mode)")
+@register("random_layouts", "Active vs lawnmower on 20 random layouts at two sonar reaches (model mode)")
 def fig_layouts(recompute=False, progress=True):
     from .plots import new_figure
 
     rows = preset_rows("layouts", recompute, progress=progress)
-    g = group(rows, "scene", "planner")
+    g = group(rows, "scene", "planner", "sonar_reach")
     scenes = sorted({k[0] for k in g}, key=lambda s: int(s.split(":")[1]))
-    act = _show(np.array([quartiles(g[s, "active"])[1] for s in scenes]))
-    lawn = _show(np.array([quartiles(g[s, "lawnmower"])[1] for s in scenes]))
-    fig, (ax,) = new_figure(1, width=4.6, height=4.0)
-    top = 1.05 * max(act.max(), lawn.max())
+    reaches = sorted({k[2] for k in g}, reverse=True)
+    fig, (ax,) = new_figure(1, width=4.8, height=4.3)
+    top = 0.0
+    notes = []
+    for reach, color in zip(reaches, ("#1f77b4", "#ff7f0e", "#2ca02c"), strict=False):
+        act = _show(np.array([quartiles(g[s, "active", reach])[1] for s in scenes]))
+        lawn = _show(np.array([quartiles(g[s, "lawnmower", reach])[1] for s in scenes]))
+        top = max(top, act.max(), lawn.max())
+        ax.scatter(lawn, act, s=26, color=color, edgecolors="k", linewidths=0.4, label=f"sonar reach {reach:g} m")
+        notes.append(
+            f"{reach:g} m: shorter {(act < lawn).sum()}, tied {(act == lawn).sum()}, longer {(act > lawn).sum()}"
+        )
+    top *= 1.05
     ax.plot([0, top], [0, top], color="0.5", lw=0.8, ls="--", label="equal")
-    ax.scatter(lawn, act, s=24, color="#1f77b4", edgecolors="k", linewidths=0.4, label="one layout")
     ax.set(
-        xlim=(0, top),
-        ylim=(0, top),
+        xlim=(-1, top),
+        ylim=(-1, top),
         xlabel="lawnmower: distance to find all (m)",
         ylabel="active: distance to find all (m)",
         aspect="equal",
     )
-    wins = int((act < lawn).sum())
-    ax.set_title(f"active shorter on {wins} of {len(scenes)} layouts", fontsize=9)
+    ax.set_title("one point per layout, median of 3 seeds\nactive " + "; ".join(notes), fontsize=8)
     ax.legend(loc="upper left", fontsize=8)
     return fig
 
@@ -179,5 +198,55 @@ def fig_reach(recompute=False, progress=True):
     )
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=7, ncol=2)
-    ax.set_title("Below 1: active search wins; 3 seeds per point", fontsize=9)
+    ax.set_title("Below 1: active search wins (0: the lawnmower never found all in 150 m); 3 seeds", fontsize=9)
+    return fig
+
+
+def planner_table(rows: list[dict]) -> dict[tuple[str, float], dict]:
+    """Per (planner, sonar reach): over layouts, the median of (median distance / the lawnmower's
+    median distance on that layout), and on how many layouts the planner was worse."""
+    med = {k: quartiles(d)[1] for k, d in group(rows, "planner", "sonar_reach", "scene").items()}
+    out = {}
+    for planner, reach in sorted({(p, r) for p, r, _ in med}):
+        if planner == "lawnmower":
+            continue
+        ratios, worse = [], 0
+        for p, r, scene in med:
+            if (p, r) != (planner, reach):
+                continue
+            lawn, act = med["lawnmower", reach, scene], med[p, r, scene]
+            ratios.append(_ratio(act, lawn))
+            worse += act > lawn
+        out[planner, reach] = {"median_ratio": float(np.median(ratios)), "worse": worse, "layouts": len(ratios)}
+    return out
+
+
+@register(
+    "planner_comparison", "eq. (6), informative eq. (6) and distance-aware planners vs the lawnmower (model mode)"
+)
+def fig_planners(recompute=False, progress=True):
+    from .plots import new_figure
+
+    table = planner_table(preset_rows("planners", recompute, progress=progress))
+    planners = sorted({p for p, _ in table})
+    reaches = sorted({r for _, r in table})
+    fig, (ax,) = new_figure(1, width=6.4, height=3.4)
+    width = 0.8 / len(planners)
+    for k, p in enumerate(planners):
+        x = np.arange(len(reaches)) + (k - (len(planners) - 1) / 2) * width
+        y = [table[p, r]["median_ratio"] for r in reaches]
+        ax.bar(x, y, width, label=p)
+        for xi, r in zip(x, reaches, strict=True):
+            if table[p, r]["worse"]:
+                ax.text(xi, 0.02, f"{table[p, r]['worse']}!", ha="center", fontsize=7, color="w")
+    ax.axhline(1.0, color="k", lw=0.8, ls="--")
+    ax.set_xticks(np.arange(len(reaches)), [f"{r:g} m" for r in reaches])
+    n = next(iter(table.values()))["layouts"]
+    ax.set(xlabel="sonar reach", ylabel="distance to find all,\nrelative to the lawnmower")
+    ax.set_title(
+        f"Median over {n} layouts (scene 1, scene 2, 10 random), 3 seeds each; "
+        "'n!': worse than the lawnmower on n layouts",
+        fontsize=8,
+    )
+    ax.legend(fontsize=7, ncol=2)
     return fig

@@ -28,7 +28,31 @@ from pathlib import Path
 
 from . import _validate as v
 
-PLANNERS = ("active", "active-paper", "lawnmower")
+#: Planner names: ``lawnmower``, or ``active`` with optional parts joined by ``-``: ``paper``
+#: (eq. 6's frustum as written, else informative voxels), ``exp`` or ``relative`` (distance-aware:
+#: gain e^(-0.05 d) or gain / (d + 5 m)), ``hN`` (non-myopic, horizon N, beam 6). E.g.
+#: ``active-h3-relative``. These are the ones the presets use:
+PLANNERS = ("active", "active-paper", "active-exp", "active-relative", "active-h2", "active-h3-relative", "lawnmower")
+
+
+def planner_kwargs(name: str) -> dict:
+    """``ActivePlanner`` keyword arguments of an active planner's name (``ValueError`` if bad)."""
+    parts = name.split("-")
+    if parts[0] != "active":
+        raise ValueError(f"planner must be 'lawnmower' or 'active[-paper][-exp|-relative][-hN]', got {name!r}")
+    kw: dict = {}
+    for p in parts[1:]:
+        if p == "paper" and "utility" not in kw:
+            kw["utility"] = "paper"
+        elif p in ("exp", "relative") and "travel" not in kw:
+            kw["travel"] = p
+        elif p[:1] == "h" and p[1:].isdigit() and "horizon" not in kw and 1 <= int(p[1:]) <= 5:
+            kw["horizon"] = int(p[1:])
+        else:
+            raise ValueError(f"planner {name!r}: unknown or repeated part {p!r} (paper, exp, relative, h1..h5)")
+    return kw
+
+
 SENSOR_SETS = {"camera+sonar": ("camera", "sonar"), "sonar": ("sonar",), "camera": ("camera",)}
 #: Columns of the result table, in order.
 COLUMNS = (
@@ -137,8 +161,10 @@ def expand(spec: SweepSpec) -> list[Job]:
             resolve_scene(s)  # a JSON path: load it once now so a bad file fails before any episode
             scenes.append(s)
     for p in _nonempty("planner", spec.planner):
-        if p not in PLANNERS:
-            raise ValueError(f"planner must be one of {PLANNERS}, got {p!r}")
+        if not isinstance(p, str):
+            raise ValueError(f"planner names are strings, got {p!r}")
+        if p != "lawnmower":
+            planner_kwargs(p)
     alphas = [v.finite("alpha", a, 0.0, 1e6) for a in _nonempty("alpha", spec.alpha)]
     bounds = [v.bounds_pair("bounds", b) for b in _nonempty("bounds", spec.bounds)]
     spacings = [None if s is None else v.finite("spacing", s, 0.2, 1000.0) for s in _nonempty("spacing", spec.spacing)]
@@ -190,7 +216,7 @@ def run_job(job: Job) -> dict:
             bounds=(job.b_lo, job.b_hi),
             spacing=job.spacing or 6.0,
             n_yaw=job.n_yaw,
-            utility="paper" if job.planner == "active-paper" else "informative",
+            **planner_kwargs(job.planner),
         )
     models = {"camera": SensorModel.load("camera"), "sonar": SensorModel.load("sonar").truncated(job.sonar_reach)}
     res = run_episode(
@@ -368,7 +394,13 @@ PRESETS: dict[str, SweepSpec] = {
         sonar_reach=[12.0],
         seeds=3,
     ),
-    "layouts": SweepSpec(scene=["random:20"], planner=["active", "lawnmower"], seeds=3),
+    "layouts": SweepSpec(scene=["random:20"], planner=["active", "lawnmower"], sonar_reach=[30.0, 12.0], seeds=3),
+    "planners": SweepSpec(
+        scene=["scene1", "scene2", "random:10"],
+        planner=list(PLANNERS),
+        sonar_reach=[12.0, 20.0, 30.0],
+        seeds=3,
+    ),
     "reach": SweepSpec(
         scene=["scene1", "scene2", "random:5"],
         planner=["active", "lawnmower"],

@@ -42,7 +42,8 @@ SENSOR_SETS = {"camera + sonar": ("camera", "sonar"), "sonar": ("sonar",), "came
 class Settings:
     """One point of the explorer: eq. (6)'s ``alpha`` and ``(b_lo, b_hi)``, the waypoint grid
     spacing (m), the sensor set, how far the sonar resolves litter (m: its calibrated tables
-    carry no information beyond), and the episode's seed and distance cap (m)."""
+    carry no information beyond), the travel cost and planning horizon of notebook 05's
+    planners beyond the paper, and the episode's seed and distance cap (m)."""
 
     alpha: float = 5.0
     b_lo: float = 0.7
@@ -50,6 +51,8 @@ class Settings:
     spacing: float = 6.0
     sensors: tuple[str, ...] = ("camera", "sonar")
     sonar_reach: float = 30.0
+    travel: str = "none"
+    horizon: int = 1
     seed: int = 0
     max_distance: float = 150.0
 
@@ -58,7 +61,9 @@ def explore_episode(scene: Scene, s: Settings) -> EpisodeResult:
     """The model-mode active episode behind one point of the explorer (its final map kept)."""
     if not s.b_lo < s.b_hi:
         raise ValueError(f"need b_lo < b_hi, got b_lo={s.b_lo:g}, b_hi={s.b_hi:g}")
-    planner = ActivePlanner(alpha=s.alpha, bounds=(s.b_lo, s.b_hi), spacing=s.spacing)
+    planner = ActivePlanner(
+        alpha=s.alpha, bounds=(s.b_lo, s.b_hi), spacing=s.spacing, travel=s.travel, horizon=s.horizon
+    )
     models = {"camera": SensorModel.load("camera"), "sonar": SensorModel.load("sonar").truncated(s.sonar_reach)}
     return run_episode(
         scene,
@@ -162,6 +167,20 @@ class Explorer:
             ),
             "sensors": w.Dropdown(
                 options=list(SENSOR_SETS.items()), value=s.sensors, description="sensors", style=style, layout=lay
+            ),
+            "travel": w.Dropdown(
+                options=[("eq. (6)", "none"), ("gain x exp(-0.05 d)", "exp"), ("gain / (d + 5 m)", "relative")],
+                value=s.travel,
+                description="travel cost",
+                style=style,
+                layout=lay,
+            ),
+            "horizon": w.Dropdown(
+                options=[("1 (eq. 6, myopic)", 1), ("2 waypoints", 2), ("3 waypoints", 3)],
+                value=s.horizon,
+                description="horizon",
+                style=style,
+                layout=lay,
             ),
             "sonar_reach": w.FloatSlider(
                 value=s.sonar_reach, min=4.0, max=30.0, step=2.0, description="sonar reach (m)", style=style, layout=lay

@@ -155,3 +155,71 @@ def test_bad_planner_parameters(kw, field):
         ll.ActivePlanner(**kw)
     with pytest.raises(ValueError, match="spacing"):
         ll.Lawnmower(spacing=-12)
+
+
+def test_distance_aware_utilities_trade_gain_against_travel():
+    scene = ll.Scene.paper("scene1")
+    plain = ll.ActivePlanner()
+    assert "travel" not in plain.describe()  # eq. (6) as the paper wrote it keeps its description
+    with pytest.raises(ValueError, match="travel"):
+        ll.ActivePlanner(travel="teleport")
+    res = ll.run_episode(scene, plain, seed=0, max_legs=1)
+    pose = ll.Pose(5.0, 0.0, scene.depth, 0.0)
+    gain = plain.scores(res.final_map)
+    d_best_gain = math.hypot(*(plain.candidates[np.argmax(gain), :2] - [5.0, 0.0]))
+    for travel in ("exp", "relative"):
+        p = ll.ActivePlanner(travel=travel)
+        # the same candidates and fields of view as the plain planner, without a second precompute
+        p.candidates, p.fov, p.depth = plain.candidates, plain.fov, scene.depth
+        w = p.travel_weight(pose)
+        d = np.hypot(p.candidates[:, 0] - 5.0, p.candidates[:, 1])
+        assert np.all(np.diff(w[np.argsort(d, kind="stable")]) <= 1e-12)  # farther never weighs more
+        wp = p.next_waypoint(res.final_map, pose)
+        assert math.hypot(wp.x - 5.0, wp.y) <= d_best_gain + 1e-9  # never farther than the greedy pick
+    zero = ll.ActivePlanner(travel="exp", travel_lambda=0.0)
+    zero.candidates = plain.candidates
+    assert np.allclose(zero.travel_weight(pose), 1.0)
+    r = ll.run_episode(scene, ll.ActivePlanner(travel="relative"), seed=0)
+    assert r.n_found == r.n_objects and r.planner["travel"] == "relative"
+
+
+def test_expected_update_lowers_uncertainty_and_leaves_resolved_voxels():
+    p = ll.ActivePlanner(alpha=0.0)
+    p._look = (0.9, 0.01)
+    b = np.array([0.5, 0.3, 0.999, 0.001])
+    h = -(b * np.log(b) + (1 - b) * np.log1p(-b))
+    after = p.expected_values(b)
+    assert np.all(after[:2] < h[:2] - 0.05)  # a good look is expected to teach something
+    assert np.allclose(after[2:], h[2:], atol=0.01)  # nothing left to learn
+    assert np.all(after <= h + 1e-12)  # information never hurts in expectation
+
+
+def test_non_myopic_planner_picks_the_head_of_a_sequence_from_its_first_beam():
+    scene = ll.Scene.paper("scene1")
+    myopic = ll.ActivePlanner()
+    res = ll.run_episode(scene, myopic, seed=0, max_legs=1)
+    pose = ll.Pose(*res.path[-1, :2], scene.depth, res.path[-1, 2])
+    greedy = myopic.scores(res.final_map)
+    deep = ll.ActivePlanner(horizon=3, beam=4)
+    deep.reset(
+        scene,
+        res.final_map,
+        {n: make_sensor(n) for n in ("camera", "sonar")},
+        {n: ll.SensorModel.load(n) for n in ("camera", "sonar")},
+    )
+    wp = deep.next_waypoint(res.final_map, pose)
+    k = np.flatnonzero(
+        (deep.candidates[:, 0] == wp.x) & (deep.candidates[:, 1] == wp.y) & np.isclose(deep.candidates[:, 2], wp.yaw)
+    )[0]
+    assert k in np.argsort(-greedy, kind="stable")[:4]
+    one = ll.ActivePlanner(horizon=2, beam=1)  # a beam of one can only follow the greedy choice
+    one.reset(
+        scene,
+        res.final_map,
+        {n: make_sensor(n) for n in ("camera", "sonar")},
+        {n: ll.SensorModel.load(n) for n in ("camera", "sonar")},
+    )
+    w1 = one.next_waypoint(res.final_map, pose)
+    assert (w1.x, w1.y) == tuple(myopic.candidates[int(np.argmax(greedy)), :2])
+    r = ll.run_episode(scene, ll.ActivePlanner(horizon=2), seed=0)
+    assert r.n_found == r.n_objects and r.planner["horizon"] == 2

@@ -31,7 +31,9 @@ def test_expand_takes_the_product_and_does_not_repeat_lawnmowers():
 @pytest.mark.parametrize(
     "bad, msg",
     [
-        ({"planner": ["nope"]}, "planner must be one of"),
+        ({"planner": ["nope"]}, "planner must be"),
+        ({"planner": ["active-h9"]}, "unknown or repeated part"),
+        ({"planner": ["active-exp-relative"]}, "unknown or repeated part"),
         ({"bounds": [(0.9, 0.8)]}, "b_lo < b_hi"),
         ({"alpha": []}, "non-empty list"),
         ({"alpha": [float("nan")]}, "alpha"),
@@ -131,3 +133,11 @@ def test_sensitivity_summaries_on_known_rows():
     assert (q1, med, q3) == (10.0, 20.0, float("inf"))
     curves = sensitivity.alpha_curves(rows[:3])
     assert list(curves) == [(30.0, "sonar", "scene1")] and curves[30.0, "sonar", "scene1"]["q"][0, 1] == 20.0
+
+
+def test_planner_names_parse_into_planner_settings():
+    from litterlab.sweep import planner_kwargs
+
+    assert planner_kwargs("active") == {}
+    assert planner_kwargs("active-h3-relative") == {"horizon": 3, "travel": "relative"}
+    assert planner_kwargs("active-paper-exp") == {"utility": "paper", "travel": "exp"}

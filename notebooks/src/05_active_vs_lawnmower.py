@@ -9,7 +9,6 @@
 
 # %%
 import matplotlib.pyplot as plt
-import numpy as np
 
 import litterlab as ll
 from litterlab import figures
@@ -54,7 +53,8 @@ print(f"active: {active.n_found}/{active.n_objects} found, all by {active.distan
 # %%
 # NBVAL_IGNORE_OUTPUT
 n = sum(active.n_samples.values())
-print(f"{n} sensor samples, wall {active.wall_time_s:.1f} s;", {k: f"{v / n * 1e3:.1f} ms" for k, v in active.timing.items()})
+per_sample = {k: f"{v / n * 1e3:.1f} ms" for k, v in active.timing.items()}
+print(f"{n} sensor samples, wall {active.wall_time_s:.1f} s;", per_sample)
 
 # %% [markdown]
 # ## The experiment: 10 seeds, pipeline mode
@@ -100,3 +100,47 @@ rows = ll.experiments.compare(
 )
 for s in ll.experiments.summarise(rows):
     print(f"model mode, {s['strategy']:>9}: median {s['median']:.1f} m [{s['q1']:.1f}, {s['q3']:.1f}]")
+
+# %% [markdown]
+# ## Beyond the paper: distance-aware and non-myopic planners
+#
+# Eq. (6) is myopic and ignores how far a waypoint is. Two remedies from the next-best-view
+# literature, both options of `ActivePlanner`:
+#
+# * **distance-aware**: the gain `g` of a candidate at distance `d` becomes `g·e^(−λd)`
+#   (`travel="exp"`, nbvplanner's RRT value, λ = 0.05 /m) or `g / (d + d0)`
+#   (`travel="relative"`, mav_active_3d_planning's relative gain, d0 = 5 m);
+# * **non-myopic** (`horizon=2` or `3`): sequences of waypoints scored by beam search, each
+#   waypoint's view assumed looked at once (its voxels take their *expected* value after one
+#   look, from the current beliefs — never the true map).
+#
+# One decision of the horizon-3 planner on the 6 m grid (the issue's budget is 50 ms):
+
+# %%
+# NBVAL_IGNORE_OUTPUT
+import time
+
+deep = ll.ActivePlanner(horizon=3)
+res = ll.run_episode(scene, deep, seed=0, max_legs=1)
+pose = ll.Pose(*res.path[-1, :2], scene.depth, res.path[-1, 2])
+t = time.perf_counter()
+deep.next_waypoint(res.final_map, pose)
+print(f"horizon-3 decision: {1e3 * (time.perf_counter() - t):.0f} ms")
+
+# %% [markdown]
+# All of them against the lawnmower on scene 1, scene 2 and 10 random layouts, with the sonar
+# at three reaches (model mode, 3 seeds; `litterlab sweep --preset planners`). A bar below 1
+# means shorter searches than the lawnmower; "n!" marks the layouts where a planner did worse.
+
+# %%
+figures.REGISTRY["planner_comparison"].draw()
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from litterlab import sensitivity
+from litterlab.sweep import preset_rows
+
+table = sensitivity.planner_table(preset_rows("planners", progress=False))
+for (planner, reach), t in sorted(table.items()):
+    worse = f"worse on {t['worse']}/{t['layouts']}"
+    print(f"{planner:<20} reach {reach:4.0f} m: median ratio {t['median_ratio']:.2f}, {worse}")

@@ -92,8 +92,13 @@ for reach in reaches:
     for label, sensors in sets.items():
         d = [
             ll.run_episode(
-                scene, ll.ActivePlanner(spacing=3.0), sensors=sensors, models=models, seed=s,
-                keep_map=False, max_distance=150.0,
+                scene,
+                ll.ActivePlanner(spacing=3.0),
+                sensors=sensors,
+                models=models,
+                seed=s,
+                keep_map=False,
+                max_distance=150.0,
             ).distance_all_found
             for s in range(3)
         ]

@@ -30,7 +30,7 @@ figures.REGISTRY["scene2_active_vs_lawnmower"].draw()
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for q, paper, single, spread in figures.results_rows(progress=False)[9:]:
+for q, _paper, single, spread in figures.results_rows(progress=False)[9:]:
     print(f"{q:<40} | ours: {single:>8}, median [IQR] {spread}")
 
 # %% [markdown]

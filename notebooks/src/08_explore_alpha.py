@@ -62,10 +62,7 @@ curves = {}
 for reach in (30.0, 12.0):
     curves[reach] = [
         np.median(
-            [
-                explore_episode(scene, Settings(alpha=a, sonar_reach=reach, seed=s)).distance_all_found
-                for s in range(3)
-            ]
+            [explore_episode(scene, Settings(alpha=a, sonar_reach=reach, seed=s)).distance_all_found for s in range(3)]
         )
         for a in alphas
     ]
@@ -105,7 +102,8 @@ ax.set_title(f"scene 1 from the south, after {res.distance:.0f} m (sonar reach 1
 # redraw at once. Alpha is on a log scale. Things to try: push alpha past 300 and watch the
 # trajectory change; shorten the sonar to 12 m and see who finds the upper-left cluster; narrow
 # `[b_lo, b_hi]` until nothing is ever a candidate; use the camera alone on the 6 m grid and then
-# on the 3 m grid (the paper's reason for the finer grid). The status line shows what each change
+# on the 3 m grid (the paper's reason for the finer grid); add a travel cost (notebook 05's
+# distance-aware planners) and see the trajectory tighten. The status line shows what each change
 # cost: short episodes redraw well under a second, long ones (a short sonar, the camera alone)
 # take longer. (`make demo` serves this notebook as a Voilà app.)
 

@@ -47,7 +47,8 @@ for (reach, sensors, fam), c in sorted(sensitivity.alpha_curves(rows["alpha"]).i
     med = c["q"][:, 1]
     best = c["alpha"][np.argmin(med)]
     at5 = med[list(c["alpha"]).index(5.0)]
-    print(f"reach {reach:4.0f} m, {sensors:<12} {fam:<15} alpha=5: {at5:6.1f} m   best alpha {best:g}: {med.min():6.1f} m")
+    head = f"reach {reach:4.0f} m, {sensors:<12} {fam:<15}"
+    print(f"{head} alpha=5: {at5:6.1f} m   best alpha {best:g}: {med.min():6.1f} m")
 
 # %% [markdown]
 # Read it with notebook 08's count in mind: on this map the exploitation term needs alpha in
