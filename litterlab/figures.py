@@ -355,6 +355,17 @@ def fig_sonar_heatmap(recompute=False, progress=True):
     return _table_figure("sonar")
 
 
+def show(name: str) -> None:
+    """Draw registered figure ``name`` in a notebook, from the caches, without progress bars.
+
+    Returns nothing, so the inline backend shows the figure once (returning it as well would
+    embed the same image twice).
+    """
+    if name not in REGISTRY:
+        raise ValueError(f"unknown figure {name!r}; registered: {list(REGISTRY)}")
+    REGISTRY[name].draw(recompute=False, progress=False)
+
+
 def make_figures(
     only: list[str] | None = None,
     recompute: bool = False,

@@ -227,26 +227,75 @@ def planner_table(rows: list[dict]) -> dict[tuple[str, float], dict]:
 def fig_planners(recompute=False, progress=True):
     from .plots import new_figure
 
-    table = planner_table(preset_rows("planners", recompute, progress=progress))
+    rows = preset_rows("planners", recompute, progress=progress)
+    table = planner_table(rows)
+    n_seeds = len({r["seed"] for r in rows})
     planners = sorted({p for p, _ in table})
     reaches = sorted({r for _, r in table})
     fig, (ax,) = new_figure(1, width=6.4, height=3.4)
     width = 0.8 / len(planners)
     for k, p in enumerate(planners):
         x = np.arange(len(reaches)) + (k - (len(planners) - 1) / 2) * width
-        y = [table[p, r]["median_ratio"] for r in reaches]
-        ax.bar(x, y, width, label=p)
-        for xi, r in zip(x, reaches, strict=True):
+        y = np.array([table[p, r]["median_ratio"] for r in reaches])
+        cap = 1.5  # a median that never finished is drawn at the cap, marked "never"
+        ax.bar(x, np.minimum(y, cap), width, label=p, hatch=["//" if yi > cap else "" for yi in y])
+        for xi, r, yi in zip(x, reaches, y, strict=True):
             if table[p, r]["worse"]:
                 ax.text(xi, 0.02, f"{table[p, r]['worse']}!", ha="center", fontsize=7, color="w")
+            if yi > cap:
+                ax.text(xi, cap + 0.03, "never", ha="center", va="bottom", fontsize=6, rotation=90)
     ax.axhline(1.0, color="k", lw=0.8, ls="--")
+    ax.set_ylim(0, 1.8)
     ax.set_xticks(np.arange(len(reaches)), [f"{r:g} m" for r in reaches])
     n = next(iter(table.values()))["layouts"]
     ax.set(xlabel="sonar reach", ylabel="distance to find all,\nrelative to the lawnmower")
     ax.set_title(
-        f"Median over {n} layouts (scene 1, scene 2, 10 random), 3 seeds each; "
-        "'n!': worse than the lawnmower on n layouts",
+        f"Median over {n} layouts (scene 1, scene 2, 10 random), {n_seeds} seeds each\n"
+        "'n!': worse than the lawnmower on n layouts; hatched: never found all within 150 m",
         fontsize=8,
     )
     ax.legend(fontsize=7, ncol=2)
     return fig
+
+
+def found_curves(rows: list[dict], grid: np.ndarray) -> dict[tuple, np.ndarray]:
+    """Per (planner, sonar reach, scene): quartiles over seeds of objects found at each distance
+    of ``grid``, shape (3, len(grid))."""
+    by = defaultdict(list)
+    for r in rows:
+        f = np.array([np.inf if x is None else x for x in r["found_at"]], float)
+        by[r["planner"], r["sonar_reach"], r["scene"]].append((np.sort(f)[None, :] <= grid[:, None]).sum(axis=1))
+    return {k: np.quantile(np.array(v), [0.25, 0.5, 0.75], axis=0, method="inverted_cdf") for k, v in by.items()}
+
+
+@register("planner_found_curves", "Objects found against distance on scene 1 for every planner, per sonar reach")
+def fig_planner_curves(recompute=False, progress=True):
+    from .plots import new_figure
+
+    rows = preset_rows("planners", recompute, progress=progress)
+    grid = np.linspace(0.0, MAX_DISTANCE, 301)
+    curves = found_curves([r for r in rows if r["scene"] == "scene1"], grid)
+    reaches = sorted({k[1] for k in curves})
+    planners = sorted({k[0] for k in curves}, key=lambda p: (p == "lawnmower", p))
+    fig, axes = new_figure(len(reaches), width=3.5, height=3.2, sharey=True)
+    colors = dict(zip(planners, plt_colors(len(planners)), strict=True))
+    for ax, reach in zip(axes, reaches, strict=True):
+        for p in planners:
+            q = curves[p, reach, "scene1"]
+            ls = "--" if p == "lawnmower" else "-"
+            ax.step(grid, q[1], where="post", color=colors[p], ls=ls, lw=1.5, label=p)
+            ax.fill_between(grid, q[0], q[2], step="post", color=colors[p], alpha=0.12, lw=0)
+        ax.set(xlabel="distance travelled (m)", title=f"sonar reach {reach:g} m", xlim=(0, 100))
+    axes[0].set_ylabel("objects found (median, IQR)")
+    axes[-1].legend(fontsize=6.5, loc="lower right")
+    n_seeds = len({r["seed"] for r in rows})
+    fig.suptitle(f"Scene 1, model mode, {n_seeds} seeds per planner and reach", fontsize=10)
+    return fig
+
+
+def plt_colors(n: int) -> list:
+    """``n`` distinct colours from matplotlib's default cycle."""
+    import matplotlib.pyplot as plt
+
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    return [cycle[k % len(cycle)] for k in range(n)]

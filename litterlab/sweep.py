@@ -315,7 +315,7 @@ def sweep(
     todo = [j for j in jobs if j.id not in done]
     workers = v.positive_int("workers", workers or os.cpu_count() or 1, 1, 1024)
     bar = None
-    if progress:
+    if progress and todo:  # nothing to run: no bar
         from tqdm.auto import tqdm
 
         bar = tqdm(total=len(jobs), initial=len(jobs) - len(todo), desc="sweep", unit="ep", file=sys.stderr)
@@ -399,7 +399,7 @@ PRESETS: dict[str, SweepSpec] = {
         scene=["scene1", "scene2", "random:10"],
         planner=list(PLANNERS),
         sonar_reach=[12.0, 20.0, 30.0],
-        seeds=3,
+        seeds=10,
     ),
     "reach": SweepSpec(
         scene=["scene1", "scene2", "random:5"],

@@ -144,6 +144,10 @@ class Explorer:
         s = self.settings
         style = {"description_width": "110px"}
         lay = w.Layout(width="340px")
+
+        def menu(options, value, description):
+            return w.Dropdown(options=options, value=value, description=description, style=style, layout=lay)
+
         self.controls = {
             "alpha": w.SelectionSlider(
                 options=[(f"{x:g}", x) for x in sorted({*ALPHAS, s.alpha})],
@@ -158,30 +162,14 @@ class Explorer:
             "b_hi": w.FloatSlider(
                 value=s.b_hi, min=0.8, max=0.99, step=0.01, description="b_hi", style=style, layout=lay
             ),
-            "spacing": w.Dropdown(
-                options=[("3 m", 3.0), ("6 m", 6.0), ("9 m", 9.0)],
-                value=s.spacing,
-                description="grid spacing",
-                style=style,
-                layout=lay,
+            "spacing": menu([("3 m", 3.0), ("6 m", 6.0), ("9 m", 9.0)], s.spacing, "grid spacing"),
+            "sensors": menu(list(SENSOR_SETS.items()), s.sensors, "sensors"),
+            "travel": menu(
+                [("eq. (6)", "none"), ("gain x exp(-0.05 d)", "exp"), ("gain / (d + 5 m)", "relative")],
+                s.travel,
+                "travel cost",
             ),
-            "sensors": w.Dropdown(
-                options=list(SENSOR_SETS.items()), value=s.sensors, description="sensors", style=style, layout=lay
-            ),
-            "travel": w.Dropdown(
-                options=[("eq. (6)", "none"), ("gain x exp(-0.05 d)", "exp"), ("gain / (d + 5 m)", "relative")],
-                value=s.travel,
-                description="travel cost",
-                style=style,
-                layout=lay,
-            ),
-            "horizon": w.Dropdown(
-                options=[("1 (eq. 6, myopic)", 1), ("2 waypoints", 2), ("3 waypoints", 3)],
-                value=s.horizon,
-                description="horizon",
-                style=style,
-                layout=lay,
-            ),
+            "horizon": menu([("1 (eq. 6, myopic)", 1), ("2 waypoints", 2), ("3 waypoints", 3)], s.horizon, "horizon"),
             "sonar_reach": w.FloatSlider(
                 value=s.sonar_reach, min=4.0, max=30.0, step=2.0, description="sonar reach (m)", style=style, layout=lay
             ),

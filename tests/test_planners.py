@@ -200,25 +200,17 @@ def test_non_myopic_planner_picks_the_head_of_a_sequence_from_its_first_beam():
     res = ll.run_episode(scene, myopic, seed=0, max_legs=1)
     pose = ll.Pose(*res.path[-1, :2], scene.depth, res.path[-1, 2])
     greedy = myopic.scores(res.final_map)
+    sensors = {n: make_sensor(n) for n in ("camera", "sonar")}
+    models = {n: ll.SensorModel.load(n) for n in sensors}
     deep = ll.ActivePlanner(horizon=3, beam=4)
-    deep.reset(
-        scene,
-        res.final_map,
-        {n: make_sensor(n) for n in ("camera", "sonar")},
-        {n: ll.SensorModel.load(n) for n in ("camera", "sonar")},
-    )
+    deep.reset(scene, res.final_map, sensors, models)
     wp = deep.next_waypoint(res.final_map, pose)
     k = np.flatnonzero(
         (deep.candidates[:, 0] == wp.x) & (deep.candidates[:, 1] == wp.y) & np.isclose(deep.candidates[:, 2], wp.yaw)
     )[0]
     assert k in np.argsort(-greedy, kind="stable")[:4]
     one = ll.ActivePlanner(horizon=2, beam=1)  # a beam of one can only follow the greedy choice
-    one.reset(
-        scene,
-        res.final_map,
-        {n: make_sensor(n) for n in ("camera", "sonar")},
-        {n: ll.SensorModel.load(n) for n in ("camera", "sonar")},
-    )
+    one.reset(scene, res.final_map, sensors, models)
     w1 = one.next_waypoint(res.final_map, pose)
     assert (w1.x, w1.y) == tuple(myopic.candidates[int(np.argmax(greedy)), :2])
     r = ll.run_episode(scene, ll.ActivePlanner(horizon=2), seed=0)

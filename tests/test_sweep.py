@@ -141,3 +141,18 @@ def test_planner_names_parse_into_planner_settings():
     assert planner_kwargs("active") == {}
     assert planner_kwargs("active-h3-relative") == {"horizon": 3, "travel": "relative"}
     assert planner_kwargs("active-paper-exp") == {"utility": "paper", "travel": "exp"}
+
+
+def test_found_curves_count_objects_found_by_each_distance():
+    import numpy as np
+
+    from litterlab import sensitivity
+
+    rows = [
+        {"planner": "active", "sonar_reach": 30.0, "scene": "scene1", "found_at": [1.0, 5.0, None]},
+        {"planner": "active", "sonar_reach": 30.0, "scene": "scene1", "found_at": [2.0, 2.0, 9.0]},
+    ]
+    grid = np.array([0.0, 1.0, 2.0, 5.0, 10.0])
+    q = sensitivity.found_curves(rows, grid)["active", 30.0, "scene1"]
+    assert q.shape == (3, 5)
+    assert q[0].tolist() == [0, 0, 1, 2, 2] and q[2].tolist() == [0, 1, 2, 2, 3]  # min and max of two

@@ -93,3 +93,18 @@ def test_results_table_is_computed_from_the_cached_experiments():
     assert rows[0][2] == f"{st['active']['single']:.1f} m"
     md = figures.results_markdown(progress=False)
     assert md.count("\n|") == 13 and "paper" in md
+
+
+def test_readme_and_results_md_carry_the_table_the_caches_give():
+    from pathlib import Path
+
+    from litterlab import figures
+
+    root = Path(__file__).resolve().parent.parent
+    table = [line for line in figures.results_markdown(progress=False).splitlines() if line.startswith("|")]
+    readme = (root / "README.md").read_text()
+    a = readme.index("<!-- results-table")
+    block = readme[a : readme.index("<!-- /results-table -->")]
+    assert [line for line in block.splitlines() if line.startswith("|")] == table
+    shipped = (root / "figures" / "results.md").read_text().splitlines()
+    assert [line for line in shipped if line.startswith("|")] == table

@@ -93,15 +93,15 @@ for s, d in dets.items():
 # (Fig. 4), each drawn by the figure registry that `litterlab figures` uses.
 
 # %%
-from litterlab.figures import REGISTRY
+from litterlab import figures
 
-REGISTRY["confidence_histograms"].draw()
-
-# %%
-REGISTRY["pr_curves"].draw()
+figures.show("confidence_histograms")
 
 # %%
-REGISTRY["detection_outputs"].draw()
+figures.show("pr_curves")
+
+# %%
+figures.show("detection_outputs")
 
 # %% [markdown]
 # ## Why a temperature?

@@ -58,12 +58,12 @@ for sensor, ax in (("sonar", axes[1]), ("camera", axes[2])):
 # information (`t̂ = f̂`). Frequencies are Jeffreys-smoothed, `(k + ½)/(n + 1)`.
 
 # %%
-from litterlab.figures import REGISTRY
+from litterlab import figures
 
-REGISTRY["sonar_heatmap"].draw()
+figures.show("sonar_heatmap")
 
 # %%
-REGISTRY["cam_heatmap"].draw()
+figures.show("cam_heatmap")
 
 # %% [markdown]
 # The sonar out-reaches the camera, as in the paper: its *calibrated reach* — the farthest range

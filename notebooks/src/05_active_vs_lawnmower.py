@@ -64,10 +64,10 @@ print(f"{n} sensor samples, wall {active.wall_time_s:.1f} s;", per_sample)
 # speckle:
 
 # %%
-figures.REGISTRY["active_vs_lawnmower"].draw()
+figures.show("active_vs_lawnmower")
 
 # %%
-figures.REGISTRY["trajectories"].draw()
+figures.show("trajectories")
 
 # %% [markdown]
 # The numbers beside the paper's (the same table as `figures/results.md`):
@@ -129,11 +129,17 @@ print(f"horizon-3 decision: {1e3 * (time.perf_counter() - t):.0f} ms")
 
 # %% [markdown]
 # All of them against the lawnmower on scene 1, scene 2 and 10 random layouts, with the sonar
-# at three reaches (model mode, 3 seeds; `litterlab sweep --preset planners`). A bar below 1
+# at three reaches (model mode, 10 seeds; `litterlab sweep --preset planners`). A bar below 1
 # means shorter searches than the lawnmower; "n!" marks the layouts where a planner did worse.
 
 # %%
-figures.REGISTRY["planner_comparison"].draw()
+figures.show("planner_comparison")
+
+# %% [markdown]
+# And on scene 1, objects found against distance (median and IQR over seeds):
+
+# %%
+figures.show("planner_found_curves")
 
 # %%
 # NBVAL_CHECK_OUTPUT

@@ -64,7 +64,7 @@ for order in (("sonar", "camera"), ("camera", "sonar")):
 # ## The experiment: 10 seeds, pipeline mode
 
 # %%
-figures.REGISTRY["active_comparison"].draw()
+figures.show("active_comparison")
 
 # %%
 # NBVAL_CHECK_OUTPUT

@@ -26,7 +26,7 @@ axes[0].legend(loc="center", fontsize=8)
 # ## Scene 2, pipeline mode, 10 seeds
 
 # %%
-figures.REGISTRY["scene2_active_vs_lawnmower"].draw()
+figures.show("scene2_active_vs_lawnmower")
 
 # %%
 # NBVAL_CHECK_OUTPUT

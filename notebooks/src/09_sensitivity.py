@@ -39,7 +39,7 @@ for name, r in rows.items():
 # top means never within 150 m). Solid: both sensors; dashed: sonar alone.
 
 # %%
-figures.REGISTRY["sensitivity_alpha"].draw()
+figures.show("sensitivity_alpha")
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -60,7 +60,7 @@ for (reach, sensors, fam), c in sorted(sensitivity.alpha_curves(rows["alpha"]).i
 # ## The exploitation interval
 
 # %%
-figures.REGISTRY["sensitivity_bounds"].draw()
+figures.show("sensitivity_bounds")
 
 # %% [markdown]
 # At alpha = 5 the interval cannot matter (the term is negligible). At alpha = 500 it decides
@@ -69,10 +69,10 @@ figures.REGISTRY["sensitivity_bounds"].draw()
 # ## Random layouts and sensor reach
 
 # %%
-figures.REGISTRY["random_layouts"].draw()
+figures.show("random_layouts")
 
 # %%
-figures.REGISTRY["reach_advantage"].draw()
+figures.show("reach_advantage")
 
 # %%
 # NBVAL_CHECK_OUTPUT
