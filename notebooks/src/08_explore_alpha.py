@@ -104,7 +104,7 @@ ax.set_title(f"scene 1 from the south, after {res.distance:.0f} m (sonar reach 1
 # `[b_lo, b_hi]` until nothing is ever a candidate; use the camera alone on the 6 m grid and then
 # on the 3 m grid (the paper's reason for the finer grid); add a travel cost (notebook 05's
 # distance-aware planners) and see the trajectory tighten. The status line shows what each change
-# cost: short episodes redraw well under a second, long ones (a short sonar, the camera alone)
+# cost: short episodes rerun and redraw in under a second, long ones (a short sonar, the camera alone)
 # take longer. (`make demo` serves this notebook as a Voilà app.)
 
 # %%
