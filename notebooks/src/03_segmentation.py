@@ -20,7 +20,6 @@
 # detections passed 0.8, and the sonar's calibrated tables never reached `t̂ = 0.5`.)
 
 # %%
-
 import matplotlib.pyplot as plt
 import numpy as np
 
