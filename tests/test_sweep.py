@@ -156,3 +156,22 @@ def test_found_curves_count_objects_found_by_each_distance():
     q = sensitivity.found_curves(rows, grid)["active", 30.0, "scene1"]
     assert q.shape == (3, 5)
     assert q[0].tolist() == [0, 0, 1, 2, 2] and q[2].tolist() == [0, 1, 2, 2, 3]  # min and max of two
+
+
+def test_preset_tables_are_regenerated_by_their_command(tmp_path, monkeypatch):
+    import shutil
+
+    from litterlab import sweep as sw
+    from litterlab.paths import data_dir
+
+    for sub in ("scenes", "sensor_models"):  # what an episode reads; results go to the copy
+        shutil.copytree(data_dir() / sub, tmp_path / sub)
+    monkeypatch.setenv("LITTERLAB_DATA", str(tmp_path))
+    monkeypatch.setitem(sw.PRESETS, "tiny", SweepSpec(scene=["scene1"], alpha=[5.0], seeds=1, max_distance=5.0))
+    assert main(["sweep", "--preset", "tiny", "--workers", "1", "--quiet"]) == 0
+    path = sw.preset_path("tiny")
+    assert path.parent == tmp_path / "results" and len(read_rows(path)) == 1
+    again = sw.preset_rows("tiny", recompute=True, workers=1, progress=False)  # rerun from scratch
+    assert len(again) == 1 and len(read_rows(path)) == 1
+    with pytest.raises(ValueError, match="unknown preset"):
+        sw.preset_rows("nope")
