@@ -25,6 +25,7 @@ import numpy as np
 from . import __version__
 from . import _validate as v
 from ._io import atomic_write, atomic_write_text
+from ._parallel import map_unordered
 from .episode import EpisodeResult, run_episode
 from .paths import data_dir, figures_dir
 from .planners import ActivePlanner, Lawnmower
@@ -124,11 +125,8 @@ def _episode_job(scene: str, run: Run, seed: int, measurement: str, max_distance
     return res.to_record(path=keep_path)
 
 
-def _init_worker() -> None:
-    # One torch thread per process: the workers share the cores instead of fighting over them.
-    import torch
-
-    torch.set_num_threads(1)
+def _experiment_job(args: tuple) -> dict:
+    return _episode_job(*args)
 
 
 def _read_partial(path: Path, key: str) -> dict[tuple[str, int], dict]:
@@ -175,17 +173,8 @@ def run_experiment(exp: Experiment, progress: bool = True, workers: int = 1, key
             bar.update(1)
 
     args = [(exp.scene, r, s, exp.measurement, exp.max_distance, s == exp.seeds[0]) for r, s in todo]
-    if workers > 1 and len(todo) > 1:
-        from concurrent.futures import ProcessPoolExecutor, as_completed
-
-        with ProcessPoolExecutor(workers, initializer=_init_worker) as pool:
-            futures = {pool.submit(_episode_job, *a): a for a in args}
-            for fut in as_completed(futures):
-                a = futures[fut]
-                finished(a[1], a[2], fut.result())
-    else:
-        for a in args:
-            finished(a[1], a[2], _episode_job(*a))
+    for a, rec in map_unordered(_experiment_job, args, workers):
+        finished(a[1], a[2], rec)
     if bar is not None:
         bar.close()
     episodes = {r.label: [EpisodeResult.from_record(done[(r.label, s)]) for s in exp.seeds] for r in exp.runs}

@@ -248,10 +248,10 @@ class ActivePlanner(Planner):
             out += pz * (h + self.alpha * ((post >= lo) & (post <= hi)))
         return out
 
-    def _sequence_scores(self, vmap: VoxelMap, pose: Pose, first: np.ndarray) -> np.ndarray:
+    def _sequence_scores(self, vmap: VoxelMap, v0: np.ndarray, first: np.ndarray) -> np.ndarray:
         """Beam search: for every candidate, the best expected value of a ``horizon``-long
-        sequence starting there (``-inf`` for candidates outside the first beam)."""
-        v0 = self.values(vmap)
+        sequence starting there (``-inf`` for candidates outside the first beam); ``v0`` are the
+        per-voxel values :meth:`values` of ``vmap``."""
         after = self.expected_values(vmap.b)
         out = np.full(len(first), -np.inf)
         order = np.argsort(-first, kind="stable")[: self.beam]
@@ -295,7 +295,8 @@ class ActivePlanner(Planner):
         return np.ones(len(d))
 
     def next_waypoint(self, vmap, pose):
-        s = self.scores(vmap)
+        values = self.values(vmap)
+        s = self.fov.scores(values)
         if self.travel != "none":
             s = s * self.travel_weight(pose)
         # The waypoint the UUV is already at would not move it, and so would not change the map.
@@ -312,7 +313,7 @@ class ActivePlanner(Planner):
         if not np.isfinite(best) or best <= self.min_gain * self._first_best:
             return None
         if self.horizon > 1:
-            s = self._sequence_scores(vmap, pose, s)
+            s = self._sequence_scores(vmap, values, s)
             best = float(s.max())
         # Ties (equal scores up to rounding) go to the nearest candidate, then the lowest index.
         tied = np.flatnonzero(s >= best - 1e-9 * max(1.0, abs(best)))

@@ -261,11 +261,15 @@ def fig_planners(recompute=False, progress=True):
 def found_curves(rows: list[dict], grid: np.ndarray) -> dict[tuple, np.ndarray]:
     """Per (planner, sonar reach, scene): quartiles over seeds of objects found at each distance
     of ``grid``, shape (3, len(grid))."""
+    from types import SimpleNamespace
+
+    from .plots import found_quantiles
+
     by = defaultdict(list)
     for r in rows:
-        f = np.array([np.inf if x is None else x for x in r["found_at"]], float)
-        by[r["planner"], r["sonar_reach"], r["scene"]].append((np.sort(f)[None, :] <= grid[:, None]).sum(axis=1))
-    return {k: np.quantile(np.array(v), [0.25, 0.5, 0.75], axis=0, method="inverted_cdf") for k, v in by.items()}
+        found = np.array([np.nan if x is None else x for x in r["found_at"]], float)
+        by[r["planner"], r["sonar_reach"], r["scene"]].append(SimpleNamespace(found_at=found))
+    return {k: found_quantiles(episodes, grid) for k, episodes in by.items()}
 
 
 @register("planner_found_curves", "Objects found against distance on scene 1 for every planner, per sonar reach")

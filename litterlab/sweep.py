@@ -21,12 +21,12 @@ import json
 import math
 import os
 import sys
-import time
 from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
 from . import _validate as v
+from ._parallel import map_unordered
 
 #: Planner names: ``lawnmower``, or ``active`` with optional parts joined by ``-``: ``paper``
 #: (eq. 6's frustum as written, else informative voxels), ``exp`` or ``relative`` (distance-aware:
@@ -334,17 +334,9 @@ def _execute(todo: list[Job], workers: int, dask: str | None, job_fn) -> Iterabl
         return
     if dask:
         yield from _execute_dask(todo, workers, dask, job_fn)
-    elif workers == 1 or len(todo) == 1:
-        for job in todo:
-            yield job_fn(job)
     else:
-        from concurrent.futures import ProcessPoolExecutor, as_completed
-
-        from .figures import _init_worker
-
-        with ProcessPoolExecutor(min(workers, len(todo)), initializer=_init_worker) as pool:
-            for fut in as_completed([pool.submit(job_fn, j) for j in todo]):
-                yield fut.result()
+        for _job, row in map_unordered(job_fn, todo, workers):
+            yield row
 
 
 def _execute_dask(todo: list[Job], workers: int, address: str, job_fn) -> Iterable[dict]:
@@ -369,12 +361,6 @@ def _execute_dask(todo: list[Job], workers: int, address: str, job_fn) -> Iterab
         client.close()
         if cluster is not None:
             cluster.close()
-
-
-def timed(fn: Callable, *a, **kw) -> tuple[object, float]:
-    """``fn(*a, **kw)`` and its wall time (s)."""
-    t = time.perf_counter()
-    return fn(*a, **kw), time.perf_counter() - t
 
 
 #: The sweeps behind the sensitivity figures (model mode), written to
