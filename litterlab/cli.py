@@ -72,6 +72,12 @@ def _add_episode_args(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--measurement", choices=("model", "pipeline"), default="model")
+    p.add_argument(
+        "--rule",
+        choices=("paper", "litter"),
+        default="paper",
+        help="what counts as a detection: class score >= 0.8 (paper, default) or litter confidence >= 0.8",
+    )
     p.add_argument("--max-distance", type=float, default=300.0, help="stop after this distance (m)")
     p.add_argument(
         "--record", help="write the episode to this .mcap file (Foxglove schemas; see litterlab.record.topics)"
@@ -114,6 +120,7 @@ def cmd_episode(args) -> int:
         measurement=args.measurement,
         seed=args.seed,
         max_distance=args.max_distance,
+        rule=args.rule,
         keep_map=False,
         record=args.record,
         progress=args.progress,
@@ -256,11 +263,13 @@ def cmd_calibrate(args) -> int:
         seeds = tuple(int(x) for x in args.seeds.split(","))
     except ValueError:
         raise ValueError(f"--seeds must be comma-separated integers, got {args.seeds!r}") from None
-    m = calibrate(args.sensor, seeds, progress=not args.quiet)
-    print(
-        f"wrote {default_path(args.sensor)}: {m}; t_hat >= 0.5 straight ahead out to {m.reach_ahead():.1f} m, "
-        f"{_total(m.counts_tp)} target-present and {_total(m.counts_fp)} empty frames"
-    )
+    models = calibrate(args.sensor, seeds, progress=not args.quiet)
+    for rule, m in models.items():
+        print(
+            f"wrote {default_path(args.sensor, rule)} (rule {rule}): {m}; t_hat >= 0.5 straight ahead out to "
+            f"{m.reach_ahead():.1f} m, {_total(m.counts_tp)} target-present frames, "
+            f"{_total(m.counts_fp)} background samples"
+        )
     return 0
 
 
@@ -307,6 +316,7 @@ def cmd_sweep(args) -> int:
                 n_yaw=_csv_list(args.n_yaw, int, "n-yaw"),
                 sensors=_csv_list(args.sensors, str, "sensors"),
                 measurement=_csv_list(args.measurement, str, "measurement"),
+                rule=_csv_list(args.rule, str, "rule"),
                 sonar_reach=_csv_list(args.sonar_reach, float, "sonar-reach"),
                 seeds=args.seeds,
                 max_distance=args.max_distance,
@@ -401,6 +411,7 @@ def main(argv=None) -> int:
     p.add_argument("--n-yaw", default="8", help="comma-separated yaw counts (default 8)")
     p.add_argument("--sensors", default="camera+sonar", help="comma-separated: camera+sonar, sonar, camera")
     p.add_argument("--measurement", default="model", help="comma-separated: model, pipeline")
+    p.add_argument("--rule", default="paper", help="comma-separated detection rules: paper, litter")
     p.add_argument("--sonar-reach", default="30", help="comma-separated sonar reaches in m (tables cut beyond)")
     p.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 per setting (default 3)")
     p.add_argument(

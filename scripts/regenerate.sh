@@ -2,8 +2,11 @@
 # Regenerate every shipped artifact from scratch, in dependency order, on this machine's cores:
 #   detector weights + cards (litterlab train), sensor tables (litterlab calibrate), the paper's
 #   experiments (litterlab figures --recompute), the preset sweeps (litterlab sweep --preset),
-#   the notebooks and the figures. About 2 hours on 2 cores (estimated from each step's last
-#   run: training 5-6 min a detector, calibration 4-8 min, experiments 38 min, sweeps about 40).
+#   the notebooks and the figures. Measured on 2 cores (issue 13's seabed): training about
+#   25 min (the two detectors side by side), calibration 5-6 min, `figures --recompute` (the
+#   paper's experiments in model mode, claims_map, the detectors' rule reports and the preset
+#   sweeps) see the README; with PAPER_MEASUREMENT = "pipeline" (litterlab.experiments.paper)
+#   the experiments take about 2.5 h more (pipeline episodes run to the 150 m cap, ~4 min each).
 #   Each step logs to logs/regenerate/STEP.log. After a kill, rerun with --from the step that was
 #   running: finished steps are skipped, an experiment resumes its unfinished episodes from its
 #   partial log, and the sweeps step resumes its CSV tables (figures --recompute reruns the

@@ -44,15 +44,25 @@ def test_calibrate_writes_tables(tmp_data):
     (tmp_data / "models").mkdir()
     for f in ("sonar.pt", "sonar.json"):
         shutil.copy(REPO_DATA / "models" / f, tmp_data / "models" / f)
-    m = calibrate("sonar", seeds=(0,), progress=False, stride=9)
-    back = ll.SensorModel.load("sonar")
-    assert back.source == "calibrated"
-    assert np.array_equal(back.tp_table, m.tp_table)
-    assert back.counts_tp.sum() > 50
-    assert back.meta["seeds"] == [0]
+    models = calibrate("sonar", seeds=(0,), progress=False, stride=9)
+    assert set(models) == {"paper", "litter"}
+    for rule, m in models.items():
+        back = ll.SensorModel.load("sonar", rule)
+        assert back.source == "calibrated"
+        assert back.meta["rule"] == rule
+        assert np.array_equal(back.tp_table, m.tp_table)
+        assert back.counts_tp.sum() > 50
+        assert back.meta["seeds"] == [0]
+    # One frame set, two rules: the same samples; the class-agnostic rule passes at least as many.
+    assert np.array_equal(models["paper"].counts_tp, models["litter"].counts_tp)
     sw = Sweep.load(sweep_path("sonar"))
-    assert sw.present.sum() == (~sw.present).sum()
-    assert set(sw.detected_at) >= {1.0, 2.0}
+    assert (~sw.present).sum() > sw.present.sum()  # background points besides the target spot
+    assert {1.0, 2.0} <= set(sw.temperatures("paper")) == set(sw.temperatures("litter"))
+    assert (sw.at(rule="litter").detected >= sw.at(rule="paper").detected).all()
+    # Conditioned on the target in view: every kept frame has it inside the sonar's aperture.
+    s = ll.make_sensor("sonar")
+    assert (sw.ranges <= s.max_range).all()
+    assert (np.abs(sw.bearings) <= s.hfov / 2 + 1e-9).all()
 
 
 @pytest.mark.slow
@@ -157,3 +167,23 @@ def test_a_changed_scene_makes_the_cached_experiment_stale(tmp_data, monkeypatch
     assert paper._key(exp) != before
     paper.load_results("tiny4", progress=False)
     assert "computed under other settings" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_rule_report_regenerates_on_small_data(tmp_data):
+    from litterlab.experiments.detection import rule_report, rules_path
+
+    (tmp_data / "models").mkdir()
+    for f in ("sonar.pt", "sonar.json"):
+        shutil.copy(REPO_DATA / "models" / f, tmp_data / "models" / f)
+    r = rule_report("sonar", progress=False, n=6)
+    assert rules_path("sonar").is_file()
+    assert r["n_frames"] == 6
+    for rule in ("paper", "litter"):
+        fa = r[rule]["false_alarms_per_frame"]
+        assert fa["on_clutter"] >= 0
+        assert fa["on_floor"] >= 0
+        assert set(r[rule]["ap50"]) == {"cube", "sphere"}
+    assert r["litter"]["kept_per_frame"] >= r["paper"]["kept_per_frame"]
+    assert set(r["by_temperature"]) == {"1", f"{r['temperature']:g}"}
+    assert rule_report("sonar", progress=False) == r  # read back from the cache, not recomputed

@@ -86,3 +86,43 @@ def test_voxels_inside_a_mask_measure_one(sensor):
         mask[i[0], j[0]] = True
     z = mask_lookup(sensor, pose, np.array([inside, off]), mask)
     assert z.tolist() == [True, False]
+
+
+def test_a_detector_that_never_fires_carries_no_information():
+    from litterlab.mapping.calibrate import distinguishable
+
+    # 0 of 30 target frames against 0 of 1400 background samples: smoothing alone would give a
+    # 40-fold likelihood ratio; the counts say nothing
+    assert not distinguishable(np.array([0]), np.array([30]), np.array([0]), np.array([1400]))[0]
+    assert distinguishable(np.array([12]), np.array([30]), np.array([2]), np.array([1400]))[0]
+    assert not distinguishable(np.array([3]), np.array([30]), np.array([140]), np.array([1400]))[0]
+    r = np.full(60, 10.0)
+    present = np.array([True] * 30 + [False] * 30)
+    m = tables_from_sweep(Sweep("sonar", r, np.zeros(60), present, np.zeros(60, bool), [0]))
+    assert np.array_equal(m.tp_table, m.fp_table)
+    assert m.reach(threshold=0.0) == 0.0
+
+
+def test_background_points_lie_in_view_and_spread_over_the_table():
+    from litterlab.mapping.calibrate import background_points
+
+    s = ll.make_sensor("sonar")
+    scene = ll.Scene.paper("scene1")
+    pose = ll.Pose(20.0, 12.0, scene.depth, 0.3)
+    pts = background_points(s, scene, pose, seed=1, n=400)
+    assert len(pts) > 100
+    assert s.in_view(pose, pts).all()
+    r, _ = s.range_bearing(pose, pts)
+    assert r.max() > 20  # far bins are sampled as well as near ones
+    assert np.array_equal(pts, background_points(s, scene, pose, seed=1, n=400))
+
+
+def test_tables_at_a_recorded_temperature_are_the_sweep_rebinned():
+    from litterlab.mapping.calibrate import SWEEP_TEMPERATURES, tables_at
+
+    for t in SWEEP_TEMPERATURES:
+        m = tables_at("sonar", t)
+        assert m.meta["temperature"] == t
+        assert m.meta["rule"] == "paper"
+    with pytest.raises(ValueError, match="was not recorded"):
+        tables_at("sonar", 1.7)

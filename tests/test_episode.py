@@ -33,7 +33,9 @@ def test_result_contract(small):
 
 @pytest.mark.parametrize("planner", [ll.ActivePlanner(), ll.Lawnmower()], ids=["active", "lawnmower"])
 def test_finds_the_paper_scene(scene1, planner):
-    res = ll.run_episode(scene1, planner, seed=0)
+    # analytic tables: the loop's mechanics, not the shipped sonar (blind at its calibrated T)
+    models = {n: ll.SensorModel.analytic(n) for n in ("camera", "sonar")}
+    res = ll.run_episode(scene1, planner, seed=0, models=models)
     assert res.end_reason == "all_found"
     assert res.n_found == 11
     assert res.distance == pytest.approx(res.distance_all_found)
@@ -154,7 +156,9 @@ def test_long_runs_stay_finite_and_repeatable():
 
 
 def test_objects_are_found_above_b_hi_of_the_runs_bounds(small):
-    kw = {"sensors": ("sonar",), "seed": 0, "max_distance": 40.0}
+    # analytic tables: the found rule is the subject here, not the shipped sonar (blind at its T)
+    models = {"sonar": ll.SensorModel.analytic("sonar")}
+    kw = {"sensors": ("sonar",), "seed": 0, "max_distance": 40.0, "models": models}
     loose = ll.run_episode(small, ll.ActivePlanner(bounds=(0.6, 0.8)), **kw)
     paper = ll.run_episode(small, ll.ActivePlanner(bounds=(0.6, 0.8)), found_threshold=0.95, **kw)
     assert loose.n_found == loose.n_objects

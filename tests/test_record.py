@@ -46,7 +46,10 @@ def _read(path: Path) -> tuple[dict, dict, list]:
 @pytest.fixture(scope="module")
 def model_run(tmp_path_factory):
     path = tmp_path_factory.mktemp("rec") / "model.mcap"
-    res = ll.run_episode(ll.Scene.paper("scene1"), ll.Lawnmower(), seed=0, max_distance=12.0, record=path)
+    models = {n: ll.SensorModel.analytic(n) for n in ("camera", "sonar")}  # sensors that see something
+    res = ll.run_episode(
+        ll.Scene.paper("scene1"), ll.Lawnmower(), seed=0, max_distance=12.0, record=path, models=models
+    )
     return path, res
 
 

@@ -116,6 +116,27 @@ def test_shipped_calibrated_tables(sensor):
     assert (m.tp_table >= m.fp_table - 0.05).mean() > 0.95  # litter is seen more often than imagined
 
 
-def test_sonar_out_reaches_the_camera():
-    son, cam = SensorModel.load("sonar"), SensorModel.load("camera")
-    assert son.reach() > 2 * cam.reach()
+def test_shipped_tables_are_their_sweeps_at_the_detectors_temperature():
+    from litterlab.detect import load_detector
+    from litterlab.mapping.calibrate import Sweep, sweep_path, tables_from_sweep
+
+    for sensor in ("camera", "sonar"):
+        t = load_detector(sensor).temperature
+        sweep = Sweep.load(sweep_path(sensor))
+        for rule in ("paper", "litter"):
+            shipped = SensorModel.load(sensor, rule)
+            again = tables_from_sweep(sweep.at(t, rule), t)
+            assert np.allclose(shipped.tp_table, again.tp_table)
+            assert np.allclose(shipped.fp_table, again.fp_table)
+
+
+def test_sonar_out_reaches_the_camera_where_it_passes_the_threshold():
+    from litterlab.mapping.calibrate import Sweep, sweep_path, tables_from_sweep
+
+    # At T = 1 the sonar's detections pass 0.8 and it out-reaches the camera; at its shipped
+    # T = 8 none does, and its tables carry no information at all (README, "Sensor models").
+    son1 = tables_from_sweep(Sweep.load(sweep_path("sonar")).at(1.0, "paper"), 1.0)
+    assert son1.reach() > 2 * SensorModel.load("camera").reach()
+    shipped = SensorModel.load("sonar")
+    assert shipped.meta["temperature"] == 8.0
+    assert shipped.reach(threshold=0.0) == 0.0

@@ -244,7 +244,8 @@ def test_sonar_equation_frames_are_deterministic_and_keep_the_geometry():
     s = scene_with(("cube", 15.0, 15.0, 0.5))
     a = ll.sim.render_sonar(s, POSE, seed=0, physics=SonarPhysics())
     b = ll.sim.render_sonar(s, POSE, seed=0, physics=SonarPhysics())
-    legacy = ll.sim.render_sonar(s, POSE, seed=0)
+    legacy = ll.sim.render_sonar(s, POSE, seed=0, physics=None)
+    assert np.array_equal(a.image, ll.sim.render_sonar(s, POSE, seed=0).image)  # the default
     assert np.array_equal(a.image, b.image)
     assert np.array_equal(a.instance, legacy.instance)  # same rays, same masks
     assert not np.array_equal(a.image, legacy.image)

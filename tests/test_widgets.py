@@ -19,15 +19,25 @@ def explorer():
 def test_explorer_reruns_and_redraws_in_place(explorer):
     first = explorer.result
     image, path = explorer.view.image, explorer.view.path
-    res = explorer.set(alpha=1000.0)
+    res = explorer.set(spacing=3.0)
     assert res is not first
-    assert explorer.settings.alpha == 1000.0
+    assert explorer.settings.spacing == 3.0
     # the same artists carry the new episode: nothing is re-created
     assert explorer.view.image is image
     assert explorer.view.path is path
     assert np.array_equal(path.get_xdata(), res.path[:, 0])
-    assert res.distance != first.distance  # on scene 1 alpha = 1000 changes the search
+    assert not np.array_equal(res.path, first.path)  # a finer grid changes the search
     assert summary(res) in explorer.status.value
+    explorer.set(spacing=6.0)
+
+
+def test_explorer_sonar_temperature_brings_the_sonar_back(explorer):
+    shipped = explorer.result
+    t1 = explorer.set(sonar_temperature=1.0)
+    assert explorer.controls["sonar_temperature"].value == 1.0
+    # the shipped sonar (T = 8) reports nothing; at T = 1 it finds objects from afar
+    assert np.nanmin(t1.found_at) < np.nanmin(shipped.found_at)
+    explorer.set(sonar_temperature=0.0)
 
 
 def test_explorer_controls_drive_it_and_revisits_are_cached(explorer):
@@ -47,7 +57,7 @@ def test_explorer_reports_bad_bounds_without_raising(explorer):
 
 
 def test_sonar_reach_truncates_the_tables():
-    son = ll.SensorModel.load("sonar")
+    son = ll.SensorModel.analytic("sonar")
     cut = son.truncated(12.0)
     near, far = son.range_edges[:-1] < 12.0, son.range_edges[:-1] >= 12.0
     assert np.array_equal(cut.tp_table[near], son.tp_table[near])
@@ -100,7 +110,10 @@ def test_results_table_is_computed_from_the_cached_experiments():
     st = found_stats(caches.experiment("scene1_active_vs_lawnmower").episodes)
     assert rows[0][2] == f"{st['active']['single']:.1f} m"
     md = results_markdown(caches)
-    assert md.count("\n|") == 13
+    main = md.split("## ")[0]
+    assert main.count("\n|") == 13  # header, rule and the 11 rows
+    # the detectors under both rules: per sensor, the shipped T and T = 1, two rules each
+    assert md.split("## ")[1].count("\n|") == 2 + 2 * 2 * 2
     assert "paper" in md
 
 
@@ -110,7 +123,8 @@ def test_readme_and_results_md_carry_the_table_the_caches_give():
     from litterlab.experiments import Caches, results_markdown
 
     root = Path(__file__).resolve().parent.parent
-    table = [line for line in results_markdown(Caches(progress=False)).splitlines() if line.startswith("|")]
+    md = results_markdown(Caches(progress=False)).split("## ")[0]
+    table = [line for line in md.splitlines() if line.startswith("|")]
     readme = (root / "README.md").read_text()
     a = readme.index("<!-- results-table")
     block = readme[a : readme.index("<!-- /results-table -->")]

@@ -149,14 +149,18 @@ def truth_and_logits(det: Detector, ds: Dataset, batch: int = 32):
 
 
 def choose_temperature(det: Detector, val: Dataset, temperatures=TEMPERATURES) -> tuple[float, dict]:
-    """``T >= 1`` with the lowest Brier score of the instances' litter confidence against being
-    right (IoU >= :data:`CALIBRATION_IOU` with an object of any class) on the validation split:
-    the confidence the map thresholds should read as a probability of being right, which is what
-    "confidence that looks like real sensing" asks for."""
+    """``T >= 1`` with the lowest Brier score of the instances' class score against being right
+    (IoU >= :data:`CALIBRATION_IOU` with an object of that class) on the validation split: the
+    confidence the paper's rule thresholds at 0.8 should read as a probability of being right,
+    which is what raising T "to degrade the over-confident detections a simulator gives" (paper
+    §III-A) asks for. The same T serves both detection rules."""
     gts, logits = truth_and_logits(det, val)
     brier: dict[float, float] = {}
     for t in temperatures:
-        s, tp, _ = match_litter(gts, [instances_from_logits(lg, t) for lg in logits], CALIBRATION_IOU)
+        dets = [instances_from_logits(lg, t) for lg in logits]
+        parts = [match(gts, dets, c, CALIBRATION_IOU) for c in (1, 2)]
+        s = np.concatenate([p[0] for p in parts])
+        tp = np.concatenate([p[1] for p in parts])
         brier[t] = float(np.mean((s - tp) ** 2)) if s.size else math.inf
     best = min(brier, key=lambda t: brier[t])
     return best, brier

@@ -17,7 +17,7 @@ import numpy as np
 
 from .._util import validate as v
 from ..mapping.lattice import LatticeView
-from ..mapping.sensor_models import SensorModel
+from ..mapping.sensor_models import DEFAULT_RULE, SensorModel, check_rule
 from ..mapping.voxelmap import VoxelMap
 from ..planning.base import PAPER_BOUNDS, Planner
 from ..world.scene import Scene
@@ -49,6 +49,7 @@ def run_episode(
     detectors: dict | None = None,
     record: str | Path | None = None,
     progress: bool = False,
+    rule: str = DEFAULT_RULE,
 ) -> EpisodeResult:
     """Run one search episode.
 
@@ -68,7 +69,7 @@ def run_episode(
     max_distance : float
         Stop after translating this far (m).
     models : dict, optional
-        ``{sensor: SensorModel}``; default ``SensorModel.load(sensor)``.
+        ``{sensor: SensorModel}``; default ``SensorModel.load(sensor, rule)``.
     found_threshold : float, optional
         An object is found once a voxel inside it has ``b >`` this. Default: the paper's rule,
         ``b_hi`` of the planner's exploitation interval (its ``bounds``), or 0.95 (the paper's
@@ -91,11 +92,15 @@ def run_episode(
     record : path, optional
         Write the episode as it runs to this ``.mcap`` file (Foxglove's schemas; the topics are
         :mod:`litterlab.record.topics`'); ``res.timing["record"]`` says what writing cost.
+    rule : {"paper", "litter"}
+        What counts as a detection ``z = 1`` (:data:`~litterlab.mapping.sensor_models.RULES`):
+        which tables are loaded by default, and which instances the pipeline keeps.
     """
     t_wall = time.perf_counter()
     if measurement not in MEASUREMENTS:
         raise ValueError(f"measurement must be one of {MEASUREMENTS}, got {measurement!r}")
     names = sensor_names(sensors)
+    rule = check_rule(rule)
     seed = v.positive_int("seed", seed, 0, 2**63 - 1)
     max_distance = v.finite("max_distance", max_distance, 0.0, 1e6)
     max_legs = v.positive_int("max_legs", max_legs, 1, 10**6)
@@ -105,7 +110,7 @@ def run_episode(
             f"got {type(planner).__name__}"
         )
     sensor_objs: dict[str, Sensor] = {n: make_sensor(n) for n in names}
-    models = {n: (models or {}).get(n) or SensorModel.load(n) for n in names}
+    models = {n: (models or {}).get(n) or SensorModel.load(n, rule) for n in names}
     sx, sy, syaw = (v.finite(f"start[{i}]", c) for i, c in enumerate(start))
     pose = Pose(sx, sy, scene.depth, syaw)
 
@@ -120,7 +125,14 @@ def run_episode(
 
         measure = {
             n: PipelineMeasurement(
-                sensor_objs[n], models[n], view, vmap, scene, (detectors or {}).get(n) or load_detector(n), timing
+                sensor_objs[n],
+                models[n],
+                view,
+                vmap,
+                scene,
+                (detectors or {}).get(n) or load_detector(n),
+                timing,
+                rule,
             )
             for n in names
         }
@@ -133,12 +145,18 @@ def run_episode(
     if record is not None:
         from ..record.writer import Recorder
 
-        rec = Recorder(record, CLOCK_HZ)
+        rec = Recorder(record, CLOCK_HZ, rule)
         rec.start(
             scene,
             {n: sensor_objs[n] for n in order},
             {n: models[n] for n in order},
-            {"measurement": measurement, "seed": seed, "planner": planner.describe(), "clock_hz": CLOCK_HZ},
+            {
+                "measurement": measurement,
+                "rule": rule,
+                "seed": seed,
+                "planner": planner.describe(),
+                "clock_hz": CLOCK_HZ,
+            },
         )
 
     obj_idx = np.concatenate(vmap.object_voxels) if vmap.object_voxels else np.zeros(0, dtype=np.int64)

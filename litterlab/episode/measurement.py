@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ..mapping.lattice import LatticeView
-from ..mapping.sensor_models import DETECTION_THRESHOLD, SensorModel
+from ..mapping.sensor_models import DEFAULT_RULE, SensorModel, check_rule, is_detection
 from ..mapping.voxelmap import VoxelMap
 from ..world.scene import Scene
 from ..world.sensors import Camera, Pose, Sensor, Sonar
@@ -64,9 +64,9 @@ class ModelMeasurement(Measurement):
 
 class PipelineMeasurement(Measurement):
     """The paper's loop for one sensor: render the frame at the sensor's pose, segment it, keep
-    instances with confidence >= 0.8, and for each voxel in view set ``z = 1`` iff its centre
-    projects inside a kept mask (camera: its pixel; sonar: its range/bearing cell); then eq. (1)
-    with the sensor's tables at the voxel's range and bearing."""
+    the instances that pass the detection ``rule`` (:func:`is_kept`), and for each voxel in
+    view set ``z = 1`` iff its centre projects inside a kept mask (camera: its pixel; sonar: its
+    range/bearing cell); then eq. (1) with the sensor's tables at the voxel's range and bearing."""
 
     def __init__(
         self,
@@ -77,11 +77,13 @@ class PipelineMeasurement(Measurement):
         scene: Scene,
         detector: Any,
         timing: dict[str, float],
+        rule: str = DEFAULT_RULE,
     ):
         from .. import sim
 
         super().__init__(sensor, model, view, vmap)
         self.scene, self.detector, self.timing = scene, detector, timing
+        self.rule = check_rule(rule)
         self.sim = sim
         self.centers = vmap.centers
         for k in ("render", "segment", "project", "update"):
@@ -91,6 +93,16 @@ class PipelineMeasurement(Measurement):
         tick = time.perf_counter
         t0 = tick()
         seed = int(rng.integers(2**31))
+        idx, bins = self.in_view(pose)
+        if idx.size == 0:
+            # No voxel this sensor can inform from here (out of its reach, or tables without
+            # information): eq. (1) would change nothing, so the frame is neither rendered nor
+            # segmented (the same map, the same random stream; a recording gets no frame).
+            self.last = {"n_view": 0}
+            self.timing["project"] += tick() - t0
+            return 0
+        t_view = tick() - t0
+        t0 = tick()
         frame: Any
         if isinstance(self.sensor, Camera):
             frame = self.sim.render_camera(self.scene, pose, seed=seed, camera=self.sensor)
@@ -100,27 +112,28 @@ class PipelineMeasurement(Measurement):
             raise ValueError(f"no simulator for a {type(self.sensor).__name__}")
         t1 = tick()
         instances = self.detector(frame.image)
-        mask = kept_mask(instances)
+        mask = kept_mask(instances, self.rule)
         t2 = tick()
-        idx, bins = self.in_view(pose)
         z = mask_measurements(self.sensor, pose, self.centers[idx], mask)
         t3 = tick()
         self.update(idx, bins, z)
         t4 = tick()
         self.last = {"frame": frame, "instances": instances, "mask": mask, "n_view": idx.size}
-        for k, dt in (("render", t1 - t0), ("segment", t2 - t1), ("project", t3 - t2), ("update", t4 - t3)):
+        for k, dt in (("render", t1 - t0), ("segment", t2 - t1), ("project", t3 - t2 + t_view), ("update", t4 - t3)):
             self.timing[k] += dt
         return idx.size
 
 
-def is_kept(instance: Any) -> bool:
-    """Does a detected instance count as a measurement ``z = 1``? (litter confidence >= 0.8)"""
-    return instance.litter >= DETECTION_THRESHOLD
+def is_kept(instance: Any, rule: str = DEFAULT_RULE) -> bool:
+    """Does a detected instance count as a measurement ``z = 1`` under detection ``rule``?
+    (:data:`~litterlab.mapping.sensor_models.RULES`: either litter class at class score >= 0.8,
+    or litter confidence >= 0.8)"""
+    return is_detection(instance, rule)
 
 
-def kept_mask(instances: list) -> np.ndarray | None:
+def kept_mask(instances: list, rule: str = DEFAULT_RULE) -> np.ndarray | None:
     """Union of the masks of the kept instances (:func:`is_kept`); None when none is kept."""
-    kept = [i.mask for i in instances if is_kept(i)]
+    kept = [i.mask for i in instances if is_kept(i, rule)]
     return np.logical_or.reduce(kept) if kept else None
 
 

@@ -10,6 +10,7 @@ Computation only; :mod:`litterlab.viz` draws.
 - :mod:`.stats`: the one convention for "never", quartiles and ratios.
 - :mod:`.results`: the paper's numbers beside ours (``figures/results.md``).
 - :mod:`.detection`: the detectors' cached test-split evaluation.
+- :mod:`.claims`: where the paper's findings hold, over clutter density x temperature.
 - :mod:`.settings`: :data:`MAX_DISTANCE`, :data:`N_SEEDS`.
 """
 

@@ -12,7 +12,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .._util import validate as v
-from .detection import detection_results
+from .claims import load_claims
+from .detection import detection_results, rule_report
 from .paper import Results, load_results
 from .presets import preset_rows
 
@@ -51,6 +52,14 @@ class Caches:
     def detection(self, sensor: str) -> dict:
         """:func:`~.detection.detection_results` of ``sensor``."""
         return self._once("detection", sensor, lambda: detection_results(sensor, self.recompute, self.progress))
+
+    def rules(self, sensor: str) -> dict:
+        """:func:`~.detection.rule_report` of ``sensor``: the cluttered test split under both rules."""
+        return self._once("rules", sensor, lambda: rule_report(sensor, self.recompute, self.progress))
+
+    def claims(self) -> dict:
+        """:func:`~.claims.load_claims`: the findings over clutter density x temperature."""
+        return self._once("claims", "map", lambda: load_claims(self.recompute, self.progress, self.workers))
 
     def preset(self, name: str) -> list[dict]:
         """:func:`~.presets.preset_rows` of preset sweep ``name``."""

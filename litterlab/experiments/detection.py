@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 from .._util.io import atomic_write_text
 from .._util.paths import data_dir
@@ -27,3 +31,127 @@ def detection_results(sensor: str, recompute: bool = False, progress: bool = Tru
     ev = evaluate(det, test, tuple(dict.fromkeys((1.0, det.temperature))))
     atomic_write_text(path, json.dumps(ev))
     return ev
+
+
+#: Share of a detection's pixels on natural clutter above which a false alarm counts as one *on*
+#: clutter (rather than on the bare floor).
+ON_CLUTTER = 0.5
+
+
+def rules_path(sensor: str) -> Path:
+    return data_dir() / "results" / f"detection_rules_{sensor}.json"
+
+
+#: Temperatures the rule report is computed at besides the detector's own: T = 1, where the
+#: network's raw confidences pass 0.8 (at its shipped T = 8 the sonar passes nowhere).
+REPORT_TEMPERATURES = (1.0,)
+
+
+def rule_report(sensor: str, recompute: bool = False, progress: bool = True, n: int | None = None) -> dict:
+    """The cluttered test split under both detection rules (``data/results/detection_rules_SENSOR.json``).
+
+    The test frames are rendered again from their seeds (the same frames the card's metrics come
+    from, now with their clutter masks). Per temperature (the detector's own, ``"temperature"``,
+    and :data:`REPORT_TEMPERATURES`) and rule, ``by_temperature[T][rule]`` holds:
+
+    * ``ap50``: AP at IoU 0.5 per class, detections ranked by the rule's confidence (class score
+      for ``paper``, litter confidence for ``litter``) — the paper's rule is the card's ranking;
+    * ``kept_per_frame``: detections that pass the rule (>= 0.8) per frame;
+    * ``false_alarms_per_frame``: kept detections that match no object (IoU >= 0.5; of their own
+      class under ``paper``, of any class under ``litter``), split into those on clutter (at
+      least :data:`ON_CLUTTER` of their pixels on a clutter item) and those on the bare floor,
+      over all frames and over the frames with clutter in view.
+    """
+    path = rules_path(sensor)
+    if not recompute and path.is_file():
+        try:
+            return json.loads(path.read_text())
+        except json.JSONDecodeError as e:
+            print(f"litterlab: {path} is corrupt ({e}); recomputing", file=sys.stderr)
+    from ..detect import instances_from_logits, load_detector
+    from ..detect.evaluate import ground_truth
+    from ..detect.train import DEFAULT_SIZES
+    from ..mapping.sensor_models import RULES
+    from ..sim import render_camera, render_sonar
+    from ..sim.datasets import sample
+
+    det = load_detector(sensor)
+    seed = det.card.get("dataset", {}).get("seed", 0)
+    n = n or DEFAULT_SIZES["test"]
+    temps = tuple(dict.fromkeys((det.temperature, *REPORT_TEMPERATURES)))
+    it = range(n)
+    if progress:
+        from tqdm.auto import tqdm
+
+        it = tqdm(it, desc=f"rules {sensor}", unit="frame", file=sys.stderr)
+    gts: list = []
+    clutter: list = []
+    dets: dict[float, list] = {t: [] for t in temps}
+    for i in it:
+        scene, pose, st = sample(sensor, "test", seed, i)
+        f: Any = (
+            render_camera(scene, pose, seed=st["seed"], turbidity=st["turbidity"])
+            if sensor == "camera"
+            else render_sonar(scene, pose, seed=st["seed"])
+        )
+        gts.append(ground_truth(f.instance, f.label, i))
+        logits = det.logits(f.image)[0]
+        for t in temps:
+            dets[t].append(instances_from_logits(logits, t))
+        clutter.append(np.asarray(f.clutter) >= 0)
+    with_clutter = np.array([c.any() for c in clutter])
+    out: dict = {
+        "sensor": sensor,
+        "temperature": det.temperature,
+        "n_frames": n,
+        "n_frames_with_clutter": int(with_clutter.sum()),
+        "by_temperature": {},
+    }
+    for t in temps:
+        per_rule = {rule: _rule_stats(gts, dets[t], clutter, with_clutter, rule) for rule in RULES}
+        out["by_temperature"][f"{t:g}"] = per_rule
+        if t == det.temperature:
+            out.update(per_rule)
+    atomic_write_text(path, json.dumps(out, indent=1))
+    return out
+
+
+def _rule_stats(gts, dets, clutter, with_clutter, rule: str) -> dict:
+    from ..detect.evaluate import average_precision, iou, match, pr_curve
+    from ..mapping.sensor_models import confidence, is_detection
+
+    n = len(gts)
+    ap = {}
+    for c, name in ((1, "cube"), (2, "sphere")):
+        ranked = [[_rescored(x, confidence(x, rule)) for x in d] for d in dets]
+        s, tp, n_gt = match(gts, ranked, c)
+        p, r, _ = pr_curve(s, tp, n_gt)
+        ap[name] = average_precision(p, r)
+    fa_clutter, fa_floor, kept = np.zeros(n), np.zeros(n), np.zeros(n)
+    for k, (g, d) in enumerate(zip(gts, dets, strict=True)):
+        for x in d:
+            if not is_detection(x, rule):
+                continue
+            kept[k] += 1
+            same = [m.mask for m in g if rule == "litter" or m.class_id == x.class_id]
+            if any(iou(x.mask, m) >= 0.5 for m in same):
+                continue
+            on = clutter[k][x.mask].mean() >= ON_CLUTTER
+            (fa_clutter if on else fa_floor)[k] += 1
+    w = with_clutter
+    return {
+        "ap50": ap,
+        "kept_per_frame": float(kept.mean()),
+        "false_alarms_per_frame": {"on_clutter": float(fa_clutter.mean()), "on_floor": float(fa_floor.mean())},
+        "false_alarms_per_frame_with_clutter": {
+            "on_clutter": float(fa_clutter[w].mean()) if w.any() else 0.0,
+            "on_floor": float(fa_floor[w].mean()) if w.any() else 0.0,
+        },
+    }
+
+
+def _rescored(x, score: float):
+    """The instance ``x`` with ``score`` as its ranking confidence."""
+    import dataclasses
+
+    return dataclasses.replace(x, score=score)

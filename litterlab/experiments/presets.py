@@ -34,7 +34,7 @@ PRESETS: dict[str, SweepSpec] = {
         scene=["scene1", "scene2", "random:10"],
         planner=list(PLANNERS),
         sonar_reach=[12.0, 20.0, 30.0],
-        seeds=10,
+        seeds=3,  # 10 until issue 13: with the camera alone every episode runs to the cap
     ),
     "reach": SweepSpec(
         scene=["scene1", "scene2", "random:5"],

@@ -108,8 +108,50 @@ def results_markdown(caches: Caches | None = None) -> str:
         "|---|---|---|---|",
         *(f"| {q} | {p} | {s} | {m} |" for q, p, s, m in rows),
     ]
-    note = (
-        f"Pipeline mode (render, segment, threshold 0.8, masks to z_i, eq. 1 with the calibrated tables); "
-        f"episodes capped at {MAX_DISTANCE:.0f} m; written by `litterlab figures` from `data/results/`."
+    mode = res.experiment.measurement
+    how = (
+        "render, segment, keep instances whose class score is >= 0.8 (the paper's rule), masks to z_i, eq. 1 "
+        "with the calibrated tables"
+        if mode == "pipeline"
+        else "z_i drawn from the calibrated tables of the paper's rule (t_hat inside objects, f_hat elsewhere), "
+        "eq. 1; the pipeline rerun on this seabed is pending"
     )
-    return "\n".join(["# Results: the paper's numbers beside ours", "", *lines, "", note, ""])
+    note = (
+        f"{mode.capitalize()} mode ({how}). Scenes with their natural clutter; episodes capped at "
+        f"{MAX_DISTANCE:.0f} m; written by `litterlab figures` from `data/results/`."
+    )
+    return "\n".join(
+        ["# Results: the paper's numbers beside ours", "", *lines, "", note, "", *detection_markdown(caches), ""]
+    )
+
+
+def detection_markdown(caches: Caches) -> list[str]:
+    """The detectors on the cluttered test split under both rules (:func:`~.detection.rule_report`)."""
+    lines = [
+        "## The detectors on the cluttered test split, under both detection rules",
+        "",
+        "| sensor | rule | AP50 cube | AP50 sphere | kept per frame | false alarms per frame on clutter "
+        "| on bare floor | on clutter, frames with clutter in view |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for sensor in ("camera", "sonar"):
+        r = caches.rules(sensor)
+        for t, per_rule in r["by_temperature"].items():
+            for rule in ("paper", "litter"):
+                x = per_rule[rule]
+                fa, fc = x["false_alarms_per_frame"], x["false_alarms_per_frame_with_clutter"]
+                shipped = " (shipped)" if float(t) == r["temperature"] else ""
+                lines.append(
+                    f"| {sensor}, T = {t}{shipped} | {rule} | {x['ap50']['cube']:.3f} | {x['ap50']['sphere']:.3f} "
+                    f"| {x['kept_per_frame']:.3f} | {fa['on_clutter']:.3f} | {fa['on_floor']:.3f} "
+                    f"| {fc['on_clutter']:.3f} |"
+                )
+    lines += [
+        "",
+        "Kept: class score (paper) or litter confidence (litter) >= 0.8 at that T (the shipped one and T = 1). "
+        "A false alarm is a kept "
+        "detection matching no object at IoU >= 0.5 (of its class under the paper's rule); it is on clutter when "
+        "at least half its pixels lie on a rock or shell patch. AP50 ranks detections by the rule's confidence. "
+        "Test frames carry natural clutter at 0 to 0.04 items per m² (`litterlab.sim.datasets`).",
+    ]
+    return lines

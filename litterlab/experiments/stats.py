@@ -56,11 +56,15 @@ def found_by(episodes: Sequence[HasFoundAt], distance: float) -> np.ndarray:
     return np.array([int((e.found_at <= distance).sum()) for e in episodes])
 
 
-def found_quantiles(episodes: Sequence[HasFoundAt], grid: np.ndarray, q: Sequence[float] = QUARTILES) -> np.ndarray:
-    """Quantiles over episodes of objects found at each distance of ``grid``: (len(q), len(grid))."""
-    counts = np.array(
-        [(np.sort(r.found_at[np.isfinite(r.found_at)])[None, :] <= grid[:, None]).sum(axis=1) for r in episodes]
-    )
+def found_quantiles(
+    episodes: Sequence[HasFoundAt], grid: np.ndarray, q: Sequence[float] = QUARTILES, axis: str = "distance"
+) -> np.ndarray:
+    """Quantiles over episodes of objects found at each distance (``axis="distance"``, m) or time
+    (``"time"``, s, from ``found_at_time``) of ``grid``: (len(q), len(grid))."""
+    if axis not in ("distance", "time"):
+        raise ValueError(f"axis must be 'distance' or 'time', got {axis!r}")
+    at = [r.found_at if axis == "distance" else r.found_at_time for r in episodes]  # type: ignore[attr-defined]
+    counts = np.array([(np.sort(a[np.isfinite(a)])[None, :] <= grid[:, None]).sum(axis=1) for a in at])
     return np.quantile(counts, q, axis=0, method="inverted_cdf")
 
 

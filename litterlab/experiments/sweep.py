@@ -2,6 +2,7 @@
 
 A :class:`SweepSpec` lists values per setting — alpha, (b_lo, b_hi), grid spacing, yaws, sensor
 set, planner, scene (``scene1``, ``scene2``, a JSON path or ``random:N``), measurement mode,
+detection rule (``paper``, ``litter``),
 sonar reach (its calibrated tables cut to that range, :meth:`SensorModel.truncated`) and seeds.
 :func:`expand` takes the product (lawnmowers ignore the active planner's settings, so they are
 not repeated per alpha). :func:`sweep` runs every episode not already in the output CSV and
@@ -29,7 +30,7 @@ from typing import Any
 from .._util import validate as v
 from .._util.parallel import map_unordered
 from ..episode.loop import MEASUREMENTS, run_episode
-from ..mapping.sensor_models import SensorModel
+from ..mapping.sensor_models import DEFAULT_RULE, SensorModel, check_rule
 from ..planning.factory import make_planner, planner_kwargs
 from ..world.scene import PAPER_SCENES, Scene, resolve_scene
 from ..world.sensors import SENSOR_SETS
@@ -47,6 +48,7 @@ COLUMNS = (
     "n_yaw",
     "sensors",
     "measurement",
+    "rule",
     "sonar_reach",
     "seed",
     "n_objects",
@@ -72,6 +74,7 @@ class Job:
     n_yaw: int = 8
     sensors: str = "camera+sonar"
     measurement: str = "model"
+    rule: str = DEFAULT_RULE
     sonar_reach: float = 30.0
     seed: int = 0
     max_distance: float = MAX_DISTANCE
@@ -97,6 +100,7 @@ class SweepSpec:
     n_yaw: list = field(default_factory=lambda: [8])
     sensors: list = field(default_factory=lambda: ["camera+sonar"])
     measurement: list = field(default_factory=lambda: ["model"])
+    rule: list = field(default_factory=lambda: [DEFAULT_RULE])
     sonar_reach: list = field(default_factory=lambda: [30.0])
     seeds: int | list = 3
     max_distance: float = MAX_DISTANCE
@@ -158,13 +162,14 @@ def expand(spec: SweepSpec) -> list[Job]:
     for m in _nonempty("measurement", spec.measurement):
         if m not in MEASUREMENTS:
             raise ValueError(f"measurement must be one of {MEASUREMENTS}, got {m!r}")
+    rules = [check_rule(r) for r in _nonempty("rule", spec.rule)]
     reaches = [v.finite("sonar_reach", r, 0.0, 1000.0) for r in _nonempty("sonar_reach", spec.sonar_reach)]
     max_d = v.finite("max_distance", spec.max_distance, 0.0, 1e6)
     seeds = _seeds(spec.seeds)
     jobs: dict[str, Job] = {}
-    digests: dict[tuple[str, float], str] = {}
-    for scene, planner, sensors, meas, reach in itertools.product(
-        scenes, spec.planner, spec.sensors, spec.measurement, reaches
+    digests: dict[tuple[str, str, float], str] = {}
+    for scene, planner, sensors, meas, rule, reach in itertools.product(
+        scenes, spec.planner, spec.sensors, spec.measurement, rules, reaches
     ):
         # The lawnmower has no alpha, bounds or yaws: one set of its episodes, not one per value.
         active = planner != "lawnmower"
@@ -172,18 +177,25 @@ def expand(spec: SweepSpec) -> list[Job]:
             alphas if active else [5.0], bounds if active else [(0.7, 0.95)], spacings, yaws if active else [8]
         ):
             for seed in seeds:
-                if (scene, reach) not in digests:
-                    digests[scene, reach] = inputs_digest(scene, reach)
-                digest = digests[scene, reach]
-                job = Job(scene, planner, alpha, lo, hi, spacing, n_yaw, sensors, meas, reach, seed, max_d, digest)
+                if (scene, rule, reach) not in digests:
+                    digests[scene, rule, reach] = inputs_digest(scene, reach, rule)
+                digest = digests[scene, rule, reach]
+                job = Job(
+                    scene, planner, alpha, lo, hi, spacing, n_yaw, sensors, meas, rule, reach, seed, max_d, digest
+                )
                 jobs.setdefault(job.id, job)
     return list(jobs.values())
 
 
-def inputs_digest(scene: str, sonar_reach: float) -> str:
+def _models(sonar_reach: float, rule: str) -> dict[str, SensorModel]:
+    """The tables a job runs with: both sensors' under ``rule``, the sonar's cut at its reach."""
+    return {"camera": SensorModel.load("camera", rule), "sonar": SensorModel.load("sonar", rule).truncated(sonar_reach)}
+
+
+def inputs_digest(scene: str, sonar_reach: float, rule: str = DEFAULT_RULE) -> str:
     """Digest of a job's inputs: the named scene's content and the tables it runs with."""
     h = hashlib.sha1(json.dumps(_scene(scene).to_dict(), sort_keys=True).encode())
-    for m in (SensorModel.load("camera"), SensorModel.load("sonar").truncated(sonar_reach)):
+    for m in _models(sonar_reach, rule).values():
         h.update(m.flat_tp.tobytes() + m.flat_fp.tobytes())
     return h.hexdigest()[:16]
 
@@ -203,7 +215,6 @@ def run_job(job: Job) -> dict:
         planner = make_planner(
             job.planner, alpha=job.alpha, bounds=(job.b_lo, job.b_hi), spacing=job.spacing, n_yaw=job.n_yaw
         )
-    models = {"camera": SensorModel.load("camera"), "sonar": SensorModel.load("sonar").truncated(job.sonar_reach)}
     res = run_episode(
         _scene(job.scene),
         planner,
@@ -211,7 +222,8 @@ def run_job(job: Job) -> dict:
         measurement=job.measurement,
         seed=job.seed,
         max_distance=job.max_distance,
-        models=models,
+        models=_models(job.sonar_reach, job.rule),
+        rule=job.rule,
         keep_map=False,
     )
     row = {k: val for k, val in asdict(job).items() if k in COLUMNS}

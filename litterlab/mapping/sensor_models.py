@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -33,6 +34,17 @@ PROB_MIN = 1e-3
 #: The paper's detection threshold: a detection counts as a measurement z = 1 at confidence >= 0.8,
 #: in the calibration sweeps and in the pipeline alike.
 DETECTION_THRESHOLD = 0.8
+#: What counts as a detection ``z = 1``: one named setting through calibration, tables, the
+#: pipeline, the CLI (``--rule``) and sweeps.
+#:
+#: * ``"paper"`` (the default): an instance of a litter class whose class score ``P_c`` (eq. 3 at
+#:   the detector's T) is >= 0.8, "the target class detected above a fixed confidence threshold,
+#:   chosen as 0.8" (paper §III-B). In the calibration sweeps the target class is the swept
+#:   object's; in the pipeline either litter class is a target.
+#: * ``"litter"``: an instance whose litter confidence ``1 - P_background`` is >= 0.8, whatever
+#:   its class (this package's earlier default; class-agnostic, so more detections pass).
+RULES = ("paper", "litter")
+DEFAULT_RULE = "paper"
 SOURCES = ("analytic", "calibrated")
 _NO_INFO = 0.5
 
@@ -187,10 +199,11 @@ class SensorModel:
         return atomic_savez(Path(path), **arrays)
 
     @classmethod
-    def load(cls, name_or_path) -> SensorModel:
-        """Shipped tables for ``"camera"``/``"sonar"`` (calibrated if present, else analytic), or a file."""
+    def load(cls, name_or_path, rule: str = DEFAULT_RULE) -> SensorModel:
+        """Shipped tables for ``"camera"``/``"sonar"`` under detection ``rule`` (calibrated if
+        present, else analytic), or a file."""
         if name_or_path in ("camera", "sonar"):
-            path = default_path(name_or_path)
+            path = default_path(name_or_path, rule)
             return cls.from_file(path) if path.is_file() else cls.analytic(name_or_path)
         return cls.from_file(name_or_path)
 
@@ -249,9 +262,31 @@ class SensorModel:
         )
 
 
-def default_path(sensor: str) -> Path:
-    """Where the calibrated tables of ``sensor`` are shipped."""
-    return data_dir() / "sensor_models" / f"{sensor}.npz"
+def check_rule(rule: str) -> str:
+    """``rule`` if it names a detection rule (:data:`RULES`), else one clear ``ValueError``."""
+    if rule not in RULES:
+        raise ValueError(f"rule must be one of {RULES}, got {rule!r}")
+    return rule
+
+
+def confidence(instance: Any, rule: str = DEFAULT_RULE) -> float:
+    """The confidence of a detected instance that the 0.8 threshold applies to under ``rule``."""
+    return float(instance.score if check_rule(rule) == "paper" else instance.litter)
+
+
+def is_detection(instance: Any, rule: str = DEFAULT_RULE, target: str | None = None) -> bool:
+    """Does ``instance`` count as a detection ``z = 1`` under ``rule``? ``target`` (a class name)
+    asks the paper's question of a sweep: was *that* class detected (ignored by ``"litter"``)."""
+    if target is not None and rule == "paper" and instance.label != target:
+        return False
+    return confidence(instance, rule) >= DETECTION_THRESHOLD
+
+
+def default_path(sensor: str, rule: str = DEFAULT_RULE) -> Path:
+    """Where the calibrated tables of ``sensor`` under ``rule`` are shipped: ``SENSOR.npz`` for
+    the default rule, ``SENSOR_RULE.npz`` for another."""
+    suffix = "" if check_rule(rule) == DEFAULT_RULE else f"_{rule}"
+    return data_dir() / "sensor_models" / f"{sensor}{suffix}.npz"
 
 
 def _edges(name, e) -> np.ndarray:

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..episode.measurement import ModelMeasurement, kept_mask, mask_measurements
 from ..mapping.lattice import LatticeView
-from ..mapping.sensor_models import SensorModel
+from ..mapping.sensor_models import DEFAULT_RULE, SensorModel
 from ..mapping.voxelmap import VoxelMap
 from ..world.scene import Scene
 from ..world.sensors import Pose, make_sensor
@@ -98,6 +98,12 @@ def _tables(rec: Recording) -> dict[str, SensorModel]:
     return out
 
 
+def _rule(rec: Recording) -> str:
+    """The detection rule the recorded episode kept instances by (older recordings: "litter")."""
+    eps = rec.json.get(T.EPISODE, [])
+    return str(eps[0][1].get("rule", "litter")) if eps else DEFAULT_RULE
+
+
 def map_from_recording(
     path: str | Path,
     source: str = "auto",
@@ -150,6 +156,8 @@ def map_from_recording(
 
 
 def _measurements(rec, source, name, log_time, s, m, pose, idx, centers, dets) -> np.ndarray:
+    if idx.size == 0:
+        return np.zeros(0, dtype=bool)  # nothing in view: the live episode skipped this frame too
     frame = rec.images.get((T.image(name), log_time))
     mask = rec.images.get((T.mask(name), log_time))
     if source == "frames" or (source == "auto" and frame is not None):
@@ -159,7 +167,7 @@ def _measurements(rec, source, name, log_time, s, m, pose, idx, centers, dets) -
             from ..detect import load_detector
 
             dets[name] = load_detector(name)
-        return mask_measurements(m.sensor, pose, centers[idx], kept_mask(dets[name](frame)))
+        return mask_measurements(m.sensor, pose, centers[idx], kept_mask(dets[name](frame), _rule(rec)))
     if source == "detections" or (source == "auto" and mask is not None):
         if mask is None:
             raise ValueError(f"sample {s['seq']} ({name}) has no kept-detection mask on {T.mask(name)}")

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from ..episode.measurement import is_kept
-from ..mapping.sensor_models import SensorModel
+from ..mapping.sensor_models import DEFAULT_RULE, SensorModel, check_rule
 from ..mapping.voxelmap import VoxelMap
 from ..world.scene import Scene
 from ..world.sensors import Pose, Sensor, Sonar
@@ -43,7 +43,7 @@ def _png(image: np.ndarray) -> bytes:
 class Recorder:
     """Records one episode to ``path`` (``.mcap``); see the module docstring."""
 
-    def __init__(self, path: str | Path, clock_hz: int):
+    def __init__(self, path: str | Path, clock_hz: int, rule: str = DEFAULT_RULE):
         try:
             import foxglove
             from foxglove import channels as C
@@ -56,6 +56,7 @@ class Recorder:
         if not path.parent.is_dir():
             raise ValueError(f"cannot write {path}: its folder does not exist")
         self.path, self.clock_hz, self.M = path, clock_hz, M
+        self.rule = check_rule(rule)
         self.ctx = foxglove.Context()
         self._writer = foxglove.open_mcap(str(path), allow_overwrite=True, context=self.ctx)
         self._json: dict[str, Any] = {}
@@ -203,7 +204,7 @@ class Recorder:
         points, texts = [], []
         for inst in instances:
             c0, r0, c1, r1 = (float(v) for v in inst.box)
-            kept = is_kept(inst)
+            kept = is_kept(inst, self.rule)
             color = M.Color(r=0.1, g=0.9, b=0.2, a=1.0) if kept else M.Color(r=0.9, g=0.2, b=0.1, a=1.0)
             corners = [M.Point2(x=c0, y=r0), M.Point2(x=c1, y=r0), M.Point2(x=c1, y=r1), M.Point2(x=c0, y=r1)]
             points.append(

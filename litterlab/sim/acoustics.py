@@ -1,4 +1,4 @@
-"""The sonar equation behind :func:`~litterlab.sim.render_sonar` with ``physics=SonarPhysics()``.
+"""The sonar equation behind :func:`~litterlab.sim.render_sonar` (its default, :data:`DEFAULT_PHYSICS`).
 
 Each ray that returns from range ``r`` off a surface of material ``M`` at incidence ``theta``
 (from the surface normal) carries, in intensity,
@@ -150,3 +150,7 @@ class SonarPhysics:
         """K-distributed intensity of unit mean per cell: gamma(nu) texture x exponential speckle."""
         texture = rng.gamma(nu, 1.0 / nu)
         return texture * rng.exponential(1.0, nu.shape)
+
+
+#: The sonar every shipped artifact is made with: the paper's 120 x 60 deg, 30 m fan at 900 kHz.
+DEFAULT_PHYSICS = SonarPhysics()

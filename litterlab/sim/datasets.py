@@ -18,6 +18,7 @@ import numpy as np
 from .._util import validate as v
 from .._util.io import atomic_savez, read_npz
 from .._util.paths import data_dir
+from ..world.clutter import DEFAULT_DENSITY
 from ..world.scene import Scene
 from ..world.sensors import Camera, Pose, Sonar
 from .camera import CameraFrame, render_camera
@@ -104,6 +105,8 @@ def sample(sensor: str, split: str, seed: int, i: int):
             }
         )
     reach = r_hi + 3
+    # Natural clutter (background, never an instance) from a bare floor to twice the default.
+    clutter = {"density": round(float(rng.uniform(0.0, 2 * DEFAULT_DENSITY)), 4), "seed": int(rng.integers(2**31))}
     scene = Scene.from_dict(
         {
             "name": f"{sensor}-{split}-{i}",
@@ -113,6 +116,7 @@ def sample(sensor: str, split: str, seed: int, i: int):
                 "z": float(-21.0 + rng.uniform(-0.4, 0.4)),
                 "relief": float(rng.uniform(0.0, 0.4)),
                 "seed": int(rng.integers(2**31)),
+                "clutter": clutter,
             },
             "objects": objects,
         }

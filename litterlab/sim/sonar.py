@@ -1,5 +1,8 @@
 """Forward-looking sonar images by ray casting, with ground-truth instance masks.
 
+By default the echoes follow the sonar equation (:mod:`.acoustics`, ``physics=DEFAULT_PHYSICS``).
+The simpler model below (``physics=None``) came first and is kept for comparison:
+
 Each of the sonar's beams (across the 120 deg fan) is sampled by a few hundred rays across the
 60 deg vertical aperture (see ``_ray_dirs``); the first hit of every ray returns an echo
 
@@ -29,7 +32,7 @@ from scipy import ndimage
 from .._util import validate as v
 from ..world.scene import Scene
 from ..world.sensors import Pose, Sonar
-from .acoustics import DISPLAY_SCALE, MATERIALS, SonarPhysics
+from .acoustics import DEFAULT_PHYSICS, DISPLAY_SCALE, MATERIALS, SonarPhysics
 from .world import world
 
 N_UNIFORM = 40  # rays per beam stratified over the vertical aperture (plus one per range bin)
@@ -106,7 +109,7 @@ def render_sonar(
     seed: int = 0,
     sonar: Sonar | None = None,
     gain: float = GAIN,
-    physics: SonarPhysics | None = None,
+    physics: SonarPhysics | None = DEFAULT_PHYSICS,
 ) -> SonarFrame:
     """Render a forward-looking sonar frame from UUV pose ``pose``.
 
@@ -120,11 +123,12 @@ def render_sonar(
         Geometry and bins; default ``Sonar.paper()`` (200 range bins x 96 beams).
     gain : float
         Display gain before log compression.
-    physics : SonarPhysics, optional
+    physics : SonarPhysics or None
         Echoes from the sonar equation (:mod:`.acoustics`: spreading, absorption at the sonar's
         frequency, per-material backscatter, beam-pattern side lobes, K-distributed reverberation,
-        TVG). ``None`` (for now the default, which the shipped detectors and tables were made
-        with): the simpler echo model of the module docstring.
+        TVG). The default, :data:`~.acoustics.DEFAULT_PHYSICS` (900 kHz), is what the shipped
+        detectors and tables were made with. ``None``: the simpler echo model of the module
+        docstring (0.02 /m absorption, gamma speckle), kept for comparison.
     """
     son = sonar or Sonar.paper()
     seed = v.positive_int("seed", seed, 0, 2**63 - 1)

@@ -59,7 +59,10 @@ class World:
 
 def world(scene: Scene) -> World:
     """The cached :class:`World` of ``scene`` (keyed by the scene's content, not its identity)."""
-    key = hashlib.sha1(json.dumps(scene.to_dict(), sort_keys=True).encode()).hexdigest()
+    # The placed clutter too: a scene copied with its objects removed keeps the clutter that was
+    # placed around them, which its spec alone would not reproduce.
+    items = [(c.kind, list(c.center), c.size, c.yaw, c.shape_seed) for c in scene.clutter]
+    key = hashlib.sha1(json.dumps([scene.to_dict(), items], sort_keys=True).encode()).hexdigest()
     if scene.seafloor.points is not None:
         key += hashlib.sha1(scene.seafloor.points.tobytes()).hexdigest()
     if key in _CACHE:

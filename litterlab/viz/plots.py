@@ -100,11 +100,14 @@ def plot_found_band(
     label: str | None = None,
     max_distance: float | None = None,
     ls: str = "-",
+    axis: str = "distance",
 ) -> list:
-    """Median objects found against distance over several episodes, with the interquartile band."""
-    top = max_distance or max(r.distance for r in results)
+    """Median objects found against distance (``axis="distance"``, m) or mission time
+    (``"time"``, s, turns included) over several episodes, with the interquartile band;
+    ``max_distance`` is the axis' upper end in its unit."""
+    top = max_distance or max(r.distance if axis == "distance" else r.time for r in results)
     grid = np.linspace(0, top, 600)
-    q1, med, q3 = found_quantiles(results, grid)
+    q1, med, q3 = found_quantiles(results, grid, axis=axis)
     (line,) = ax.step(grid, med, where="post", color=color, lw=1.8, label=label, ls=ls)
     band = ax.fill_between(grid, q1, q3, step="post", color=line.get_color(), alpha=0.2, lw=0)
     return [line, band]

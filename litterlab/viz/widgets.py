@@ -23,6 +23,7 @@ episode leg by leg (map, trajectory and found curve as they stood), in the brows
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, replace
 
@@ -31,6 +32,7 @@ import numpy as np
 from ..episode.loop import run_episode
 from ..episode.result import EpisodeResult
 from ..experiments.settings import MAX_DISTANCE
+from ..mapping.calibrate import SWEEP_TEMPERATURES, tables_at
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import VoxelMap
 from ..planning.factory import make_planner
@@ -57,10 +59,22 @@ class Settings:
     spacing: float = 6.0
     sensors: tuple[str, ...] = ("camera", "sonar")
     sonar_reach: float = 30.0
+    #: The sonar detector's temperature: 0 for the shipped tables (its calibrated T), else one of
+    #: the temperatures its sweep frames were also scored at (tables rebuilt from the sweep).
+    sonar_temperature: float = 0.0
     travel: str = "none"
     horizon: int = 1
     seed: int = 0
     max_distance: float = MAX_DISTANCE
+
+
+@functools.lru_cache(maxsize=8)
+def sonar_tables(temperature: float = 0.0) -> SensorModel:
+    """The sonar's tables as shipped (``temperature`` 0) or rebuilt from its sweep record at
+    another recorded temperature (the shipped sonar, at T = 8, passes 0.8 nowhere)."""
+    if temperature == 0.0:
+        return SensorModel.load("sonar")
+    return tables_at("sonar", temperature)
 
 
 def explore_episode(scene: Scene, s: Settings) -> EpisodeResult:
@@ -72,7 +86,7 @@ def explore_episode(scene: Scene, s: Settings) -> EpisodeResult:
     planner = make_planner(
         "active", alpha=s.alpha, bounds=(s.b_lo, s.b_hi), spacing=s.spacing, travel=s.travel, horizon=s.horizon
     )
-    models = {"camera": SensorModel.load("camera"), "sonar": SensorModel.load("sonar").truncated(s.sonar_reach)}
+    models = {"camera": SensorModel.load("camera"), "sonar": sonar_tables(s.sonar_temperature).truncated(s.sonar_reach)}
     res = run_episode(
         scene,
         planner,
@@ -195,6 +209,9 @@ class Explorer:
             "horizon": menu([("1 (eq. 6, myopic)", 1), ("2 waypoints", 2), ("3 waypoints", 3)], s.horizon, "horizon"),
             "sonar_reach": w.FloatSlider(
                 value=s.sonar_reach, min=4.0, max=30.0, step=2.0, description="sonar reach (m)", style=style, layout=lay
+            ),
+            "sonar_temperature": menu(
+                [("shipped", 0.0), *((f"T = {t:g}", t) for t in SWEEP_TEMPERATURES)], s.sonar_temperature, "sonar T"
             ),
         }
         self.status = w.HTML()

@@ -108,10 +108,13 @@ figures.show("detection_outputs")
 # At `T = 1` the network is sure of almost everything it finds — too good to be true for real
 # underwater sensing, the paper's point. Dividing the logits by `T > 1` flattens the softmax:
 # the masks do not change (the argmax does not), but confidences spread out and fewer
-# detections pass the 0.8 threshold. litterlab picks the `T` whose litter confidences are best
-# calibrated on the validation split (lowest Brier score against "this detection lies on an
-# object", IoU ≥ 0.25), so that the confidence the map thresholds reads as a probability of
-# being right. The sonar, whose detections are right less often, gets the hotter `T`:
+# detections pass the 0.8 threshold. litterlab picks the `T` whose class scores are best
+# calibrated on the validation split (lowest Brier score against "this detection is of that
+# class, on that object", IoU ≥ 0.25), so that the confidence the paper's rule thresholds reads
+# as a probability of being right. On cluttered floors the sonar's detections are right about
+# 40 % of the time, so its Brier score keeps falling to the top of the grid and it gets `T = 8`
+# — where none of its class scores reaches 0.8. Under the paper's rule the shipped sonar reports
+# nothing; notebook 04 shows its tables at lower `T`, notebook 06 what that does to fusion:
 
 # %%
 # NBVAL_CHECK_OUTPUT

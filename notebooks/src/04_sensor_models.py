@@ -66,11 +66,15 @@ figures.show("sonar_heatmap")
 figures.show("cam_heatmap")
 
 # %% [markdown]
-# The sonar out-reaches the camera, as in the paper: its *calibrated reach* — the farthest range
-# with `t̂ ≥ 0.5` straight ahead — is 28 m against the camera's 8 m, and it is informative
-# (`t̂` well above `f̂`) across its whole frustum. Inside about 4 m it is blind (the near field
-# of the fan is below the seafloor's grazing angle). Each sonar detection is strong evidence:
-# `f̂` is about 0.01, so one detection takes a voxel from the prior 0.5 past 0.95.
+# **Here our sensors differ from the paper's.** The camera's *calibrated reach* — the farthest
+# range with `t̂ ≥ 0.5` straight ahead — is 8 m, with `f̂` about 0.002. The shipped sonar, at its
+# calibrated `T = 8` (notebook 03), passes the paper's 0.8 nowhere: its table is `t̂ = f̂`, no
+# information, and its heat map is flat. A bin carries information only where the target is
+# detected significantly more often than the background (a one-sided Fisher test at 1 %):
+# smoothing alone would otherwise turn "never detected in 30 target frames" against "never in
+# 1400 background samples" into a 40-fold likelihood ratio. Below, the same sweep frames at
+# lower `T`: at `T = 1` the sonar speaks again, out-reaching the camera as in the paper, but
+# noisily (`t̂` 0.1–0.65).
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -91,7 +95,7 @@ for sensor in ("sonar", "camera"):
 
 # %%
 sweep = Sweep.load(sweep_path("sonar"))
-temps = sorted(sweep.detected_at)
+temps = sweep.temperatures()
 fig, axes = plt.subplots(1, len(temps), figsize=(3.0 * len(temps), 2.8), layout="constrained", dpi=72, sharey=True)
 for ax, t in zip(axes, temps, strict=True):
     m = tables_from_sweep(sweep.at(t), t)

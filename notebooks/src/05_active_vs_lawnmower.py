@@ -3,9 +3,11 @@
 #
 # The paper's first experiment (§IV, Figs. 7 and 8): both sensors, active search on a 6 m
 # waypoint grid with 8 yaws, against a lawnmower with 12 m lanes. Here we build one planning
-# step by hand, run both strategies live, and then read the full experiment — 10 seeds in the
-# paper's measurement loop (render → segment → masks → `z_i` → eq. 1) — from the cache that
-# `litterlab figures` keeps under `data/results/`.
+# step by hand, run both strategies live, and then read the full experiment — 10 seeds — from
+# the cache that `litterlab figures` keeps under `data/results/`. On the cluttered seabed of
+# issue 13 that cache is in *model mode* (measurements drawn from the calibrated tables): the
+# paper's measurement loop (render → segment → masks → `z_i` → eq. 1) runs each episode to the
+# 150 m cap in about 4 minutes here, and its 10-seed rerun is still to come (README, "Results").
 
 # %%
 import matplotlib.pyplot as plt
@@ -78,17 +80,21 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
     print(f"{q:<45} paper {paper:>5} | ours: {single:>8}, median [IQR] {spread}")
 
 # %% [markdown]
-# Active search finds everything far sooner than the lawnmower, as in the paper — sooner even
-# than the paper's 27 m, because our sonar (with the segmenter of notebook 03) detects litter
-# reliably out to 28 m: from near the start, turning in place, it already sees all three
-# clusters, and one detection (`t̂ ≈ 0.9` against `f̂ ≈ 0.01`) confirms a voxel. The lawnmower
-# must first drive its lane until the upper clusters come into the fan. The scene was not tuned
-# to match the paper; notebook 06 shows what a shorter-reaching sonar does.
+# **On the cluttered seabed the findings change shape.** The shipped sonar is silent (notebook 04),
+# so both strategies search with the camera alone, 8 m of reach. The lawnmower's 12 m lanes are
+# wider than the camera's footprint: it passes between objects and confirms 7 of 11 by the 150 m
+# cap, none of them before 18 m. Active search goes where the camera has not looked and confirms
+# all 11 at 75 m, every seed alike (the camera's tables leave little to chance). So active
+# search still wins — the lawnmower never finishes — but both are far slower than the paper's
+# 27 m and 110 m, because the paper's sonar found litter and ours, on rocks and shell, at its
+# calibrated temperature, does not. `figures/claims_map.png` shows the ratio where the sonar
+# speaks (`T = 1`): 0.38 at the default clutter density, inside the issue's target of 0.4.
 #
 # ## Model mode: the cheaper approximation
 #
 # Model mode draws each voxel's measurement from the tables instead of rendering; it is 50×
-# faster but treats every sample as independent, so it is optimistic. Same tables, 10 seeds:
+# faster but treats every sample as independent, so it is optimistic. The cached experiment above
+# is itself model mode for now, so this is the same computation, run live:
 
 # %%
 # NBVAL_CHECK_OUTPUT

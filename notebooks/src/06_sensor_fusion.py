@@ -21,19 +21,39 @@ ll.plots.use_style()
 scene = ll.Scene.paper("scene1")
 
 # %% [markdown]
+# ## Two sonars: the shipped one, and the same one at T = 1
+#
+# On the cluttered floor the sonar's segmenter is right about 40 % of the time, so the
+# calibration criterion (notebook 03) sets its temperature to 8, where no sonar detection reaches
+# the paper's 0.8: the shipped sonar tables carry no information at all. Every sweep frame was
+# also scored at T = 1 (notebook 04), where the sonar does speak — noisily. This notebook uses
+# both: the shipped tables for the paper's experiment, the T = 1 tables to see what fusion does
+# when the sonar has something to say.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from litterlab.mapping.calibrate import tables_at
+
+cam, son = ll.SensorModel.load("camera"), ll.SensorModel.load("sonar")
+son1 = tables_at("sonar", 1.0)
+for name, m in (("camera (shipped)", cam), ("sonar (shipped)", son), ("sonar at T = 1", son1)):
+    t = m.meta["temperature"]
+    print(f"{name:<17} T = {t:g}: reach {m.reach():4.1f} m, t_hat at 10 m ahead {m.tp(10.0, 0.0):.2f}")
+
+# %% [markdown]
 # ## Two fields of view, one map
 #
-# From the start pose, the voxels each sensor can inform (table bins with `t̂ ≠ f̂`): the
-# camera's short footprint ahead, the sonar's wide fan beyond a blind near field. Eq. (6) for
-# the fused case scores the union.
+# From the start pose, the voxels each sensor can inform (table bins with `t̂ ≠ f̂`; the sonar at
+# T = 1): the camera's short footprint ahead, the sonar's wide fan beyond a blind near field.
+# Eq. (6) for the fused case scores the union.
 
 # %%
 vmap = ll.VoxelMap.from_scene(scene)
 pose = ll.Pose(5.0, 0.0, scene.depth, np.pi / 3)
 fig, ax = plt.subplots(figsize=(6.5, 4.6), layout="constrained", dpi=72)
 ll.plots.plot_scene(ax, scene, legend=False)
-for name, color in (("sonar", ll.plots.COLORS["sonar"]), ("camera", ll.plots.COLORS["camera"])):
-    sensor, model = ll.make_sensor(name), ll.SensorModel.load(name)
+for name, color, model in (("sonar", ll.plots.COLORS["sonar"], son1), ("camera", ll.plots.COLORS["camera"], cam)):
+    sensor = ll.make_sensor(name)
     r, th = sensor.range_bearing(pose, vmap.centers)
     seen = sensor.in_view(pose, vmap.centers) & (model.tp(r, th) != model.fp(r, th))
     ax.plot(*vmap.centers[seen, :2].T, ",", color=color, alpha=0.6)
@@ -46,12 +66,11 @@ _ = ax.set_title("informed voxels from the start, yaw 60 deg")
 #
 # In log-odds, eq. (1) adds one term per measurement, so sonar-then-camera equals
 # camera-then-sonar — except where the clamp to `[b_min, b_max]` bites in between. A sonar miss
-# at 12 m and a camera detection at 4 m, in both orders:
+# at 12 m (T = 1) and a camera detection at 4 m, in both orders:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-son, cam = ll.SensorModel.load("sonar"), ll.SensorModel.load("camera")
-t_s, f_s = son.tp(12.0, 0.0), son.fp(12.0, 0.0)
+t_s, f_s = son1.tp(12.0, 0.0), son1.fp(12.0, 0.0)
 t_c, f_c = cam.tp(4.0, 0.0), cam.fp(4.0, 0.0)
 for order in (("sonar", "camera"), ("camera", "sonar")):
     m = ll.VoxelMap.from_scene(scene)
@@ -72,49 +91,55 @@ for q, paper, single, spread in ll.experiments.results_rows()[4:9]:
     print(f"{q:<45} paper {paper or '-':>10} | ours: {single:>8}, median [IQR] {spread}")
 
 # %% [markdown]
-# **Here our result differs from the paper's.** Sonar alone is as fast as fusion: it resolves
-# every cluster from near the start (notebook 05), so the camera has nothing left to add, and
-# the camera alone — 8 m of reach — takes 60–115 m for ten objects and, within 150 m, never
-# confirms the eleventh. Fusion is not twice as fast as the sonar; it is about as fast, and far
-# faster than the camera. The paper's sonar must have been weaker at range than ours.
+# **Here our result differs from the paper's.** With the shipped sonar silent, "fused" is the
+# camera alone: the two curves are the same episodes, both confirm 10 of 11 within 150 m, and the
+# sonar alone confirms nothing. The ratio 1.00 is a tie between two searches that never finish,
+# not a finding about fusion.
 #
-# ## When does fusion pay?
+# ## When does fusion pay? When the sonar speaks
 #
-# Weaken the sonar: `SensorModel.truncated(reach)` keeps its tables out to `reach` and makes
-# them uninformative beyond. In model mode (fast; optimistic, notebook 05), 3 seeds, 3 m grid:
+# The same comparison in model mode (fast; notebook 05 says how it differs from the pipeline),
+# 3 seeds, 3 m grid, with the shipped sonar and with the sonar at T = 1:
 
 # %%
-reaches = (8.0, 12.0, 30.0)
 sets = {"fused": ("camera", "sonar"), "sonar": ("sonar",), "camera": ("camera",)}
+sonars = {"shipped (T = 8)": son, "T = 1": son1}
+first = next(iter(sonars))
 table = {}
-for reach in reaches:
-    models = {"camera": cam, "sonar": son.truncated(reach)}
+for key, sonar in sonars.items():
     for label, sensors in sets.items():
+        if label == "camera" and key != first:
+            table[key, label] = table[first, label]  # the camera alone: the same episodes
+            continue
         d = [
             ll.run_episode(
                 scene,
                 ll.ActivePlanner(spacing=3.0),
                 sensors=sensors,
-                models=models,
+                models={"camera": cam, "sonar": sonar},
                 seed=s,
                 keep_map=False,
                 max_distance=150.0,
             ).distance_all_found
             for s in range(3)
         ]
-        table[reach, label] = float(np.median(np.nan_to_num(d, nan=np.inf)))
+        table[key, label] = float(np.median(np.nan_to_num(d, nan=np.inf)))
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for reach in reaches:
-    row = "  ".join(f"{lab} {table[reach, lab]:6.1f} m" for lab in sets)
-    print(f"sonar reach {reach:4.0f} m:  {row}   fused/sonar = {table[reach, 'fused'] / table[reach, 'sonar']:.2f}")
+for key in sonars:
+    row = "  ".join(f"{lab} {table[key, lab]:6.1f} m" for lab in sets)
+    best = min(table[key, "sonar"], table[key, "camera"])
+    print(f"sonar {key:<16} {row}   fused/best single = {table[key, 'fused'] / best:.2f}")
 
 # %% [markdown]
-# With the full-reach sonar the camera adds nothing (fused/sonar ≈ 1). With the sonar cut to
-# 12 m, the camera's confirmations matter: fusion needs about 0.6× the sonar's distance — close
-# to the paper's "twice as fast". Cut to 8 m, these three seeds go the other way (fused 1.25×
-# the sonar's distance): with two short sensors the myopic planner's choices, not the sensing,
-# decide, and three seeds are few (notebook 09 sweeps this properly). The camera alone never
-# confirms all eleven within 150 m. "Fusion is twice as fast" is a statement about the paper's
-# sensors, not a constant of fusion.
+# With the sonar at `T = 1` it out-reaches the camera but is noisy (`t̂` 0.1–0.65): the numbers
+# above say whether the camera's sharp, short look and the sonar's wide, unreliable one add up.
+# The paper's "twice as fast" needs two sensors that each find everything on their own; here
+# the camera never confirms the last object on the 3 m grid, and the sonar misses what its
+# segmenter cannot tell from rocks.
+#
+# `figures/claims_map.png` runs the same question over clutter density and temperature:
+
+# %%
+figures.show("claims_map")

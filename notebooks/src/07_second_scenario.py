@@ -38,14 +38,17 @@ for q, _paper, single, spread in ll.experiments.results_rows()[9:]:
 #
 # `Scene.random(seed)` scatters clusters of cubes and spheres over the paper's area. In model
 # mode (notebook 05: optimistic, but fast), 5 layouts × 3 seeds, active against lawnmower, with
-# the sonar at full reach and cut to 12 m:
+# the shipped sonar (silent at its `T = 8`, notebook 04) and with the same sonar at `T = 1`:
 
 # %%
+from litterlab.mapping.calibrate import tables_at
+
 layouts = [ll.Scene.random(seed=k) for k in range(5)]
-son, cam = ll.SensorModel.load("sonar"), ll.SensorModel.load("camera")
+cam = ll.SensorModel.load("camera")
+sonars = {"shipped, T = 8": ll.SensorModel.load("sonar"), "T = 1": tables_at("sonar", 1.0)}
 ratios = {}
-for reach in (30.0, 12.0):
-    models = {"camera": cam, "sonar": son.truncated(reach)}
+for key, son in sonars.items():
+    models = {"camera": cam, "sonar": son}
     rows = ll.experiments.compare(
         layouts,
         ["active", "lawnmower"],
@@ -54,29 +57,28 @@ for reach in (30.0, 12.0):
         models=models,
         max_distance=150.0,
     )
-    ratios[reach] = ll.experiments.ratio_table(ll.experiments.summarise(rows))
+    ratios[key] = ll.experiments.ratio_table(ll.experiments.summarise(rows))
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for reach, table in ratios.items():
+for key, table in ratios.items():
     cells = "  ".join(f"{r['scene']}: {r['ratio']:.2f}" for r in table)
-    print(f"sonar reach {reach:4.0f} m, active / lawnmower median distance:  {cells}")
+    print(f"sonar {key:<15} active / lawnmower median distance:  {cells}")
 
 # %%
 fig, ax = plt.subplots(figsize=(6, 3), layout="constrained", dpi=72)
 width = 0.38
-for k, (reach, table) in enumerate(ratios.items()):
+for k, (key, table) in enumerate(ratios.items()):
     x = np.arange(len(table)) + (k - 0.5) * width
-    ax.bar(x, [r["ratio"] for r in table], width, label=f"sonar reach {reach:.0f} m")
+    ax.bar(x, [r["ratio"] for r in table], width, label=f"sonar {key}")
 ax.axhline(1.0, color="k", lw=0.8, ls="--")
 ax.set_xticks(np.arange(len(layouts)), [f"random {k}" for k in range(len(layouts))])
 ax.set(ylabel="active / lawnmower\n(distance to find all)", title="below 1: active search wins")
 _ = ax.legend(fontsize=8)
 
 # %% [markdown]
-# Active search is never worse than the lawnmower on these layouts, but by how much depends on
-# where the litter is relative to the start and how far the sonar sees. With the full-reach
-# sonar, two layouts are ties (ratio 1: both strategies confirm everything while turning at the
-# start, before moving a metre) and on random-4 the lawnmower's first lane sees almost as much
-# (0.74). With a 12 m sonar every layout needs travel, and active search wins on all five.
-# Notebook 09 repeats this over 20 layouts and a range of sonar reaches.
+# With the shipped sonar silent, both strategies search with the camera alone, and where the
+# lawnmower's 12 m lanes miss objects the ratio is 0 (the lawnmower never finds all within
+# 150 m: active search wins outright). With the sonar at `T = 1` both see farther and the
+# ratios say how much choosing where to go pays on each layout. Notebook 09 repeats the
+# comparison over 20 layouts.

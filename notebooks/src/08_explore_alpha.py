@@ -12,6 +12,8 @@
 # calibrated tables), which is fast enough to rerun on every slider move.
 
 # %%
+from dataclasses import replace
+
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -44,44 +46,49 @@ print(f"alpha at which the two terms weigh the same there: {entropy[best] / max(
 
 # %% [markdown]
 # With 0.2 m voxels a field of view holds thousands of uncertain voxels but only the handful of
-# candidates that a few detections leave between 0.7 and 0.95 — and a good detection (sonar
-# `t̂ ≈ 0.9`, `f̂ ≈ 0.01`) takes a voxel from 0.5 past 0.95 in one look, so few ever stay in the
-# interval. At `α = 5` the exploitation term is a rounding error; it starts to steer the search
-# at a few hundred.
+# candidates that a few detections leave between 0.7 and 0.95 — and a good detection (camera
+# `t̂ ≈ 0.99`, `f̂ ≈ 0.002`) takes a voxel from 0.5 past 0.95 in one look, so few ever stay in
+# the interval. At `α = 5` the exploitation term is a rounding error; it starts to steer the
+# search at a few hundred.
 #
 # ## Distance to find all objects against alpha
 #
-# Median over 3 seeds, with the sonar resolving litter out to its full 30 m and to only 12 m
-# (`SensorModel.truncated`: no information beyond). With the full sonar every object is seen
-# from near the start and `α` hardly matters; with a short sonar, candidates linger and `α`
-# decides whether the UUV goes back to confirm them.
+# Median over 3 seeds, with the shipped sonar (silent at its `T = 8`: the camera searches alone)
+# and with the sonar at `T = 1` cut to 12 m (`SensorModel.truncated`: no information beyond),
+# whose weaker detections (`t̂` 0.1–0.65) can leave candidates in the interval.
 
 # %%
 alphas = [0.0, 5.0, 50.0, 300.0, 1000.0, 3000.0]
+sonars = {"shipped sonar": Settings(), "sonar T = 1, 12 m": Settings(sonar_temperature=1.0, sonar_reach=12.0)}
 curves = {}
-for reach in (30.0, 12.0):
-    curves[reach] = [
-        np.median(
-            [explore_episode(scene, Settings(alpha=a, sonar_reach=reach, seed=s)).distance_all_found for s in range(3)]
-        )
+for name, base in sonars.items():
+    curves[name] = [
+        np.median([explore_episode(scene, replace(base, alpha=a, seed=s)).distance_all_found for s in range(3)])
         for a in alphas
     ]
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for reach, d in curves.items():
-    print(f"sonar reach {reach:4.0f} m:", "  ".join(f"a={a:g}: {x:.1f} m" for a, x in zip(alphas, d, strict=True)))
+for name, d in curves.items():
+    print(f"{name:<18}", "  ".join(f"a={a:g}: {x:.1f} m" for a, x in zip(alphas, d, strict=True)))
 
 # %%
 fig, ax = plt.subplots(figsize=(5.5, 3.2), layout="constrained", dpi=72)
-for reach, d in curves.items():
-    ax.plot(np.array(alphas) + 1, d, "o-", label=f"sonar reach {reach:.0f} m")
+for name, d in curves.items():
+    ax.plot(np.array(alphas) + 1, d, "o-", label=name)
 ax.set(xscale="log", xlabel="alpha + 1", ylabel="distance to find all (m)", title="scene 1, model mode, median of 3")
 ax.axvline(6, color="0.5", ls=":", lw=1)
 ax.text(6.5, ax.get_ylim()[1] * 0.92, "paper: alpha = 5", fontsize=8, color="0.4")
 _ = ax.legend()
 
 # %% [markdown]
+# With the shipped sonar the camera searches alone, every detection confirms in one look, and
+# `α` changes nothing up to 1000 (75 m every time). With the noisier sonar at `T = 1` cut to 12 m,
+# `α` matters — and against eq. (6)'s intent a large one *hurts*: up to `α = 50` the UUV finds all
+# eleven in about 39 m; at 300–1000 the exploitation term drags it back to half-confirmed
+# candidates (voxels that one weak look left between 0.7 and 0.95) and the search takes about twice as
+# far. Notebook 09's `sensitivity_alpha` sweeps this over scenes and sensor sets.
+#
 # ## The final map in 3D
 #
 # One episode's map, voxels with `b > 0.5` drawn as cubes over the seafloor, coloured by
@@ -89,18 +96,19 @@ _ = ax.legend()
 # (`ll.view3d.render_map`), so it works on a server without a display.
 
 # %%
-res = explore_episode(scene, Settings(sonar_reach=12.0))
+res = explore_episode(scene, Settings(sonar_temperature=1.0, sonar_reach=12.0))
 fig, ax = plt.subplots(figsize=(7, 4.4), layout="constrained", dpi=72)
 ax.imshow(ll.view3d.render_map(res.final_map, scene))
 ax.set_axis_off()
-_ = ax.set_title(f"scene 1 from the south, after {res.distance:.0f} m (sonar reach 12 m)")
+_ = ax.set_title(f"scene 1 from the south, after {res.distance:.0f} m (sonar at T = 1, reach 12 m)")
 
 # %% [markdown]
 # ## Your turn: the live explorer
 #
 # Move a slider and the episode reruns and redraws in place (ipympl); settings seen before
-# redraw at once. Alpha is on a log scale. Things to try: push alpha past 300 and watch the
-# trajectory change; shorten the sonar to 12 m and see who finds the upper-left cluster; narrow
+# redraw at once. Alpha is on a log scale. Things to try: set the sonar's temperature to 1 (the
+# shipped sonar is silent) and push alpha past 300 to watch the trajectory change; shorten the
+# sonar to 12 m and see who finds the upper-left cluster; narrow
 # `[b_lo, b_hi]` until nothing is ever a candidate; use the camera alone on the 6 m grid and then
 # on the 3 m grid (the paper's reason for the finer grid); add a travel cost (notebook 05's
 # distance-aware planners) and see the trajectory tighten. The status line shows what each change

@@ -8,7 +8,7 @@ from matplotlib.figure import Figure
 from ...experiments.caches import Caches
 from ...experiments.paper import Results
 from ...experiments.results import PAPER_FUSION_SPEEDUP, PAPER_POINTS
-from ...experiments.stats import found_stats, ratio
+from ...experiments.stats import found_stats, never_as_inf, ratio
 from ...mapping.sensor_models import SensorModel
 from ...world.scene import Scene
 from ..plots import (
@@ -43,28 +43,37 @@ def _fusion_note(st: dict[str, dict]) -> str:
 
 
 def _found_figure(res: Results, title: str) -> Figure:
-    fig, (a, b) = new_figure(2, sharey=True, height=2.7)
+    fig, (a, b, c) = new_figure(3, height=2.7)
     # Show up to where the slowest curve's upper quartile has found everything, and the paper's points.
     stats = found_stats(res.episodes)
     points = PAPER_POINTS.get(res.experiment.name, {})
     longest = max(r.distance for eps in res.episodes.values() for r in eps)
     top = min(longest, 1.1 * max(s["q3"] for s in stats.values()))
     top = max([top, *(1.05 * d for pts in points.values() for d, _ in pts)])
+    # The time view: the same episodes against mission time (turns at their rate included).
+    t_all = never_as_inf(r.time_all_found for eps in res.episodes.values() for r in eps)
+    t_end = max(r.time for eps in res.episodes.values() for r in eps)
+    t_top = min(t_end, 1.1 * float(np.max(t_all[np.isfinite(t_all)]))) if np.isfinite(t_all).any() else t_end
     for run in res.experiment.runs:
         eps, color, ls = res.episodes[run.label], COLORS[run.label], LINESTYLES[run.label]
         plot_found_vs_distance(a, eps[0], color=color, label=run.label, ls=ls)
         plot_found_band(b, eps, color=color, label=f"{run.label} (median, IQR)", max_distance=top, ls=ls)
+        plot_found_band(c, eps, color=color, label=run.label, max_distance=t_top, ls=ls, axis="time")
     for label, pts in points.items():
         for ax in (a, b):
-            dist, count = (list(c) for c in zip(*pts, strict=True))
+            dist, count = (list(k) for k in zip(*pts, strict=True))
             plot_paper_points(ax, dist, count, label=f"paper: {label}", mec=COLORS[label])
     n = len(Scene.paper(res.experiment.scene).objects)
-    sub_b = _fusion_note(stats) if "fused" in stats else "over seeds"
+    sub_b = _fusion_note(stats) if "fused" in stats else "median and IQR over seeds"
     for ax, sub in ((a, f"single run (seed {res.experiment.seeds[0]})"), (b, sub_b)):
         ax.set_xlabel("distance travelled (m)")
         ax.set_title(sub)
-        ax.set_ylim(-0.3, n + 0.5)
         ax.set_xlim(0, top)
+    c.set_xlabel("mission time (s, turns included)")
+    c.set_title("the same, against time")
+    c.set_xlim(0, t_top)
+    for ax in (a, b, c):
+        ax.set_ylim(-0.3, n + 0.5)
         ax.legend(loc="lower right")
     a.set_ylabel("objects found")
     fig.suptitle(f"{title}\n({_source_note(res)})")

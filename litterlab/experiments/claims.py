@@ -1,0 +1,220 @@
+"""Where the paper's two findings hold: a grid over clutter density and the detector's temperature.
+
+The findings are ratios of medians over seeds (:mod:`.stats` conventions):
+
+* ``active / lawnmower``: the active planner's distance to find all objects of scene 1 over the
+  lawnmower's (both sensors, 6 m grid and 12 m lanes; the paper's is about 27 / 110 = 0.25);
+* ``fused / best single``: fused search on the 3 m grid over the better of sonar alone and
+  camera alone (the paper's is about 0.5).
+
+Each cell of the grid has its own sensor tables, learned by the §III-B sweeps
+(:func:`~litterlab.mapping.calibrate.run_sweeps`, the paper's detection rule) on floors with that
+clutter density, and read at that temperature (every sweep frame is scored at each of
+:data:`~litterlab.mapping.calibrate.SWEEP_TEMPERATURES` and at the detector's own T, so T costs
+no rendering); the last column, ``"shipped"``, runs each detector at its own shipped T. The episodes
+run in model mode (``z ~ Bernoulli(t_hat or f_hat)``): the tables carry what clutter and T do to
+the detector, and a grid of pipeline episodes would take hours here. The sweeps are lighter than
+``litterlab calibrate``'s (:data:`SWEEP_SEEDS`, every :data:`SWEEP_STRIDE`-th stand-off), the
+same for every cell, so cells compare with each other; the shipped tables' cell is marked.
+
+``litterlab figures --only claims_map --recompute --workers 2`` writes
+``data/results/claims_map.json`` (keyed by the detectors, the scene and these settings); about
+a quarter of an hour on 2 cores.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .._util.io import atomic_write_text
+from .._util.parallel import map_unordered
+from .._util.paths import data_dir
+from ..episode.loop import run_episode
+from ..mapping.sensor_models import DEFAULT_RULE
+from ..planning.factory import make_planner
+from ..world.clutter import DEFAULT_DENSITY
+from ..world.scene import Scene
+from .settings import MAX_DISTANCE
+from .stats import never_as_inf, quartiles, ratio
+
+#: Clutter densities of the grid (items per m²): a bare floor to twice the default.
+DENSITIES = (0.0, DEFAULT_DENSITY, 0.04)
+SWEEP_SEEDS = (0, 1)
+SWEEP_STRIDE = 2
+SEEDS = tuple(range(4))
+SCENE = "scene1"
+#: The curves of each cell: (label, planner, sensors, grid spacing or None for the default).
+RUNS = (
+    ("active", "active", ("camera", "sonar"), None),
+    ("lawnmower", "lawnmower", ("camera", "sonar"), None),
+    ("fused", "active", ("camera", "sonar"), 3.0),
+    ("sonar", "active", ("sonar",), 3.0),
+    ("camera", "active", ("camera",), 3.0),
+)
+
+
+#: The temperature column where each detector runs at its own shipped T.
+SHIPPED = "shipped"
+
+
+def _temperatures() -> tuple:
+    """The grid's temperature columns: every swept T for both detectors, then the shipped Ts."""
+    from ..mapping.calibrate import SWEEP_TEMPERATURES
+
+    return (*sorted(SWEEP_TEMPERATURES), SHIPPED)
+
+
+def claims_path() -> Path:
+    return data_dir() / "results" / "claims_map.json"
+
+
+def _key(temperatures: tuple) -> str:
+    from ..detect.detector import weights_path
+
+    h = hashlib.sha1(repr((DENSITIES, SWEEP_SEEDS, SWEEP_STRIDE, SEEDS, RUNS, temperatures, MAX_DISTANCE)).encode())
+    for sensor in ("camera", "sonar"):
+        h.update(weights_path(sensor).read_bytes())
+    h.update(json.dumps(Scene.paper(SCENE).to_dict(), sort_keys=True).encode())
+    return h.hexdigest()
+
+
+def _tables(progress: bool, workers: int) -> dict[tuple[float, str], Any]:
+    """The sweep of each (density, sensor), run in ``workers`` processes."""
+    jobs = [(d, s) for d in DENSITIES for s in ("camera", "sonar")]
+    out = {}
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=len(jobs), desc="claims: sweeps", unit="sweep", file=sys.stderr)
+    for job, sweep in map_unordered(_sweep_job, jobs, workers):
+        out[job] = sweep
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
+    return out
+
+
+def _sweep_job(job: tuple[float, str]):
+    from ..mapping.calibrate import run_sweeps
+
+    density, sensor = job
+    return run_sweeps(sensor, SWEEP_SEEDS, progress=False, stride=SWEEP_STRIDE, clutter_density=density)
+
+
+def _episode_job(args: tuple) -> dict:
+    density, temperature, label, planner, sensors, spacing, seed, models = args
+    res = run_episode(
+        Scene.paper(SCENE),
+        make_planner(planner, spacing=spacing),
+        sensors=sensors,
+        measurement="model",
+        seed=seed,
+        max_distance=MAX_DISTANCE,
+        models=models,
+        keep_map=False,
+    )
+    d = res.distance_all_found
+    return {
+        "density": density,
+        "temperature": temperature,
+        "label": label,
+        "seed": seed,
+        "distance_all_found": None if not math.isfinite(d) else round(float(d), 4),
+        "n_found": res.n_found,
+        "found_by_27": int((res.found_at <= 27.0).sum()),
+    }
+
+
+def run_claims(progress: bool = True, workers: int = 1) -> dict:
+    """Sweep every density, then run every cell's curves; the rows and the grid's settings."""
+    from ..detect import load_detector
+    from ..mapping.calibrate import tables_from_sweep
+
+    shipped_t = {s: load_detector(s).temperature for s in ("camera", "sonar")}
+    temps = _temperatures()
+    sweeps = _tables(progress, workers)
+    args = []
+    for density in DENSITIES:
+        for t in temps:
+            per = {s: shipped_t[s] if t == SHIPPED else float(t) for s in ("camera", "sonar")}
+            models = {s: tables_from_sweep(sweeps[density, s].at(per[s], DEFAULT_RULE), per[s]) for s in per}
+            for label, planner, sensors, spacing in RUNS:
+                for seed in SEEDS:
+                    args.append((density, t, label, planner, sensors, spacing, seed, models))
+    rows = []
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=len(args), desc="claims: episodes", unit="ep", file=sys.stderr)
+    for _, row in map_unordered(_episode_job, args, workers):
+        rows.append(row)
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
+    order = {t: k for k, t in enumerate(temps)}
+    rows.sort(key=lambda r: (r["density"], order[r["temperature"]], r["label"], r["seed"]))
+    return {
+        "key": _key(temps),
+        "densities": list(DENSITIES),
+        "temperatures": list(temps),
+        "default": {"density": DEFAULT_DENSITY, "temperature": shipped_t},
+        "rule": DEFAULT_RULE,
+        "rows": rows,
+    }
+
+
+def load_claims(recompute: bool = False, progress: bool = True, workers: int = 1) -> dict:
+    """The cached grid (``data/results/claims_map.json``); recomputed when asked, missing,
+    corrupt or computed from other detectors, scene or settings."""
+    path = claims_path()
+    if not recompute and path.is_file():
+        try:
+            d = json.loads(path.read_text())
+            if d.get("key") == _key(_temperatures()):
+                return d
+            print(f"litterlab: {path.name} was computed under other settings; recomputing", file=sys.stderr)
+        except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
+            print(f"litterlab: {path} is corrupt ({e}); recomputing", file=sys.stderr)
+    d = run_claims(progress, workers)
+    atomic_write_text(path, json.dumps(d, separators=(",", ":")))
+    return d
+
+
+def claims_grid(d: dict) -> dict[str, np.ndarray]:
+    """Per finding, the ratio of medians on the (density, temperature) grid (NaN where neither
+    curve's median finds all), and the lawnmower's median found by 27 m: arrays of shape
+    (len(densities), len(temperatures))."""
+    dens, temps = d["densities"], d["temperatures"]
+    cells: dict[tuple[float, float, str], list] = {}
+    for r in d["rows"]:
+        cells.setdefault((r["density"], r["temperature"], r["label"]), []).append(r)
+
+    def med(dn: float, t: float, label: str) -> float:
+        return quartiles(
+            never_as_inf(
+                np.nan if r["distance_all_found"] is None else r["distance_all_found"] for r in cells[dn, t, label]
+            )
+        )[1]
+
+    shape = (len(dens), len(temps))
+    out = {k: np.full(shape, np.nan) for k in ("active_vs_lawnmower", "fused_vs_best_single", "lawnmower_by_27")}
+    for i, dn in enumerate(dens):
+        for j, t in enumerate(temps):
+            for key, x, base in (
+                ("active_vs_lawnmower", med(dn, t, "active"), med(dn, t, "lawnmower")),
+                ("fused_vs_best_single", med(dn, t, "fused"), min(med(dn, t, "sonar"), med(dn, t, "camera"))),
+            ):
+                out[key][i, j] = ratio(x, base) if np.isfinite(x) or np.isfinite(base) else np.nan
+            out["lawnmower_by_27"][i, j] = float(np.median([r["found_by_27"] for r in cells[dn, t, "lawnmower"]]))
+    return out
