@@ -13,15 +13,24 @@ from .._util.io import atomic_write_text
 from .._util.paths import data_dir
 
 
+def _cached(path: Path) -> dict | None:
+    """A cached JSON result, or None when missing or corrupt (with a note: it is recomputed)."""
+    if not path.is_file():
+        return None
+    try:
+        return json.loads(path.read_text())
+    except json.JSONDecodeError as e:
+        print(f"litterlab: {path} is corrupt ({e}); recomputing", file=sys.stderr)
+        return None
+
+
 def detection_results(sensor: str, recompute: bool = False, progress: bool = True) -> dict:
     """Test-split evaluation of the shipped detector (``data/results/detection_SENSOR.json``,
     written by ``litterlab train``); recomputed from the shipped weights when asked or missing."""
     path = data_dir() / "results" / f"detection_{sensor}.json"
-    if not recompute and path.is_file():
-        try:
-            return json.loads(path.read_text())
-        except json.JSONDecodeError as e:
-            print(f"litterlab: {path} is corrupt ({e}); recomputing", file=sys.stderr)
+    cached = None if recompute else _cached(path)
+    if cached is not None:
+        return cached
     from ..detect import load_detector
     from ..detect.train import DEFAULT_SIZES, evaluate, get_dataset
 
@@ -63,11 +72,9 @@ def rule_report(sensor: str, recompute: bool = False, progress: bool = True, n: 
       over all frames and over the frames with clutter in view.
     """
     path = rules_path(sensor)
-    if not recompute and path.is_file():
-        try:
-            return json.loads(path.read_text())
-        except json.JSONDecodeError as e:
-            print(f"litterlab: {path} is corrupt ({e}); recomputing", file=sys.stderr)
+    cached = None if recompute else _cached(path)
+    if cached is not None:
+        return cached
     from ..detect import instances_from_logits, load_detector
     from ..detect.evaluate import ground_truth
     from ..detect.train import DEFAULT_SIZES

@@ -107,8 +107,9 @@ for ax, t in zip(axes, temps, strict=True):
 #
 # *Model mode* draws each voxel's measurement from these tables; *pipeline mode* is the paper's
 # loop: render the frame, segment it, and set `z_i = 1` for voxels whose centres project inside
-# a kept mask. Both update the map with the same tables. One short lawnmower leg (12 m) on
-# scene 1 — enough to find the lower-right cluster — in each mode:
+# a kept mask. Both update the map with the same tables. The lawnmower's first 36 m on scene 1
+# in each mode — with the shipped sonar silent, the camera alone passes one object of the
+# lower-right cluster close enough to confirm it:
 
 # %%
 # NBVAL_CHECK_OUTPUT

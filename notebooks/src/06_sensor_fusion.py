@@ -133,11 +133,12 @@ for key in sonars:
     print(f"sonar {key:<16} {row}   fused/best single = {table[key, 'fused'] / best:.2f}")
 
 # %% [markdown]
-# With the sonar at `T = 1` it out-reaches the camera but is noisy (`t̂` 0.1–0.65): the numbers
-# above say whether the camera's sharp, short look and the sonar's wide, unreliable one add up.
-# The paper's "twice as fast" needs two sensors that each find everything on their own; here
-# the camera never confirms the last object on the 3 m grid, and the sonar misses what its
-# segmenter cannot tell from rocks.
+# With the sonar at `T = 1` the picture is the one the earlier, bare-floor sonar gave: in model
+# mode the sonar alone confirms all eleven by about 10 m and fusion ties it, because independent
+# draws at every one of 20 samples a second confirm a voxel even where `t̂` is only 0.2–0.3, and
+# the camera has nothing left to add. The camera alone never confirms the last object on the
+# 3 m grid within 150 m. "Twice as fast" needs two sensors that each find everything and help
+# each other on the way; neither sonar here does that with this camera.
 #
 # `figures/claims_map.png` runs the same question over clutter density and temperature:
 
