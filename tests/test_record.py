@@ -83,9 +83,18 @@ def test_the_map_from_a_model_mode_recording_is_the_live_map(model_run):
 
 @pytest.mark.slow
 def test_a_pipeline_recording_rebuilds_the_live_map_from_frames_and_from_masks(tmp_path):
+    from litterlab.mapping.calibrate import tables_at
+
     path = tmp_path / "pipe.mcap"
+    # the sonar at T = 1: the shipped one is silent, and a sample with nothing in view records no frame
     res = ll.run_episode(
-        ll.Scene.paper("scene1"), ll.Lawnmower(), seed=1, max_distance=2.0, measurement="pipeline", record=path
+        ll.Scene.paper("scene1"),
+        ll.Lawnmower(),
+        seed=1,
+        max_distance=2.0,
+        measurement="pipeline",
+        record=path,
+        models={"sonar": tables_at("sonar", 1.0)},
     )
     schemas, msgs, _ = _read(path)
     for topic, name in {**FOXGLOVE, **PIPELINE}.items():

@@ -120,7 +120,10 @@ def test_shipped_claims_map_and_rule_reports_are_consistent():
     d = json.loads((data_dir() / "results" / "claims_map.json").read_text())
     g = claims_grid(d)
     assert g["active_vs_lawnmower"].shape == (len(d["densities"]), len(d["temperatures"]))
-    assert np.isfinite(g["active_vs_lawnmower"]).all()
+    assert d["temperatures"][-1] == "shipped"
+    # the shipped setting: active search finds all, the lawnmower never (ratio 0 by convention)
+    i = d["densities"].index(d["default"]["density"])
+    assert g["active_vs_lawnmower"][i, -1] == 0.0
     for sensor in ("camera", "sonar"):
         r = json.loads((data_dir() / "results" / f"detection_rules_{sensor}.json").read_text())
         # the class-agnostic rule keeps at least what the paper's keeps, at every temperature

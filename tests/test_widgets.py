@@ -70,8 +70,9 @@ def test_sonar_reach_truncates_the_tables():
 @pytest.mark.slow
 def test_a_shorter_sonar_needs_longer_searches():
     scene = ll.Scene.paper("scene1")
-    full = explore_episode(scene, Settings())
-    short = explore_episode(scene, Settings(sonar_reach=8.0))
+    # the sonar at T = 1, where it passes 0.8 (the shipped one is silent: reach changes nothing)
+    full = explore_episode(scene, Settings(sonar_temperature=1.0))
+    short = explore_episode(scene, Settings(sonar_temperature=1.0, sonar_reach=8.0))
     assert short.distance_all_found > full.distance_all_found or not np.isfinite(short.distance_all_found)
 
 
@@ -129,7 +130,7 @@ def test_readme_and_results_md_carry_the_table_the_caches_give():
     a = readme.index("<!-- results-table")
     block = readme[a : readme.index("<!-- /results-table -->")]
     assert [line for line in block.splitlines() if line.startswith("|")] == table
-    shipped = (root / "figures" / "results.md").read_text().splitlines()
+    shipped = (root / "figures" / "results.md").read_text().split("## ")[0].splitlines()
     assert [line for line in shipped if line.startswith("|")] == table
 
 

@@ -106,9 +106,10 @@ _ = ax.set_title(f"scene 1 from the south, after {res.distance:.0f} m (sonar at 
 # ## Your turn: the live explorer
 #
 # Move a slider and the episode reruns and redraws in place (ipympl); settings seen before
-# redraw at once. Alpha is on a log scale. Things to try: set the sonar's temperature to 1 (the
-# shipped sonar is silent) and push alpha past 300 to watch the trajectory change; shorten the
-# sonar to 12 m and see who finds the upper-left cluster; narrow
+# redraw at once. Alpha is on a log scale. The explorer starts with the sonar at `T = 1` cut to
+# 12 m, where alpha matters (the shipped sonar, "sonar T: shipped", is silent). Things to try:
+# push alpha past 300 and watch the trajectory change; give the sonar its full 30 m and see who
+# finds the upper-left cluster; narrow
 # `[b_lo, b_hi]` until nothing is ever a candidate; use the camera alone on the 6 m grid and then
 # on the 3 m grid (the paper's reason for the finer grid); add a travel cost (notebook 05's
 # distance-aware planners) and see the trajectory tighten. The status line shows what each change
@@ -117,7 +118,7 @@ _ = ax.set_title(f"scene 1 from the south, after {res.distance:.0f} m (sonar at 
 
 # %%
 # %matplotlib widget
-explorer = ll.widgets.Explorer(scene)
+explorer = ll.widgets.Explorer(scene, Settings(sonar_temperature=1.0, sonar_reach=12.0))
 
 # %%
 # NBVAL_IGNORE_OUTPUT
