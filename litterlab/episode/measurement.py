@@ -131,9 +131,10 @@ def is_kept(instance: Any, rule: str = DEFAULT_RULE) -> bool:
     return is_detection(instance, rule)
 
 
-def kept_mask(instances: list, rule: str = DEFAULT_RULE) -> np.ndarray | None:
-    """Union of the masks of the kept instances (:func:`is_kept`); None when none is kept."""
-    kept = [i.mask for i in instances if is_kept(i, rule)]
+def kept_mask(instances: list, rule: str = DEFAULT_RULE, target: str | None = None) -> np.ndarray | None:
+    """Union of the masks of the kept instances (:func:`is_kept`; with ``target``, the paper's
+    rule keeps only that class, as a calibration sweep asks); None when none is kept."""
+    kept = [i.mask for i in instances if is_detection(i, rule, target)]
     return np.logical_or.reduce(kept) if kept else None
 
 

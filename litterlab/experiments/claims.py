@@ -37,6 +37,7 @@ from .._util.io import atomic_write_text
 from .._util.parallel import map_unordered
 from .._util.paths import data_dir
 from ..episode.loop import run_episode
+from ..mapping.calibrate import SWEEP_TEMPERATURES, run_sweeps, tables_from_sweep
 from ..mapping.sensor_models import DEFAULT_RULE
 from ..planning.factory import make_planner
 from ..world.clutter import DEFAULT_DENSITY
@@ -66,8 +67,6 @@ SHIPPED = "shipped"
 
 def _temperatures() -> tuple:
     """The grid's temperature columns: every swept T for both detectors, then the shipped Ts."""
-    from ..mapping.calibrate import SWEEP_TEMPERATURES
-
     return (*sorted(SWEEP_TEMPERATURES), SHIPPED)
 
 
@@ -88,24 +87,25 @@ def _key(temperatures: tuple) -> str:
 def _tables(progress: bool, workers: int) -> dict[tuple[float, str], Any]:
     """The sweep of each (density, sensor), run in ``workers`` processes."""
     jobs = [(d, s) for d in DENSITIES for s in ("camera", "sonar")]
-    out = {}
+    return dict(_mapped(_sweep_job, jobs, workers, progress, "claims: sweeps", "sweep"))
+
+
+def _mapped(fn, items: list, workers: int, progress: bool, desc: str, unit: str):
+    """:func:`~litterlab._util.parallel.map_unordered` with a progress bar."""
     bar = None
     if progress:
         from tqdm.auto import tqdm
 
-        bar = tqdm(total=len(jobs), desc="claims: sweeps", unit="sweep", file=sys.stderr)
-    for job, sweep in map_unordered(_sweep_job, jobs, workers):
-        out[job] = sweep
+        bar = tqdm(total=len(items), desc=desc, unit=unit, file=sys.stderr)
+    for item, result in map_unordered(fn, items, workers):
+        yield item, result
         if bar is not None:
             bar.update(1)
     if bar is not None:
         bar.close()
-    return out
 
 
 def _sweep_job(job: tuple[float, str]):
-    from ..mapping.calibrate import run_sweeps
-
     density, sensor = job
     return run_sweeps(sensor, SWEEP_SEEDS, progress=False, stride=SWEEP_STRIDE, clutter_density=density)
 
@@ -137,7 +137,6 @@ def _episode_job(args: tuple) -> dict:
 def run_claims(progress: bool = True, workers: int = 1) -> dict:
     """Sweep every density, then run every cell's curves; the rows and the grid's settings."""
     from ..detect import load_detector
-    from ..mapping.calibrate import tables_from_sweep
 
     shipped_t = {s: load_detector(s).temperature for s in ("camera", "sonar")}
     temps = _temperatures()
@@ -150,18 +149,7 @@ def run_claims(progress: bool = True, workers: int = 1) -> dict:
             for label, planner, sensors, spacing in RUNS:
                 for seed in SEEDS:
                     args.append((density, t, label, planner, sensors, spacing, seed, models))
-    rows = []
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=len(args), desc="claims: episodes", unit="ep", file=sys.stderr)
-    for _, row in map_unordered(_episode_job, args, workers):
-        rows.append(row)
-        if bar is not None:
-            bar.update(1)
-    if bar is not None:
-        bar.close()
+    rows = [row for _, row in _mapped(_episode_job, args, workers, progress, "claims: episodes", "ep")]
     order = {t: k for k, t in enumerate(temps)}
     rows.sort(key=lambda r: (r["density"], order[r["temperature"]], r["label"], r["seed"]))
     return {

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -129,8 +130,8 @@ def _rule_stats(gts, dets, clutter, with_clutter, rule: str) -> dict:
 
     n = len(gts)
     ap = {}
+    ranked = [[dataclasses.replace(x, score=confidence(x, rule)) for x in d] for d in dets]
     for c, name in ((1, "cube"), (2, "sphere")):
-        ranked = [[_rescored(x, confidence(x, rule)) for x in d] for d in dets]
         s, tp, n_gt = match(gts, ranked, c)
         p, r, _ = pr_curve(s, tp, n_gt)
         ap[name] = average_precision(p, r)
@@ -155,10 +156,3 @@ def _rule_stats(gts, dets, clutter, with_clutter, rule: str) -> dict:
             "on_floor": float(fa_floor[w].mean()) if w.any() else 0.0,
         },
     }
-
-
-def _rescored(x, score: float):
-    """The instance ``x`` with ``score`` as its ranking confidence."""
-    import dataclasses
-
-    return dataclasses.replace(x, score=score)

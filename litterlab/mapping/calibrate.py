@@ -52,7 +52,7 @@ from .._util.paths import data_dir
 from ..world.clutter import DEFAULT_DENSITY
 from ..world.scene import Scene
 from ..world.sensors import Pose, make_sensor
-from .sensor_models import DEFAULT_RULE, DETECTION_THRESHOLD, RULES, SensorModel, check_rule, default_path, is_detection
+from .sensor_models import DEFAULT_RULE, DETECTION_THRESHOLD, RULES, SensorModel, check_rule, default_path
 
 MIN_SAMPLES = 8
 #: Table bins: range edges (m) and bearing edges (deg) per sensor.
@@ -60,6 +60,13 @@ BINS = {
     "sonar": (np.arange(0.0, 30.0 + 1e-9, 2.0), np.arange(-60.0, 60.0 + 1e-9, 15.0)),
     "camera": (np.arange(0.0, 8.0 + 1e-9, 0.5), np.arange(-40.0, 40.0 + 1e-9, 10.0)),
 }
+
+
+def table_extent(sensor: str) -> tuple[float, float]:
+    """The largest range (m) and bearing (rad, either side) that ``sensor``'s table bins cover."""
+    return float(BINS[sensor][0][-1]), math.radians(BINS[sensor][1][-1])
+
+
 #: Horizontal stand-off distances (m) of the sweeps, per sensor.
 STANDOFF = {"sonar": np.arange(1.0, 29.5, 1.0), "camera": np.arange(0.5, 8.01, 0.25)}
 TARGET_XY = (0.0, 0.0)
@@ -186,7 +193,7 @@ def run_sweeps(
     """Target-present and empty sweeps for both classes, one per seed and class, on floors with
     natural clutter at ``clutter_density`` (items per m²; 0 for a bare floor)."""
     from ..detect import instances_from_logits, load_detector
-    from ..episode.measurement import mask_lookup
+    from ..episode.measurement import kept_mask, mask_measurements
     from ..sim import render_camera, render_sonar
 
     if sensor not in ("camera", "sonar"):
@@ -220,7 +227,7 @@ def run_sweeps(
         from tqdm.auto import tqdm
 
         it = tqdm(jobs, desc=f"sweeps {sensor}", unit="pose", file=sys.stderr)
-    r_max, b_max = BINS[sensor][0][-1], math.radians(BINS[sensor][1][-1])
+    r_max, b_max = table_extent(sensor)
     temps = tuple(sorted({*SWEEP_TEMPERATURES, det.temperature}))
     keys = [(rule, t) for rule in RULES for t in temps]
     rows, hits = [], []
@@ -235,12 +242,8 @@ def run_sweeps(
             # Where z is read: the target's centre; in the empty run also background points.
             points = target if is_present else np.vstack([target, background_points(s, empty, pose, frame_seed)])
             pr, pth = s.range_bearing(pose, points)
-            z = np.zeros((len(points), len(keys)), dtype=bool)
-            for k, (rule, t) in enumerate(keys):
-                kept = [i.mask for i in inst[t] if is_detection(i, rule, klass)]
-                if kept:
-                    z[:, k] = mask_lookup(s, pose, points, np.logical_or.reduce(kept))
-            hits.append(z)
+            z = [mask_measurements(s, pose, points, kept_mask(inst[t], rule, klass)) for rule, t in keys]
+            hits.append(np.column_stack(z))
             rows.append(np.column_stack([pr, pth, np.full(len(points), is_present)]))
     a = np.concatenate(rows).astype(float).reshape(-1, 3) if rows else np.zeros((0, 3))
     h = np.concatenate(hits).reshape(-1, len(keys)) if hits else np.zeros((0, len(keys)), bool)
@@ -259,7 +262,7 @@ def background_points(sensor, scene: Scene, pose: Pose, seed: int, n: int = N_BA
     """Up to ``n`` points at object-centre height (0.25 m) above the floor, spread uniformly in
     range and bearing over the tables' domain, that lie inside the sensor's view from ``pose``."""
     rng = np.random.default_rng([seed, 7])
-    r_max, b_max = BINS[sensor.name][0][-1], math.radians(BINS[sensor.name][1][-1])
+    r_max, b_max = table_extent(sensor.name)
     r = rng.uniform(0.0, r_max, n)
     b = pose.yaw + rng.uniform(-b_max, b_max, n)
     x, y = pose.x + r * np.cos(b), pose.y + r * np.sin(b)
