@@ -35,11 +35,14 @@ def _source_note(res: Results) -> str:
 def _fusion_note(st: dict[str, dict]) -> str:
     """Ours beside the paper's fusion claim: each single sensor's median over the fused one's
     (``st``: :func:`found_stats` of the experiment)."""
+    paper = f"paper: fused about {PAPER_FUSION_SPEEDUP:g}x faster than either alone\nhere: "
+    if not any(np.isfinite(st[lab]["median"]) for lab in ("fused", "sonar", "camera")):
+        return paper + "no median finds all"  # ties by the stats convention (1.00x), not speed-ups
     parts = []
     for lab in ("sonar", "camera"):
         r = ratio(st[lab]["median"], st["fused"]["median"])
         parts.append(f"{lab} {r:.2f}x" if np.isfinite(r) else f"{lab} never all")
-    return f"paper: fused about {PAPER_FUSION_SPEEDUP:g}x faster than either alone\nhere: " + ", ".join(parts)
+    return paper + ", ".join(parts)
 
 
 def _found_figure(res: Results, title: str) -> Figure:
