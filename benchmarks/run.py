@@ -9,6 +9,7 @@ repeats on this machine; ratios compare two implementations measured in the same
 from __future__ import annotations
 
 import json
+import math
 import platform
 import statistics
 import subprocess
@@ -140,37 +141,109 @@ def bench_sim(scene: ll.Scene) -> dict:
 
 
 def bench_pipeline(scene: ll.Scene) -> dict:
-    """Milliseconds per sensor sample of the pipeline loop, split by stage (a short lawnmower run)."""
-    r = ll.run_episode(scene, ll.Lawnmower(), measurement="pipeline", seed=0, max_distance=8.0, keep_map=False)
+    """Milliseconds per sensor sample of the pipeline loop, split by stage (a short lawnmower run),
+    with both sensors at work: the sonar's network and tables at T = 1 (:func:`_survey_tables`;
+    the shipped T = 8 sonar informs nothing, so its samples would be skipped unrendered)."""
+    from litterlab.detect import load_detector
+
+    detectors = {"camera": load_detector("camera"), "sonar": load_detector("sonar", temperature=1.0)}
+    r = ll.run_episode(
+        scene,
+        ll.Lawnmower(),
+        measurement="pipeline",
+        seed=0,
+        max_distance=8.0,
+        keep_map=False,
+        models=_survey_tables(),
+        detectors=detectors,
+    )
     n = sum(r.n_samples.values())
     out = {f"pipeline_frame_ms_{k}": v / n * 1e3 for k, v in r.timing.items()}
     out["pipeline_frame_ms"] = sum(r.timing.values()) / n * 1e3
     return out
 
 
-def bench_scaling() -> dict:
-    """Episode time and peak memory at the paper's area x1, x4, x16 (random layouts, 3 clusters per
-    paper area), and the fitted exponent of time against voxel count."""
+#: Survey scale (issue 15): the paper's area times these factors (side x1, x2, x4, x8).
+SURVEY_AREAS = (1, 4, 16, 64)
+
+
+def _survey_tables() -> dict[str, ll.SensorModel]:
+    """The tables the survey rows search with: the camera's shipped ones and the sonar's at
+    T = 1, where it passes 0.8 (the shipped T = 8 sonar informs no voxel, so it would leave its
+    view queries and updates out of the measurement)."""
+    from litterlab.mapping.calibrate import tables_at
+
+    return {"camera": ll.SensorModel.load("camera"), "sonar": tables_at("sonar", 1.0)}
+
+
+def survey_search(area: int, distance: float) -> dict:
+    """One model-mode active search of ``distance`` m on an empty floor of ``area`` x the paper's
+    area: wall time split into the planner's precompute (fields of view), its decisions and
+    everything per sensor sample, and peak traced memory per voxel (map and planner state)."""
     import tracemalloc
 
-    out, sizes, times = {}, [], []
-    for factor in (1, 2, 4):  # side scale: area x1, x4, x16
-        bounds = ((5.0, 5.0 + 33.0 * factor), (0.0, 24.0 * factor))
-        scene = ll.Scene.random(seed=7, bounds=bounds, n_clusters=3 * factor * factor)
-        tracemalloc.start()
-        t = time.perf_counter()
-        res = ll.run_episode(scene, ll.ActivePlanner(), seed=0, keep_map=True, max_distance=60.0 * factor)
-        dt = time.perf_counter() - t
-        peak = tracemalloc.get_traced_memory()[1]
-        tracemalloc.stop()
-        area = factor * factor
-        out[f"scaling_area_x{area}_voxels"] = res.final_map.size
-        out[f"scaling_area_x{area}_episode_s"] = dt
-        out[f"scaling_area_x{area}_peak_mb"] = peak / 2**20
-        out[f"scaling_area_x{area}_found"] = res.n_found / max(res.n_objects, 1)
-        sizes.append(res.final_map.size)
-        times.append(dt)
-    out["scaling_time_exponent"] = float(np.polyfit(np.log(sizes), np.log(times), 1)[0])
+    side = math.isqrt(area)
+    scene = ll.Scene.random(seed=7, bounds=((5.0, 5.0 + 33.0 * side), (0.0, 24.0 * side)), n_clusters=0)
+    planner = ll.ActivePlanner()
+    spent = {"reset": 0.0, "decide": 0.0}
+
+    def timed(kind, fn):
+        def call(*a, **k):
+            t = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                spent[kind] += time.perf_counter() - t
+
+        return call
+
+    planner.reset = timed("reset", planner.reset)  # type: ignore[method-assign]
+    planner.next_waypoint = timed("decide", planner.next_waypoint)  # type: ignore[method-assign]
+    models = _survey_tables()
+    clear_fov_cache()
+    tracemalloc.start()
+    t = time.perf_counter()
+    res = ll.run_episode(scene, planner, seed=0, keep_map=True, max_distance=distance, models=models)
+    wall = time.perf_counter() - t
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    clear_fov_cache()
+    samples = sum(res.n_samples.values())
+    tag = f"survey_x{area}"
+    return {
+        f"{tag}_voxels": res.final_map.size,
+        f"{tag}_search_{distance:g}m_s": wall,
+        f"{tag}_s_per_m": wall / res.distance,
+        f"{tag}_precompute_s": spent["reset"],
+        f"{tag}_decision_ms": spent["decide"] / max(len(res.waypoints), 1) * 1e3,
+        f"{tag}_sample_ms": (wall - spent["reset"] - spent["decide"]) / max(samples, 1) * 1e3,
+        f"{tag}_peak_mb": peak / 2**20,
+        f"{tag}_bytes_per_voxel": peak / res.final_map.size,
+    }
+
+
+def bench_survey() -> dict:
+    """The survey-scale rows: a 60 m empty-floor search at x1, x4 and x16, 300 m at x64; the
+    x16 / x1 time per metre; a sonar sample's view query against its eq. (1) update."""
+    out: dict = {}
+    for area in SURVEY_AREAS:
+        out.update(survey_search(area, 300.0 if area == 64 else 60.0))
+    out["survey_x16_vs_x1_s_per_m"] = out["survey_x16_s_per_m"] / out["survey_x1_s_per_m"]
+    # one sonar sample at the sonar's informative reach: the view query against the update of its voxels
+    scene = ll.Scene.paper("scene1")
+    vmap = ll.VoxelMap.from_scene(scene)
+    view, sonar, model = LatticeView(vmap), make_sensor("sonar"), _survey_tables()["sonar"]
+    pose, reach = ll.Pose(20.0, 12.0, scene.depth, 0.3), model.reach(0.0)
+    idx, bins = view.query(sonar, pose, reach, model)
+    step = model.log_ratio[bins]
+    t_query = timeit(lambda: view.query(sonar, pose, reach, model), number=50)
+    t_update = timeit(lambda: vmap.add_logodds(idx, step), number=50)
+    out.update(
+        view_query_ms_sonar=t_query * 1e3,
+        view_update_ms_sonar=t_update * 1e3,
+        view_voxels_sonar=idx.size,
+        view_query_vs_update_sonar=t_query / t_update,
+    )
     return out
 
 
@@ -194,9 +267,16 @@ TARGETS = {  # name: (target, "<=" or ">=")
     "update_speedup_vs_octomap": (50.0, ">="),
     "camera_frame_ms": (10.0, "<="),
     "sonar_frame_ms": (20.0, "<="),
-    # Issue 5 asks for a pipeline episode on scene 1 under 90 s; a median active episode takes
-    # about 1500 sensor samples, so 30 ms per sample keeps it near half that budget.
-    "pipeline_frame_ms": (30.0, "<="),
+    # Issue 5 asked for 30 ms per sample (a pipeline episode on scene 1 under 90 s); issue 15
+    # for 12 ms, split by stage.
+    "pipeline_frame_ms": (12.0, "<="),
+    # Issue 15, survey scale.
+    "survey_x1_search_60m_s": (1.5, "<="),
+    "survey_x16_vs_x1_s_per_m": (2.5, "<="),
+    "survey_x16_bytes_per_voxel": (64.0, "<="),
+    "survey_x64_search_300m_s": (60.0, "<="),
+    "survey_x64_peak_mb": (1024.0, "<="),
+    "view_query_vs_update_sonar": (3.0, "<="),
 }
 
 
@@ -210,7 +290,7 @@ def main() -> int:
         lambda: bench_episode(scene),
         lambda: bench_sim(scene),
         lambda: bench_pipeline(scene),
-        bench_scaling,
+        bench_survey,
         bench_cli,
     ):
         results.update(part())

@@ -4,9 +4,8 @@
 #   experiments (litterlab figures --recompute), the preset sweeps (litterlab sweep --preset),
 #   the notebooks and the figures. Measured on 2 cores (issue 13's seabed): training about
 #   25 min (the two detectors side by side), calibration 5-6 min, `figures --recompute` (the
-#   paper's experiments in model mode, claims_map, the detectors' rule reports and the preset
-#   sweeps) see the README; with PAPER_MEASUREMENT = "pipeline" (litterlab.experiments.paper)
-#   the experiments take about 2.5 h more (pipeline episodes run to the 150 m cap, ~4 min each).
+#   paper's experiments in pipeline mode, claims_map, the detectors' rule reports and the preset
+#   sweeps) about 1 h 40 min (README, "Figures"; the five pipeline-mode experiments are 64 min).
 #   Each step logs to logs/regenerate/STEP.log. After a kill, rerun with --from the step that was
 #   running: finished steps are skipped, an experiment resumes its unfinished episodes from its
 #   partial log, and the sweeps step resumes its CSV tables (figures --recompute reruns the

@@ -187,3 +187,27 @@ def test_rule_report_regenerates_on_small_data(tmp_data):
     assert r["litter"]["kept_per_frame"] >= r["paper"]["kept_per_frame"]
     assert set(r["by_temperature"]) == {"1", f"{r['temperature']:g}"}
     assert rule_report("sonar", progress=False) == r  # read back from the cache, not recomputed
+
+
+def test_an_experiment_at_another_temperature_uses_that_ts_tables_and_detector(monkeypatch):
+    from litterlab.experiments import paper
+    from litterlab.mapping.calibrate import tables_at
+
+    exp = paper.EXPERIMENTS["scene1_sensor_sets_sonar_t1"]
+    models = exp.models()
+    assert np.array_equal(models["sonar"].flat_tp, tables_at("sonar", 1.0).flat_tp)
+    assert models["sonar"].reach(0.0) > 0
+    assert ll.SensorModel.load("sonar").reach(0.0) == 0  # the shipped sonar is silent
+    assert paper._key(exp) != paper._key(paper.EXPERIMENTS["scene1_sensor_sets"])
+    seen = {}
+
+    def fake_episode(scene, planner, **kw):
+        seen.update(kw)
+        raise StopIteration
+
+    monkeypatch.setattr(paper, "run_episode", fake_episode)
+    with pytest.raises(StopIteration):
+        paper._episode_job("scene1", exp.runs[0], 0, "pipeline", 1.0, False, "paper", exp.temperatures)
+    assert seen["detectors"]["sonar"].temperature == 1.0
+    assert np.array_equal(seen["models"]["sonar"].flat_fp, models["sonar"].flat_fp)
+    assert seen["models"]["camera"].meta == ll.SensorModel.load("camera").meta

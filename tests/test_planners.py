@@ -312,9 +312,13 @@ def test_the_built_in_planners_name_their_own_end():
     assert isinstance(ll.Lawnmower(), ll.Planner)
 
 
-def test_incremental_scores_equal_full_rescoring_bit_for_bit(scene1):
+@pytest.mark.parametrize("block", [None, 997])  # the shipped chunk, and one that cuts everything into seams
+def test_incremental_scores_equal_full_rescoring_bit_for_bit(scene1, block, monkeypatch):
+    from litterlab.planning import incremental
     from litterlab.planning.incremental import IncrementalScores
 
+    if block is not None:
+        monkeypatch.setattr(incremental, "RUN_BLOCK", block)
     vmap, sensors, models = _setup(scene1)
     p = ll.ActivePlanner(alpha=50.0)
     p.reset(scene1, vmap, sensors, models)
@@ -343,8 +347,11 @@ def test_the_incremental_planner_picks_the_waypoints_full_rescoring_picks(name):
 
 
 def _short_sonar():
-    # a 12 m sonar: longer episodes with many decisions (the full sonar finds all while turning)
-    return ll.SensorModel.load("sonar").truncated(12.0)
+    # a 12 m sonar that speaks (the shipped T = 8 one informs nothing): longer episodes with many
+    # decisions (the full 28 m one at T = 1 finds all quickly)
+    from litterlab.mapping.calibrate import tables_at
+
+    return tables_at("sonar", 1.0).truncated(12.0)
 
 
 def test_runs_from_voxel_indices_equal_the_mask_encoding(rng):

@@ -164,3 +164,21 @@ def test_a_repeated_index_gets_one_update_per_appearance(small):
     for k in range(6):
         b.update(idx[k : k + 1], z[k : k + 1], tp[k : k + 1], fp[k : k + 1])
     assert np.array_equal(a.logodds, b.logodds)
+
+
+def test_blockwise_gives_the_whole_map_numbers_across_block_edges(scene1):
+    from litterlab.mapping import voxelmap
+    from litterlab.mapping.voxelmap import binary_entropy
+
+    m = ll.VoxelMap.from_scene(scene1)
+    m.logodds[:] = np.random.default_rng(3).normal(0.0, 4.0, m.size)
+    b = 1.0 / (1.0 + np.exp(-m.logodds))
+    planner = ll.ActivePlanner()
+    whole = (b, binary_entropy(b), planner.voxel_values(b))
+    for block in (voxelmap.BLOCK, 7_001):  # one that does not divide the map
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setattr(voxelmap, "BLOCK", block)
+            got = (m.b, m.entropy(), planner.values(m))
+        for g, w in zip(got, whole, strict=True):
+            assert np.array_equal(g, w)  # bit for bit: the planner's scores cannot move
+        assert m.entropy().sum() == whole[1].sum()

@@ -103,6 +103,7 @@ def test_candidate_scores_plot_marks_the_best_waypoint():
 
 def test_results_table_is_computed_from_the_cached_experiments():
     from litterlab.experiments import Caches, found_stats, results_markdown, results_rows
+    from litterlab.experiments.results import _m
 
     caches = Caches(progress=False)
     rows = results_rows(caches)
@@ -113,8 +114,14 @@ def test_results_table_is_computed_from_the_cached_experiments():
     md = results_markdown(caches)
     main = md.split("## ")[0]
     assert main.count("\n|") == 13  # header, rule and the 11 rows
+    # beside the paper's setting: the litter rule (2 + 2 rows), the sonar at T = 1 (3 + 2 rows)
+    beside = md.split("## ")[1]
+    assert beside.startswith("Beside the paper's setting")
+    assert beside.count("\n|") == 2 + 9
+    st1 = found_stats(caches.experiment("scene1_sensor_sets_sonar_t1").episodes)
+    assert f"sonar at T = 1, 3 m grid: sonar, distance to find all | {_m(st1['sonar']['single'])}" in beside
     # the detectors under both rules: per sensor, the shipped T and T = 1, two rules each
-    assert md.split("## ")[1].count("\n|") == 2 + 2 * 2 * 2
+    assert md.split("## ")[2].count("\n|") == 2 + 2 * 2 * 2
     assert "paper" in md
 
 

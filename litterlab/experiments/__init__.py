@@ -18,7 +18,7 @@ from .caches import Caches
 from .compare import STRATEGIES, Row, compare, ratio_table, summarise
 from .paper import EXPERIMENTS, Experiment, Results, Run, load_results, run_experiment
 from .presets import PRESETS, preset_path, preset_rows
-from .results import PAPER, results_markdown, results_rows
+from .results import PAPER, beside_rows, results_markdown, results_rows
 from .settings import MAX_DISTANCE, N_SEEDS
 from .stats import found_by, found_quantiles, found_stats, quartiles, ratio
 from .sweep import Job, SweepSpec, expand, read_rows, run_job
@@ -37,6 +37,7 @@ __all__ = [
     "Row",
     "Run",
     "SweepSpec",
+    "beside_rows",
     "compare",
     "expand",
     "found_by",

@@ -7,7 +7,7 @@ experiment names another), each episode capped at
 :data:`~.settings.MAX_DISTANCE`. Results are cached as JSON under ``data/results/`` (written
 atomically, keyed by everything they depend on), so figures redraw in seconds; a cache that is
 missing, corrupt or computed under other settings is recomputed, with a note. Recomputing all
-of them takes about an hour on 2 cores (``litterlab figures --recompute --workers 2``).
+of them takes about 35 minutes on 2 cores (``litterlab figures --recompute --workers 2``).
 """
 
 from __future__ import annotations
@@ -56,14 +56,38 @@ class Experiment:
     max_distance: float = MAX_DISTANCE
     #: What counts as a detection (:data:`~litterlab.mapping.sensor_models.RULES`).
     rule: str = DEFAULT_RULE
+    #: ``((sensor, T), ...)``: sensors whose detector runs at another temperature than its
+    #: shipped one, with the tables calibrated at that T (:func:`~litterlab.mapping.calibrate.tables_at`).
+    temperatures: tuple[tuple[str, float], ...] = ()
+
+    def models(self) -> dict[str, SensorModel]:
+        """The tables every curve uses: shipped under :attr:`rule`, or at :attr:`temperatures`."""
+        from ..mapping.calibrate import tables_at
+
+        t = dict(self.temperatures)
+        return {
+            n: tables_at(n, t[n], self.rule) if n in t else SensorModel.load(n, self.rule) for n in ("camera", "sonar")
+        }
 
 
-#: Measurement mode of the paper's experiments as shipped. Pipeline mode is the paper's method;
-#: on issue 13's seabed its episodes run to the 150 m cap (about 4 min each here), so the
-#: 10-seed pipeline rerun (about 2.5 h on 2 cores, ``scripts/regenerate.sh --from experiments``
-#: with ``PAPER_MEASUREMENT = "pipeline"``) did not fit the session that built that seabed; the
-#: figures are drawn in model mode, from the same calibrated tables, until it runs.
-PAPER_MEASUREMENT = "model"
+#: Measurement mode of each paper experiment as shipped: the paper's own loop (render, segment,
+#: the 0.8 rule, masks into ``z_i``) for all three. A pipeline episode takes about a minute here
+#: (a sensor whose tables carry no information, as the shipped sonar's, is neither rendered nor
+#: segmented); ``"model"`` draws ``z_i`` from the same tables instead, about 50x faster.
+PAPER_MEASUREMENT = {
+    "scene1_active_vs_lawnmower": "pipeline",
+    "scene1_sensor_sets": "pipeline",
+    "scene2_active_vs_lawnmower": "pipeline",
+}
+
+#: The curves of the paper's Figs. 7, 8 and 10: both sensors, active (6 m grid) and lawnmower.
+ACTIVE_VS_LAWNMOWER = (Run("active", "active"), Run("lawnmower", "lawnmower"))
+#: The curves of its Fig. 9: active search on a 3 m grid with both sensors and with each alone.
+SENSOR_SETS = (
+    Run("fused", "active", ("camera", "sonar"), 3.0),
+    Run("sonar", "active", ("sonar",), 3.0),
+    Run("camera", "active", ("camera",), 3.0),
+)
 
 EXPERIMENTS = {
     e.name: e
@@ -71,24 +95,37 @@ EXPERIMENTS = {
         Experiment(
             "scene1_active_vs_lawnmower",
             "scene1",
-            (Run("active", "active"), Run("lawnmower", "lawnmower")),
-            measurement=PAPER_MEASUREMENT,
+            ACTIVE_VS_LAWNMOWER,
+            measurement=PAPER_MEASUREMENT["scene1_active_vs_lawnmower"],
         ),
         Experiment(
             "scene1_sensor_sets",
             "scene1",
-            (
-                Run("fused", "active", ("camera", "sonar"), 3.0),
-                Run("sonar", "active", ("sonar",), 3.0),
-                Run("camera", "active", ("camera",), 3.0),
-            ),
-            measurement=PAPER_MEASUREMENT,
+            SENSOR_SETS,
+            measurement=PAPER_MEASUREMENT["scene1_sensor_sets"],
         ),
         Experiment(
             "scene2_active_vs_lawnmower",
             "scene2",
-            (Run("active", "active"), Run("lawnmower", "lawnmower")),
-            measurement=PAPER_MEASUREMENT,
+            ACTIVE_VS_LAWNMOWER,
+            measurement=PAPER_MEASUREMENT["scene2_active_vs_lawnmower"],
+        ),
+        # Beside the paper's setting, in pipeline mode: the other detection rule (issue 13:
+        # "report both"), and the fusion experiment with the sonar's network at T = 1 (its own,
+        # untempered confidence, where its detections pass 0.8; the shipped T = 8 silences it).
+        Experiment(
+            "scene1_active_vs_lawnmower_litter",
+            "scene1",
+            ACTIVE_VS_LAWNMOWER,
+            measurement="pipeline",
+            rule="litter",
+        ),
+        Experiment(
+            "scene1_sensor_sets_sonar_t1",
+            "scene1",
+            SENSOR_SETS,
+            measurement="pipeline",
+            temperatures=(("sonar", 1.0),),
         ),
     )
 }
@@ -108,8 +145,7 @@ def _key(exp: Experiment) -> str:
     # the results.
     planners = [r.make_planner().describe() for r in exp.runs]
     h = hashlib.sha1(repr((exp, planners, __version__)).encode())
-    for name in ("camera", "sonar"):
-        m = SensorModel.load(name, exp.rule)
+    for m in exp.models().values():
         h.update(m.flat_tp.tobytes() + m.flat_fp.tobytes())
     h.update(json.dumps(Scene.paper(exp.scene).to_dict(), sort_keys=True).encode())
     return h.hexdigest()
@@ -125,8 +161,22 @@ def partial_path(name: str) -> Path:
 
 
 def _episode_job(
-    scene: str, run: Run, seed: int, measurement: str, max_distance: float, keep_path: bool, rule: str
+    scene: str,
+    run: Run,
+    seed: int,
+    measurement: str,
+    max_distance: float,
+    keep_path: bool,
+    rule: str,
+    temperatures: tuple[tuple[str, float], ...] = (),
 ) -> dict:
+    models = detectors = None
+    if temperatures:
+        models = Experiment("", scene, (run,), rule=rule, temperatures=temperatures).models()
+        if measurement == "pipeline":
+            from ..detect import load_detector
+
+            detectors = {n: load_detector(n, temperature=t) for n, t in temperatures}
     res = run_episode(
         Scene.paper(scene),
         run.make_planner(),
@@ -136,6 +186,8 @@ def _episode_job(
         keep_map=False,
         max_distance=max_distance,
         rule=rule,
+        models=models,
+        detectors=detectors,
     )
     return res.to_record(path=keep_path)
 
@@ -187,13 +239,16 @@ def run_experiment(exp: Experiment, progress: bool = True, workers: int = 1, key
         if bar is not None:
             bar.update(1)
 
-    args = [(exp.scene, r, s, exp.measurement, exp.max_distance, s == exp.seeds[0], exp.rule) for r, s in todo]
+    args = [
+        (exp.scene, r, s, exp.measurement, exp.max_distance, s == exp.seeds[0], exp.rule, exp.temperatures)
+        for r, s in todo
+    ]
     for a, rec in map_unordered(_experiment_job, args, workers):
         finished(a[1], a[2], rec)
     if bar is not None:
         bar.close()
     episodes = {r.label: [EpisodeResult.from_record(done[(r.label, s)]) for s in exp.seeds] for r in exp.runs}
-    return Results(exp, episodes, {n: SensorModel.load(n, exp.rule).source for n in ("camera", "sonar")})
+    return Results(exp, episodes, {n: m.source for n, m in exp.models().items()})
 
 
 def load_results(name: str, recompute: bool = False, progress: bool = True, workers: int = 1) -> Results:

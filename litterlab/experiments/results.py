@@ -37,8 +37,17 @@ def _m(x: float) -> str:
     return f"{x:.1f} m" if np.isfinite(x) else "never"
 
 
-def _times(x: float) -> str:
-    return f"{x:.2f}x" if np.isfinite(x) else "never all"
+def speedup_text(single: float, fused: float, lab: str) -> str:
+    """A single sensor's distance to find all over the fused one's, said in words where either
+    never finds all (the stats convention's 1.00x for two that never finish is a tie, not a
+    speed-up)."""
+    if not (np.isfinite(single) or np.isfinite(fused)):
+        return "neither finds all"
+    if not np.isfinite(single):
+        return f"{lab} alone never finds all"
+    if not np.isfinite(fused):
+        return "fused never finds all"
+    return f"{ratio(single, fused):.2f}x"
 
 
 def _spread(st: dict) -> str:
@@ -47,54 +56,77 @@ def _spread(st: dict) -> str:
     return f"{_m(st['median'])} [{_m(st['q1'])}, {_m(st['q3'])}]{tail}"
 
 
+def _all_found_rows(episodes: dict, labels, what: str) -> list[tuple[str, str, str]]:
+    """(quantity, single run, median [IQR]) of the distance to find all, per curve."""
+    st = found_stats(episodes)
+    return [(what.format(lab=lab), _m(st[lab]["single"]), _spread(st[lab])) for lab in labels]
+
+
+def _by_27_rows(episodes: dict, labels, what: str) -> list[tuple[str, str, str]]:
+    """(quantity, single run, median [IQR]) of the objects found by 27 m (the paper's mark)."""
+    rows = []
+    for lab in labels:
+        k = found_by(episodes[lab], 27.0)
+        q1, med, q3 = count_quartiles(k)
+        rows.append((what.format(lab=lab), str(k[0]), f"{med:g} [{q1:g}, {q3:g}]"))
+    return rows
+
+
+def _fusion_rows(episodes: dict, what: str) -> list[tuple[str, str, str]]:
+    """(quantity, single run, median) of each single sensor's distance over the fused one's."""
+    st = found_stats(episodes)
+    rows = []
+    for lab in ("sonar", "camera"):
+        single, fused = never_as_inf([episodes[lab][0].distance_all_found, episodes["fused"][0].distance_all_found])
+        median = speedup_text(st[lab]["median"], st["fused"]["median"], lab)
+        rows.append((what.format(lab=lab), speedup_text(single, fused, lab), median))
+    return rows
+
+
 def results_rows(caches: Caches | None = None) -> list[tuple[str, str, str, str]]:
     """The results table: (quantity, paper, ours single run, ours median [IQR] over seeds)."""
     caches = caches or Caches()
-    a = caches.experiment("scene1_active_vs_lawnmower")
-    st = found_stats(a.episodes)
-    rows = []
-    for lab in ("active", "lawnmower"):
-        rows.append(
-            (
-                f"scene 1: {lab}, distance to find all 11",
-                f"{PAPER[lab + '_all_m']:.0f} m",
-                _m(st[lab]["single"]),
-                _spread(st[lab]),
-            )
+    lanes = ("active", "lawnmower")
+    a = caches.experiment("scene1_active_vs_lawnmower").episodes
+    f = caches.experiment("scene1_sensor_sets").episodes
+    b = caches.experiment("scene2_active_vs_lawnmower").episodes
+    rows = [
+        (q, f"{PAPER[lab + '_all_m']:.0f} m", s, m)
+        for lab, (q, s, m) in zip(
+            lanes, _all_found_rows(a, lanes, "scene 1: {lab}, distance to find all 11"), strict=True
         )
-    for lab in ("active", "lawnmower"):
-        k = found_by(a.episodes[lab], 27.0)
-        q1, med, q3 = count_quartiles(k)
-        rows.append(
-            (
-                f"scene 1: {lab}, objects found by 27 m",
-                str(PAPER[lab + "_by_27"]),
-                str(k[0]),
-                f"{med:g} [{q1:g}, {q3:g}]",
-            )
+    ]
+    rows += [
+        (q, str(PAPER[lab + "_by_27"]), s, m)
+        for lab, (q, s, m) in zip(lanes, _by_27_rows(a, lanes, "scene 1: {lab}, objects found by 27 m"), strict=True)
+    ]
+    rows += [
+        (q, "", s, m)
+        for q, s, m in _all_found_rows(
+            f, ("fused", "sonar", "camera"), "scene 1, 3 m grid: {lab}, distance to find all"
         )
-    f = caches.experiment("scene1_sensor_sets")
-    sf = found_stats(f.episodes)
-    for lab in ("fused", "sonar", "camera"):
-        rows.append((f"scene 1, 3 m grid: {lab}, distance to find all", "", _m(sf[lab]["single"]), _spread(sf[lab])))
-    for lab in ("sonar", "camera"):
-        single = ratio(
-            *never_as_inf([f.episodes[lab][0].distance_all_found, f.episodes["fused"][0].distance_all_found])
-        )
-        median = ratio(sf[lab]["median"], sf["fused"]["median"])
-        rows.append((f"speed-up of fusion over {lab} alone", PAPER["fusion_speedup"], _times(single), _times(median)))
-    b = caches.experiment("scene2_active_vs_lawnmower")
-    s2 = found_stats(b.episodes)
-    for lab in ("active", "lawnmower"):
-        rows.append(
-            (
-                f"scene 2: {lab}, distance to find all",
-                "active keeps its advantage" if lab == "active" else "",
-                _m(s2[lab]["single"]),
-                _spread(s2[lab]),
-            )
-        )
+    ]
+    rows += [(q, PAPER["fusion_speedup"], s, m) for q, s, m in _fusion_rows(f, "speed-up of fusion over {lab} alone")]
+    rows += [
+        (q, "active keeps its advantage" if lab == "active" else "", s, m)
+        for lab, (q, s, m) in zip(lanes, _all_found_rows(b, lanes, "scene 2: {lab}, distance to find all"), strict=True)
+    ]
     return rows
+
+
+def beside_rows(caches: Caches | None = None) -> list[tuple[str, str, str]]:
+    """Ours beside the paper's setting (the litter rule; the sonar at T = 1): (quantity, single
+    run, median [IQR] over seeds)."""
+    caches = caches or Caches()
+    lanes = ("active", "lawnmower")
+    a = caches.experiment("scene1_active_vs_lawnmower_litter").episodes
+    f = caches.experiment("scene1_sensor_sets_sonar_t1").episodes
+    return [
+        *_all_found_rows(a, lanes, "litter rule, scene 1: {lab}, distance to find all 11"),
+        *_by_27_rows(a, lanes, "litter rule, scene 1: {lab}, objects found by 27 m"),
+        *_all_found_rows(f, ("fused", "sonar", "camera"), "sonar at T = 1, 3 m grid: {lab}, distance to find all"),
+        *_fusion_rows(f, "sonar at T = 1: speed-up of fusion over {lab} alone"),
+    ]
 
 
 def results_markdown(caches: Caches | None = None) -> str:
@@ -113,15 +145,36 @@ def results_markdown(caches: Caches | None = None) -> str:
         "render, segment, keep instances whose class score is >= 0.8 (the paper's rule), masks to z_i, eq. 1 "
         "with the calibrated tables"
         if mode == "pipeline"
-        else "z_i drawn from the calibrated tables of the paper's rule (t_hat inside objects, f_hat elsewhere), "
-        "eq. 1; the pipeline rerun on this seabed is pending"
+        else "z_i drawn from the calibrated tables of the paper's rule (t_hat inside objects, f_hat elsewhere), eq. 1"
     )
     note = (
         f"{mode.capitalize()} mode ({how}). Scenes with their natural clutter; episodes capped at "
         f"{MAX_DISTANCE:.0f} m; written by `litterlab figures` from `data/results/`."
     )
+    beside = [
+        "## Beside the paper's setting (pipeline mode)",
+        "",
+        f"| quantity | ours, single run (seed {res.experiment.seeds[0]}) | ours, median [IQR] over {n} seeds |",
+        "|---|---|---|",
+        *(f"| {q} | {s} | {m} |" for q, s, m in beside_rows(caches)),
+        "",
+        "The litter rule keeps an instance when 1 - P(background) >= 0.8 at the shipped T (tables of that rule); "
+        "'sonar at T = 1' runs the sonar's network at its own, untempered confidence with the tables calibrated at "
+        "T = 1 (the shipped T = 8, chosen by the validation Brier score, lets no sonar detection reach 0.8).",
+    ]
     return "\n".join(
-        ["# Results: the paper's numbers beside ours", "", *lines, "", note, "", *detection_markdown(caches), ""]
+        [
+            "# Results: the paper's numbers beside ours",
+            "",
+            *lines,
+            "",
+            note,
+            "",
+            *beside,
+            "",
+            *detection_markdown(caches),
+            "",
+        ]
     )
 
 

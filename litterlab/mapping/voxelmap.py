@@ -18,6 +18,7 @@ tighter [0.12, 0.97]; ours is wide enough not to bias eq. (2)'s entropy).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +31,8 @@ CLAMP = (0.001, 0.999)
 #: Measurement probabilities are clipped to [EPS, 1 - EPS] inside :meth:`VoxelMap.update`, so a
 #: table entry of exactly 0 or 1 gives a large but finite step instead of an infinite one.
 EPS = 1e-6
+#: Voxels per block of :meth:`VoxelMap.blockwise` (0.5 MiB of float64 per temporary).
+BLOCK = 1 << 16
 
 
 def logit(p):
@@ -165,12 +168,23 @@ class VoxelMap:
     # ----------------------------------------------------------------- state
     @property
     def b(self) -> np.ndarray:
-        """Occupancy probabilities, (N,)."""
-        return 1.0 / (1.0 + np.exp(-self.logodds))
+        """Occupancy probabilities, (N,): ``b = 1 / (1 + exp(-l))``."""
+        return self.blockwise(None)
 
     def entropy(self) -> np.ndarray:
         """Eq. (2): per-voxel entropy in nats, (N,) (:func:`binary_entropy` of ``b``)."""
-        return binary_entropy(self.b)
+        return self.blockwise(binary_entropy)
+
+    def blockwise(self, fn: Callable[[np.ndarray], np.ndarray] | None) -> np.ndarray:
+        """``fn(b)`` for an elementwise ``fn``, as one (N,) float array computed
+        :data:`BLOCK` voxels at a time: the same numbers as ``fn(self.b)`` with a few blocks of
+        temporaries instead of a few maps' worth (a survey-sized map has millions of voxels)."""
+        out = np.empty(self.size)
+        lo = self.logodds
+        for s in range(0, lo.size, BLOCK):
+            b = 1.0 / (1.0 + np.exp(-lo[s : s + BLOCK]))
+            out[s : s + BLOCK] = b if fn is None else fn(b)
+        return out
 
     def update(self, idx, z, tp, fp) -> None:
         """Eq. (1) on voxels ``idx`` given measurements ``z`` and per-voxel probabilities.

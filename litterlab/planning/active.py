@@ -162,7 +162,7 @@ class ActivePlanner:
 
     def values(self, vmap: VoxelMap) -> np.ndarray:
         """Per-voxel value of eq. (6) on ``vmap``: entropy plus ``alpha`` inside the exploitation interval."""
-        return self.voxel_values(vmap.b)
+        return vmap.blockwise(self.voxel_values)
 
     def scores(self, vmap: VoxelMap) -> np.ndarray:
         """Eq. (6)'s objective for every candidate."""

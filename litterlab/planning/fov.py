@@ -131,6 +131,9 @@ def candidate_fov(
         return _FOV_CACHE[key]
     view = LatticeView(vmap)
     nx = vmap.shape[2]
+    # int32 where the indices fit (any map under 2^31 prefix-sum entries): half the memory, and
+    # cast per candidate, so the concatenation never holds the int64 runs of the whole map
+    kind = np.int32 if vmap.size + vmap.n_layers * vmap.ny < 2**31 else np.int64
     starts, ends, owners = [], [], []
     for j, (x, y, yaw) in enumerate(candidates):
         pose = Pose(float(x), float(y), depth, float(yaw))
@@ -141,11 +144,9 @@ def candidate_fov(
             reach = model.reach(threshold) if model is not None else None
             parts.append(view.query(sensor, pose, reach, model, info)[0])
         s, e = runs_of(_sorted_union(parts), nx)
-        starts.append(s)
-        ends.append(e)
+        starts.append(s.astype(kind))
+        ends.append(e.astype(kind))
         owners.append(np.full(s.size, j, dtype=np.int32))
-    # int32 where the indices fit (any map under 2^31 prefix-sum entries): half the memory
-    kind = np.int32 if vmap.size + vmap.n_layers * vmap.ny < 2**31 else np.int64
     start, end, owner = (np.concatenate(a).astype(kind, copy=False) for a in (starts, ends, owners))
     for a in (start, end, owner):
         a.flags.writeable = False  # shared through the cache: nobody may edit it in place

@@ -25,6 +25,11 @@ import numpy as np
 from ..mapping.voxelmap import VoxelMap
 from .fov import RunLengthFOV
 
+#: Runs per chunk when candidates are rescored, and voxels or rows per chunk when values and
+#: prefix sums are refreshed: the temporaries stay a few MiB on any map (the sums are the same
+#: as in one pass: each candidate's runs are summed in order within one chunk).
+RUN_BLOCK = 1 << 18
+
 
 class IncrementalScores:
     """Eq. (6) scores of every candidate of ``fov``, updated from what changed in the map.
@@ -43,7 +48,7 @@ class IncrementalScores:
         self._row_len = nx + 1
         run_row = fov.start // self._row_len
         # runs grouped by row (CSR), to find the candidates a changed row touches
-        self._by_row = np.argsort(run_row, kind="stable")
+        self._by_row = np.argsort(run_row, kind="stable").astype(fov.start.dtype, copy=False)
         self._row_ptr = np.searchsorted(run_row[self._by_row], np.arange(layers * ny + 1))
         # runs grouped by candidate: encode_runs emits them candidate by candidate
         if fov.owner.size and not (np.diff(fov.owner) >= 0).all():
@@ -57,12 +62,11 @@ class IncrementalScores:
     def full(self, vmap: VoxelMap) -> np.ndarray:
         """Score every candidate from scratch (the first decision of an episode)."""
         layers, ny, nx = self.fov.shape
-        self.values = self.value_fn(vmap.b)
+        self.values = vmap.blockwise(self.value_fn)
         self.prefix = np.zeros((layers * ny, nx + 1))
         np.cumsum(self.values.reshape(layers * ny, nx), axis=-1, out=self.prefix[:, 1:])
-        flat = self.prefix.ravel()
-        f = self.fov
-        self.scores = np.bincount(f.owner, weights=flat[f.end] - flat[f.start], minlength=f.n_candidates).astype(float)
+        self.scores = np.zeros(self.fov.n_candidates)
+        self._rescore(np.arange(self.fov.n_candidates))
         self._logodds = vmap.logodds.copy()
         return self.scores
 
@@ -73,25 +77,47 @@ class IncrementalScores:
         changed = np.flatnonzero(vmap.logodds != self._logodds)
         if changed.size == 0:
             return self.scores
-        self._logodds[changed] = vmap.logodds[changed]
-        b = 1.0 / (1.0 + np.exp(-self._logodds[changed]))  # VoxelMap.b, elementwise on the subset
-        self.values[changed] = self.value_fn(b)
         nx = self.fov.shape[2]
-        rows = np.unique(changed // nx)
-        self.prefix[rows, 1:] = np.cumsum(self.values.reshape(-1, nx)[rows], axis=-1)
-        # candidates with a run in a changed row
-        lo, hi = self._row_ptr[rows], self._row_ptr[rows + 1]
-        touched_runs = self._by_row[_ranges(lo, hi)]
-        cands = np.unique(self.fov.owner[touched_runs])
-        # all runs of those candidates, in their original order: the full computation's sum
-        runs = _ranges(self._cand_ptr[cands], self._cand_ptr[cands + 1])
-        flat = self.prefix.ravel()
-        f = self.fov
-        part = np.bincount(
-            f.owner[runs], weights=flat[f.end[runs]] - flat[f.start[runs]], minlength=f.n_candidates
-        ).astype(float)
-        self.scores[cands] = part[cands]
+        rows = []
+        for s in range(0, changed.size, RUN_BLOCK):
+            c = changed[s : s + RUN_BLOCK]
+            lo = self._logodds[c] = vmap.logodds[c]
+            self.values[c] = self.value_fn(1.0 / (1.0 + np.exp(-lo)))  # VoxelMap.b, elementwise on the subset
+            r = c // nx  # sorted, as c is
+            rows.append(r[np.r_[True, r[1:] != r[:-1]]])
+        rows_all = _sorted_unique(rows)
+        values = self.values.reshape(-1, nx)
+        touched = np.zeros(self.fov.n_candidates, dtype=bool)
+        step = max(1, RUN_BLOCK // (nx + 1))
+        for s in range(0, rows_all.size, step):
+            r = rows_all[s : s + step]
+            self.prefix[r, 1:] = np.cumsum(values[r], axis=-1)
+            # candidates with a run in a changed row
+            touched[self.fov.owner[self._by_row[_ranges(self._row_ptr[r], self._row_ptr[r + 1])]]] = True
+        self._rescore(np.flatnonzero(touched))
         return self.scores
+
+    def _rescore(self, cands: np.ndarray) -> None:
+        """Scores of ``cands`` (sorted) from all of their runs, in their original order: the full
+        computation's sum, a chunk of whole candidates at a time."""
+        if cands.size == 0:
+            return
+        f, ptr, flat = self.fov, self._cand_ptr, self.prefix.ravel()
+        ends = np.cumsum(ptr[cands + 1] - ptr[cands])
+        cuts = np.searchsorted(ends, np.arange(RUN_BLOCK, ends[-1], RUN_BLOCK), side="left")
+        for c in np.split(cands, np.unique(cuts[(cuts > 0) & (cuts < cands.size)])):
+            runs = _ranges(ptr[c], ptr[c + 1])
+            part = np.bincount(
+                f.owner[runs], weights=flat[f.end[runs]] - flat[f.start[runs]], minlength=f.n_candidates
+            ).astype(float)
+            self.scores[c] = part[c]
+
+
+def _sorted_unique(parts: list[np.ndarray]) -> np.ndarray:
+    """Unique values of sorted, each-unique arrays that follow one another in order (only the
+    seams can repeat)."""
+    u = np.concatenate(parts)
+    return u[np.r_[True, u[1:] != u[:-1]]] if u.size else u
 
 
 def _ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:

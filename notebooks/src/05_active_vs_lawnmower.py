@@ -4,10 +4,9 @@
 # The paper's first experiment (§IV, Figs. 7 and 8): both sensors, active search on a 6 m
 # waypoint grid with 8 yaws, against a lawnmower with 12 m lanes. Here we build one planning
 # step by hand, run both strategies live, and then read the full experiment — 10 seeds — from
-# the cache that `litterlab figures` keeps under `data/results/`. On the cluttered seabed of
-# issue 13 that cache is in *model mode* (measurements drawn from the calibrated tables): the
-# paper's measurement loop (render → segment → masks → `z_i` → eq. 1) runs each episode to the
-# 150 m cap in about 4 minutes here, and its 10-seed rerun is still to come (README, "Results").
+# the cache that `litterlab figures` keeps under `data/results/`, computed in the paper's
+# measurement loop (*pipeline mode*: render → segment → the 0.8 rule → masks → `z_i` → eq. 1)
+# on the cluttered seabed of issue 13.
 
 # %%
 import matplotlib.pyplot as plt
@@ -44,7 +43,7 @@ _ = ax.set_title("eq. (6) after the first leg (model mode)")
 #
 # ## Both strategies, live, in the paper's loop
 #
-# One active episode in pipeline mode (every sensor sample rendered and segmented; about 15 s
+# One active episode in pipeline mode (every sensor sample rendered and segmented; about 50 s
 # here). Where the time goes is recorded per stage:
 
 # %%
@@ -82,19 +81,20 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
 # %% [markdown]
 # **On the cluttered seabed the findings change shape.** The shipped sonar is silent (notebook 04),
 # so both strategies search with the camera alone, 8 m of reach. The lawnmower's 12 m lanes are
-# wider than the camera's footprint: it passes between objects and confirms 7 of 11 by the 150 m
-# cap, none of them before 18 m. Active search goes where the camera has not looked and confirms
-# all 11 at 75 m, every seed alike (the camera's tables leave little to chance). So active
-# search still wins — the lawnmower never finishes — but both are far slower than the paper's
-# 27 m and 110 m, because the paper's sonar found litter and ours, on rocks and shell, at its
-# calibrated temperature, does not. `figures/claims_map.png` shows the ratio where the sonar
-# speaks (`T = 1`): 0.38 at the default clutter density, inside the issue's target of 0.4.
+# wider than the camera's footprint: it passes between objects and confirms 6 or 7 of 11 by the
+# end of its plan (123 m), none of them before 18 m. Active search goes where the camera has not
+# looked and confirms all 11 at 75-84 m in every seed (median 75.5 m). So active search still
+# wins — the lawnmower never finishes — but both are far slower than the paper's 27 m and
+# 110 m, because the paper's sonar found litter and ours, on rocks and shell, at its calibrated
+# temperature, does not. `figures/claims_map.png` shows the ratio where the sonar speaks
+# (`T = 1`): 0.38 at the default clutter density, inside the issue's target of 0.4.
 #
 # ## Model mode: the cheaper approximation
 #
-# Model mode draws each voxel's measurement from the tables instead of rendering; it is 50×
-# faster but treats every sample as independent, so it is optimistic. The cached experiment above
-# is itself model mode for now, so this is the same computation, run live:
+# Model mode draws each voxel's measurement from the tables instead of rendering; it is about
+# 50× faster but treats every sample as independent, so it is optimistic where a detector's
+# errors repeat from one frame to the next (a rock that fools it once fools it again). The
+# same 10 seeds in model mode, beside the pipeline's median above:
 
 # %%
 # NBVAL_CHECK_OUTPUT

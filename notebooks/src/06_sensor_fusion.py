@@ -92,11 +92,31 @@ for q, paper, single, spread in ll.experiments.results_rows()[4:9]:
 
 # %% [markdown]
 # **Here our result differs from the paper's.** With the shipped sonar silent, "fused" is the
-# camera alone: the two curves are the same episodes, both confirm 10 of 11 within 150 m, and the
-# sonar alone confirms nothing. The ratio 1.00 is a tie between two searches that never finish,
-# not a finding about fusion.
+# camera alone: the two curves fly the same path (they differ only in the camera frames' noise
+# draws), both confirm 10 of 11 within 150 m, and the sonar alone confirms nothing. "Never all"
+# on both sides is a tie between two searches that never finish, not a finding about fusion.
 #
 # ## When does fusion pay? When the sonar speaks
+#
+# The same experiment in the paper's loop, with the sonar's network at `T = 1` (its detections
+# pass 0.8 there) and the tables calibrated at that temperature — 10 seeds, pipeline mode:
+
+# %%
+figures.show("active_comparison_sonar_t1")
+
+# %%
+# NBVAL_CHECK_OUTPUT
+for q, single, spread in ll.experiments.beside_rows()[4:]:
+    print(f"{q:<55} | ours: {single:>9}, median [IQR] {spread}")
+
+# %% [markdown]
+# Now both sensors matter, and fusion helps — though not the way the paper reports. The camera
+# alone still never finds the eleventh object. The sonar alone finds all eleven by about 31 m in
+# 9 seeds of 10, and never in the tenth. Fused, the search finds all eleven in every seed: in 5
+# of 10 by 24–25 m, faster than the sonar ever does, and in the others by 40–87 m, when the
+# planner's union of the two fields of view sends the UUV to look closely at an area the sonar
+# alone would have left. So fusion buys reliability and the best runs, but its median, 40 m,
+# is 1.3× the sonar's, not half of it.
 #
 # The same comparison in model mode (fast; notebook 05 says how it differs from the pipeline),
 # 3 seeds, 3 m grid, with the shipped sonar and with the sonar at T = 1:
@@ -133,10 +153,11 @@ for key in sonars:
     print(f"sonar {key:<16} {row}   fused/best single = {table[key, 'fused'] / best:.2f}")
 
 # %% [markdown]
-# With the sonar at `T = 1` the picture is the one the earlier, bare-floor sonar gave: in model
-# mode the sonar alone confirms all eleven by about 10 m and fusion ties it, because independent
-# draws at every one of 20 samples a second confirm a voxel even where `t̂` is only 0.2–0.3, and
-# the camera has nothing left to add. The camera alone never confirms the last object on the
+# With the sonar at `T = 1` model mode is far more optimistic than the paper's loop above: the
+# sonar alone confirms all eleven by about 10 m (31 m in pipeline mode) and fusion ties it,
+# because independent draws at every one of 20 samples a second confirm a voxel even where `t̂`
+# is only 0.2–0.3, while real frames repeat their misses from one sample to the next; the camera
+# has nothing left to add. The camera alone never confirms the last object on the
 # 3 m grid within 150 m. "Twice as fast" needs two sensors that each find everything and help
 # each other on the way; neither sonar here does that with this camera.
 #

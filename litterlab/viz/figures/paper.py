@@ -7,8 +7,8 @@ from matplotlib.figure import Figure
 
 from ...experiments.caches import Caches
 from ...experiments.paper import Results
-from ...experiments.results import PAPER_FUSION_SPEEDUP, PAPER_POINTS
-from ...experiments.stats import found_stats, never_as_inf, ratio
+from ...experiments.results import PAPER_FUSION_SPEEDUP, PAPER_POINTS, speedup_text
+from ...experiments.stats import found_stats, never_as_inf
 from ...mapping.sensor_models import SensorModel
 from ...world.scene import Scene
 from ..plots import (
@@ -29,20 +29,23 @@ def _source_note(res: Results) -> str:
     t = res.tables
     sonar, camera = t.get("sonar", "?"), t.get("camera", "?")
     tables = f"{sonar} tables" if sonar == camera else f"sonar {sonar}, camera {camera} tables"
-    return f"{res.experiment.measurement} mode, {tables}, {len(res.experiment.seeds)} seeds"
+    exp = res.experiment
+    setting = "".join(f", {n} at T = {t:g}" for n, t in exp.temperatures)
+    rule = "" if exp.rule == "paper" else f", {exp.rule} rule"
+    return f"{exp.measurement} mode, {tables}{setting}{rule}, {len(exp.seeds)} seeds"
 
 
 def _fusion_note(st: dict[str, dict]) -> str:
     """Ours beside the paper's fusion claim: each single sensor's median over the fused one's
-    (``st``: :func:`found_stats` of the experiment)."""
+    (``st``: :func:`found_stats` of the experiment), in words where one never finds all."""
     paper = f"paper: fused about {PAPER_FUSION_SPEEDUP:g}x faster than either alone\nhere: "
     if not any(np.isfinite(st[lab]["median"]) for lab in ("fused", "sonar", "camera")):
         return paper + "no median finds all"  # ties by the stats convention (1.00x), not speed-ups
     parts = []
     for lab in ("sonar", "camera"):
-        r = ratio(st[lab]["median"], st["fused"]["median"])
-        parts.append(f"{lab} {r:.2f}x" if np.isfinite(r) else f"{lab} never all")
-    return paper + ", ".join(parts)
+        t = speedup_text(st[lab]["median"], st["fused"]["median"], lab)
+        parts.append(f"fused vs {lab} {t}" if t.endswith("x") else t)
+    return paper + "; ".join(dict.fromkeys(parts))
 
 
 def _found_figure(res: Results, title: str) -> Figure:
@@ -112,7 +115,11 @@ def fig_trajectories(caches: Caches) -> Figure:
             ep,
             color=COLORS[run.label],
             ls=LINESTYLES[run.label],
-            label=f"{run.label}: all found at {ep.distance_all_found:.1f} m",
+            label=(
+                f"{run.label}: all found at {ep.distance_all_found:.1f} m"
+                if np.isfinite(ep.distance_all_found)
+                else f"{run.label}: {ep.n_found} of {ep.n_objects} found in {ep.distance:.0f} m"
+            ),
         )
     fig.legend(loc="outside lower center", ncol=1, frameon=False)
     ax.set_title(f"Trajectories, seed {res.experiment.seeds[0]}\n({_source_note(res)})")
@@ -124,6 +131,18 @@ _register_found(
     "Fused vs single-sensor active mapping, 3 m grid, scene 1 (paper Fig. 9)",
     "scene1_sensor_sets",
     "Active mapping: fused vs sonar-only vs camera-only, 3 m grid",
+)
+_register_found(
+    "active_comparison_sonar_t1",
+    "Fused vs single-sensor active mapping, 3 m grid, scene 1, the sonar's network at T = 1 (ours, beside Fig. 9)",
+    "scene1_sensor_sets_sonar_t1",
+    "Fused vs sonar-only vs camera-only, 3 m grid, with a sonar that passes 0.8",
+)
+_register_found(
+    "active_vs_lawnmower_litter",
+    "Active mapping vs lawnmower, scene 1, under the litter rule (ours, beside Fig. 7)",
+    "scene1_active_vs_lawnmower_litter",
+    "Active mapping vs lawnmower, camera + sonar, scene 1, litter rule (1 - P_background >= 0.8)",
 )
 _register_found(
     "scene2_active_vs_lawnmower",
