@@ -56,14 +56,15 @@ class IncrementalScores:
         self._cand_ptr = np.searchsorted(fov.owner, np.arange(fov.n_candidates + 1))
         self._logodds: np.ndarray | None = None
         self.values = np.zeros(0)
-        self.prefix = np.zeros((layers * ny, self._row_len))
+        self.prefix = np.zeros((0, self._row_len))  # allocated by the first full()
         self.scores = np.zeros(fov.n_candidates)
 
     def full(self, vmap: VoxelMap) -> np.ndarray:
         """Score every candidate from scratch (the first decision of an episode)."""
         layers, ny, nx = self.fov.shape
         self.values = vmap.blockwise(self.value_fn)
-        self.prefix = np.zeros((layers * ny, nx + 1))
+        if self.prefix.shape != (layers * ny, nx + 1):
+            self.prefix = np.zeros((layers * ny, nx + 1))  # its first column stays 0
         np.cumsum(self.values.reshape(layers * ny, nx), axis=-1, out=self.prefix[:, 1:])
         self.scores = np.zeros(self.fov.n_candidates)
         self._rescore(np.arange(self.fov.n_candidates))
