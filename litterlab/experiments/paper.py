@@ -7,7 +7,8 @@ experiment names another), each episode capped at
 :data:`~.settings.MAX_DISTANCE`. Results are cached as JSON under ``data/results/`` (written
 atomically, keyed by everything they depend on), so figures redraw in seconds; a cache that is
 missing, corrupt or computed under other settings is recomputed, with a note. Recomputing all
-of them takes about 35 minutes on 2 cores (``litterlab figures --recompute --workers 2``).
+of them takes about 64 minutes on 2 cores, the paper's three 36 (``litterlab figures --recompute
+--workers 2``).
 """
 
 from __future__ import annotations
