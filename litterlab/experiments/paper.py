@@ -53,6 +53,10 @@ class Experiment:
     scene: str
     runs: tuple[Run, ...]
     seeds: tuple[int, ...] = tuple(range(N_SEEDS))
+    #: The paper's own loop (render, segment, the 0.8 rule, masks into ``z_i``), as every shipped
+    #: experiment runs: about a minute an episode here (a sensor whose tables carry no
+    #: information, as the shipped sonar's, is neither rendered nor segmented). ``"model"`` draws
+    #: ``z_i`` from the same tables instead, about 50x faster.
     measurement: str = "pipeline"
     max_distance: float = MAX_DISTANCE
     #: What counts as a detection (:data:`~litterlab.mapping.sensor_models.RULES`).
@@ -63,23 +67,17 @@ class Experiment:
 
     def models(self) -> dict[str, SensorModel]:
         """The tables every curve uses: shipped under :attr:`rule`, or at :attr:`temperatures`."""
-        from ..mapping.calibrate import tables_at
-
-        t = dict(self.temperatures)
-        return {
-            n: tables_at(n, t[n], self.rule) if n in t else SensorModel.load(n, self.rule) for n in ("camera", "sonar")
-        }
+        return sensor_models(self.rule, self.temperatures)
 
 
-#: Measurement mode of each paper experiment as shipped: the paper's own loop (render, segment,
-#: the 0.8 rule, masks into ``z_i``) for all three. A pipeline episode takes about a minute here
-#: (a sensor whose tables carry no information, as the shipped sonar's, is neither rendered nor
-#: segmented); ``"model"`` draws ``z_i`` from the same tables instead, about 50x faster.
-PAPER_MEASUREMENT = {
-    "scene1_active_vs_lawnmower": "pipeline",
-    "scene1_sensor_sets": "pipeline",
-    "scene2_active_vs_lawnmower": "pipeline",
-}
+def sensor_models(rule: str, temperatures: tuple[tuple[str, float], ...] = ()) -> dict[str, SensorModel]:
+    """Both sensors' tables under ``rule``: the shipped ones, or for a sensor in ``temperatures``
+    those calibrated at its T (:func:`~litterlab.mapping.calibrate.tables_at`)."""
+    from ..mapping.calibrate import tables_at
+
+    t = dict(temperatures)
+    return {n: tables_at(n, t[n], rule) if n in t else SensorModel.load(n, rule) for n in ("camera", "sonar")}
+
 
 #: The curves of the paper's Figs. 7, 8 and 10: both sensors, active (6 m grid) and lawnmower.
 ACTIVE_VS_LAWNMOWER = (Run("active", "active"), Run("lawnmower", "lawnmower"))
@@ -93,41 +91,14 @@ SENSOR_SETS = (
 EXPERIMENTS = {
     e.name: e
     for e in (
-        Experiment(
-            "scene1_active_vs_lawnmower",
-            "scene1",
-            ACTIVE_VS_LAWNMOWER,
-            measurement=PAPER_MEASUREMENT["scene1_active_vs_lawnmower"],
-        ),
-        Experiment(
-            "scene1_sensor_sets",
-            "scene1",
-            SENSOR_SETS,
-            measurement=PAPER_MEASUREMENT["scene1_sensor_sets"],
-        ),
-        Experiment(
-            "scene2_active_vs_lawnmower",
-            "scene2",
-            ACTIVE_VS_LAWNMOWER,
-            measurement=PAPER_MEASUREMENT["scene2_active_vs_lawnmower"],
-        ),
-        # Beside the paper's setting, in pipeline mode: the other detection rule (issue 13:
-        # "report both"), and the fusion experiment with the sonar's network at T = 1 (its own,
-        # untempered confidence, where its detections pass 0.8; the shipped T = 8 silences it).
-        Experiment(
-            "scene1_active_vs_lawnmower_litter",
-            "scene1",
-            ACTIVE_VS_LAWNMOWER,
-            measurement="pipeline",
-            rule="litter",
-        ),
-        Experiment(
-            "scene1_sensor_sets_sonar_t1",
-            "scene1",
-            SENSOR_SETS,
-            measurement="pipeline",
-            temperatures=(("sonar", 1.0),),
-        ),
+        Experiment("scene1_active_vs_lawnmower", "scene1", ACTIVE_VS_LAWNMOWER),
+        Experiment("scene1_sensor_sets", "scene1", SENSOR_SETS),
+        Experiment("scene2_active_vs_lawnmower", "scene2", ACTIVE_VS_LAWNMOWER),
+        # Beside the paper's setting: the other detection rule (issue 13: "report both"), and the
+        # fusion experiment with the sonar's network at T = 1 (its own, untempered confidence,
+        # where its detections pass 0.8; the shipped T = 8 silences it).
+        Experiment("scene1_active_vs_lawnmower_litter", "scene1", ACTIVE_VS_LAWNMOWER, rule="litter"),
+        Experiment("scene1_sensor_sets_sonar_t1", "scene1", SENSOR_SETS, temperatures=(("sonar", 1.0),)),
     )
 }
 
@@ -173,7 +144,7 @@ def _episode_job(
 ) -> dict:
     models = detectors = None
     if temperatures:
-        models = Experiment("", scene, (run,), rule=rule, temperatures=temperatures).models()
+        models = sensor_models(rule, temperatures)
         if measurement == "pipeline":
             from ..detect import load_detector
 

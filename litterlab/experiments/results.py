@@ -83,6 +83,11 @@ def _fusion_rows(episodes: dict, what: str) -> list[tuple[str, str, str]]:
     return rows
 
 
+def _with_paper(rows: list[tuple[str, str, str]], paper: list[str]) -> list[tuple[str, str, str, str]]:
+    """(quantity, single run, median) rows with the paper's column beside them."""
+    return [(q, p, s, m) for (q, s, m), p in zip(rows, paper, strict=True)]
+
+
 def results_rows(caches: Caches | None = None) -> list[tuple[str, str, str, str]]:
     """The results table: (quantity, paper, ours single run, ours median [IQR] over seeds)."""
     caches = caches or Caches()
@@ -90,28 +95,24 @@ def results_rows(caches: Caches | None = None) -> list[tuple[str, str, str, str]
     a = caches.experiment("scene1_active_vs_lawnmower").episodes
     f = caches.experiment("scene1_sensor_sets").episodes
     b = caches.experiment("scene2_active_vs_lawnmower").episodes
-    rows = [
-        (q, f"{PAPER[lab + '_all_m']:.0f} m", s, m)
-        for lab, (q, s, m) in zip(
-            lanes, _all_found_rows(a, lanes, "scene 1: {lab}, distance to find all 11"), strict=True
-        )
+    return [
+        *_with_paper(
+            _all_found_rows(a, lanes, "scene 1: {lab}, distance to find all 11"),
+            [f"{PAPER[lab + '_all_m']:.0f} m" for lab in lanes],
+        ),
+        *_with_paper(
+            _by_27_rows(a, lanes, "scene 1: {lab}, objects found by 27 m"),
+            [str(PAPER[lab + "_by_27"]) for lab in lanes],
+        ),
+        *_with_paper(
+            _all_found_rows(f, ("fused", "sonar", "camera"), "scene 1, 3 m grid: {lab}, distance to find all"),
+            ["", "", ""],
+        ),
+        *_with_paper(_fusion_rows(f, "speed-up of fusion over {lab} alone"), [PAPER["fusion_speedup"]] * 2),
+        *_with_paper(
+            _all_found_rows(b, lanes, "scene 2: {lab}, distance to find all"), ["active keeps its advantage", ""]
+        ),
     ]
-    rows += [
-        (q, str(PAPER[lab + "_by_27"]), s, m)
-        for lab, (q, s, m) in zip(lanes, _by_27_rows(a, lanes, "scene 1: {lab}, objects found by 27 m"), strict=True)
-    ]
-    rows += [
-        (q, "", s, m)
-        for q, s, m in _all_found_rows(
-            f, ("fused", "sonar", "camera"), "scene 1, 3 m grid: {lab}, distance to find all"
-        )
-    ]
-    rows += [(q, PAPER["fusion_speedup"], s, m) for q, s, m in _fusion_rows(f, "speed-up of fusion over {lab} alone")]
-    rows += [
-        (q, "active keeps its advantage" if lab == "active" else "", s, m)
-        for lab, (q, s, m) in zip(lanes, _all_found_rows(b, lanes, "scene 2: {lab}, distance to find all"), strict=True)
-    ]
-    return rows
 
 
 def beside_rows(caches: Caches | None = None) -> list[tuple[str, str, str]]:

@@ -41,6 +41,12 @@ def logit(p):
     return np.log(p) - np.log1p(-p)
 
 
+def probability(logodds: np.ndarray) -> np.ndarray:
+    """``1 / (1 + exp(-l))``, the probability of log-odds ``l`` (the inverse of :func:`logit`):
+    elementwise, so a subset of a map's voxels gets the numbers the whole map would."""
+    return 1.0 / (1.0 + np.exp(-logodds))
+
+
 def binary_entropy(b: np.ndarray) -> np.ndarray:
     """Eq. (2), in nats: the entropy of a Bernoulli belief ``b`` (elementwise, 0 < b < 1).
 
@@ -182,7 +188,7 @@ class VoxelMap:
         out = np.empty(self.size)
         lo = self.logodds
         for s in range(0, lo.size, BLOCK):
-            b = 1.0 / (1.0 + np.exp(-lo[s : s + BLOCK]))
+            b = probability(lo[s : s + BLOCK])
             out[s : s + BLOCK] = b if fn is None else fn(b)
         return out
 

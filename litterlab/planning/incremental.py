@@ -22,7 +22,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..mapping.voxelmap import VoxelMap
+from ..mapping.voxelmap import VoxelMap, probability
 from .fov import RunLengthFOV
 
 #: Runs per chunk when candidates are rescored, and voxels or rows per chunk when values and
@@ -83,7 +83,7 @@ class IncrementalScores:
         for s in range(0, changed.size, RUN_BLOCK):
             c = changed[s : s + RUN_BLOCK]
             lo = self._logodds[c] = vmap.logodds[c]
-            self.values[c] = self.value_fn(1.0 / (1.0 + np.exp(-lo)))  # VoxelMap.b, elementwise on the subset
+            self.values[c] = self.value_fn(probability(lo))  # VoxelMap.b on the subset
             r = c // nx  # sorted, as c is
             rows.append(r[np.r_[True, r[1:] != r[:-1]]])
         rows_all = _sorted_unique(rows)

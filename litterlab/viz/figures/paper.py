@@ -42,10 +42,12 @@ def _fusion_note(st: dict[str, dict]) -> str:
     if not any(np.isfinite(st[lab]["median"]) for lab in ("fused", "sonar", "camera")):
         return paper + "no median finds all"  # ties by the stats convention (1.00x), not speed-ups
     parts = []
+    fused = st["fused"]["median"]
     for lab in ("sonar", "camera"):
-        t = speedup_text(st[lab]["median"], st["fused"]["median"], lab)
-        parts.append(f"fused vs {lab} {t}" if t.endswith("x") else t)
-    return paper + "; ".join(dict.fromkeys(parts))
+        single = st[lab]["median"]
+        t = speedup_text(single, fused, lab)
+        parts.append(f"fused vs {lab} {t}" if np.isfinite(single) and np.isfinite(fused) else t)
+    return paper + "; ".join(dict.fromkeys(parts))  # "neither finds all" once
 
 
 def _found_figure(res: Results, title: str) -> Figure:
