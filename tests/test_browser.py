@@ -9,6 +9,7 @@ skipped, saying why, without it.
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import re
 import shutil
@@ -82,8 +83,13 @@ def browser():
 
 @pytest.fixture
 def workdir(tmp_path):
-    # A copy, so that the servers' autosave never touches the committed notebook.
-    shutil.copy(ROOT / "notebooks" / NOTEBOOK, tmp_path / NOTEBOOK)
+    # A copy, so that the servers' autosave never touches the committed notebook, without its saved
+    # outputs and prompts: a "[8]:" or a printed latency on the page then means this run made it.
+    nb = json.loads((ROOT / "notebooks" / NOTEBOOK).read_text())
+    for cell in nb["cells"]:
+        if cell["cell_type"] == "code":
+            cell["outputs"], cell["execution_count"] = [], None
+    (tmp_path / NOTEBOOK).write_text(json.dumps(nb))
     return tmp_path
 
 
@@ -119,11 +125,29 @@ def _move_alpha_and_check(page) -> tuple[str, str]:
     return before_text, after_text
 
 
-def _run_all_cells(page) -> None:
-    """Run every cell once the kernel is idle; ask again if no cell has started within 30 s (on a
-    loaded machine JupyterLab can take the first request before the notebook is its current
-    widget, and drop it)."""
-    sync_api.expect(page.locator("#jp-main-statusbar", has_text="Idle")).to_be_visible(timeout=180_000)
+# The notebook's panel, found by its path among the main area's widgets (never through the status
+# bar: the kernel item shows only while JupyterLab counts the notebook as its current widget, which a
+# headless, unfocused page on a loaded machine may not yet do), made current, with its kernel idle.
+_NOTEBOOK_READY = """(name) => {
+    const app = window.jupyterapp;
+    if (!app || !app.shell) return false;
+    const panel = Array.from(app.shell.widgets('main')).find(w => w.context && w.context.path.endsWith(name));
+    if (!panel) return false;
+    if (app.shell.currentWidget !== panel) app.shell.activateById(panel.id);
+    const kernel = panel.sessionContext && panel.sessionContext.session && panel.sessionContext.session.kernel;
+    return app.shell.currentWidget === panel && !!kernel && kernel.status === 'idle';
+}"""
+
+
+def _run_all_cells(page, log: Path) -> None:
+    """Run every cell once the notebook is current and its kernel idle; ask again if no cell has
+    started within 30 s (on a loaded machine JupyterLab can take the first request before the
+    notebook is its current widget, and drop it)."""
+    try:
+        page.wait_for_function(_NOTEBOOK_READY, arg=NOTEBOOK, timeout=180_000, polling=500)
+    except sync_api.TimeoutError as e:
+        tail = log.read_text()[-3000:]
+        raise AssertionError(f"the notebook's kernel was not idle in 180 s; server log: {tail}") from e
     started = page.locator(".jp-InputArea-prompt", has_text=re.compile(r"\[(\*|\d+)\]")).first
     for _ in range(4):
         page.evaluate("window.jupyterapp.commands.execute('notebook:run-all-cells')")
@@ -131,7 +155,7 @@ def _run_all_cells(page) -> None:
             sync_api.expect(started).to_be_visible(timeout=30_000)
             return
         except AssertionError:
-            continue
+            page.wait_for_function(_NOTEBOOK_READY, arg=NOTEBOOK, timeout=60_000, polling=500)
     raise AssertionError("JupyterLab never started running the notebook's cells")
 
 
@@ -159,7 +183,7 @@ def test_jupyterlab_runs_the_notebook_and_the_alpha_slider_redraws(browser, work
         page.goto(f"{base}/lab/tree/{NOTEBOOK}?token={token}")
         page.wait_for_function("window.jupyterapp && document.querySelector('.jp-Notebook')", timeout=120_000)
         page.wait_for_selector(".jp-Notebook-ExecutionIndicator, .jp-Toolbar", timeout=60_000)
-        _run_all_cells(page)
+        _run_all_cells(page, workdir / "jupyterlab.log")
         # the last cell prints the latencies: every cell has run and the kernel is idle again
         sync_api.expect(page.locator(".jp-OutputArea-output pre", has_text="latency per change")).to_be_visible(
             timeout=300_000
