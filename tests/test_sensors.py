@@ -118,3 +118,31 @@ def test_lattice_query_equals_point_api(scene1, sensor):
         # bins agree with the model's own lookup, but for float32 rounding at bin edges
         agree = bins[order] == model.bin_index(r[want], th[want])
         assert agree.mean() > 0.995
+
+
+@pytest.mark.parametrize("sensor", SENSORS, ids=lambda s: s.name)
+def test_compiled_query_equals_the_numpy_reference(sensor):
+    """The compiled query gives the reference's voxels, in its order, and their bins, on a
+    cluttered, sloping survey-sized floor, from poses in and beyond the map, with and without
+    tables and an informative mask."""
+    scene = ll.Scene.random(seed=3, bounds=((0.0, 70.0), (0.0, 50.0)), clutter={"density": 0.02, "seed": 1})
+    m = ll.VoxelMap.from_scene(scene)
+    assert np.ptp(m.kz0) > 0  # the floor's relief moves the layers column by column
+    view, model = LatticeView(m), ll.SensorModel.load(sensor.name)
+    informative = model.informative(0.05)
+    rng = np.random.default_rng(7)
+    n_voxels = 0
+    for _ in range(40):
+        x, y, dz, yaw = rng.uniform(-10, 80), rng.uniform(-10, 60), rng.uniform(-1.5, 1.5), rng.uniform(-4, 4)
+        pose = ll.Pose(x, y, scene.depth + dz, yaw)
+        for reach in (None, sensor.max_range * rng.uniform(0.2, 1.0)):
+            for tables, mask in ((None, None), (model, None), (model, informative)):
+                idx, bins = view.query(sensor, pose, reach, tables, mask)
+                ref_idx, ref_bins = view.query_reference(sensor, pose, reach, tables, mask)
+                assert np.array_equal(idx, ref_idx)
+                assert (bins is None) == (ref_bins is None)
+                if bins is not None:
+                    assert bins.dtype == ref_bins.dtype
+                    assert np.array_equal(bins, ref_bins)
+                n_voxels += idx.size
+    assert n_voxels > 10_000  # the poses saw something

@@ -34,13 +34,13 @@ class Measurement(ABC):
         # Beyond this range every bin has t_hat == f_hat: eq. (1) would add exactly zero.
         self.reach = min(sensor.max_range, model.reach(threshold=0.0))
         self.no_info = model.flat_tp.size - 1
+        self._in_table = np.arange(model.flat_tp.size) != self.no_info  # every bin but "outside"
 
     def in_view(self, pose: Pose) -> tuple[np.ndarray, np.ndarray]:
         """Voxels in view from ``pose`` whose table bin carries information, and those bins."""
-        idx, bins = self.view.query(self.sensor, pose, self.reach, self.model)
+        idx, bins = self.view.query(self.sensor, pose, self.reach, self.model, self._in_table)
         assert bins is not None  # a query with a model gives bins
-        keep = bins != self.no_info
-        return idx[keep], bins[keep]
+        return idx, bins
 
     def update(self, idx: np.ndarray, bins: np.ndarray, z: np.ndarray) -> None:
         """Eq. (1) with the tables at each voxel's bin: add log(P(z | m=1) / P(z | m=0))."""

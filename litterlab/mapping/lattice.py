@@ -10,9 +10,11 @@ episode loop and the planner.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from ..world.sensors import Pose, Sensor
+from ..world.sensors import Pose, Sensor, Sonar
 from .sensor_models import SensorModel
 from .voxelmap import VoxelMap
 
@@ -50,7 +52,56 @@ class LatticeView:
         Returns ``(idx, bins)``: map-storage indices of the voxels in view and, when ``model``
         is given, each one's flat table bin. With ``informative`` (a per-bin bool array of
         ``model``) only voxels in informative bins are returned.
+
+        Compiled (:mod:`._view_kernel`): the same voxels, in the same order, as
+        :meth:`query_reference`, the readable numpy definition, at a fraction of its time.
         """
+        from ._view_kernel import view_kernel  # numba compiles (or loads its cache) on first use
+
+        reach = sensor.max_range if reach is None else min(reach, sensor.max_range)
+        (ox, oy, oz), _ = sensor.mount(pose)
+        rows, cols = self.window(ox, oy, reach)
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        cb, sb = math.cos(sensor.pitch), math.sin(sensor.pitch)
+        dz_lo, dz_hi = self.z_lo - oz, self.z_hi - oz
+        sonar = isinstance(sensor, Sonar)
+        tan_v = sensor._tan_v**2 if sonar else sensor._tan_v
+        if model is None:
+            edges, nr, nb, tan_edges = np.zeros(4), 0, 0, np.zeros(1)
+        else:
+            if not model._uniform:
+                return self.query_reference(sensor, pose, reach, model, informative)
+            nr, nb = model.shape
+            re, be = model.range_edges, model.bearing_edges
+            edges = np.array([re[0], nr / (re[-1] - re[0]), be[0], nb / (be[-1] - be[0])])
+            tan_edges = np.tan(np.clip(be, -np.pi / 2, np.pi / 2))
+        idx, bins = view_kernel(
+            self.xs,
+            self.ys,
+            self.zflat,
+            np.array([rows.start, rows.stop, cols.start, cols.stop], dtype=np.int64),
+            np.array([ox, oy, c, s, cb, sb]),
+            np.float32(oz),
+            np.array([reach * reach, max(-sb * dz_lo, -sb * dz_hi), sensor._tan_h]),
+            np.array([float(sonar), sensor._tan_h, tan_v, sensor.max_range**2, sensor.min_range**2]),
+            float(np.float32(reach * reach)),
+            edges,
+            np.array([nr, nb, model is not None], dtype=np.int64),
+            _ALL if informative is None or model is None else np.ascontiguousarray(informative, dtype=bool),
+            tan_edges,
+        )
+        return idx, (bins if model is not None else None)
+
+    def query_reference(
+        self,
+        sensor: Sensor,
+        pose: Pose,
+        reach: float | None = None,
+        model: SensorModel | None = None,
+        informative: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray | None]:
+        """:meth:`query` in numpy, written for reading: the column cull, then the sensor's exact
+        field-of-view test on the surviving columns' voxels (the compiled query's reference)."""
         reach = sensor.max_range if reach is None else min(reach, sensor.max_range)
         (ox, oy, oz), _ = sensor.mount(pose)
         rows, cols = self.window(ox, oy, reach)
@@ -72,3 +123,6 @@ class LatticeView:
             sel = informative[bins]
             idx, bins = idx[sel], bins[sel]
         return idx, bins
+
+
+_ALL = np.zeros(0, dtype=bool)  # the kernel's "keep every bin"

@@ -54,8 +54,9 @@ class Sensor:
     """
 
     name = "sensor"
-    #: tan of half the horizontal field of view (set by each sensor).
+    #: tan of half the horizontal and the vertical field of view (set by each sensor).
     _tan_h: float
+    _tan_v: float
 
     def __init__(
         self, rate: float, offset=(0.0, 0.0, 0.0), pitch: float = 0.0, min_range: float = 0.1, max_range: float = 30.0
