@@ -179,12 +179,14 @@ def _survey_tables() -> dict[str, ll.SensorModel]:
 def survey_search(area: int, distance: float) -> dict:
     """One model-mode active search of ``distance`` m on an empty floor of ``area`` x the paper's
     area: wall time split into the planner's precompute (fields of view), its decisions and
-    everything per sensor sample, and peak traced memory per voxel (map and planner state)."""
+    everything per sensor sample; then the same search again under ``tracemalloc`` for the peak
+    memory per voxel (map and planner state). Two runs, because tracing every allocation slows
+    the search itself."""
     import tracemalloc
 
     side = math.isqrt(area)
     scene = ll.Scene.random(seed=7, bounds=((5.0, 5.0 + 33.0 * side), (0.0, 24.0 * side)), n_clusters=0)
-    planner = ll.ActivePlanner()
+    models = _survey_tables()
     spent = {"reset": 0.0, "decide": 0.0}
 
     def timed(kind, fn):
@@ -197,17 +199,23 @@ def survey_search(area: int, distance: float) -> dict:
 
         return call
 
+    def search(planner):
+        clear_fov_cache()
+        t = time.perf_counter()
+        res = ll.run_episode(scene, planner, seed=0, keep_map=True, max_distance=distance, models=models)
+        wall = time.perf_counter() - t
+        clear_fov_cache()
+        return res, wall
+
+    planner = ll.ActivePlanner()
     planner.reset = timed("reset", planner.reset)  # type: ignore[method-assign]
     planner.next_waypoint = timed("decide", planner.next_waypoint)  # type: ignore[method-assign]
-    models = _survey_tables()
-    clear_fov_cache()
+    res, wall = search(planner)
     tracemalloc.start()
-    t = time.perf_counter()
-    res = ll.run_episode(scene, planner, seed=0, keep_map=True, max_distance=distance, models=models)
-    wall = time.perf_counter() - t
+    traced, _ = search(ll.ActivePlanner())
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
-    clear_fov_cache()
+    assert np.array_equal(traced.waypoints, res.waypoints)  # the same search
     samples = sum(res.n_samples.values())
     tag = f"survey_x{area}"
     return {
@@ -237,14 +245,33 @@ def bench_survey() -> dict:
     idx, bins = view.query(sonar, pose, reach, model)
     step = model.log_ratio[bins]
     t_query = timeit(lambda: view.query(sonar, pose, reach, model), number=50)
+    t_ref = timeit(lambda: view.query_reference(sonar, pose, reach, model), number=50)
     t_update = timeit(lambda: vmap.add_logodds(idx, step), number=50)
     out.update(
         view_query_ms_sonar=t_query * 1e3,
+        view_query_numpy_ms_sonar=t_ref * 1e3,
         view_update_ms_sonar=t_update * 1e3,
         view_voxels_sonar=idx.size,
         view_query_vs_update_sonar=t_query / t_update,
     )
     return out
+
+
+def bench_kernel_load() -> dict:
+    """A fresh process's first view query: importing numba and loading the compiled query from
+    its on-disk cache (compiling it, about a second more, when there is none yet). The other
+    rows are measured after this one-time cost (:func:`main` warms the query first)."""
+    code = (
+        "import time; t = time.perf_counter(); import litterlab as ll; from litterlab.mapping import LatticeView; "
+        "s = ll.Scene.paper('scene1'); v = LatticeView(ll.VoxelMap.from_scene(s)); t1 = time.perf_counter(); "
+        "v.query(ll.Sonar.paper(), ll.Pose(20.0, 12.0, s.depth)); print(time.perf_counter() - t1)"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return {"view_kernel_first_call_s": float(run.stdout.split()[-1])}
+
+
+def _warm_kernels(scene: ll.Scene) -> None:
+    LatticeView(ll.VoxelMap.from_scene(scene)).query(make_sensor("sonar"), ll.Pose(20.0, 12.0, scene.depth))
 
 
 def bench_cli() -> dict:
@@ -282,7 +309,8 @@ TARGETS = {  # name: (target, "<=" or ">=")
 
 def main() -> int:
     scene = ll.Scene.paper("scene1")
-    results: dict = {}
+    results: dict = bench_kernel_load()
+    _warm_kernels(scene)
     for part in (
         lambda: bench_update(ll.VoxelMap.from_scene(scene)),
         lambda: bench_planner(scene),

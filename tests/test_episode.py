@@ -186,3 +186,25 @@ def test_time_counts_turns_and_is_recorded_beside_distance(small):
     assert n[-1] == res.n_found
     old = {k: val for k, val in res.to_record().items() if k not in ("found_at_time", "time")}
     assert np.isnan(ll.EpisodeResult.from_record(old).found_at_time).all()  # caches from before
+
+
+def test_compiled_model_sample_equals_the_numpy_steps(scene1):
+    """VoxelMap.add_drawn (model mode's draw and eq. (1) in one compiled pass) gives the z and the
+    log-odds that the numpy steps give, clamp included."""
+    from litterlab.mapping import LatticeView
+
+    a = ll.VoxelMap.from_scene(scene1)
+    model = ll.SensorModel.load("camera")
+    idx, bins = LatticeView(a).query(ll.Camera.paper(), ll.Pose(20, 12, scene1.depth, 0.3), None, model)
+    assert idx.size > 1000
+    rng = np.random.default_rng(3)
+    a.logodds[:] = rng.normal(0, 6, a.size)  # some voxels at the clamp
+    a.occupied[idx[::5]] = True  # voxels of both kinds: both rows of the table are used
+    b = a.copy()
+    for _ in range(5):
+        u = rng.random(idx.size, dtype=np.float32)
+        z = a.add_drawn(idx, bins, u, model)
+        want = u < model.p_detect[bins + model.n_flat * b.occupied[idx]]
+        b.add_logodds(idx, model.log_ratio[bins + model.n_flat * want])
+        assert np.array_equal(z, want)
+        assert np.array_equal(a.logodds, b.logodds)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import litterlab as ll
-from litterlab.planning import RunLengthFOV, candidate_fov, encode_runs, waypoint_grid
+from litterlab.planning import RunLengthFOV, candidate_fov, clear_fov_cache, encode_runs, waypoint_grid
 from litterlab.world import make_sensor
 
 
@@ -99,8 +99,8 @@ def test_ties_break_deterministically_towards_the_nearest(scene1):
     p.reset(scene1, vmap, sensors, models)
     # A field of view of the planner's own (the cached one is shared and read-only): every
     # seventh run covers one voxel, the rest none, so many candidates tie on the best score.
-    end = np.where(np.arange(p.fov.end.size) % 7 == 0, 1, 0)
-    p.fov = RunLengthFOV(np.zeros_like(p.fov.start), end, p.fov.owner, p.fov.n_candidates, p.fov.shape)
+    end = np.where(np.arange(p.fov.start.size) % 7 == 0, 1, 0)
+    p.fov = RunLengthFOV.from_runs(np.zeros_like(p.fov.start), end, p.fov.owner, p.fov.n_candidates, p.fov.shape)
     picks = {p.next_waypoint(vmap, ll.Pose(20, 12, -18, 0)) for _ in range(3)}
     assert len(picks) == 1
 
@@ -233,8 +233,9 @@ def test_cached_fields_of_view_are_read_only(scene1):
     vmap, sensors, models = _setup(scene1, ("sonar",))
     p = ll.ActivePlanner(utility="paper")
     p.reset(scene1, vmap, sensors, models)
-    with pytest.raises(ValueError, match="read-only"):
-        p.fov.end[:] = 0
+    for field in (p.fov.start, p.fov.length, p.fov.ptr):
+        with pytest.raises(ValueError, match="read-only"):
+            field[:] = 0
 
 
 @pytest.mark.parametrize(
@@ -314,17 +315,25 @@ def test_the_built_in_planners_name_their_own_end():
 
 @pytest.mark.parametrize("block", [None, 997])  # the shipped chunk, and one that cuts everything into seams
 def test_incremental_scores_equal_full_rescoring_bit_for_bit(scene1, block, monkeypatch):
-    from litterlab.planning import incremental
+    from litterlab.planning import fov, incremental
     from litterlab.planning.incremental import IncrementalScores
 
     if block is not None:
         monkeypatch.setattr(incremental, "RUN_BLOCK", block)
+        monkeypatch.setattr(fov, "RUN_BLOCK", block)
     vmap, sensors, models = _setup(scene1)
     p = ll.ActivePlanner(alpha=50.0)
     p.reset(scene1, vmap, sensors, models)
     inc = IncrementalScores(p.fov, p.voxel_values)
     rng = np.random.default_rng(4)
     assert np.array_equal(inc.update(vmap), p.fov.scores(p.values(vmap)))
+    # the chunked CSR sums are one bincount over every run, as the store of (start, end, owner) did
+    layers, ny, nx = p.fov.shape
+    prefix = np.zeros((layers, ny, nx + 1))
+    np.cumsum(p.values(vmap).reshape(p.fov.shape), axis=-1, out=prefix[..., 1:])
+    flat = prefix.ravel()
+    one_pass = np.bincount(p.fov.owner, weights=flat[p.fov.end] - flat[p.fov.start], minlength=p.fov.n_candidates)
+    assert np.array_equal(p.fov.scores(p.values(vmap)), one_pass)
     for k in range(12):
         # a patch of the map changes, as after a leg; sometimes nothing, sometimes a lot
         n = (0, 50, 3000, 20000)[k % 4]
@@ -363,3 +372,53 @@ def test_runs_from_voxel_indices_equal_the_mask_encoding(rng):
         s, e = runs_of(np.flatnonzero(masks[c]), 11)
         assert np.array_equal(s, ref_s[ref_o == c])
         assert np.array_equal(e, ref_e[ref_o == c])
+
+
+def test_compiled_union_runs_equal_the_numpy_reference(rng):
+    from litterlab.planning._kernels import union_runs
+    from litterlab.planning.fov import _sorted_union, runs_of
+
+    nx = 13
+    for trial in range(60):
+        size = 4 * 6 * nx
+        a = np.flatnonzero(rng.random(size) < rng.uniform(0, 0.9))
+        b = np.flatnonzero(rng.random(size) < (0.0 if trial % 5 == 0 else rng.uniform(0, 0.9)))
+        want = runs_of(_sorted_union([a, b]), nx)
+        got = union_runs(a, b, nx)
+        assert np.array_equal(got[0], want[0])
+        assert np.array_equal(got[1], want[1])
+
+
+@pytest.mark.parametrize("utility", ["paper", "informative"])
+def test_fields_of_view_are_the_same_whatever_the_threads(scene1, monkeypatch, utility):
+    from litterlab.planning import fov as fov_module
+
+    vmap, sensors, models = _setup(scene1)
+    cands = waypoint_grid(scene1, 3.0, 8)
+    got = []
+    for threads in (1, 2, 3):
+        monkeypatch.setattr(fov_module, "local_threads", lambda threads=threads: threads)
+        clear_fov_cache()
+        got.append(candidate_fov(vmap, cands, scene1.depth, sensors, models, utility))
+    clear_fov_cache()
+    for f in got[1:]:
+        for field in ("start", "length", "ptr"):
+            assert np.array_equal(getattr(f, field), getattr(got[0], field))
+    # and the runs are those of the numpy reference (runs_of of the sorted union), candidate by candidate
+    from litterlab.mapping import LatticeView
+    from litterlab.planning.fov import _sorted_union, runs_of
+
+    view = LatticeView(vmap)
+    for j in (0, 101, 863):
+        x, y, yaw = cands[j]
+        pose = ll.Pose(float(x), float(y), scene1.depth, float(yaw))
+        parts = []
+        for n, s in sensors.items():
+            m = models[n] if utility == "informative" else None
+            parts.append(
+                view.query_reference(s, pose, m.reach(0.05) if m else None, m, m.informative(0.05) if m else None)[0]
+            )
+        s, e = runs_of(_sorted_union(parts), vmap.shape[2])
+        lo, hi = got[0].ptr[j], got[0].ptr[j + 1]
+        assert np.array_equal(got[0].start[lo:hi], s)
+        assert np.array_equal(got[0].end[lo:hi], e)

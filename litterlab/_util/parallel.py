@@ -14,6 +14,15 @@ R = TypeVar("R")
 WORKER_THREADS = 1
 
 
+def local_threads() -> int:
+    """Threads this process may use for its own parallel loops: ``OMP_NUM_THREADS`` where set
+    (a pool's workers set it to :data:`WORKER_THREADS`), else the cores it may run on."""
+    env = os.environ.get("OMP_NUM_THREADS", "")
+    if env.isdigit() and int(env) > 0:
+        return int(env)
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
 def init_worker() -> None:
     """Pin each worker to :data:`WORKER_THREADS` thread(s) so the workers share the cores
     instead of fighting over them.

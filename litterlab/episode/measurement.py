@@ -55,9 +55,8 @@ class ModelMeasurement(Measurement):
 
     def __call__(self, pose: Pose, rng: np.random.Generator) -> int:
         idx, bins = self.in_view(pose)
-        p = self.model.p_detect[bins + self.model.n_flat * self.vmap.occupied[idx]]
-        z = rng.random(idx.size, dtype=np.float32) < p
-        self.update(idx, bins, z)
+        # z ~ Bernoulli(p_detect[bin, m]), then eq. (1): update(idx, bins, z), in one pass
+        z = self.vmap.add_drawn(idx, bins, rng.random(idx.size, dtype=np.float32), self.model)
         self.last = {"positives": idx[z], "n_view": idx.size}  # what a recording keeps of the sample
         return idx.size
 

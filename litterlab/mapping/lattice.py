@@ -23,13 +23,14 @@ class LatticeView:
     """Float32 copies of a map's lattice coordinates, for repeated field-of-view queries."""
 
     def __init__(self, vmap: VoxelMap):
-        self.shape = vmap.shape
+        self.shape, self.res = vmap.shape, float(vmap.res)
         layers, ny, nx = self.shape
         self.xs = vmap.xs.astype(np.float32)
         self.ys = vmap.ys.astype(np.float32)
         self.zflat = vmap.zs.astype(np.float32).reshape(layers, ny * nx)
         self.z_lo, self.z_hi = float(self.zflat.min()), float(self.zflat.max())
         self.layer_base = (np.arange(layers) * (ny * nx))[:, None]
+        self._cache: dict[tuple, tuple] = {}  # the compiled query's constants (_constants)
 
     def window(self, x: float, y: float, reach: float) -> tuple[slice, slice]:
         """Row and column slices of the columns within ``reach`` of ``(x, y)`` in x and in y."""
@@ -53,44 +54,49 @@ class LatticeView:
         is given, each one's flat table bin. With ``informative`` (a per-bin bool array of
         ``model``) only voxels in informative bins are returned.
 
-        Compiled (:mod:`._view_kernel`): the same voxels, in the same order, as
+        Compiled (:mod:`._kernels`): the same voxels, in the same order, as
         :meth:`query_reference`, the readable numpy definition, at a fraction of its time.
         """
-        from ._view_kernel import view_kernel  # numba compiles (or loads its cache) on first use
+        from ._kernels import view_kernel  # numba compiles (or loads its cache) on first use
 
         reach = sensor.max_range if reach is None else min(reach, sensor.max_range)
-        (ox, oy, oz), _ = sensor.mount(pose)
-        rows, cols = self.window(ox, oy, reach)
-        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-        cb, sb = math.cos(sensor.pitch), math.sin(sensor.pitch)
-        dz_lo, dz_hi = self.z_lo - oz, self.z_hi - oz
+        if model is not None and not model._uniform:
+            return self.query_reference(sensor, pose, reach, model, informative)
+        ox, oy, oz = sensor.origin(pose)
+        consts, shape, keep, tan_edges = self._constants(sensor, model, informative)
+        frame = np.array([ox, oy, oz, math.cos(pose.yaw), math.sin(pose.yaw), reach])
+        idx, bins = view_kernel(self.xs, self.ys, self.zflat, frame, consts, shape, keep, tan_edges)
+        return idx, (bins if model is not None else None)
+
+    def _constants(self, sensor: Sensor, model: SensorModel | None, informative: np.ndarray | None) -> tuple:
+        """The kernel's per-sensor, per-table arguments, computed once: the numbers the numpy
+        query computes from the sensor and the table on every call. Keyed on the objects and
+        on the sensor's geometry, so that an edited sensor is never served stale numbers."""
+        geometry = (sensor.pitch, sensor._tan_h, sensor._tan_v, sensor.max_range, sensor.min_range)
+        key = (id(sensor), id(model), id(informative), geometry)
+        hit = self._cache.get(key)
+        if hit is not None and hit[0] is sensor and hit[1] is model and hit[2] is informative:
+            return hit[3]
         sonar = isinstance(sensor, Sonar)
-        tan_v = sensor._tan_v**2 if sonar else sensor._tan_v
+        cb, sb = math.cos(sensor.pitch), math.sin(sensor.pitch)
         if model is None:
-            edges, nr, nb, tan_edges = np.zeros(4), 0, 0, np.zeros(1)
+            edges, nr, nb, tan_edges = [0.0, 0.0, 0.0, 0.0], 0, 0, np.zeros(1)
         else:
-            if not model._uniform:
-                return self.query_reference(sensor, pose, reach, model, informative)
             nr, nb = model.shape
             re, be = model.range_edges, model.bearing_edges
-            edges = np.array([re[0], nr / (re[-1] - re[0]), be[0], nb / (be[-1] - be[0])])
+            edges = [re[0], nr / (re[-1] - re[0]), be[0], nb / (be[-1] - be[0])]
             tan_edges = np.tan(np.clip(be, -np.pi / 2, np.pi / 2))
-        idx, bins = view_kernel(
-            self.xs,
-            self.ys,
-            self.zflat,
-            np.array([rows.start, rows.stop, cols.start, cols.stop], dtype=np.int64),
-            np.array([ox, oy, c, s, cb, sb]),
-            np.float32(oz),
-            np.array([reach * reach, max(-sb * dz_lo, -sb * dz_hi), sensor._tan_h]),
-            np.array([float(sonar), sensor._tan_h, tan_v, sensor.max_range**2, sensor.min_range**2]),
-            float(np.float32(reach * reach)),
-            edges,
-            np.array([nr, nb, model is not None], dtype=np.int64),
-            _ALL if informative is None or model is None else np.ascontiguousarray(informative, dtype=bool),
-            tan_edges,
+        consts = np.array(
+            [cb, sb, sensor._tan_h, self.z_lo, self.z_hi, self.res]
+            + [float(sonar), sensor._tan_h, sensor._tan_v**2 if sonar else sensor._tan_v]
+            + [sensor.max_range**2, sensor.min_range**2, *edges]
         )
-        return idx, (bins if model is not None else None)
+        shape = np.array([nr, nb, model is not None], dtype=np.int64)
+        keep = _ALL if informative is None or model is None else np.ascontiguousarray(informative, dtype=bool)
+        if len(self._cache) >= 16:
+            self._cache.clear()
+        self._cache[key] = (sensor, model, informative, (consts, shape, keep, tan_edges))
+        return consts, shape, keep, tan_edges
 
     def query_reference(
         self,

@@ -244,6 +244,17 @@ class VoxelMap:
         np.clip(cur, self._l_lo, self._l_hi, out=cur)
         self.logodds[idx] = cur
 
+    def add_drawn(self, idx, bins, u, model) -> np.ndarray:
+        """Model mode's sample in one compiled pass: ``z = u < P(z=1 | m)`` from ``model``'s
+        tables at each voxel's bin (``m``: inside a true object), then :meth:`add_logodds` of
+        eq. (1)'s ``log(P(z | m=1) / P(z | m=0))``; returns ``z``. The same numbers as those numpy
+        steps, one by one (``tests/test_episode.py``)."""
+        from ._kernels import drawn_update
+
+        return drawn_update(
+            self.logodds, idx, bins, u, self.occupied, model.p_detect, model.log_ratio, model.n_flat, self._l_lo, self._l_hi
+        )
+
     def reset(self) -> None:
         """Back to the prior everywhere."""
         self.logodds[:] = float(logit(self.prior))

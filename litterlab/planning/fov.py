@@ -20,19 +20,27 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._util.parallel import local_threads
 from ..mapping.lattice import LatticeView
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import VoxelMap
 from ..world.sensors import Pose, Sensor
 
 
+#: Runs per chunk when candidates are scored: the temporaries stay a few MiB on any map (each
+#: candidate's runs are summed in order within one chunk, so the sums are those of one pass).
+RUN_BLOCK = 1 << 18
+
+
 @dataclass
 class RunLengthFOV:
-    """Every candidate's field of view as runs ``[start, end)`` along x, in prefix-sum indices."""
+    """Every candidate's field of view as runs along x: run ``k`` covers the prefix-sum indices
+    ``[start[k], start[k] + length[k])``, and candidate ``j`` owns runs ``ptr[j]:ptr[j + 1]``
+    (a CSR layout: 6 bytes a run, where a start, an end and an owner per run took 12)."""
 
     start: np.ndarray  # flat index into the (layers, ny, nx + 1) prefix-sum array
-    end: np.ndarray
-    owner: np.ndarray  # candidate of each run
+    length: np.ndarray  # voxels in the run (uint16 where rows are shorter than 65536 voxels)
+    ptr: np.ndarray  # (n_candidates + 1,) first run of each candidate, and the total
     n_candidates: int
     shape: tuple[int, int, int]
 
@@ -40,31 +48,82 @@ class RunLengthFOV:
     def empty(cls) -> RunLengthFOV:
         """No candidates (a planner before its first :meth:`reset`)."""
         z = np.zeros(0, dtype=np.int64)
-        return cls(z, z, z, 0, (0, 0, 0))
+        return cls(z, z.astype(np.uint16), np.zeros(1, dtype=np.int64), 0, (0, 0, 0))
+
+    @classmethod
+    def from_runs(cls, start, end, owner, n_candidates: int, shape: tuple[int, int, int]) -> RunLengthFOV:
+        """From runs ``[start, end)`` listed candidate by candidate (as :func:`encode_runs` emits them)."""
+        start, end, owner = (np.asarray(a) for a in (start, end, owner))
+        if owner.size and not (np.diff(owner) >= 0).all():
+            raise ValueError("runs must be ordered by candidate (as encode_runs emits them)")
+        ptr = np.searchsorted(owner, np.arange(n_candidates + 1))
+        return cls(start, (end - start).astype(_length_dtype(shape)), ptr, n_candidates, shape)
+
+    @property
+    def end(self) -> np.ndarray:
+        """One past each run's last prefix-sum index (computed)."""
+        return self.start + self.length
+
+    @property
+    def owner(self) -> np.ndarray:
+        """Candidate of each run (computed)."""
+        return np.repeat(np.arange(self.n_candidates, dtype=np.int32), np.diff(self.ptr))
 
     @property
     def counts(self) -> np.ndarray:
         """Voxels in each candidate's field of view."""
-        return np.bincount(self.owner, weights=(self.end - self.start).astype(float), minlength=self.n_candidates)
+        total = np.concatenate([[0], np.cumsum(self.length, dtype=np.int64)])
+        return (total[self.ptr[1:]] - total[self.ptr[:-1]]).astype(float)
 
     def scores(self, values: np.ndarray) -> np.ndarray:
         """``sum_{i in phi(w)} values[i]`` for every candidate ``w``."""
         layers, ny, nx = self.shape
         prefix = np.zeros((layers, ny, nx + 1))
         np.cumsum(values.reshape(self.shape), axis=-1, out=prefix[..., 1:])
-        flat = prefix.ravel()
-        out = np.bincount(self.owner, weights=flat[self.end] - flat[self.start], minlength=self.n_candidates)
-        return out.astype(float)  # bincount of no runs at all is integer
+        return self.sums(prefix.ravel(), np.arange(self.n_candidates))
+
+    def sums(self, flat_prefix: np.ndarray, cands: np.ndarray) -> np.ndarray:
+        """For each of ``cands`` (sorted), the sum over its runs, in order, of
+        ``P[end] - P[start]`` on the flat prefix sums ``P``: a chunk of whole candidates at a time."""
+        out = np.zeros(cands.size)
+        if cands.size == 0:
+            return out
+        ptr = self.ptr
+        ends = np.cumsum(ptr[cands + 1] - ptr[cands])
+        cuts = np.searchsorted(ends, np.arange(RUN_BLOCK, ends[-1], RUN_BLOCK), side="left")
+        lo = 0
+        for c in np.split(cands, np.unique(cuts[(cuts > 0) & (cuts < cands.size)])):
+            n = ptr[c + 1] - ptr[c]
+            runs = ranges(ptr[c], ptr[c + 1])
+            s = self.start[runs]
+            d = flat_prefix[s + self.length[runs]] - flat_prefix[s]
+            out[lo : lo + c.size] = np.bincount(np.repeat(np.arange(c.size), n), weights=d, minlength=c.size)
+            lo += c.size
+        return out
 
     def members(self, candidate: int) -> np.ndarray:
         """Map-storage indices of the voxels in one candidate's field of view."""
         _layers, _ny, nx = self.shape
-        sel = self.owner == candidate
         out = []
-        for s, e in zip(self.start[sel], self.end[sel], strict=True):
-            row, col = divmod(int(s), nx + 1)
-            out.append(row * nx + np.arange(col, col + int(e - s)))
+        for k in range(int(self.ptr[candidate]), int(self.ptr[candidate + 1])):
+            row, col = divmod(int(self.start[k]), nx + 1)
+            out.append(row * nx + np.arange(col, col + int(self.length[k])))
         return np.concatenate(out) if out else np.zeros(0, dtype=np.int64)
+
+
+def _length_dtype(shape: tuple[int, int, int]) -> type:
+    return np.uint16 if shape[2] < 2**16 else np.uint32
+
+
+def ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Concatenation of ``arange(lo[k], hi[k])`` for every k, vectorised."""
+    n = hi - lo
+    keep = n > 0
+    lo, n = lo[keep], n[keep]
+    if n.size == 0:
+        return np.zeros(0, dtype=np.int64)
+    starts = np.repeat(lo - np.concatenate([[0], np.cumsum(n)[:-1]]), n)
+    return starts + np.arange(int(n.sum()))
 
 
 def _sorted_union(parts: list[np.ndarray]) -> np.ndarray:
@@ -77,6 +136,18 @@ def _sorted_union(parts: list[np.ndarray]) -> np.ndarray:
     keep = np.ones(u.size, dtype=bool)
     keep[1:] = u[1:] != u[:-1]
     return u[keep]
+
+
+def _union_runs(parts: list[np.ndarray], nx: int) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`runs_of` of :func:`_sorted_union` of one or two sensors' voxels, compiled
+    (:mod:`._kernels`); more sensors than two take the numpy path."""
+    if len(parts) > 2:
+        return runs_of(_sorted_union(parts), nx)
+    from ._kernels import union_runs
+
+    a = parts[0].astype(np.int64, copy=False)
+    b = parts[1].astype(np.int64, copy=False) if len(parts) == 2 else a[:0]
+    return union_runs(a, b, nx)
 
 
 def runs_of(idx: np.ndarray, nx: int) -> tuple[np.ndarray, np.ndarray]:
@@ -134,23 +205,40 @@ def candidate_fov(
     # int32 where the indices fit (any map under 2^31 prefix-sum entries): half the memory, and
     # cast per candidate, so the concatenation never holds the int64 runs of the whole map
     kind = np.int32 if vmap.size + vmap.n_layers * vmap.ny < 2**31 else np.int64
-    starts, ends, owners = [], [], []
-    for j, (x, y, yaw) in enumerate(candidates):
+    span = _length_dtype(vmap.shape)
+    looks = []  # per sensor: (sensor, reach, tables, informative bins)
+    for name, sensor in sensors.items():
+        model = models[name] if utility == "informative" else None
+        if model is None:
+            looks.append((sensor, None, None, None))
+        else:
+            looks.append((sensor, model.reach(threshold), model, model.informative(threshold)))
+
+    def runs(j: int) -> tuple[np.ndarray, np.ndarray]:
+        x, y, yaw = candidates[j]
         pose = Pose(float(x), float(y), depth, float(yaw))
-        parts = []
-        for name, sensor in sensors.items():
-            model = models[name] if utility == "informative" else None
-            info = model.informative(threshold) if model is not None else None
-            reach = model.reach(threshold) if model is not None else None
-            parts.append(view.query(sensor, pose, reach, model, info)[0])
-        s, e = runs_of(_sorted_union(parts), nx)
-        starts.append(s.astype(kind))
-        ends.append(e.astype(kind))
-        owners.append(np.full(s.size, j, dtype=np.int32))
-    start, end, owner = (np.concatenate(a).astype(kind, copy=False) for a in (starts, ends, owners))
-    for a in (start, end, owner):
+        parts = [view.query(sensor, pose, reach, model, info)[0] for sensor, reach, model, info in looks]
+        s, e = _union_runs(parts, nx)
+        return s.astype(kind), (e - s).astype(span)
+
+    # Candidates are independent and the compiled queries release the GIL: threads share them
+    # (the same runs in the same order whatever their number; one in a pool's worker).
+    threads = min(local_threads(), max(1, len(candidates) // 64))
+    if threads > 1:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(threads) as pool:
+            per = list(pool.map(runs, range(len(candidates))))
+    else:
+        per = [runs(j) for j in range(len(candidates))]
+    starts, lengths = [s for s, _ in per], [n for _, n in per]
+    ptr = np.zeros(len(candidates) + 1, dtype=np.int64)
+    np.cumsum([s.size for s in starts], out=ptr[1:])
+    start = np.concatenate(starts).astype(kind, copy=False) if starts else np.zeros(0, dtype=kind)
+    length = np.concatenate(lengths).astype(span, copy=False) if lengths else np.zeros(0, dtype=span)
+    for a in (start, length, ptr):
         a.flags.writeable = False  # shared through the cache: nobody may edit it in place
-    fov = RunLengthFOV(start, end, owner, len(candidates), vmap.shape)
+    fov = RunLengthFOV(start, length, ptr, len(candidates), vmap.shape)
     _FOV_CACHE[key] = fov
     while len(_FOV_CACHE) > _FOV_CACHE_SIZE:
         _FOV_CACHE.popitem(last=False)

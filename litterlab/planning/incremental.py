@@ -8,7 +8,8 @@ and the scores, and after a leg
 
 1. recomputes the values of the voxels whose log-odds changed,
 2. rebuilds the prefix sums of the rows (one layer, one y) that hold such a voxel,
-3. rescores the candidates that have a run in one of those rows, from all of their runs.
+3. rescores the candidates that have a run in one of those rows (a bit per candidate and row
+   says which), from all of their runs.
 
 Each step repeats the full computation's own arithmetic on a subset (elementwise values, a
 cumulative sum along each row, and a per-candidate sum of its runs in the same order), so the
@@ -25,9 +26,8 @@ import numpy as np
 from ..mapping.voxelmap import VoxelMap, probability
 from .fov import RunLengthFOV
 
-#: Runs per chunk when candidates are rescored, and voxels or rows per chunk when values and
-#: prefix sums are refreshed: the temporaries stay a few MiB on any map (the sums are the same
-#: as in one pass: each candidate's runs are summed in order within one chunk).
+#: Voxels or rows per chunk when values and prefix sums are refreshed, and runs per chunk when
+#: the candidates' row sets are built: the temporaries stay a few MiB on any map.
 RUN_BLOCK = 1 << 18
 
 
@@ -46,14 +46,9 @@ class IncrementalScores:
         self.fov, self.value_fn = fov, value_fn
         layers, ny, nx = fov.shape
         self._row_len = nx + 1
-        run_row = fov.start // self._row_len
-        # runs grouped by row (CSR), to find the candidates a changed row touches
-        self._by_row = np.argsort(run_row, kind="stable").astype(fov.start.dtype, copy=False)
-        self._row_ptr = np.searchsorted(run_row[self._by_row], np.arange(layers * ny + 1))
-        # runs grouped by candidate: encode_runs emits them candidate by candidate
-        if fov.owner.size and not (np.diff(fov.owner) >= 0).all():
-            raise ValueError("runs must be ordered by candidate (as encode_runs emits them)")
-        self._cand_ptr = np.searchsorted(fov.owner, np.arange(fov.n_candidates + 1))
+        # which rows (one layer, one y) each candidate has a run in, one bit a row: the
+        # candidates a changed row touches are those whose bit for it is set
+        self._rows = _row_bits(fov, layers * ny)
         self._logodds: np.ndarray | None = None
         self.values = np.zeros(0)
         self.prefix = np.zeros((0, self._row_len))  # allocated by the first full()
@@ -66,8 +61,7 @@ class IncrementalScores:
         if self.prefix.shape != (layers * ny, nx + 1):
             self.prefix = np.zeros((layers * ny, nx + 1))  # its first column stays 0
         np.cumsum(self.values.reshape(layers * ny, nx), axis=-1, out=self.prefix[:, 1:])
-        self.scores = np.zeros(self.fov.n_candidates)
-        self._rescore(np.arange(self.fov.n_candidates))
+        self.scores = self.fov.sums(self.prefix.ravel(), np.arange(self.fov.n_candidates))
         self._logodds = vmap.logodds.copy()
         return self.scores
 
@@ -78,7 +72,7 @@ class IncrementalScores:
         changed = np.flatnonzero(vmap.logodds != self._logodds)
         if changed.size == 0:
             return self.scores
-        nx = self.fov.shape[2]
+        layers, ny, nx = self.fov.shape
         rows = []
         for s in range(0, changed.size, RUN_BLOCK):
             c = changed[s : s + RUN_BLOCK]
@@ -88,30 +82,36 @@ class IncrementalScores:
             rows.append(r[np.r_[True, r[1:] != r[:-1]]])
         rows_all = _sorted_unique(rows)
         values = self.values.reshape(-1, nx)
-        touched = np.zeros(self.fov.n_candidates, dtype=bool)
         step = max(1, RUN_BLOCK // (nx + 1))
         for s in range(0, rows_all.size, step):
             r = rows_all[s : s + step]
             self.prefix[r, 1:] = np.cumsum(values[r], axis=-1)
-            # candidates with a run in a changed row
-            touched[self.fov.owner[self._by_row[_ranges(self._row_ptr[r], self._row_ptr[r + 1])]]] = True
-        self._rescore(np.flatnonzero(touched))
+        # candidates with a run in a changed row
+        hit = np.zeros(layers * ny, dtype=bool)
+        hit[rows_all] = True
+        packed = np.packbits(hit)
+        nz = np.flatnonzero(packed)
+        touched = np.flatnonzero((self._rows[:, nz] & packed[nz]).any(axis=1))
+        self.scores[touched] = self.fov.sums(self.prefix.ravel(), touched)
         return self.scores
 
-    def _rescore(self, cands: np.ndarray) -> None:
-        """Scores of ``cands`` (sorted) from all of their runs, in their original order: the full
-        computation's sum, a chunk of whole candidates at a time."""
-        if cands.size == 0:
-            return
-        f, ptr, flat = self.fov, self._cand_ptr, self.prefix.ravel()
-        ends = np.cumsum(ptr[cands + 1] - ptr[cands])
-        cuts = np.searchsorted(ends, np.arange(RUN_BLOCK, ends[-1], RUN_BLOCK), side="left")
-        for c in np.split(cands, np.unique(cuts[(cuts > 0) & (cuts < cands.size)])):
-            runs = _ranges(ptr[c], ptr[c + 1])
-            part = np.bincount(
-                f.owner[runs], weights=flat[f.end[runs]] - flat[f.start[runs]], minlength=f.n_candidates
-            ).astype(float)
-            self.scores[c] = part[c]
+
+def _row_bits(fov: RunLengthFOV, n_rows: int) -> np.ndarray:
+    """(candidates, ceil(n_rows / 8)) packed bits: candidate ``j`` has a run in row ``r``."""
+    out = np.zeros((fov.n_candidates, (n_rows + 7) // 8), dtype=np.uint8)
+    ptr, row_len = fov.ptr, fov.shape[2] + 1
+    cap = max(1, RUN_BLOCK // max(n_rows, 1))  # candidates a block, so that it stays RUN_BLOCK bools
+    first = 0
+    while first < fov.n_candidates:
+        # whole candidates, about RUN_BLOCK runs (at least one candidate)
+        last = int(np.searchsorted(ptr, ptr[first] + RUN_BLOCK, side="right")) - 1
+        last = min(max(last, first + 1), first + cap, fov.n_candidates)
+        block = np.zeros((last - first, n_rows), dtype=bool)
+        own = np.repeat(np.arange(last - first), np.diff(ptr[first : last + 1]))
+        block[own, fov.start[ptr[first] : ptr[last]] // row_len] = True
+        out[first:last] = np.packbits(block, axis=1)
+        first = last
+    return out
 
 
 def _sorted_unique(parts: list[np.ndarray]) -> np.ndarray:
@@ -119,14 +119,3 @@ def _sorted_unique(parts: list[np.ndarray]) -> np.ndarray:
     seams can repeat)."""
     u = np.concatenate(parts)
     return u[np.r_[True, u[1:] != u[:-1]]] if u.size else u
-
-
-def _ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """Concatenation of ``arange(lo[k], hi[k])`` for every k, vectorised."""
-    n = hi - lo
-    keep = n > 0
-    lo, n = lo[keep], n[keep]
-    if n.size == 0:
-        return np.zeros(0, dtype=np.int64)
-    starts = np.repeat(lo - np.concatenate([[0], np.cumsum(n)[:-1]]), n)
-    return starts + np.arange(int(n.sum()))

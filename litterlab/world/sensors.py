@@ -71,12 +71,17 @@ class Sensor:
         self.min_range = v.finite(f"{self.name}.min_range", min_range, 0.0, self.max_range, hi_open=True)
 
     # ------------------------------------------------------------------ transforms
+    def origin(self, pose: Pose) -> tuple[float, float, float]:
+        """Sensor origin in the world: the mount offset turned by the yaw, added to the pose."""
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        ox, oy, oz = self.offset
+        return pose.x + c * ox - s * oy, pose.y + s * ox + c * oy, pose.z + oz
+
     def mount(self, pose: Pose) -> tuple[np.ndarray, np.ndarray]:
         """Sensor origin (3,) and rotation (3, 3) whose columns are the sensor axes in the world."""
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         cb, sb = math.cos(self.pitch), math.sin(self.pitch)
-        ox, oy, oz = self.offset
-        origin = np.array([pose.x + c * ox - s * oy, pose.y + s * ox + c * oy, pose.z + oz])
+        origin = np.array(self.origin(pose))
         rot = np.array([[c * cb, -s, c * sb], [s * cb, c, s * sb], [-sb, 0.0, cb]])
         return origin, rot
 
