@@ -1,13 +1,16 @@
 """The two hot paths of an episode compiled with numba, each one pass without temporaries.
 
-:func:`view_kernel` is the lattice field-of-view query (:meth:`LatticeView.query`). It computes what :meth:`LatticeView.query_reference` computes with numpy, operation for
-operation and in the same precisions (the float32 lattice, float64 level frame, float32 products
-of the pitch with the float32 heights), so the voxels in view and their order are the same. The
-one step done differently is the bearing bin: in view ``x > 0``, where ``atan2(y, x)`` rises with
-``y / x``, so the bin is found by comparing ``y / x`` with the tangents of the bin edges instead
-of scaling an arctangent. The two can disagree only for a voxel within rounding (about 1e-16
-rad) of a bin edge; ``tests/test_sensors.py`` compares them on many poses of a sloping,
-cluttered survey floor, and rerun cached episodes equal their records.
+:func:`view_kernel` is the lattice field-of-view query (:meth:`LatticeView.query`). It computes
+what :meth:`LatticeView.query_reference` computes with numpy, operation for operation and in the
+same precisions (the float32 lattice, float64 level frame, float32 products of the pitch with
+the float32 heights), so the voxels in view and their order are the same. The one step done
+differently is the bearing bin: in view ``x > 0``, where ``atan2(y, x)`` rises with ``y / x``,
+so the bin is found by comparing ``y / x`` with the tangents of the bin edges instead of
+scaling an arctangent. The two can disagree only for a voxel within rounding (about 1e-16 rad)
+of a bin edge; ``tests/test_sensors.py`` compares them on many poses of a sloping, cluttered
+survey floor, and rerun cached episodes equal their records.
+
+:func:`drawn_update` is model mode's draw and eq. (1) (:meth:`VoxelMap.add_drawn`).
 """
 
 from __future__ import annotations
@@ -74,8 +77,8 @@ def view_kernel(
                 lo = max(lo, b / a)
         if lo > hi:
             continue
-        k_lo = max(c0, int(math.floor((ox + lo - x0) * inv_res)) - 1)
-        k_hi = min(c1, int(math.floor((ox + hi - x0) * inv_res)) + 2)
+        k_lo = max(c0, math.floor((ox + lo - x0) * inv_res) - 1)
+        k_hi = min(c1, math.floor((ox + hi - x0) * inv_res) + 2)
         for col in range(k_lo, k_hi):
             dx = np.float64(xs[col]) - ox
             f = c * dx + s * dy

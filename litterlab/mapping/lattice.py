@@ -86,10 +86,23 @@ class LatticeView:
             re, be = model.range_edges, model.bearing_edges
             edges = [re[0], nr / (re[-1] - re[0]), be[0], nb / (be[-1] - be[0])]
             tan_edges = np.tan(np.clip(be, -np.pi / 2, np.pi / 2))
+        tan_v = sensor._tan_v**2 if sonar else sensor._tan_v
+        rmax2, rmin2 = sensor.max_range**2, sensor.min_range**2
         consts = np.array(
-            [cb, sb, sensor._tan_h, self.z_lo, self.z_hi, self.res]
-            + [float(sonar), sensor._tan_h, sensor._tan_v**2 if sonar else sensor._tan_v]
-            + [sensor.max_range**2, sensor.min_range**2, *edges]
+            [
+                cb,
+                sb,
+                sensor._tan_h,
+                self.z_lo,
+                self.z_hi,
+                self.res,
+                float(sonar),
+                sensor._tan_h,
+                tan_v,
+                rmax2,
+                rmin2,
+                *edges,
+            ]
         )
         shape = np.array([nr, nb, model is not None], dtype=np.int64)
         keep = _ALL if informative is None or model is None else np.ascontiguousarray(informative, dtype=bool)

@@ -26,7 +26,6 @@ from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import VoxelMap
 from ..world.sensors import Pose, Sensor
 
-
 #: Runs per chunk when candidates are scored: the temporaries stay a few MiB on any map (each
 #: candidate's runs are summed in order within one chunk, so the sums are those of one pass).
 RUN_BLOCK = 1 << 18
@@ -206,7 +205,7 @@ def candidate_fov(
     # cast per candidate, so the concatenation never holds the int64 runs of the whole map
     kind = np.int32 if vmap.size + vmap.n_layers * vmap.ny < 2**31 else np.int64
     span = _length_dtype(vmap.shape)
-    looks = []  # per sensor: (sensor, reach, tables, informative bins)
+    looks: list[tuple] = []  # per sensor: (sensor, reach, tables, informative bins)
     for name, sensor in sensors.items():
         model = models[name] if utility == "informative" else None
         if model is None:
@@ -235,7 +234,7 @@ def candidate_fov(
     ptr = np.zeros(len(candidates) + 1, dtype=np.int64)
     np.cumsum([s.size for s in starts], out=ptr[1:])
     start = np.concatenate(starts).astype(kind, copy=False) if starts else np.zeros(0, dtype=kind)
-    length = np.concatenate(lengths).astype(span, copy=False) if lengths else np.zeros(0, dtype=span)
+    length: np.ndarray = np.concatenate(lengths).astype(span, copy=False) if lengths else np.zeros(0, dtype=span)
     for a in (start, length, ptr):
         a.flags.writeable = False  # shared through the cache: nobody may edit it in place
     fov = RunLengthFOV(start, length, ptr, len(candidates), vmap.shape)
