@@ -44,7 +44,9 @@ _ = ax.set_title("eq. (6) after the first leg (model mode)")
 # ## Both strategies, live, in the paper's loop
 #
 # One active episode in pipeline mode (every sensor sample rendered and segmented; about 50 s
-# here). Where the time goes is recorded per stage:
+# here). Where the time goes is recorded per stage; a sample whose tables can inform no voxel
+# renders nothing (the shipped sonar's, whose tables are flat at its temperature), so the time
+# per frame divides by the samples of the sensors that inform:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -53,9 +55,10 @@ print(f"active: {active.n_found}/{active.n_objects} found, all by {active.distan
 
 # %%
 # NBVAL_IGNORE_OUTPUT
-n = sum(active.n_samples.values())
-per_sample = {k: f"{v / n * 1e3:.1f} ms" for k, v in active.timing.items()}
-print(f"{n} sensor samples, wall {active.wall_time_s:.1f} s;", per_sample)
+informs = {s: ll.SensorModel.load(s).reach(0.0) > 0 for s in active.n_samples}
+n = sum(k for s, k in active.n_samples.items() if informs[s])
+per_frame = {k: f"{v / n * 1e3:.1f} ms" for k, v in active.timing.items()}
+print(f"{sum(active.n_samples.values())} sensor samples, {n} rendered, wall {active.wall_time_s:.1f} s;", per_frame)
 
 # %% [markdown]
 # ## The experiment: 10 seeds, pipeline mode
