@@ -422,3 +422,21 @@ def test_fields_of_view_are_the_same_whatever_the_threads(scene1, monkeypatch, u
         lo, hi = got[0].ptr[j], got[0].ptr[j + 1]
         assert np.array_equal(got[0].start[lo:hi], s)
         assert np.array_equal(got[0].end[lo:hi], e)
+
+
+def test_the_lean_store_on_wide_maps_and_no_candidates(monkeypatch):
+    from litterlab._util import parallel
+    from litterlab.planning.fov import _length_dtype
+    from litterlab.planning.incremental import IncrementalScores
+
+    assert _length_dtype((3, 10, 65_535)) is np.uint16
+    assert _length_dtype((3, 10, 65_536)) is np.uint32  # a run may span a whole row
+    empty = RunLengthFOV.empty()
+    assert empty.scores(np.zeros(0)).size == 0
+    assert empty.counts.size == 0
+    inc = IncrementalScores(RunLengthFOV.from_runs([], [], [], 0, (1, 2, 3)), lambda b: b)
+    assert inc.scores.size == 0
+    monkeypatch.setenv("OMP_NUM_THREADS", "1")
+    assert parallel.local_threads() == 1
+    monkeypatch.setenv("OMP_NUM_THREADS", "3")
+    assert parallel.local_threads() == 3

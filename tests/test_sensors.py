@@ -146,3 +146,26 @@ def test_compiled_query_equals_the_numpy_reference(sensor):
                     assert np.array_equal(bins, ref_bins)
                 n_voxels += idx.size
     assert n_voxels > 10_000  # the poses saw something
+
+
+def test_compiled_query_serves_non_uniform_tables_and_edited_sensors(scene1):
+    """Tables with uneven bins take the numpy path (the same answer); a sensor edited between two
+    queries is never served the constants cached for its old geometry."""
+    m = ll.VoxelMap.from_scene(scene1)
+    view = LatticeView(m)
+    re = np.array([0.0, 1.0, 2.5, 5.0, 10.0, 20.0, 30.0])
+    be = np.radians([-60.0, -20.0, 0.0, 35.0, 60.0])
+    shape = (re.size - 1, be.size - 1)
+    uneven = ll.SensorModel("sonar", re, be, np.full(shape, 0.6), np.full(shape, 0.1))
+    sonar = ll.Sonar.paper()
+    pose = ll.Pose(20, 12, scene1.depth, 0.3)
+    idx, bins = view.query(sonar, pose, None, uneven)
+    ref_idx, ref_bins = view.query_reference(sonar, pose, None, uneven)
+    assert np.array_equal(idx, ref_idx)
+    assert np.array_equal(bins, ref_bins)
+    assert np.unique(bins).size > 10
+    wide = view.query(sonar, pose)[0]
+    sonar.max_range = 10.0
+    near = view.query(sonar, pose)[0]
+    assert np.array_equal(near, view.query_reference(sonar, pose)[0])
+    assert 0 < near.size < wide.size
