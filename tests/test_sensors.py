@@ -132,9 +132,19 @@ def test_compiled_query_equals_the_numpy_reference(sensor):
     informative = model.informative(0.05)
     rng = np.random.default_rng(7)
     n_voxels = 0
-    for _ in range(40):
-        x, y, dz, yaw = rng.uniform(-10, 80), rng.uniform(-10, 60), rng.uniform(-1.5, 1.5), rng.uniform(-4, 4)
-        pose = ll.Pose(x, y, scene.depth + dz, yaw)
+    # random poses, then the axis-aligned yaws (rows parallel to a fan edge) from the survey's
+    # depth and from within the voxel band itself
+    aligned = [
+        (35.0, 25.0, z, yaw)
+        for z in (scene.depth, float(scene.seafloor.height(35.0, 25.0)) + 0.3)
+        for yaw in np.pi * np.arange(-1, 1.01, 0.25)
+    ]
+    for k in range(40 + len(aligned)):
+        if k < 40:
+            x, y, dz, yaw = rng.uniform(-10, 80), rng.uniform(-10, 60), rng.uniform(-1.5, 1.5), rng.uniform(-4, 4)
+            pose = ll.Pose(x, y, scene.depth + dz, yaw)
+        else:
+            pose = ll.Pose(*aligned[k - 40])
         for reach in (None, sensor.max_range * rng.uniform(0.2, 1.0)):
             for tables, mask in ((None, None), (model, None), (model, informative)):
                 idx, bins = view.query(sensor, pose, reach, tables, mask)

@@ -6,9 +6,12 @@ same precisions (the float32 lattice, float64 level frame, float32 products of t
 the float32 heights), so the voxels in view and their order are the same. The one step done
 differently is the bearing bin: in view ``x > 0``, where ``atan2(y, x)`` rises with ``y / x``,
 so the bin is found by comparing ``y / x`` with the tangents of the bin edges instead of
-scaling an arctangent. The two can disagree only for a voxel within rounding (about 1e-16 rad)
-of a bin edge; ``tests/test_sensors.py`` compares them on many poses of a sloping, cluttered
-survey floor, and rerun cached episodes equal their records.
+scaling an arctangent, except within 1e-12 of an edge's tangent, where the numpy query's own
+formula decides (a voxel dead ahead of an axis-aligned UUV lies exactly on the 0 edge, and the
+two roundings there differ). The two can then disagree only where the C library's and numpy's
+arctangents round differently within about 1e-16 rad of an edge; ``tests/test_sensors.py``
+compares them on random and axis-aligned poses of a sloping, cluttered survey floor, and rerun
+cached episodes equal their records.
 
 :func:`drawn_update` is model mode's draw and eq. (1) (:meth:`VoxelMap.add_drawn`).
 """
@@ -62,9 +65,8 @@ def view_kernel(
         # The columns of this row that can pass the cull form one interval of dx (the disk and
         # three half-planes, each a * dx <= b): visit only those, and one more on each side, so
         # that rounding here never drops a column the exact test below would keep.
-        rem = reach_sq - dy * dy
-        if rem < 0:
-            continue
+        # (a row of the window beyond the disk only by rounding keeps its middle column)
+        rem = max(reach_sq - dy * dy, 0.0)
         lo, hi = -math.sqrt(rem), math.sqrt(rem)
         for a, b in (
             (-cb * c, cb * s * dy + dz_term),  # xs_max >= 0
@@ -75,7 +77,7 @@ def view_kernel(
                 hi = min(hi, b / a)
             elif a < -1e-12:
                 lo = max(lo, b / a)
-        if lo > hi:
+        if lo > hi + res:  # empty by more than a column (within one, its neighbours are tested)
             continue
         k_lo = max(c0, math.floor((ox + lo - x0) * inv_res) - 1)
         k_hi = min(c1, math.floor((ox + hi - x0) * inv_res) + 2)
@@ -91,6 +93,8 @@ def view_kernel(
     idx = np.empty(layers * n, dtype=np.int64)
     bins = np.empty(layers * n if with_bins else 0, dtype=np.int32)
     m = 0
+    # "within rounding of an edge": far above the error of y / x and of the tangents (1e-16)
+    tol = 1e-12 * (1.0 + max(abs(tan_edges[0]), abs(tan_edges[nb]))) if with_bins else 0.0
     for k in range(layers):
         for q in range(n):
             # Sensor.pitch_frame: float32 products of the pitch with the float32 height offset
@@ -109,12 +113,14 @@ def view_kernel(
             if not (inside and r2 <= rmax2 and r2 >= rmin2 and r2 <= reach2):
                 continue
             if with_bins:
-                # SensorModel.bins_finite on (sqrt(r2), atan2(y, x))
+                # SensorModel.bins_finite on (sqrt(r2), atan2(y, x)); the bearing bin from y / x
+                # against the edges' tangents, except within rounding of an edge (a voxel
+                # dead ahead of an axis-aligned UUV sits on the 0 edge), where the numpy
+                # query's own arithmetic decides
                 fi = (math.sqrt(r2) - edges[0]) * edges[1]
                 t = y / x
-                if fi < 0 or fi >= nr or t < tan_edges[0] or t >= tan_edges[nb]:
-                    b = nr * nb
-                else:
+                jl = -1  # outside the table's bearings
+                if tan_edges[0] <= t < tan_edges[nb]:
                     jl, jh = 0, nb  # tan_edges[jl] <= t < tan_edges[jh]
                     while jh - jl > 1:
                         mid = (jl + jh) >> 1
@@ -122,7 +128,13 @@ def view_kernel(
                             jl = mid
                         else:
                             jh = mid
-                    b = np.int32(fi) * nb + jl
+                    near = t - tan_edges[jl] <= tol or tan_edges[jl + 1] - t <= tol
+                else:
+                    near = tan_edges[0] - t <= tol or t - tan_edges[nb] <= tol
+                if near:
+                    fj = (math.atan2(y, x) - edges[2]) * edges[3]
+                    jl = np.int64(fj) if 0 <= fj < nb else -1
+                b = nr * nb if fi < 0 or fi >= nr or jl < 0 else np.int32(fi) * nb + jl
                 if keep.size and not keep[b]:
                     continue
                 bins[m] = b
