@@ -214,6 +214,7 @@ def test_survey_scenes_scale_the_papers_area():
     assert s.area == pytest.approx(4 * 33 * 24)
     assert len(s.objects) >= 3 * 4 * 3  # three clusters of at least three per paper-sized patch
     assert ll.world.resolve_scene("survey:4:1")[0].objects == s.objects
+    assert s.name == "survey-4-1"
     big = ll.world.survey(64)
     assert big.area == pytest.approx(64 * 33 * 24)  # 264 m x 192 m, inside MAX_AREA
     for bad in (3, 0, 81):

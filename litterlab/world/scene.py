@@ -356,7 +356,9 @@ def survey(area: int, seed: int = 0) -> Scene:
         raise ValueError(f"survey area must be a square number of paper areas from 1 to 64, got {area}")
     (x0, x1), (y0, y1) = PAPER_BOUNDS_XY
     bounds = ((x0, x0 + k * (x1 - x0)), (y0, y0 + k * (y1 - y0)))
-    return Scene.random(seed=seed, bounds=bounds, n_clusters=3 * area)
+    scene = Scene.random(seed=seed, bounds=bounds, n_clusters=3 * area)
+    scene.name = f"survey-{area}-{seed}"  # what a progress bar and a result call it
+    return scene
 
 
 def resolve_scene(spec: str) -> list[Scene]:
