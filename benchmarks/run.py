@@ -113,8 +113,9 @@ def bench_fov(scene: ll.Scene) -> dict:
     view = LatticeView(vmap)
     pose = ll.Pose(20.0, 12.0, -18.0, 0.3)
     out = {}
+    tables = _survey_tables()  # the sonar at T = 1: the shipped one informs no voxel, so its query is empty
     for name in ("sonar", "camera"):
-        s, m = make_sensor(name), ll.SensorModel.load(name)
+        s, m = make_sensor(name), tables[name]
         reach = m.reach(0.0)
         t_lat = timeit(lambda s=s, m=m, reach=reach: view.query(s, pose, reach, m), number=50)
         t_pts = timeit(lambda s=s, c=vmap.centers: s.in_view(pose, c), number=10)
