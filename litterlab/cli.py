@@ -295,7 +295,13 @@ def cmd_sweep(args) -> int:
     from .experiments.presets import PRESETS, preset_path, preset_rows
     from .experiments.sweep import SweepSpec, sweep
 
-    if args.preset:
+    if args.preset and args.out:
+        # the preset's episodes into a table of one's own (fresh, or resumed), the committed one untouched
+        if args.preset not in PRESETS:
+            raise ValueError(f"unknown preset {args.preset!r}; presets: {', '.join(PRESETS)}")
+        out = Path(args.out)
+        rows = sweep(PRESETS[args.preset], out, workers=args.workers, dask=args.dask, progress=not args.quiet)
+    elif args.preset:
         rows = preset_rows(args.preset, workers=args.workers, progress=not args.quiet)
         out = preset_path(args.preset)
     else:

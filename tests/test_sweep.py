@@ -169,7 +169,7 @@ def test_found_curves_count_objects_found_by_each_distance():
     assert q[2].tolist() == [0, 1, 2, 2, 3]
 
 
-def test_preset_tables_are_regenerated_by_their_command(tmp_path, monkeypatch):
+def test_preset_tables_are_regenerated_by_their_command(tmp_path, monkeypatch, capsys):
     import shutil
 
     from litterlab._util.paths import data_dir
@@ -188,6 +188,14 @@ def test_preset_tables_are_regenerated_by_their_command(tmp_path, monkeypatch):
     assert len(read_rows(path)) == 1
     with pytest.raises(ValueError, match="unknown preset"):
         sw.preset_rows("nope")
+    # --out runs the preset's episodes into a table of one's own; the committed one is untouched
+    mine = tmp_path / "mine.csv"
+    before = path.read_bytes()
+    assert main(["sweep", "--preset", "tiny", "--out", str(mine), "--workers", "1", "--quiet"]) == 0
+    assert [r["job"] for r in read_rows(mine)] == [r["job"] for r in read_rows(path)]
+    assert path.read_bytes() == before
+    assert main(["sweep", "--preset", "nope", "--out", str(mine), "--quiet"]) == 2
+    assert "unknown preset 'nope'" in capsys.readouterr().err
 
 
 def test_a_changed_scene_or_table_gives_new_job_ids(tmp_path):
