@@ -179,3 +179,12 @@ def test_compiled_query_serves_non_uniform_tables_and_edited_sensors(scene1):
     near = view.query(sonar, pose)[0]
     assert np.array_equal(near, view.query_reference(sonar, pose)[0])
     assert 0 < near.size < wide.size
+
+
+def test_pixel_rays_are_computed_once_per_geometry_and_read_only():
+    a, b = ll.Camera.paper(), ll.Camera.paper()
+    assert a.pixel_rays() is b.pixel_rays()  # the same geometry shares one array
+    assert not a.pixel_rays().flags.writeable
+    wide = ll.Camera(width=200)
+    assert wide.pixel_rays().shape == (120, 200, 3)
+    assert np.allclose(np.linalg.norm(wide.pixel_rays(), axis=-1), 1.0)

@@ -14,6 +14,7 @@ arrays in the planner and the episode loop).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -192,10 +193,9 @@ class Camera(Sensor):
         return self.width / 2 - self.focal * ys * inv, self.height / 2 - self.focal * zs * inv
 
     def pixel_rays(self) -> np.ndarray:
-        """Unit ray directions through every pixel centre in the sensor frame, (H, W, 3)."""
-        j, i = np.meshgrid(np.arange(self.width) + 0.5, np.arange(self.height) + 0.5)
-        d = np.stack([np.full(j.shape, self.focal), self.width / 2 - j, self.height / 2 - i], axis=-1)
-        return d / np.linalg.norm(d, axis=-1, keepdims=True)
+        """Unit ray directions through every pixel centre in the sensor frame, (H, W, 3), read-only
+        (computed once per image geometry: every frame casts them)."""
+        return _pixel_rays(self.width, self.height, self.focal)
 
     def describe(self) -> dict:
         return {
@@ -332,6 +332,15 @@ def sensor_names(sensors) -> list[str]:
         if n not in SENSORS:
             raise ValueError(f"sensors must be 'camera' and/or 'sonar', got {n!r}")
     return names
+
+
+@functools.lru_cache(maxsize=8)
+def _pixel_rays(width: int, height: int, focal: float) -> np.ndarray:
+    j, i = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
+    d = np.stack([np.full(j.shape, focal), width / 2 - j, height / 2 - i], axis=-1)
+    rays = d / np.linalg.norm(d, axis=-1, keepdims=True)
+    rays.flags.writeable = False
+    return rays
 
 
 def _points(points) -> np.ndarray:
