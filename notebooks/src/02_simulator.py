@@ -132,3 +132,37 @@ for j in np.unique(f.instance[f.instance >= 0]):
 # **Datasets.** `litterlab dataset --sensor camera --split train --n 2000 --seed 0` renders
 # frames with no object, one, or several (both classes, varied range and bearing, some cut by
 # the image edge) into `data/datasets/camera_train.npz`; the next notebook trains on them.
+
+# %% [markdown]
+# ## From a frame to the map's voxels
+#
+# A frame informs the voxels its sensor sees. `Sensor.in_view` is the definition, on any points
+# (here every voxel centre of the map, 0.2 m voxels in a 0.6 m band above the floor);
+# `LatticeView.query` answers the same question on the map's lattice at every sensor sample of an
+# episode. It is compiled (numba), and beside it stays `query_reference`, the same arithmetic in
+# numpy, readable top to bottom; the tests hold the two equal bit for bit.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from litterlab.mapping import LatticeView
+
+vmap = ll.VoxelMap.from_scene(scene)
+view = LatticeView(vmap)
+pose = sonar_poses["mid-area, yaw 23°"]
+by_definition = np.flatnonzero(son.in_view(pose, vmap.centers))
+compiled, _ = view.query(son, pose)
+reference, _ = view.query_reference(son, pose)
+print(f"{vmap.size} voxels in the map, {by_definition.size} in the sonar's view")
+print("compiled query == definition:", np.array_equal(np.sort(compiled), by_definition))
+print("compiled query == numpy reference:", np.array_equal(compiled, reference))
+
+# %%
+# NBVAL_IGNORE_OUTPUT
+import timeit
+
+for name, fn in (
+    ("in_view on every centre", lambda: son.in_view(pose, vmap.centers)),
+    ("numpy reference", lambda: view.query_reference(son, pose)),
+    ("compiled", lambda: view.query(son, pose)),
+):
+    print(f"{name:>24}: {min(timeit.repeat(fn, number=20, repeat=3)) / 20 * 1e3:.2f} ms")
