@@ -4,7 +4,9 @@
   the "found" rule, open3d and OctoMap export.
 - :mod:`.sensor_models`: :class:`SensorModel`, the t̂/f̂ tables over range and bearing, and the
   detection rules (:data:`RULES`: the paper's class score >= 0.8, or litter confidence >= 0.8).
-- :mod:`.lattice`: :class:`LatticeView`, vectorised field-of-view queries on the map's lattice.
+- :mod:`.lattice`: :class:`LatticeView`, field-of-view queries on the map's lattice (compiled,
+  with their numpy reference beside them).
+- :mod:`._kernels` (private): the compiled view query and model mode's draw with eq. (1).
 - :mod:`.calibrate`: the paper's §III-B sweeps that learn the tables (renders and segments, so
   it loads open3d and torch when run; importing it does not).
 """

@@ -3,7 +3,9 @@
 - :mod:`.base`: the :class:`Planner` protocol and the candidate :func:`waypoint_grid`.
 - :mod:`.active`: :class:`ActivePlanner`, the paper's eq. (6) next-best-view search.
 - :mod:`.beam`: non-myopic beam search over waypoint sequences (beyond the paper).
-- :mod:`.fov`: every candidate's field of view, run-length encoded and cached.
+- :mod:`.fov`: every candidate's field of view, run-length encoded (CSR) and cached.
+- :mod:`.incremental`: eq. (6) kept up to date between decisions, bit for bit the full rescoring.
+- :mod:`._kernels` (private): the compiled union of the sensors' views into runs.
 - :mod:`.lawnmower`: :class:`Lawnmower`, the coverage pattern it is compared with.
 - :mod:`.factory`: :func:`make_planner`, planners from names such as ``active-h3-relative``.
 """
