@@ -93,7 +93,7 @@ class RunLengthFOV:
         lo = 0
         for c in np.split(cands, np.unique(cuts[(cuts > 0) & (cuts < cands.size)])):
             n = ptr[c + 1] - ptr[c]
-            runs = ranges(ptr[c], ptr[c + 1])
+            runs = _ranges(ptr[c], ptr[c + 1])
             s = self.start[runs]
             d = flat_prefix[s + self.length[runs]] - flat_prefix[s]
             out[lo : lo + c.size] = np.bincount(np.repeat(np.arange(c.size), n), weights=d, minlength=c.size)
@@ -114,7 +114,7 @@ def _length_dtype(shape: tuple[int, int, int]) -> type:
     return np.uint16 if shape[2] < 2**16 else np.uint32
 
 
-def ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+def _ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     """Concatenation of ``arange(lo[k], hi[k])`` for every k, vectorised."""
     n = hi - lo
     keep = n > 0
