@@ -188,3 +188,15 @@ def test_pixel_rays_are_computed_once_per_geometry_and_read_only():
     wide = ll.Camera(width=200)
     assert wide.pixel_rays().shape == (120, 200, 3)
     assert np.allclose(np.linalg.norm(wide.pixel_rays(), axis=-1), 1.0)
+
+
+def test_a_sensor_with_its_own_field_of_view_takes_the_numpy_query(scene1):
+    class NarrowSonar(ll.Sonar):
+        def fov_local(self, xs, ys, zs):  # the paper's fan, cut to 10 degrees either side
+            return super().fov_local(xs, ys, zs) & (np.abs(ys) <= math.tan(math.radians(10)) * xs)
+
+    view = LatticeView(ll.VoxelMap.from_scene(scene1))
+    pose = ll.Pose(20, 12, scene1.depth, 0.3)
+    narrow, full = view.query(NarrowSonar(), pose)[0], view.query(ll.Sonar.paper(), pose)[0]
+    assert np.array_equal(narrow, view.query_reference(NarrowSonar(), pose)[0])
+    assert 0 < narrow.size < full.size / 4

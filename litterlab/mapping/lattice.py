@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from ..world.sensors import Pose, Sensor, Sonar
+from ..world.sensors import Camera, Pose, Sensor, Sonar
 from .sensor_models import SensorModel
 from .voxelmap import VoxelMap
 
@@ -60,7 +60,9 @@ class LatticeView:
         from ._kernels import view_kernel  # numba compiles (or loads its cache) on first use
 
         reach = sensor.max_range if reach is None else min(reach, sensor.max_range)
-        if model is not None and not model._uniform:
+        fov = type(sensor).fov_local
+        if (model is not None and not model._uniform) or fov not in (Camera.fov_local, Sonar.fov_local):
+            # uneven tables, or a sensor with a field of view of its own: the numpy definition
             return self.query_reference(sensor, pose, reach, model, informative)
         ox, oy, oz = sensor.origin(pose)
         consts, shape, keep, tan_edges = self._constants(sensor, model, informative)
@@ -77,7 +79,7 @@ class LatticeView:
         hit = self._cache.get(key)
         if hit is not None and hit[0] is sensor and hit[1] is model and hit[2] is informative:
             return hit[3]
-        sonar = isinstance(sensor, Sonar)
+        sonar = type(sensor).fov_local is Sonar.fov_local
         cb, sb = math.cos(sensor.pitch), math.sin(sensor.pitch)
         if model is None:
             edges, nr, nb, tan_edges = [0.0, 0.0, 0.0, 0.0], 0, 0, np.zeros(1)
