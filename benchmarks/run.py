@@ -272,7 +272,16 @@ def bench_kernel_load() -> dict:
 
 
 def _warm_kernels(scene: ll.Scene) -> None:
-    LatticeView(ll.VoxelMap.from_scene(scene)).query(make_sensor("sonar"), ll.Pose(20.0, 12.0, scene.depth))
+    """Load the three compiled paths once (the view query, the model-mode draw, the precompute's
+    union of runs), so that no timed row pays numba's one-time cost."""
+    from litterlab.planning._kernels import union_runs
+
+    vmap = ll.VoxelMap.from_scene(scene)
+    model = _survey_tables()["sonar"]
+    idx, bins = LatticeView(vmap).query(make_sensor("sonar"), ll.Pose(20.0, 12.0, scene.depth), None, model)
+    assert bins is not None  # a query with tables gives bins
+    vmap.add_drawn(idx[:10], bins[:10], np.zeros(10, dtype=np.float32), model)
+    union_runs(idx[:10], idx[5:15], vmap.nx)
 
 
 def bench_cli() -> dict:
