@@ -284,6 +284,29 @@ def _warm_kernels(scene: ll.Scene) -> None:
     union_runs(idx[:10], idx[5:15], vmap.nx)
 
 
+def bench_side_by_side(distance: float = 12.0) -> dict:
+    """Issue 15: two ``litterlab episode --measurement pipeline`` processes side by side against
+    one alone (scene 1, shipped tables, the first ``distance`` m of the active search; each
+    process imports, renders and segments on its own). Torch runs on one thread per process, so
+    on two cores the pair should take little longer than one."""
+    exe = str(Path(sys.executable).with_name("litterlab"))
+
+    def cmd(seed: int) -> list[str]:
+        return [exe, "episode", "--scene", "scene1", "--measurement", "pipeline", "--max-distance", f"{distance:g}",
+                "--seed", str(seed)]  # fmt: skip
+
+    t = time.perf_counter()
+    subprocess.run(cmd(0), capture_output=True, check=True)
+    alone = time.perf_counter() - t
+    t = time.perf_counter()
+    pair = [subprocess.Popen(cmd(k), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for k in (0, 1)]
+    codes = [p.wait() for p in pair]
+    both = time.perf_counter() - t
+    if any(codes):
+        raise RuntimeError(f"a side-by-side pipeline episode failed: exit codes {codes}")
+    return {"pipeline_cli_alone_s": alone, "pipeline_cli_pair_s": both, "pipeline_cli_pair_vs_alone": both / alone}
+
+
 def bench_cli() -> dict:
     exe = str(Path(sys.executable).with_name("litterlab"))
     times = []
@@ -314,6 +337,7 @@ TARGETS = {  # name: (target, "<=" or ">=")
     "survey_x64_search_300m_s": (60.0, "<="),
     "survey_x64_peak_mb": (1024.0, "<="),
     "view_query_vs_update_sonar": (3.0, "<="),
+    "pipeline_cli_pair_vs_alone": (1.3, "<="),
 }
 
 
@@ -329,6 +353,7 @@ def main() -> int:
         lambda: bench_sim(scene),
         lambda: bench_pipeline(scene),
         bench_survey,
+        bench_side_by_side,
         bench_cli,
     ):
         results.update(part())
