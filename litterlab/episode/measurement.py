@@ -33,8 +33,7 @@ class Measurement(ABC):
         self.last: dict[str, Any] = {}
         # Beyond this range every bin has t_hat == f_hat: eq. (1) would add exactly zero.
         self.reach = min(sensor.max_range, model.reach(threshold=0.0))
-        self.no_info = model.flat_tp.size - 1
-        self._in_table = np.arange(model.flat_tp.size) != self.no_info  # every bin but "outside"
+        self._in_table = np.arange(model.flat_tp.size) < model.flat_tp.size - 1  # every bin but the last, "outside"
 
     def in_view(self, pose: Pose) -> tuple[np.ndarray, np.ndarray]:
         """Voxels in view from ``pose`` whose table bin carries information, and those bins."""

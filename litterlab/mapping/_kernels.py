@@ -36,9 +36,9 @@ def view_kernel(
     tan_edges,  # (nb + 1,) float64 tan of the bearing edges
 ):
     ox, oy, oz, c, s, reach = pose[0], pose[1], pose[2], pose[3], pose[4], pose[5]
-    cb, sb, tan_hc, z_lo, z_hi, res = consts[0], consts[1], consts[2], consts[3], consts[4], consts[5]
-    sonar, tan_h, tan_v, rmax2, rmin2 = consts[6] != 0.0, consts[7], consts[8], consts[9], consts[10]
-    edges = consts[11:15]  # first range edge, range scale, first bearing edge, bearing scale
+    cb, sb, tan_h, z_lo, z_hi, res = consts[0], consts[1], consts[2], consts[3], consts[4], consts[5]
+    sonar, tan_v, rmax2, rmin2 = consts[6] != 0.0, consts[7], consts[8], consts[9]
+    edges = consts[10:14]  # first range edge, range scale, first bearing edge, bearing scale
     nr, nb, with_bins = shape[0], shape[1], shape[2] != 0
     nx = xs.size
     # LatticeView.window: the columns within reach in x and in y
@@ -59,7 +59,7 @@ def view_kernel(
     lat = np.empty(n_win)
     n = 0
     x0, inv_res = np.float64(xs[0]), 1.0 / res
-    th = tan_hc
+    th = tan_h
     for r in range(r0, r1):
         dy = np.float64(ys[r]) - oy
         # The columns of this row that can pass the cull form one interval of dx (the disk and
@@ -86,7 +86,7 @@ def view_kernel(
             f = c * dx + s * dy
             lt = c * dy - s * dx
             xs_max = cb * f + dz_term
-            if f * f + lt * lt <= reach_sq and abs(lt) <= tan_hc * xs_max and xs_max > 0:
+            if f * f + lt * lt <= reach_sq and abs(lt) <= tan_h * xs_max and xs_max > 0:
                 gcol[n], fwd[n], lat[n] = r * nx + col, f, lt
                 n += 1
     layers = zflat.shape[0]

@@ -91,20 +91,7 @@ class LatticeView:
         tan_v = sensor._tan_v**2 if sonar else sensor._tan_v
         rmax2, rmin2 = sensor.max_range**2, sensor.min_range**2
         consts = np.array(
-            [
-                cb,
-                sb,
-                sensor._tan_h,
-                self.z_lo,
-                self.z_hi,
-                self.res,
-                float(sonar),
-                sensor._tan_h,
-                tan_v,
-                rmax2,
-                rmin2,
-                *edges,
-            ]
+            [cb, sb, sensor._tan_h, self.z_lo, self.z_hi, self.res, float(sonar), tan_v, rmax2, rmin2, *edges]
         )
         shape = np.array([nr, nb, model is not None], dtype=np.int64)
         keep = _ALL if informative is None or model is None else np.ascontiguousarray(informative, dtype=bool)
@@ -124,7 +111,7 @@ class LatticeView:
         """:meth:`query` in numpy, written for reading: the column cull, then the sensor's exact
         field-of-view test on the surviving columns' voxels (the compiled query's reference)."""
         reach = sensor.max_range if reach is None else min(reach, sensor.max_range)
-        (ox, oy, oz), _ = sensor.mount(pose)
+        ox, oy, oz = sensor.origin(pose)
         rows, cols = self.window(ox, oy, reach)
         fwd, lat = sensor.level_frame(pose, self.xs[None, cols], self.ys[rows, None])
         keep = sensor.column_cull(fwd, lat, self.z_lo - oz, self.z_hi - oz, reach)

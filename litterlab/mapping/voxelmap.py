@@ -251,10 +251,8 @@ class VoxelMap:
         steps, one by one (``tests/test_episode.py``)."""
         from ._kernels import drawn_update
 
-        m = model
-        return drawn_update(
-            self.logodds, idx, bins, u, self.occupied, m.p_detect, m.log_ratio, m.n_flat, self._l_lo, self._l_hi
-        )
+        tables = (model.p_detect, model.log_ratio, model.n_flat)
+        return drawn_update(self.logodds, idx, bins, u, self.occupied, *tables, self._l_lo, self._l_hi)
 
     def reset(self) -> None:
         """Back to the prior everywhere."""

@@ -88,14 +88,14 @@ class Sensor:
 
     def to_sensor(self, pose: Pose, x, y, z):
         """World coordinates (broadcastable arrays) to sensor-frame ``(xs, ys, zs)``."""
-        (_, _, oz), _ = self.mount(pose)
+        oz = self.origin(pose)[2]
         fwd, lat = self.level_frame(pose, x, y)
         return self.pitch_frame(fwd, lat, z - oz)
 
     def level_frame(self, pose: Pose, x, y):
         """Horizontal coordinates relative to the sensor origin, in the level (unpitched) frame:
         ``(forward, port)``."""
-        (ox, oy, _), _ = self.mount(pose)
+        ox, oy, _ = self.origin(pose)
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         dx, dy = x - ox, y - oy
         return c * dx + s * dy, c * dy - s * dx
