@@ -1,11 +1,16 @@
 """Build the committed notebooks from their paired sources and execute them.
 
     python scripts/make_notebook.py notebooks/src/00_quickstart.py [...]
+    python scripts/make_notebook.py --prose notebooks/src/05_active_vs_lawnmower.py [...]
 
 Sources are jupytext "percent" scripts (cells separated by ``# %%``, markdown cells by
 ``# %% [markdown]``, magics commented out as ``# %magic``), so they diff and lint as code. Each
 is converted with jupytext, executed top to bottom in a fresh kernel, stripped of execution
 timing and widget state, given stable cell ids, and written to ``notebooks/NAME.ipynb``.
+
+``--prose`` takes only the markdown cells from the source into the committed notebook and keeps
+its executed code cells and their outputs: for wording that follows what a run printed. It
+refuses (exit 1) when any code cell differs from the source's, which would need a run.
 """
 
 import hashlib
@@ -39,6 +44,25 @@ def build(src: Path) -> Path:
     return out
 
 
+def prose(src: Path) -> Path:
+    new = jupytext.read(src)
+    out = ROOT / "notebooks" / f"{src.stem}.ipynb"
+    old = nbformat.read(out, as_version=4)
+    kinds = [c.cell_type for c in new.cells]
+    if kinds != [c.cell_type for c in old.cells] or any(
+        a.source.strip() != b.source.strip() for a, b in zip(new.cells, old.cells, strict=True) if a.cell_type == "code"
+    ):
+        sys.exit(f"{out.relative_to(ROOT)}: its code differs from {src.name}; build it (run) instead")
+    for a, b in zip(new.cells, old.cells, strict=True):
+        if a.cell_type == "markdown":
+            b.source = a.source
+    nbformat.write(old, out)
+    print(f"{out.relative_to(ROOT)}: prose taken from {src.name}, outputs kept")
+    return out
+
+
 if __name__ == "__main__":
-    for arg in sys.argv[1:]:
-        build(Path(arg).resolve())
+    args = sys.argv[1:]
+    step = prose if args[:1] == ["--prose"] else build
+    for arg in args[1:] if step is prose else args:
+        step(Path(arg).resolve())

@@ -2,6 +2,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy import ndimage
 
 import litterlab as ll
 
@@ -254,19 +255,30 @@ def test_sonar_equation_frames_are_deterministic_and_keep_the_geometry():
 
 
 def test_beam_attenuation_sets_how_far_the_camera_sees():
-    from litterlab.sim.camera import turbidity_for
+    from litterlab.sim.camera import BEAM_ATTENUATION, WATER_D, attenuation, turbidity_for
 
-    assert turbidity_for(0.07) == pytest.approx(1.0)  # the default water
-    near, far = scene_with(("cube", 8.0, 15.0, 0.5)), scene_with(("cube", 11.0, 15.0, 0.5))
+    assert turbidity_for(0.07) == pytest.approx(1.0)  # the shipped water
+    beta_d, beta_b = attenuation(0.58)
+    assert beta_d[1] == pytest.approx(0.58)  # c is the green channel's beam attenuation
+    assert (beta_d > beta_b).all()
+    assert beta_d[0] == beta_d.max()  # red goes first
+    assert np.allclose(attenuation(0.01)[0], WATER_D)  # no water is clearer than pure seawater
 
-    def contrast(scene, c):
+    def contrast(ahead, c):
+        """Grey levels between the cube and the sand around it, in its most telling channel."""
+        scene = scene_with(("cube", POSE.x + 1.5 + ahead, 15.0, 0.5))
         f = ll.sim.render_camera(scene, POSE, seed=0, beam_attenuation=c)
         on = f.instance >= 0
-        return abs(float(f.image[on].mean()) - float(f.image[~on].mean())) if on.any() else 0.0
+        ring = ndimage.binary_dilation(on, iterations=4) & ~ndimage.binary_dilation(on)
+        img = f.image.astype(float)
+        return float(np.abs(img[on].mean(axis=0) - img[ring].mean(axis=0)).max())
 
-    # turbid water (c = 0.9 /m) takes most of the contrast that clear water (0.2 /m) leaves
-    for scene in (near, far):
-        assert contrast(scene, 0.9) < 0.5 * contrast(scene, 0.2)
-    assert contrast(far, 0.2) < contrast(near, 0.2)  # and contrast falls with range
+    # turbid water (c = 0.9 /m) takes most of the contrast that clear water (0.2 /m) leaves,
+    # and contrast falls with range: in coastal water a cube 1.5 m ahead of the camera's
+    # footprint (3.7 m slant range) stands out, one 6.5 m ahead (8 m) is lost in the veil
+    for ahead in (1.5, 4.0):
+        assert contrast(ahead, 0.9) < 0.5 * contrast(ahead, 0.2)
+    assert contrast(4.0, 0.2) < contrast(1.5, 0.2)
+    assert contrast(1.5, BEAM_ATTENUATION) > 4 * contrast(6.5, BEAM_ATTENUATION)
     with pytest.raises(ValueError, match="beam_attenuation"):
-        ll.sim.render_camera(near, POSE, beam_attenuation=-1.0)
+        ll.sim.render_camera(scene_with(("cube", 8.0, 15.0, 0.5)), POSE, beam_attenuation=-1.0)

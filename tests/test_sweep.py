@@ -212,3 +212,17 @@ def test_a_changed_scene_or_table_gives_new_job_ids(tmp_path):
     scene["seafloor"]["clutter"] = {"density": 0.02, "seed": 1}
     path.write_text(json.dumps(scene))
     assert not set(first) & {j.id for j in expand(spec)}  # resume will not reuse stale rows
+
+
+def test_the_readme_planners_table_is_the_committed_preset():
+    from pathlib import Path
+
+    from litterlab.experiments.presets import preset_path
+    from litterlab.experiments.sensitivity import planner_table_markdown
+    from litterlab.experiments.sweep import read_rows
+
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    a = readme.index("<!-- planners-table")
+    block = readme[a : readme.index("<!-- /planners-table -->")]
+    table = planner_table_markdown(read_rows(preset_path("planners")))
+    assert [line for line in block.splitlines() if line.startswith("|")] == table.splitlines()

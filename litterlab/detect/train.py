@@ -66,7 +66,7 @@ def train_model(
     batch: int = 16,
     lr: float = 2e-3,
     seed: int = 0,
-    patience: int = 2,
+    patience: int = 5,  # 2 ended a 20-epoch camera run at epoch 5 on two noisy validation epochs
     progress: bool = True,
     max_seconds: float | None = None,
 ) -> tuple[UNet, dict]:

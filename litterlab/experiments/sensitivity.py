@@ -49,21 +49,26 @@ def ratio_by(rows: list[dict], key: str) -> dict[tuple, float]:
 
 
 def planner_table(rows: list[dict]) -> dict[tuple[str, float], dict]:
-    """Per (planner, sonar reach): over layouts, the median of (median distance / the lawnmower's
-    median distance on that layout), and on how many layouts the planner was worse."""
+    """Per (planner, sonar reach), over layouts: the median of (median distance / the
+    lawnmower's median distance on that layout), on how many layouts the planner was worse, and
+    on how many its median episode found everything (``finished``; the lawnmower too)."""
     med = {k: quartiles(d)[1] for k, d in group(rows, "planner", "sonar_reach", "scene").items()}
     out = {}
     for planner, reach in sorted({(p, r) for p, r, _ in med}):
-        if planner == "lawnmower":
-            continue
-        ratios, worse = [], 0
+        ratios, worse, finished = [], 0, 0
         for p, r, scene in med:
             if (p, r) != (planner, reach):
                 continue
             lawn, act = med["lawnmower", reach, scene], med[p, r, scene]
             ratios.append(ratio(act, lawn))
             worse += act > lawn
-        out[planner, reach] = {"median_ratio": float(np.median(ratios)), "worse": worse, "layouts": len(ratios)}
+            finished += bool(np.isfinite(act))
+        out[planner, reach] = {
+            "median_ratio": float(np.median(ratios)),
+            "worse": worse,
+            "layouts": len(ratios),
+            "finished": finished,
+        }
     return out
 
 
@@ -77,3 +82,47 @@ def found_curves(rows: list[dict], grid: np.ndarray) -> dict[tuple, np.ndarray]:
         found = np.array([np.nan if x is None else x for x in r["found_at"]], float)
         by[r["planner"], r["sonar_reach"], r["scene"]].append(SimpleNamespace(found_at=found))
     return {k: found_quantiles(episodes, grid) for k, episodes in by.items()}
+
+
+def _fmt_ratio(x: float) -> str:
+    """A ratio for the table: ``never`` (only the planner never found all), ``0`` (only the
+    lawnmower never did), else two decimals."""
+    if not np.isfinite(x):
+        return "never"
+    return "0" if x == 0 else f"{x:.2f}"
+
+
+def planner_table_markdown(rows: list[dict], scene: str = "scene1") -> str:
+    """The README's planners table from the ``planners`` preset's rows: per planner and sonar
+    reach, :func:`planner_table`'s median ratio to the lawnmower, how many layouts it was worse
+    on and on how many it found everything; on ``scene``, its median distance to find all (and
+    that over the lawnmower's)."""
+    table = planner_table(rows)
+    med = {k: quartiles(d)[1] for k, d in group(rows, "planner", "sonar_reach", "scene").items()}
+    reaches = sorted({r for _, r in table})
+    planners = [*sorted({p for p, _ in table} - {"lawnmower"}), "lawnmower"]
+    head = [
+        "planner",
+        *(f"sonar {r:g} m" for r in reaches),
+        f"{scene} at " + ", ".join(f"{r:g}" for r in reaches) + " m",
+    ]
+
+    def dist(p: str, r: float) -> str:
+        d = med[p, r, scene]
+        return "never" if not np.isfinite(d) else f"{d:.1f} m"
+
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for p in planners:
+        cells = []
+        for r in reaches:
+            t = table[p, r]
+            vs = "1" if p == "lawnmower" else f"{_fmt_ratio(t['median_ratio'])}, worse on {t['worse']}"
+            cells.append(f"{vs}; all found on {t['finished']} of {t['layouts']}")
+        if p == "lawnmower":
+            on_scene = ", ".join(dist(p, r) for r in reaches)
+        else:
+            on_scene = ", ".join(
+                f"{dist(p, r)} ({_fmt_ratio(ratio(med[p, r, scene], med['lawnmower', r, scene]))})" for r in reaches
+            )
+        lines.append(f"| `{p}` | " + " | ".join(cells) + f" | {on_scene} |")
+    return "\n".join(lines)

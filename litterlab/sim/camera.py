@@ -5,11 +5,30 @@ Image formation follows the revised underwater model of Akkaynak & Treibitz (CVP
     I_c = J_c * E_c * exp(-beta_D,c * d) + B_inf,c * (1 - exp(-beta_B,c * d))
 
 with ``J`` the surface albedo (a procedural sand texture on the seafloor, a per-object colour
-on the litter), ``E`` the irradiance from the UUV's lamp (cosine law, inverse-square fall-off,
-and the same attenuation on its way out) plus a little downwelling light, ``d`` the ray length,
-and per-channel attenuation ``beta_D`` and backscatter ``beta_B`` that hit red hardest.
-``turbidity`` scales both. Rays that miss everything see pure veiling light ``B_inf``. Shot and
-read noise follow, then a gamma curve and 8-bit quantisation.
+on the litter, mottled stone on rocks), ``d`` the ray length and ``E`` the irradiance. Two waters:
+
+* **The shipped one** (``turbidity``; what every shipped detector, table and result was made
+  with): ``E`` is the UUV's lamp (cosine law, inverse-square fall-off, attenuated on its way
+  out too) plus a little downwelling light, and ``turbidity`` scales the clear-water
+  coefficients :data:`WATER_D`, :data:`WATER_B` (green 0.07 /m at 1: clearer than the clear
+  ocean's 0.13).
+* **Water of a given beam attenuation** (``beam_attenuation=c``, 1/m at 532 nm; opt-in):
+
+      E_c = DAYLIGHT_c * (1 + n_z) / 2 + LAMP * cos(i) / d^2 * exp(-beta_D,c * d)
+      beta_D = WATER_D + c_p,   beta_B = WATER_B + 0.85 c_p,   c_p = c - WATER_D,green
+
+  downwelling daylight at the floor (an isotropic sky over the upper hemisphere lights a face of
+  normal ``n`` by ``(1 + n_z) / 2``; its hue is the veil's, red long absorbed above 18 m) plus
+  the lamp, in seawater whose particles add a spectrally flat ``c_p``; ``turbidity`` multiplies
+  ``c``. Daylight carries the image and an object's contrast against the sand falls about as
+  ``exp(-c d)`` (Duntley's law). In coastal water (:data:`BEAM_ATTENUATION`) a red 0.5 m cube keeps
+  12 grey levels above the sand at 3.7 m slant range, 6 at 5.7 m and 2 at 8 m, the 5-8 m the
+  paper's camera sees; at a turbid harbour's 0.58 /m it is lost by about 5 m. It is not the
+  default because switching means retraining the camera and rerunning every pipeline
+  experiment, longer than one working session here (README, "The simulator").
+
+Rays that miss everything see pure veiling light ``B_inf``. Shot and read noise follow, then a
+gamma curve and 8-bit quantisation.
 """
 
 from __future__ import annotations
@@ -23,12 +42,25 @@ from ..world.scene import Scene
 from ..world.sensors import Camera, Pose
 from .world import world
 
-#: Per-channel (R, G, B) coefficients at turbidity 1, coastal water (1/m).
-BETA_D = np.array([0.35, 0.07, 0.10], dtype=np.float32)
-BETA_B = np.array([0.25, 0.06, 0.08], dtype=np.float32)
+#: Per-channel (R, G, B) attenuation and backscatter (1/m) of the shipped water at turbidity 1,
+#: and of particle-free seawater in the beam-attenuation model: red hardest (pure water absorbs
+#: about 0.34 /m at 650 nm and 0.06 at 550 nm, Pope & Fry 1997; the blue value and the
+#: backscatter are ours).
+WATER_D = np.array([0.35, 0.07, 0.10], dtype=np.float32)
+WATER_B = np.array([0.25, 0.06, 0.08], dtype=np.float32)
+#: Coastal water's measured beam attenuation c (1/m, 532 nm), the one to pass as
+#: ``beam_attenuation`` (clear ocean 0.13, coastal 0.35, turbid harbour 0.58; the visibility of
+#: large dark targets is about 4.6 / c, after Zaneveld & Pegau 2003).
+BEAM_ATTENUATION = 0.35
+#: Backscatter of the particles per unit of their beam attenuation (ours; the clear-water ratio).
+PARTICLE_BACKSCATTER = 0.85
 B_INF = np.array([0.03, 0.15, 0.20], dtype=np.float32)
 LAMP = 12.0  # lamp strength: irradiance at 1 m, head-on
-AMBIENT = 0.05  # downwelling light at 18 m depth
+AMBIENT = 0.05  # downwelling light at 18 m depth in the shipped water
+#: Downwelling daylight on a level floor at 18-21 m, in the veil's hue: it puts the sand's mean
+#: linear brightness at the veil's (0.15 in green), where a camera's auto exposure keeps the
+#: frame's mean; a face tilted by ``n_z`` gets ``(1 + n_z) / 2`` of it.
+DAYLIGHT = B_INF * (0.15 / 0.55 / float(B_INF[1]))
 SAND = np.array([0.62, 0.55, 0.40], dtype=np.float32)
 #: Natural clutter by material: grey-brown rock, pale shell and gravel; both mottled by texture,
 #: so that up close a rock reads as stone, not as a plastic crate's flat colour.
@@ -94,12 +126,16 @@ def clutter_albedo(scene: Scene, item: np.ndarray, p: np.ndarray) -> np.ndarray:
 
 
 def turbidity_for(beam_attenuation: float) -> float:
-    """The ``turbidity`` whose green-channel attenuation is the beam attenuation ``c`` (1/m, at
-    532 nm). Visibility of large objects is about 4.6 / c (after Zaneveld & Pegau 2003): coastal
-    water c = 0.35 /m (about 13 m), turbid harbours 0.58 /m (8 m); 0.6-0.9 /m gives the 5-8 m
-    the paper's camera sees."""
+    """The shipped water's ``turbidity`` whose green-channel attenuation is ``c`` (1/m, 532 nm)."""
     c = v.finite("beam_attenuation", beam_attenuation, 0.0, 20.0, lo_open=True)
-    return c / float(BETA_D[1])
+    return c / float(WATER_D[1])
+
+
+def attenuation(beam_attenuation: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per-channel ``(beta_D, beta_B)`` (1/m) of water of beam attenuation ``c`` at 532 nm:
+    seawater's own plus the particles' ``c_p = c - WATER_D[green]`` (none below clear water)."""
+    cp = max(float(beam_attenuation) - float(WATER_D[1]), 0.0)
+    return WATER_D + np.float32(cp), WATER_B + np.float32(PARTICLE_BACKSCATTER * cp)
 
 
 def render_camera(
@@ -119,17 +155,18 @@ def render_camera(
     seed : int
         Seeds the sensor noise: same seed, same image.
     turbidity : float
-        Multiplies attenuation and backscatter (1: coastal water; 0.3 clear; 3 murky).
+        The shipped water: scales attenuation and backscatter (1: the shipped camera's water;
+        0.3 clearer, 3 murkier). With ``beam_attenuation``, multiplies ``c``.
     camera : Camera, optional
         Geometry and resolution; default ``Camera.paper()`` (160 x 120).
     beam_attenuation : float, optional
-        The water's beam attenuation ``c`` (1/m); sets ``turbidity`` by :func:`turbidity_for`
-        (for now optional: the shipped detectors and tables were made with ``turbidity``).
+        Water of this beam attenuation ``c`` (1/m, 532 nm), lit by daylight (module docstring;
+        :data:`BEAM_ATTENUATION` for coastal water). The shipped detector was not trained on it.
     """
     cam = camera or Camera.paper()
     turbidity = v.finite("turbidity", turbidity, 0.0, 20.0)
     if beam_attenuation is not None:
-        turbidity = turbidity_for(beam_attenuation)
+        beam_attenuation = v.finite("beam_attenuation", beam_attenuation, 0.0, 20.0, lo_open=True)
     seed = v.positive_int("seed", seed, 0, 2**63 - 1)
     w = world(scene)
     origin, rot = cam.mount(pose)
@@ -147,10 +184,17 @@ def render_camera(
     if (rock >= 0).any():
         albedo[rock >= 0] = clutter_albedo(scene, rock[rock >= 0], p[rock >= 0])
     cos_i = np.clip(-(normals * dirs).sum(axis=-1), 0.0, 1.0)[..., None]
-    bd, bb = BETA_D * turbidity, BETA_B * turbidity
-    # E: the lamp rides on the camera, so its light is attenuated on the way out as well.
-    fall = np.exp(-bd * d[..., None])
-    irradiance = LAMP * cos_i / np.maximum(d, 0.3)[..., None] ** 2 * fall + AMBIENT
+    if beam_attenuation is None:  # the shipped water
+        bd, bb = WATER_D * turbidity, WATER_B * turbidity
+        # E: the lamp rides on the camera, so its light is attenuated on the way out as well.
+        fall = np.exp(-bd * d[..., None])
+        irradiance = LAMP * cos_i / np.maximum(d, 0.3)[..., None] ** 2 * fall + AMBIENT
+    else:
+        bd, bb = attenuation(beam_attenuation * turbidity)
+        # E: daylight from the upper hemisphere, and the lamp as above
+        fall = np.exp(-bd * d[..., None])
+        sky = 0.5 * (1.0 + np.clip(normals[..., 2:3], -1.0, 1.0))
+        irradiance = DAYLIGHT * sky + LAMP * cos_i / np.maximum(d, 0.3)[..., None] ** 2 * fall
     direct = albedo * irradiance * fall
     veil = B_INF * (1.0 - np.exp(-bb * np.where(hit, d, np.inf)[..., None]))
     img = np.where(hit[..., None], direct, 0.0) + veil

@@ -149,7 +149,7 @@ def fig_planners(caches: Caches) -> Figure:
     rows = caches.preset("planners")
     table = planner_table(rows)
     n_seeds = len({r["seed"] for r in rows})
-    planners = sorted({p for p, _ in table})
+    planners = sorted({p for p, _ in table} - {"lawnmower"})
     reaches = sorted({r for _, r in table})
     fig, (ax,) = new_figure(1, height=3.0)
     width = 0.8 / len(planners)
