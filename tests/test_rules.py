@@ -124,6 +124,13 @@ def test_shipped_claims_map_and_rule_reports_are_consistent():
     # the shipped setting: active search finds all, the lawnmower never (ratio 0 by convention)
     i = d["densities"].index(d["default"]["density"])
     assert g["active_vs_lawnmower"][i, -1] == 0.0
+    # both rules, each over the whole grid; rows of one rule never leak into the other's grid
+    assert d["rules"] == ["paper", "litter"]
+    per_rule = {rule: sum(r["rule"] == rule for r in d["rows"]) for rule in d["rules"]}
+    assert per_rule["paper"] == per_rule["litter"] == len(d["rows"]) / 2
+    litter = claims_grid(d, "litter")
+    assert litter["active_vs_lawnmower"].shape == g["active_vs_lawnmower"].shape
+    assert not np.array_equal(litter["active_vs_lawnmower"], g["active_vs_lawnmower"], equal_nan=True)
     for sensor in ("camera", "sonar"):
         r = json.loads((data_dir() / "results" / f"detection_rules_{sensor}.json").read_text())
         # the class-agnostic rule keeps at least what the paper's keeps, at every temperature

@@ -1,4 +1,5 @@
-"""Where the paper's two findings hold: a grid over clutter density and the detector's temperature.
+"""Where the paper's two findings hold: a grid over clutter density and the detectors' temperature,
+under each detection rule.
 
 The findings are ratios of medians over seeds (:mod:`.stats` conventions):
 
@@ -8,18 +9,19 @@ The findings are ratios of medians over seeds (:mod:`.stats` conventions):
   camera alone (the paper's is about 0.5).
 
 Each cell of the grid has its own sensor tables, learned by the §III-B sweeps
-(:func:`~litterlab.mapping.calibrate.run_sweeps`, the paper's detection rule) on floors with that
-clutter density, and read at that temperature (every sweep frame is scored at each of
-:data:`~litterlab.mapping.calibrate.SWEEP_TEMPERATURES` and at the detector's own T, so T costs
-no rendering); the last column, ``"shipped"``, runs each detector at its own shipped T. The episodes
-run in model mode (``z ~ Bernoulli(t_hat or f_hat)``): the tables carry what clutter and T do to
-the detector, and a grid of pipeline episodes would take hours here. The sweeps are lighter than
-``litterlab calibrate``'s (:data:`SWEEP_SEEDS`, every :data:`SWEEP_STRIDE`-th stand-off), the
-same for every cell, so cells compare with each other; the shipped tables' cell is marked.
+(:func:`~litterlab.mapping.calibrate.run_sweeps`) on floors with that clutter density, and read
+under that detection rule (:data:`RULES`; one sweep scores both) at that temperature (every sweep
+frame is scored at each of :data:`~litterlab.mapping.calibrate.SWEEP_TEMPERATURES` and at the
+detector's own T, so T costs no rendering); the last column, ``"shipped"``, runs each detector
+at its own shipped T. The episodes run in model mode (``z ~ Bernoulli(t_hat or f_hat)``): the
+tables carry what clutter and T do to the detector, and a grid of pipeline episodes would take
+hours here. The sweeps are lighter than ``litterlab calibrate``'s (:data:`SWEEP_SEEDS`, every
+:data:`SWEEP_STRIDE`-th stand-off), the same for every cell, so cells compare with each other;
+the shipped tables' cell is marked.
 
 ``litterlab figures --only claims_map --recompute --workers 2`` writes
-``data/results/claims_map.json`` (keyed by the detectors, the scene and these settings); about
-a quarter of an hour on 2 cores.
+``data/results/claims_map.json`` (keyed by the detectors, the scene and these settings), about
+6 minutes on 2 cores.
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ from .._util.parallel import map_unordered
 from .._util.paths import data_dir
 from ..episode.loop import run_episode
 from ..mapping.calibrate import SWEEP_TEMPERATURES, run_sweeps, tables_from_sweep
-from ..mapping.sensor_models import DEFAULT_RULE
+from ..mapping.sensor_models import DEFAULT_RULE, RULES
 from ..planning.factory import make_planner
 from ..world.clutter import DEFAULT_DENSITY
 from ..world.scene import Scene
@@ -77,7 +79,8 @@ def claims_path() -> Path:
 def _key(temperatures: tuple) -> str:
     from ..detect.detector import weights_path
 
-    h = hashlib.sha1(repr((DENSITIES, SWEEP_SEEDS, SWEEP_STRIDE, SEEDS, RUNS, temperatures, MAX_DISTANCE)).encode())
+    settings = (DENSITIES, SWEEP_SEEDS, SWEEP_STRIDE, SEEDS, RUNS, temperatures, MAX_DISTANCE, RULES)
+    h = hashlib.sha1(repr(settings).encode())
     for sensor in ("camera", "sonar"):
         h.update(weights_path(sensor).read_bytes())
     h.update(json.dumps(Scene.paper(SCENE).to_dict(), sort_keys=True).encode())
@@ -111,7 +114,7 @@ def _sweep_job(job: tuple[float, str]):
 
 
 def _episode_job(args: tuple) -> dict:
-    density, temperature, label, planner, sensors, spacing, seed, models = args
+    rule, density, temperature, label, planner, sensors, spacing, seed, models = args
     res = run_episode(
         Scene.paper(SCENE),
         make_planner(planner, spacing=spacing),
@@ -124,6 +127,7 @@ def _episode_job(args: tuple) -> dict:
     )
     d = res.distance_all_found
     return {
+        "rule": rule,
         "density": density,
         "temperature": temperature,
         "label": label,
@@ -135,29 +139,31 @@ def _episode_job(args: tuple) -> dict:
 
 
 def run_claims(progress: bool = True, workers: int = 1) -> dict:
-    """Sweep every density, then run every cell's curves; the rows and the grid's settings."""
+    """Sweep every density, then run every cell's curves under each rule; the rows and the grid's
+    settings."""
     from ..detect import load_detector
 
     shipped_t = {s: load_detector(s).temperature for s in ("camera", "sonar")}
     temps = _temperatures()
     sweeps = _tables(progress, workers)
     args = []
-    for density in DENSITIES:
-        for t in temps:
-            per = {s: shipped_t[s] if t == SHIPPED else float(t) for s in ("camera", "sonar")}
-            models = {s: tables_from_sweep(sweeps[density, s].at(per[s], DEFAULT_RULE), per[s]) for s in per}
-            for label, planner, sensors, spacing in RUNS:
-                for seed in SEEDS:
-                    args.append((density, t, label, planner, sensors, spacing, seed, models))
+    for rule in RULES:
+        for density in DENSITIES:
+            for t in temps:
+                per = {s: shipped_t[s] if t == SHIPPED else float(t) for s in ("camera", "sonar")}
+                models = {s: tables_from_sweep(sweeps[density, s].at(per[s], rule), per[s]) for s in per}
+                for label, planner, sensors, spacing in RUNS:
+                    for seed in SEEDS:
+                        args.append((rule, density, t, label, planner, sensors, spacing, seed, models))
     rows = [row for _, row in _mapped(_episode_job, args, workers, progress, "claims: episodes", "ep")]
     order = {t: k for k, t in enumerate(temps)}
-    rows.sort(key=lambda r: (r["density"], order[r["temperature"]], r["label"], r["seed"]))
+    rows.sort(key=lambda r: (RULES.index(r["rule"]), r["density"], order[r["temperature"]], r["label"], r["seed"]))
     return {
         "key": _key(temps),
         "densities": list(DENSITIES),
         "temperatures": list(temps),
-        "default": {"density": DEFAULT_DENSITY, "temperature": shipped_t},
-        "rule": DEFAULT_RULE,
+        "default": {"density": DEFAULT_DENSITY, "temperature": shipped_t, "rule": DEFAULT_RULE},
+        "rules": list(RULES),
         "rows": rows,
     }
 
@@ -179,14 +185,15 @@ def load_claims(recompute: bool = False, progress: bool = True, workers: int = 1
     return d
 
 
-def claims_grid(d: dict) -> dict[str, np.ndarray]:
-    """Per finding, the ratio of medians on the (density, temperature) grid (NaN where neither
-    curve's median finds all), and the lawnmower's median found by 27 m: arrays of shape
-    (len(densities), len(temperatures))."""
+def claims_grid(d: dict, rule: str = DEFAULT_RULE) -> dict[str, np.ndarray]:
+    """Per finding under ``rule``, the ratio of medians on the (density, temperature) grid (NaN
+    where neither curve's median finds all), and the lawnmower's median found by 27 m: arrays of
+    shape (len(densities), len(temperatures)). Rows without a rule are the paper's."""
     dens, temps = d["densities"], d["temperatures"]
     cells: dict[tuple[float, float, str], list] = {}
     for r in d["rows"]:
-        cells.setdefault((r["density"], r["temperature"], r["label"]), []).append(r)
+        if r.get("rule", DEFAULT_RULE) == rule:
+            cells.setdefault((r["density"], r["temperature"], r["label"]), []).append(r)
 
     def med(dn: float, t: float, label: str) -> float:
         return quartiles(

@@ -186,15 +186,16 @@ def use_style() -> None:
     plt.style.use(STYLE_FILE)
 
 
-def new_figure(ncols: int = 1, span: str = "text", height: float = 2.6, **kw):
-    """A figure in the project's style, ``ncols`` panels side by side, as wide as one column of a
-    two-column paper (``span="column"``, 3.5 in) or both (``"text"``, 7.16 in)."""
+def new_figure(ncols: int = 1, span: str = "text", height: float = 2.6, nrows: int = 1, **kw):
+    """A figure in the project's style, ``ncols`` panels side by side (in ``nrows`` rows; the axes
+    come row by row), as wide as one column of a two-column paper (``span="column"``, 3.5 in) or
+    both (``"text"``, 7.16 in)."""
     widths = {"column": COLUMN_WIDTH, "text": TEXT_WIDTH}
     if span not in widths:
         raise ValueError(f"span must be 'column' or 'text', got {span!r}")
     use_style()
-    fig, axes = plt.subplots(1, ncols, figsize=(widths[span], height), squeeze=False, layout="constrained", **kw)
-    return fig, list(axes[0])
+    fig, axes = plt.subplots(nrows, ncols, figsize=(widths[span], height), squeeze=False, layout="constrained", **kw)
+    return fig, list(axes.ravel())
 
 
 def plot_paper_points(ax: Axes, distances, counts, label: str = "paper", **kw) -> list:

@@ -161,7 +161,18 @@ for key in sonars:
 # 3 m grid within 150 m. "Twice as fast" needs two sensors that each find everything and help
 # each other on the way; neither sonar here does that with this camera.
 #
-# `figures/claims_map.png` runs the same question over clutter density and temperature:
+# `figures/claims_map.png` runs the same question over clutter density and temperature, under
+# both detection rules:
 
 # %%
 figures.show("claims_map")
+
+# %% [markdown]
+# Under the paper's rule the sonar speaks only at `T = 1`; there active search needs 0.38× the
+# lawnmower's distance at the default clutter, and fusion is 0.90–1.10× the better single
+# sensor. The litter rule asks the sonar only "litter or not", and it speaks up to `T = 3`:
+# active / lawnmower is 0.10–0.15 at `T = 1` and 0.30–0.43 at `T = 2`. Fusion's "twice as fast"
+# appears in one cell of the 30 — litter rule, `T = 1`, twice the default clutter: fused 6.8 m,
+# the sonar alone 31.4 m — and at `T = 3` fusion is slower than the sonar alone (1.21–2.33).
+# Two sensors that each find everything and help each other on the way are what the paper's
+# finding needs; our sonar and camera meet that only in a corner of the grid.

@@ -2,7 +2,8 @@
 
 Drawn from :func:`litterlab.experiments.claims.load_claims` (model mode, one set of tables per
 cell): each panel is a ratio of medians on the (clutter density, T) grid, the paper's value and
-the issue's target named in its title, the shipped setting ringed.
+the issue's target named in its title, one row of panels per detection rule (the paper's first),
+the shipped setting ringed.
 """
 
 from __future__ import annotations
@@ -42,37 +43,40 @@ PANELS = (
 @register("claims_map", "Where the findings hold: ratios of medians over clutter density x temperature (model mode)")
 def fig_claims_map(caches: Caches) -> Figure:
     d = caches.claims()
-    grid = claims_grid(d)
     dens, temps = d["densities"], d["temperatures"]
-    fig, axes = new_figure(2, height=3.0)
+    rules = d.get("rules", ["paper"])
+    fig, axes = new_figure(len(PANELS), height=2.7 * len(rules), nrows=len(rules))
     shipped = d["default"]
-    for ax, (key, title, target, top, zero, inf) in zip(axes, PANELS, strict=True):
-        g = grid[key]
-        shown = np.ma.masked_invalid(np.minimum(g, top))
-        cmap = plt.get_cmap("RdYlGn_r").with_extremes(bad="0.85")
-        im = ax.imshow(shown, origin="lower", cmap=cmap, vmin=0.0, vmax=top, aspect="auto")
-        for i in range(len(dens)):
-            for j in range(len(temps)):
-                x = g[i, j]
-                txt = "neither" if np.isnan(x) else inf if np.isinf(x) else zero if x == 0 else f"{x:.2f}"
-                ok = bool(np.isfinite(x) and 0 < x <= target)
-                ax.text(j, i, txt, ha="center", va="center", fontsize=7, fontweight="bold" if ok else "normal")
-        # The shipped setting: default density, each detector at its own T (the last column).
-        j0 = temps.index("shipped")
-        i0 = int(np.argmin([abs(x - shipped["density"]) for x in dens]))
-        ring = Rectangle((j0 - 0.48, i0 - 0.48), 0.96, 0.96, fill=False, lw=2.0, ec="k", label="shipped setting")
-        ax.add_patch(ring)
-        ts = shipped["temperature"]
-        ship = f"own\n({ts['camera']:g}, {ts['sonar']:g})"
-        ax.set_xticks(range(len(temps)), [ship if t == "shipped" else f"{t:g}" for t in temps])
-        ax.set_yticks(range(len(dens)), [f"{x:g}" for x in dens])
-        ax.set_xlabel("T of both detectors (own: as shipped)")
-        ax.set_ylabel("clutter (items / m²)")
-        ax.set_title(title)
-        fig.colorbar(im, ax=ax, shrink=0.85, label="ratio of medians")
+    for k, rule in enumerate(rules):
+        grid = claims_grid(d, rule)
+        for ax, (key, title, target, top, zero, inf) in zip(axes[k * len(PANELS) :], PANELS, strict=False):
+            g = grid[key]
+            shown = np.ma.masked_invalid(np.minimum(g, top))
+            cmap = plt.get_cmap("RdYlGn_r").with_extremes(bad="0.85")
+            im = ax.imshow(shown, origin="lower", cmap=cmap, vmin=0.0, vmax=top, aspect="auto")
+            for i in range(len(dens)):
+                for j in range(len(temps)):
+                    x = g[i, j]
+                    txt = "neither" if np.isnan(x) else inf if np.isinf(x) else zero if x == 0 else f"{x:.2f}"
+                    ok = bool(np.isfinite(x) and 0 < x <= target)
+                    ax.text(j, i, txt, ha="center", va="center", fontsize=7, fontweight="bold" if ok else "normal")
+            if rule == shipped.get("rule", "paper"):
+                # The shipped setting: default density, each detector at its own T (the last column).
+                j0 = temps.index("shipped")
+                i0 = int(np.argmin([abs(x - shipped["density"]) for x in dens]))
+                ax.add_patch(Rectangle((j0 - 0.48, i0 - 0.48), 0.96, 0.96, fill=False, lw=2.0, ec="k"))
+            ts = shipped["temperature"]
+            ship = f"own\n({ts['camera']:g}, {ts['sonar']:g})"
+            ax.set_xticks(range(len(temps)), [ship if t == "shipped" else f"{t:g}" for t in temps])
+            ax.set_yticks(range(len(dens)), [f"{x:g}" for x in dens])
+            ax.set_xlabel("T of both detectors (own: as shipped)")
+            ax.set_ylabel("clutter (items / m²)")
+            ax.set_title(f"{rule} rule: {title}")
+            fig.colorbar(im, ax=ax, shrink=0.85, label="ratio of medians")
     n = len({r["seed"] for r in d["rows"]})
     fig.suptitle(
-        f"Where the paper's findings hold, scene 1 (model mode, {d['rule']} rule, {n} seeds a cell)\n"
-        f"bold: meets the target; grey: neither median finds all within the cap; ringed: the shipped setting"
+        f"Where the paper's findings hold, scene 1 (model mode, {n} seeds a cell)\n"
+        "top: the paper's rule (class score >= 0.8); bottom: the litter rule (litter confidence >= 0.8)\n"
+        "bold: meets the target; grey: neither median finds all within the cap; ringed: the shipped setting"
     )
     return fig
