@@ -89,8 +89,10 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
 # looked and confirms all 11 at 75-84 m in every seed (median 75.5 m). So active search still
 # wins — the lawnmower never finishes — but both are far slower than the paper's 27 m and
 # 110 m, because the paper's sonar found litter and ours, on rocks and shell, at its calibrated
-# temperature, does not. `figures/claims_map.png` shows the ratio where the sonar speaks
-# (`T = 1`): 0.38 at the default clutter density, inside the target of 0.4.
+# temperature, does not. `figures/claims_map.png` shows the ratio where the sonar speaks: 0.38
+# at the default clutter density under the paper's rule at `T = 1`, inside the target of
+# 0.4, and 0.10 at `T = 1`, 0.30 at `T = 2` under the litter rule, which asks the sonar only
+# "litter or not".
 #
 # ## Model mode: the cheaper approximation
 #
@@ -138,8 +140,11 @@ print(f"horizon-3 decision: {1e3 * (time.perf_counter() - t):.0f} ms")
 
 # %% [markdown]
 # All of them against the lawnmower on scene 1, scene 2 and 10 random layouts, with the sonar
-# at three reaches (model mode, 10 seeds; `litterlab sweep --preset planners`). A bar below 1
+# at three reaches (model mode, 3 seeds; `litterlab sweep --preset planners`). A bar below 1
 # means shorter searches than the lawnmower; "n!" marks the layouts where a planner did worse.
+# With the shipped sonar silent every reach is the same camera search, and the lawnmower's lanes
+# are wider than the camera's footprint: it finds everything on 1 layout of 12, so most ratios
+# are 0 (only the lawnmower never finishes).
 
 # %%
 figures.show("planner_comparison")
@@ -157,5 +162,9 @@ from litterlab.experiments.presets import preset_rows
 
 table = sensitivity.planner_table(preset_rows("planners", progress=False))
 for (planner, reach), t in sorted(table.items()):
+    found = f"all found on {t['finished']}/{t['layouts']}"
+    if planner == "lawnmower":
+        print(f"{planner:<20} reach {reach:4.0f} m: {found}")
+        continue
     worse = f"worse on {t['worse']}/{t['layouts']}"
-    print(f"{planner:<20} reach {reach:4.0f} m: median ratio {t['median_ratio']:.2f}, {worse}")
+    print(f"{planner:<20} reach {reach:4.0f} m: median ratio {t['median_ratio']:.2f}, {worse}, {found}")
