@@ -22,7 +22,7 @@ on the litter, mottled stone on rocks), ``d`` the ray length and ``E`` the irrad
   the lamp, in seawater whose particles add a spectrally flat ``c_p``; ``turbidity`` multiplies
   ``c``. Daylight carries the image and an object's contrast against the sand falls about as
   ``exp(-c d)`` (Duntley's law). In coastal water (:data:`BEAM_ATTENUATION`) a red 0.5 m cube keeps
-  12 grey levels above the sand at 3.7 m slant range, 6 at 5.7 m and 2 at 8 m, the 5-8 m the
+  12 grey levels from the sand at 3.7 m slant range, 6 at 5.7 m and 2 at 8 m, the 5-8 m the
   paper's camera sees; at a turbid harbour's 0.58 /m it is lost by about 5 m. It is not the
   default because switching means retraining the camera and rerunning every pipeline
   experiment, longer than one working session here (README, "The simulator").
