@@ -48,11 +48,16 @@ def ratio_by(rows: list[dict], key: str) -> dict[tuple, float]:
     return out
 
 
+def _medians(rows: list[dict]) -> dict[tuple, float]:
+    """Median distance to find all per (planner, sonar reach, scene)."""
+    return {k: quartiles(d)[1] for k, d in group(rows, "planner", "sonar_reach", "scene").items()}
+
+
 def planner_table(rows: list[dict]) -> dict[tuple[str, float], dict]:
     """Per (planner, sonar reach), over layouts: the median of (median distance / the
     lawnmower's median distance on that layout), on how many layouts the planner was worse, and
     on how many its median episode found everything (``finished``; the lawnmower too)."""
-    med = {k: quartiles(d)[1] for k, d in group(rows, "planner", "sonar_reach", "scene").items()}
+    med = _medians(rows)
     out = {}
     for planner, reach in sorted({(p, r) for p, r, _ in med}):
         ratios, worse, finished = [], 0, 0
@@ -98,7 +103,7 @@ def planner_table_markdown(rows: list[dict], scene: str = "scene1") -> str:
     on and on how many it found everything; on ``scene``, its median distance to find all (and
     that over the lawnmower's)."""
     table = planner_table(rows)
-    med = {k: quartiles(d)[1] for k, d in group(rows, "planner", "sonar_reach", "scene").items()}
+    med = _medians(rows)
     reaches = sorted({r for _, r in table})
     planners = [*sorted({p for p, _ in table} - {"lawnmower"}), "lawnmower"]
     head = [

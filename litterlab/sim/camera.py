@@ -184,17 +184,15 @@ def render_camera(
     if (rock >= 0).any():
         albedo[rock >= 0] = clutter_albedo(scene, rock[rock >= 0], p[rock >= 0])
     cos_i = np.clip(-(normals * dirs).sum(axis=-1), 0.0, 1.0)[..., None]
-    if beam_attenuation is None:  # the shipped water
+    if beam_attenuation is None:  # the shipped water: a little downwelling light
         bd, bb = WATER_D * turbidity, WATER_B * turbidity
-        # E: the lamp rides on the camera, so its light is attenuated on the way out as well.
-        fall = np.exp(-bd * d[..., None])
-        irradiance = LAMP * cos_i / np.maximum(d, 0.3)[..., None] ** 2 * fall + AMBIENT
-    else:
+        ambient = AMBIENT
+    else:  # daylight from the upper hemisphere
         bd, bb = attenuation(beam_attenuation * turbidity)
-        # E: daylight from the upper hemisphere, and the lamp as above
-        fall = np.exp(-bd * d[..., None])
-        sky = 0.5 * (1.0 + np.clip(normals[..., 2:3], -1.0, 1.0))
-        irradiance = DAYLIGHT * sky + LAMP * cos_i / np.maximum(d, 0.3)[..., None] ** 2 * fall
+        ambient = DAYLIGHT * (0.5 * (1.0 + np.clip(normals[..., 2:3], -1.0, 1.0)))
+    # E: the lamp rides on the camera, so its light is attenuated on the way out as well.
+    fall = np.exp(-bd * d[..., None])
+    irradiance = LAMP * cos_i / np.maximum(d, 0.3)[..., None] ** 2 * fall + ambient
     direct = albedo * irradiance * fall
     veil = B_INF * (1.0 - np.exp(-bb * np.where(hit, d, np.inf)[..., None]))
     img = np.where(hit[..., None], direct, 0.0) + veil

@@ -47,9 +47,13 @@ def fig_claims_map(caches: Caches) -> Figure:
     rules = d.get("rules", ["paper"])
     fig, axes = new_figure(len(PANELS), height=2.7 * len(rules), nrows=len(rules))
     shipped = d["default"]
+    ts = shipped["temperature"]
+    ship = f"own\n({ts['camera']:g}, {ts['sonar']:g})"
+    n_panels = len(PANELS)
     for k, rule in enumerate(rules):
         grid = claims_grid(d, rule)
-        for ax, (key, title, target, top, zero, inf) in zip(axes[k * len(PANELS) :], PANELS, strict=False):
+        row = axes[k * n_panels : (k + 1) * n_panels]
+        for ax, (key, title, target, top, zero, inf) in zip(row, PANELS, strict=True):
             g = grid[key]
             shown = np.ma.masked_invalid(np.minimum(g, top))
             cmap = plt.get_cmap("RdYlGn_r").with_extremes(bad="0.85")
@@ -65,8 +69,6 @@ def fig_claims_map(caches: Caches) -> Figure:
                 j0 = temps.index("shipped")
                 i0 = int(np.argmin([abs(x - shipped["density"]) for x in dens]))
                 ax.add_patch(Rectangle((j0 - 0.48, i0 - 0.48), 0.96, 0.96, fill=False, lw=2.0, ec="k"))
-            ts = shipped["temperature"]
-            ship = f"own\n({ts['camera']:g}, {ts['sonar']:g})"
             ax.set_xticks(range(len(temps)), [ship if t == "shipped" else f"{t:g}" for t in temps])
             ax.set_yticks(range(len(dens)), [f"{x:g}" for x in dens])
             ax.set_xlabel("T of both detectors (own: as shipped)")
