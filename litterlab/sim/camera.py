@@ -7,12 +7,9 @@ Image formation follows the revised underwater model of Akkaynak & Treibitz (CVP
 with ``J`` the surface albedo (a procedural sand texture on the seafloor, a per-object colour
 on the litter, mottled stone on rocks), ``d`` the ray length and ``E`` the irradiance. Two waters:
 
-* **The shipped one** (``turbidity``; what every shipped detector, table and result was made
-  with): ``E`` is the UUV's lamp (cosine law, inverse-square fall-off, attenuated on its way
-  out too) plus a little downwelling light, and ``turbidity`` scales the clear-water
-  coefficients :data:`WATER_D`, :data:`WATER_B` (green 0.07 /m at 1: clearer than the clear
-  ocean's 0.13).
-* **Water of a given beam attenuation** (``beam_attenuation=c``, 1/m at 532 nm; opt-in):
+* **Water of beam attenuation** ``c`` (``beam_attenuation``, 1/m at 532 nm; the default is
+  coastal water, :data:`BEAM_ATTENUATION`, what every shipped detector, table and result is
+  made with):
 
       E_c = DAYLIGHT_c * (1 + n_z) / 2 + LAMP * cos(i) / d^2 * exp(-beta_D,c * d)
       beta_D = WATER_D + c_p,   beta_B = WATER_B + 0.85 c_p,   c_p = c - WATER_D,green
@@ -21,11 +18,14 @@ on the litter, mottled stone on rocks), ``d`` the ray length and ``E`` the irrad
   normal ``n`` by ``(1 + n_z) / 2``; its hue is the veil's, red long absorbed above 18 m) plus
   the lamp, in seawater whose particles add a spectrally flat ``c_p``; ``turbidity`` multiplies
   ``c``. Daylight carries the image and an object's contrast against the sand falls about as
-  ``exp(-c d)`` (Duntley's law). In coastal water (:data:`BEAM_ATTENUATION`) a red 0.5 m cube keeps
-  12 grey levels from the sand at 3.7 m slant range, 6 at 5.7 m and 2 at 8 m, the 5-8 m the
-  paper's camera sees; at a turbid harbour's 0.58 /m it is lost by about 5 m. It is not the
-  default because switching means retraining the camera and rerunning every pipeline
-  experiment, longer than one working session here (README, "The simulator").
+  ``exp(-c d)`` (Duntley's law). In coastal water a red 0.5 m cube keeps 12 grey levels from
+  the sand at 3.7 m slant range, 6 at 5.7 m and 2 at 8 m, the 5-8 m the paper's camera sees;
+  at a turbid harbour's 0.58 /m it is lost by about 5 m.
+* **The earlier clear water** (``beam_attenuation=None``; the detectors and results of the
+  releases before issue 13's coastal water): ``E`` is the UUV's lamp (cosine law,
+  inverse-square fall-off, attenuated on its way out too) plus a little downwelling light, and
+  ``turbidity`` scales the clear-water coefficients :data:`WATER_D`, :data:`WATER_B` (green
+  0.07 /m at 1: clearer than the clear ocean's 0.13). Kept one argument away for comparison.
 
 Rays that miss everything see pure veiling light ``B_inf``. Shot and read noise follow, then a
 gamma curve and 8-bit quantisation.
@@ -42,21 +42,21 @@ from ..world.scene import Scene
 from ..world.sensors import Camera, Pose
 from .world import world
 
-#: Per-channel (R, G, B) attenuation and backscatter (1/m) of the shipped water at turbidity 1,
-#: and of particle-free seawater in the beam-attenuation model: red hardest (pure water absorbs
+#: Per-channel (R, G, B) attenuation and backscatter (1/m) of particle-free seawater in the
+#: beam-attenuation model, and of the earlier clear water at turbidity 1: red hardest (pure water absorbs
 #: about 0.34 /m at 650 nm and 0.06 at 550 nm, Pope & Fry 1997; the blue value and the
 #: backscatter are ours).
 WATER_D = np.array([0.35, 0.07, 0.10], dtype=np.float32)
 WATER_B = np.array([0.25, 0.06, 0.08], dtype=np.float32)
-#: Coastal water's measured beam attenuation c (1/m, 532 nm), the one to pass as
-#: ``beam_attenuation`` (clear ocean 0.13, coastal 0.35, turbid harbour 0.58; the visibility of
+#: Coastal water's measured beam attenuation c (1/m, 532 nm), the camera's default water
+#: (clear ocean 0.13, coastal 0.35, turbid harbour 0.58; the visibility of
 #: large dark targets is about 4.6 / c, after Zaneveld & Pegau 2003).
 BEAM_ATTENUATION = 0.35
 #: Backscatter of the particles per unit of their beam attenuation (ours; the clear-water ratio).
 PARTICLE_BACKSCATTER = 0.85
 B_INF = np.array([0.03, 0.15, 0.20], dtype=np.float32)
 LAMP = 12.0  # lamp strength: irradiance at 1 m, head-on
-AMBIENT = 0.05  # downwelling light at 18 m depth in the shipped water
+AMBIENT = 0.05  # downwelling light at 18 m depth in the earlier clear water
 #: Downwelling daylight on a level floor at 18-21 m, in the veil's hue: it puts the sand's mean
 #: linear brightness at the veil's (0.15 in green), where a camera's auto exposure keeps the
 #: frame's mean; a face tilted by ``n_z`` gets ``(1 + n_z) / 2`` of it.
@@ -144,7 +144,7 @@ def render_camera(
     seed: int = 0,
     turbidity: float = 1.0,
     camera: Camera | None = None,
-    beam_attenuation: float | None = None,
+    beam_attenuation: float | None = BEAM_ATTENUATION,
 ) -> CameraFrame:
     """Render what the camera sees from UUV pose ``pose``.
 
@@ -155,13 +155,15 @@ def render_camera(
     seed : int
         Seeds the sensor noise: same seed, same image.
     turbidity : float
-        The shipped water: scales attenuation and backscatter (1: the shipped camera's water;
-        0.3 clearer, 3 murkier). With ``beam_attenuation``, multiplies ``c``.
+        Multiplies the beam attenuation ``c`` (1: the shipped camera's water; 0.5 clearer, 2
+        murkier: the range the training frames span). With ``beam_attenuation=None``, scales
+        the earlier clear water's attenuation and backscatter.
     camera : Camera, optional
         Geometry and resolution; default ``Camera.paper()`` (160 x 120).
-    beam_attenuation : float, optional
-        Water of this beam attenuation ``c`` (1/m, 532 nm), lit by daylight (module docstring;
-        :data:`BEAM_ATTENUATION` for coastal water). The shipped detector was not trained on it.
+    beam_attenuation : float or None
+        Water of this beam attenuation ``c`` (1/m, 532 nm), lit by daylight (module docstring);
+        default :data:`BEAM_ATTENUATION`, coastal water. ``None``: the earlier clear, lamp-lit
+        water.
     """
     cam = camera or Camera.paper()
     turbidity = v.finite("turbidity", turbidity, 0.0, 20.0)
@@ -184,7 +186,7 @@ def render_camera(
     if (rock >= 0).any():
         albedo[rock >= 0] = clutter_albedo(scene, rock[rock >= 0], p[rock >= 0])
     cos_i = np.clip(-(normals * dirs).sum(axis=-1), 0.0, 1.0)[..., None]
-    if beam_attenuation is None:  # the shipped water: a little downwelling light
+    if beam_attenuation is None:  # the earlier clear water: a little downwelling light
         bd, bb = WATER_D * turbidity, WATER_B * turbidity
         ambient = AMBIENT
     else:  # daylight from the upper hemisphere
