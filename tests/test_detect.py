@@ -159,3 +159,38 @@ def test_loading_a_detector_pins_torch_to_its_inference_threads():
     torch.set_num_threads(2)
     load_detector("sonar")
     assert torch.get_num_threads() == INFERENCE_THREADS == 1
+
+
+@pytest.mark.parametrize("sensor", ["camera", "sonar"])
+def test_onnxruntime_matches_torch(sensor):
+    """The default runtime gives torch's logits to float rounding, hence the same instances."""
+    ort_det, torch_det = load_detector(sensor), load_detector(sensor, runtime="torch")
+    assert (ort_det.runtime, torch_det.runtime) == ("onnxruntime", "torch")
+    render = ll.sim.render_camera if sensor == "camera" else ll.sim.render_sonar
+    ahead = ll.Camera.paper().mount(POSE)[0][0] + (3.0 if sensor == "camera" else 9.0)
+    images = np.stack([render(scene_with(("cube", ahead, 15.0)), POSE, seed=k).image for k in range(2)])
+    a, b = ort_det.logits(images), torch_det.logits(images)
+    assert a.shape == b.shape == (2, 3, *images.shape[1:3])
+    assert np.abs(a - b).max() < 1e-4
+    for x, y in zip(ort_det.batch(images), torch_det.batch(images), strict=True):
+        assert [(i.label, round(i.score, 3)) for i in x] == [(i.label, round(i.score, 3)) for i in y]
+
+
+def test_onnx_session_follows_the_weights():
+    """Weights edited in place (a training step) are exported again; a detector pickles."""
+    import pickle
+
+    from litterlab.detect import Detector, UNet
+
+    torch.manual_seed(0)
+    det = Detector("sonar", UNet(1, (4, 8, 8)))
+    img = np.random.default_rng(0).integers(0, 255, (16, 12), dtype=np.uint8)
+    before = det.logits(img)
+    with torch.no_grad():
+        det.model.head.bias.add_(1.0)
+    after = det.logits(img)
+    assert np.allclose(after, before + 1.0, atol=1e-4)
+    clone = pickle.loads(pickle.dumps(det))
+    assert np.allclose(clone.logits(img), after, atol=1e-6)
+    with pytest.raises(ValueError, match="runtime"):
+        Detector("sonar", UNet(1, (4, 8, 8)), runtime="tflite")

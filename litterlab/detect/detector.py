@@ -1,5 +1,10 @@
 """The trained segmenters behind one small interface: ``det = load_detector("camera")``,
 ``det(image) -> [Instance, ...]``.
+
+Weights are trained and stored with torch; inference runs on ONNX Runtime by default (the
+network exported from those weights when a detector first segments), which measured 1.6x faster
+per frame than torch on one thread here (camera 13.4 -> 8.4 ms, sonar 15.4 -> 9.6 ms) with
+logits within 1e-5 of torch's. ``runtime="torch"`` (or ``$LITTERLAB_RUNTIME=torch``) keeps torch.
 """
 
 from __future__ import annotations
@@ -7,7 +12,10 @@ from __future__ import annotations
 import json
 import os
 import pickle
+import tempfile
+import warnings
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
@@ -20,14 +28,18 @@ from .model import UNet, to_input
 SENSORS = {"camera": 3, "sonar": 1}  # input channels
 
 
-#: Threads torch uses for inference once a detector is loaded (``$LITTERLAB_TORCH_THREADS``
-#: overrides). One, deliberately. Measured on this 2-core machine, a frame's logits (camera
-#: 160 x 120, sonar 200 x 96): idle, 11.6 and 14.3 ms on one thread, 7.1 and 9.7 ms on two; with
-#: the other core busy (a second episode, a pool worker, CI), 12.7 and 14.4 ms on one thread but
-#: 77 and 148 ms on two. One thread costs about 40 % on an idle machine and saves 5-10x under
-#: any load. The pool workers of recomputes run on one thread too, so a single-process pipeline
-#: episode reproduces theirs (two threads change sonar logits in the 7th digit).
+#: Threads inference runs on (ONNX Runtime's session, and torch's once a detector is loaded;
+#: ``$LITTERLAB_TORCH_THREADS`` overrides). One, deliberately. Measured with torch on this
+#: 2-core machine, a frame's logits (camera 160 x 120, sonar 200 x 96): idle, 11.6 and 14.3 ms
+#: on one thread, 7.1 and 9.7 ms on two; with the other core busy (a second episode, a pool
+#: worker, CI), 12.7 and 14.4 ms on one thread but 77 and 148 ms on two. One thread costs about
+#: 40 % on an idle machine and saves 5-10x under any load. The pool workers of recomputes run on
+#: one thread too, so a single-process pipeline episode reproduces theirs.
 INFERENCE_THREADS = int(os.environ.get("LITTERLAB_TORCH_THREADS", "1"))
+#: Where a detector's network runs: ``"onnxruntime"`` (default, on :data:`INFERENCE_THREADS`
+#: threads) or ``"torch"``; ``$LITTERLAB_RUNTIME`` overrides.
+RUNTIMES = ("onnxruntime", "torch")
+RUNTIME = os.environ.get("LITTERLAB_RUNTIME", "onnxruntime")
 
 
 def weights_path(sensor: str) -> Path:
@@ -42,13 +54,56 @@ class Detector:
     """A segmenter for one sensor with its temperature ``T`` (eq. 3).
 
     Call it on one uint8 image (camera H x W x 3, sonar range x beam) or a batch to get its
-    instances; :meth:`logits` gives the raw per-pixel logits (classes, H, W).
+    instances; :meth:`logits` gives the raw per-pixel logits (classes, H, W). ``runtime``
+    (:data:`RUNTIMES`, default :data:`RUNTIME`) says where the network runs; on ONNX Runtime
+    the network is exported from ``model``'s weights at the first call, and again whenever
+    they have changed since (training edits them in place).
     """
 
-    def __init__(self, sensor: str, model: UNet, temperature: float = 1.0, card: dict | None = None):
+    def __init__(
+        self,
+        sensor: str,
+        model: UNet,
+        temperature: float = 1.0,
+        card: dict | None = None,
+        runtime: str | None = None,
+    ):
         self.sensor, self.model, self.card = sensor, model.eval(), dict(card or {})
         self.temperature = v.finite("temperature", temperature, 0.01, 1000.0)
         self.image_shape = tuple(self.card.get("image_shape", ())) or None
+        self.runtime = runtime or RUNTIME
+        if self.runtime not in RUNTIMES:
+            raise ValueError(f"runtime must be one of {RUNTIMES}, got {self.runtime!r}")
+        self._session: Any = None
+        self._session_key: tuple = ()
+
+    def __getstate__(self) -> dict:
+        return {**self.__dict__, "_session": None, "_session_key": ()}  # a session does not pickle
+
+    def _weights_key(self) -> tuple:
+        """Changes whenever a parameter or buffer of the network is modified in place."""
+        return (id(self.model), *(t._version for t in (*self.model.parameters(), *self.model.buffers())))
+
+    def _onnx_session(self, x: torch.Tensor) -> Any:
+        key = self._weights_key()
+        if self._session is None or key != self._session_key:
+            import onnxruntime as ort
+
+            axes = {0: "batch", 2: "height", 3: "width"}
+            with tempfile.TemporaryDirectory() as tmp, warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # the TorchScript exporter announces its deprecation
+                path = Path(tmp) / "net.onnx"
+                torch.onnx.export(
+                    self.model.eval(), (x,), path, dynamo=False, input_names=["x"], output_names=["logits"],
+                    dynamic_axes={"x": axes, "logits": axes},
+                )  # fmt: skip
+                graph = path.read_bytes()
+            opts = ort.SessionOptions()
+            opts.intra_op_num_threads, opts.inter_op_num_threads = INFERENCE_THREADS, 1
+            opts.log_severity_level = 3  # errors only
+            self._session = ort.InferenceSession(graph, opts, providers=["CPUExecutionProvider"])
+            self._session_key = key
+        return self._session
 
     def logits(self, images) -> np.ndarray:
         x = to_input(np.asarray(images))
@@ -58,6 +113,8 @@ class Detector:
             )
         if x.shape[-2] % 4 or x.shape[-1] % 4:
             raise ValueError(f"image height and width must be multiples of 4, got {tuple(x.shape[-2:])}")
+        if self.runtime == "onnxruntime":
+            return self._onnx_session(x).run(None, {"x": x.numpy()})[0]
         with torch.inference_mode():
             return self.model(x).numpy()
 
@@ -90,11 +147,12 @@ def save_detector(det: Detector, path: Path | None = None) -> Path:
     return path
 
 
-def load_detector(sensor: str, temperature: float | None = None, path=None) -> Detector:
+def load_detector(sensor: str, temperature: float | None = None, path=None, runtime: str | None = None) -> Detector:
     """The shipped (or given) segmenter for ``"camera"`` or ``"sonar"``.
 
-    ``temperature=None`` uses the shipped default ``T`` from the model card. A missing, corrupt
-    or mismatched weights file raises one ``ValueError`` saying what to do.
+    ``temperature=None`` uses the shipped default ``T`` from the model card; ``runtime`` where
+    it runs (:class:`Detector`). A missing, corrupt or mismatched weights file raises one
+    ``ValueError`` saying what to do.
     """
     if sensor not in SENSORS:
         raise ValueError(f"sensor must be 'camera' or 'sonar', got {sensor!r}")
@@ -125,4 +183,4 @@ def load_detector(sensor: str, temperature: float | None = None, path=None) -> D
     card = json.loads(card_file.read_text()) if card_file.is_file() else {}
     torch.set_num_threads(INFERENCE_THREADS)
     t = payload.get("temperature", 1.0) if temperature is None else temperature
-    return Detector(sensor, model, t, card)
+    return Detector(sensor, model, t, card, runtime)
