@@ -231,7 +231,7 @@ def cmd_dataset(args) -> int:
 def cmd_train(args) -> int:
     from .detect.train import train_detector
 
-    if not 1 <= args.epochs <= 200:
+    if args.epochs is not None and not 1 <= args.epochs <= 200:
         raise ValueError(f"--epochs must be in [1, 200], got {args.epochs}")
     sizes = {k: v for k, v in (("train", args.n_train), ("val", args.n_val), ("test", args.n_test)) if v}
     for k, n in sizes.items():
@@ -387,7 +387,7 @@ def main(argv=None) -> int:
 
     p = sub.add_parser("train", help="train a segmenter on the simulator's data (CPU, a few minutes)")
     p.add_argument("--sensor", choices=("camera", "sonar"), required=True)
-    p.add_argument("--epochs", type=int, default=8)
+    p.add_argument("--epochs", type=int, default=None, help="default: camera 16, sonar 8")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--n-train", type=int, default=None, help="training frames (default 1500)")
     p.add_argument("--n-val", type=int, default=None, help="validation frames (default 300)")

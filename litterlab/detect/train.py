@@ -28,6 +28,10 @@ from .instances import instances_from_logits
 from .model import UNet, to_input
 
 DEFAULT_SIZES = {"train": 1500, "val": 300, "test": 400}
+#: Epochs per sensor: the camera in coastal water was still improving at 8 (validation loss
+#: 0.129, 0.120, 0.116 over epochs 6-8; AP50 0.624 at 8, 0.632 at 16); the sonar keeps 8
+#: (20 epochs gave AP50 0.307 against 0.270 but the same T = 8, as silent: README "Detectors").
+DEFAULT_EPOCHS = {"camera": 16, "sonar": 8}
 #: Temperatures tried when choosing ``T`` (eq. 3).
 TEMPERATURES = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0)
 
@@ -202,7 +206,7 @@ def evaluate(det: Detector, test: Dataset, temperatures: tuple[float, ...]) -> d
 def train_detector(
     sensor: str,
     sizes: dict | None = None,
-    epochs: int = 8,
+    epochs: int | None = None,
     seed: int = 0,
     progress: bool = True,
     save: bool = True,
@@ -212,9 +216,11 @@ def train_detector(
     """The whole recipe behind ``litterlab train``: data, training, T, evaluation, card, files.
 
     ``skip_training`` keeps the shipped weights (and their recorded training history) and redoes
-    only the choice of ``T``, the evaluation and the card.
+    only the choice of ``T``, the evaluation and the card. ``epochs=None``: the sensor's
+    :data:`DEFAULT_EPOCHS`.
     """
     sizes = {**DEFAULT_SIZES, **(sizes or {})}
+    epochs = DEFAULT_EPOCHS[sensor] if epochs is None else epochs
     splits = ("val", "test") if skip_training else ("train", "val", "test")
     data: dict[str, Dataset] = {s: get_dataset(sensor, s, sizes[s], seed=seed, progress=progress) for s in splits}
     t0 = time.perf_counter()

@@ -33,8 +33,13 @@ lawn = ll.run_episode(scene, ll.Lawnmower(spacing=12.0), seed=0)
 # %%
 # NBVAL_CHECK_OUTPUT
 for name, r in (("active", active), ("lawnmower", lawn)):
-    print(f"{name:>9}: {r.n_found}/{r.n_objects} found, all by {r.distance_all_found:.1f} m ({r.end_reason})")
-print(f"active needs {active.distance_all_found / lawn.distance_all_found:.2f} x the lawnmower's distance")
+    done = f"all by {r.distance_all_found:.1f} m" if r.n_found == r.n_objects else f"not all in {r.distance:.0f} m"
+    print(f"{name:>9}: {r.n_found}/{r.n_objects} found, {done} ({r.end_reason})")
+if active.n_found == lawn.n_found == active.n_objects:
+    print(f"active needs {active.distance_all_found / lawn.distance_all_found:.2f} x the lawnmower's distance")
+else:
+    finished = [n for n, r in (("active", active), ("the lawnmower", lawn)) if r.n_found == r.n_objects]
+    print(f"only {' and '.join(finished) or 'neither'} found all: no ratio")
 
 # %% [markdown]
 # Where each went, and how fast each found the litter:
@@ -55,7 +60,8 @@ _ = ax2.legend()
 # The final map of the active run: each column's highest occupancy, with the true objects
 # outlined in white. Bright voxels inside the outlines are litter the UUV confirmed; dark regions
 # are seafloor it has resolved as clean; the scattered bright dots are false alarms that later
-# looks would clear; teal is still at the prior (the far east was never needed).
+# looks would clear; teal is still at the prior (corners and wedges between legs that the search
+# never needed).
 
 # %%
 fig, ax = plt.subplots(figsize=(6, 4), layout="constrained", dpi=72)

@@ -7,9 +7,9 @@
 # Every frame comes with its **ground-truth instance mask** — what the segmenter learns from.
 #
 # * **Camera** (160 × 120, 60° vertical FOV, pitched 45° down): underwater image formation after
-#   Akkaynak & Treibitz (2018), `I = J·E·e^(−β_D d) + B∞(1 − e^(−β_B d))`, with a lamp on the
-#   UUV, a sand texture, per-object albedo, shot and read noise, and a turbidity knob; or, with
-#   `beam_attenuation=c`, real water of that beam attenuation lit by daylight.
+#   Akkaynak & Treibitz (2018), `I = J·E·e^(−β_D d) + B∞(1 − e^(−β_B d))`, in coastal water
+#   (beam attenuation c = 0.35 /m) lit by daylight and a lamp on the UUV, with a sand texture,
+#   per-object albedo, shot and read noise, and a turbidity knob that multiplies c.
 # * **Forward-looking sonar** (120° × 60°, 30 m, 200 range bins × 96 beams): echoes from the
 #   first hit of a few hundred rays per beam, cos² incidence, absorption, time-varied gain,
 #   speckle and a noise floor. Only first hits return, so objects cast acoustic shadows.
@@ -52,14 +52,15 @@ print("pixels per object:", {int(j): int((f.instance == j).sum()) for j in np.un
 # ## Range and water
 #
 # Red light is absorbed first, so colours fade to blue-green with distance, and the veil of light
-# scattered back by the water buries what is far. The top row is the water every shipped
-# detector, table and result was made in (turbidity 1: green attenuates 0.07 /m, clearer than
-# the clear ocean's 0.13). The rows below set the water by its beam attenuation c (1/m at
-# 532 nm) and light it by daylight: coastal water's measured 0.35 /m and a turbid harbour's
+# scattered back by the water buries what is far. The water is set by its beam attenuation c
+# (1/m at 532 nm) and lit by daylight: the middle row is coastal water's measured 0.35 /m, what
+# every shipped detector, table and result is made in, the bottom row a turbid harbour's
 # 0.58 /m. A red crate, dark in green against the sand, keeps some contrast out to 6–8 m of
 # slant range in coastal water (`tests/test_sim.py`); the orange buoy below, whose green matches
-# the sand's, is gone by 4 m ahead, and in the harbour by 2 m. (Why the shipped camera is not yet
-# in coastal water: README, "The simulator".) The buoy, moved away from the camera (columns):
+# the sand's, is gone by 4 m ahead, and in the harbour by 2 m. The top row is the clear, lamp-lit
+# water the project shipped before (`beam_attenuation=None`; green attenuates 0.07 /m there,
+# clearer than the clear ocean's 0.13), where the camera saw twice as far (README, "The
+# simulator"). The buoy, moved away from the camera (columns):
 
 
 # %%
@@ -79,7 +80,7 @@ fig, axes = plt.subplots(3, 3, figsize=(8, 4.9), layout="constrained", dpi=72)
 for i, c in enumerate((None, 0.35, 0.58)):
     for j, d in enumerate((2.0, 4.0, 6.5)):
         f = ll.sim.render_camera(buoy_at(d), pose, seed=0, beam_attenuation=c)
-        water = "shipped water" if c is None else f"c = {c} /m"
+        water = "earlier clear water" if c is None else f"c = {c} /m" + (" (shipped)" if c == 0.35 else "")
         ll.plots.plot_camera_frame(axes[i, j], f, masks=False, title=f"{d} m ahead, {water}")
 
 # %% [markdown]

@@ -52,7 +52,8 @@ for k in range(4):
 # %% [markdown]
 # ## Training
 #
-# `litterlab train --sensor camera` (about 5 minutes per model on 2 CPU cores) trains with
+# `litterlab train --sensor camera` (the camera 16 epochs, about 20 minutes on 2 CPU cores; the
+# sonar 8) trains with
 # class-weighted cross-entropy, keeps the epoch with the lowest validation loss, picks `T`, and
 # writes `data/models/camera.pt` with a JSON card. This notebook loads the shipped weights; set
 # `RETRAIN = True` to train again (it overwrites them).
@@ -113,7 +114,9 @@ figures.show("detection_outputs")
 # class, on that object", IoU ≥ 0.25), so that the confidence the paper's rule thresholds reads
 # as a probability of being right. On cluttered floors the sonar's detections are right about
 # 40 % of the time, so its Brier score keeps falling to the top of the grid and it gets `T = 8`
-# — where none of its class scores reaches 0.8. Under the paper's rule the shipped sonar reports
+# — where none of its class scores reaches 0.8. The camera in coastal water is right less often
+# than it was in clear water (AP@0.5 0.63 against 0.90) and gets `T = 2`, where 31 % of its
+# detections pass 0.8 on their class score. Under the paper's rule the shipped sonar reports
 # nothing; notebook 04 shows its tables at lower `T`, notebook 06 what that does to fusion:
 
 # %%

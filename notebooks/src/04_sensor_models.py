@@ -67,7 +67,8 @@ figures.show("cam_heatmap")
 
 # %% [markdown]
 # **Here our sensors differ from the paper's.** The camera's *calibrated reach* — the farthest
-# range with `t̂ ≥ 0.5` straight ahead — is 8 m, with `f̂` about 0.002. The shipped sonar, at its
+# range with `t̂ ≥ 0.5` straight ahead — is 5 m in coastal water (`t̂` 0.99 to 3.5 m, 0.6 at
+# 4.5 m), with `f̂` about 0.002; the paper's camera saw 5–8 m. The shipped sonar, at its
 # calibrated `T = 8` (notebook 03), passes the paper's 0.8 nowhere: its table is `t̂ = f̂`, no
 # information, and its heat map is flat. A bin carries information only where the target is
 # detected significantly more often than the background (a one-sided Fisher test at 1 %):
@@ -108,8 +109,10 @@ for ax, t in zip(axes, temps, strict=True):
 # *Model mode* draws each voxel's measurement from these tables; *pipeline mode* is the paper's
 # loop: render the frame, segment it, and set `z_i = 1` for voxels whose centres project inside
 # a kept mask. Both update the map with the same tables. The lawnmower's first 36 m on scene 1
-# in each mode — with the shipped sonar silent, the camera alone passes one object of the
-# lower-right cluster close enough to confirm it:
+# in each mode. With the shipped sonar silent the camera searches alone; it passes one object
+# close enough that model mode, drawing every look afresh from `t̂`, confirms it; pipeline mode
+# does not — the segmenter's looks at one object along one pass are correlated (what it misses
+# from here it keeps missing), where model mode's draws are independent:
 
 # %%
 # NBVAL_CHECK_OUTPUT

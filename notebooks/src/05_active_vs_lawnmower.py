@@ -83,16 +83,17 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
 
 # %% [markdown]
 # **On the cluttered seabed the findings change shape.** The shipped sonar is silent (notebook 04),
-# so both strategies search with the camera alone, 8 m of reach. The lawnmower's 12 m lanes are
-# wider than the camera's footprint: it passes between objects and confirms 6 or 7 of 11 by the
-# end of its plan (123 m), none of them before 18 m. Active search goes where the camera has not
-# looked and confirms all 11 at 75-84 m in every seed (median 75.5 m). So active search still
-# wins — the lawnmower never finishes — but both are far slower than the paper's 27 m and
-# 110 m, because the paper's sonar found litter and ours, on rocks and shell, at its calibrated
-# temperature, does not. `figures/claims_map.png` shows the ratio where the sonar speaks: 0.38
-# at the default clutter density under the paper's rule at `T = 1`, inside the issue's target of
-# 0.4, and 0.10 at `T = 1`, 0.30 at `T = 2` under the litter rule, which asks the sonar only
-# "litter or not".
+# so both strategies search with the camera alone, and in coastal water the camera confirms
+# litter only from about 4 m (`t̂ ≥ 0.5` to 5 m straight ahead). The lawnmower's 12 m lanes are
+# far wider than that footprint: it passes between objects and confirms 3 of 11 by the end of
+# its plan (123 m), none before 80 m. Active search goes where the camera has not looked and
+# confirms all 11 in every seed, at 142.6–143.8 m in nine (median 142.7 m), its first find at
+# 33 m. So active search still wins — the lawnmower never finishes — but both are far slower
+# than the paper's 27 m and 110 m: the paper's sonar found litter, and ours, on rocks and shell,
+# at its calibrated temperature, does not. `figures/claims_map.png` shows the ratio where the
+# sonar speaks: 0.38 at the default clutter density under the paper's rule at `T = 1`, inside
+# the issue's target of 0.4, and 0.10 at `T = 1`, 0.30 at `T = 2` under the litter rule, which
+# asks the sonar only "litter or not".
 #
 # ## Model mode: the cheaper approximation
 #
@@ -144,7 +145,9 @@ print(f"horizon-3 decision: {1e3 * (time.perf_counter() - t):.0f} ms")
 # means shorter searches than the lawnmower; "n!" marks the layouts where a planner did worse.
 # With the shipped sonar silent every reach is the same camera search, and the lawnmower's lanes
 # are wider than the camera's footprint: it finds everything on 1 layout of 12, so most ratios
-# are 0 (only the lawnmower never finishes).
+# are 0 (only the lawnmower never finishes). On scene 1 the distance-aware planners are the
+# shortest (73.9–79.4 m against the default's 113.7 m): with a camera that confirms only from a
+# few metres, eq. (6)'s long exploratory legs cost distance.
 
 # %%
 figures.show("planner_comparison")

@@ -93,7 +93,8 @@ for q, paper, single, spread in ll.experiments.results_rows()[4:9]:
 # %% [markdown]
 # **Here our result differs from the paper's.** With the shipped sonar silent, "fused" is the
 # camera alone: the two curves fly the same path (they differ only in the camera frames' noise
-# draws), both confirm 10 of 11 within 150 m, and the sonar alone confirms nothing. "Never all"
+# draws), both confirm 8–10 of 11 within 150 m in coastal water, and the sonar alone confirms
+# nothing. "Never all"
 # on both sides is a tie between two searches that never finish, not a finding about fusion.
 #
 # ## When does fusion pay? When the sonar speaks
@@ -111,12 +112,13 @@ for q, single, spread in ll.experiments.beside_rows()[4:]:
 
 # %% [markdown]
 # Now both sensors matter, and fusion helps — though not the way the paper reports. The camera
-# alone still never finds the eleventh object. The sonar alone finds all eleven by about 31 m in
-# 9 seeds of 10, and never in the tenth. Fused, the search finds all eleven in every seed: in 5
-# of 10 by 24–25 m, faster than the sonar ever does, and in the others by 40–87 m, when the
-# planner's union of the two fields of view sends the UUV to look closely at an area the sonar
-# alone would have left. So fusion buys reliability and the best runs, but its median, 40 m,
-# is 1.3× the sonar's, not half of it.
+# alone still never finds all eleven (8–10 of them). The sonar alone finds all eleven by 31–37 m
+# in 9 seeds of 10. Fused, the search has the two best runs of all (23.0 and 23.1 m, where the
+# sonar alone needs 31.3 m in the same seeds) and more objects by 27 m (9–11 against the sonar's
+# 8–10), but in other seeds the planner's union of the two fields of view sends the UUV to look
+# closely at areas the sonar alone would have left (37–70 m), and in 2 of 10 it misses one
+# object within 150 m. So fusion buys the fastest starts and the best runs; its median, 37 m, is
+# 1.18× the sonar's, not half of it.
 #
 # The same comparison in model mode (fast; notebook 05 says how it differs from the pipeline),
 # 3 seeds, 3 m grid, with the shipped sonar and with the sonar at T = 1:
@@ -157,9 +159,9 @@ for key in sonars:
 # sonar alone confirms all eleven by about 10 m (31 m in pipeline mode) and fusion ties it,
 # because independent draws at every one of 20 samples a second confirm a voxel even where `t̂`
 # is only 0.2–0.3, while real frames repeat their misses from one sample to the next; the camera
-# has nothing left to add. The camera alone never confirms the last object on the
-# 3 m grid within 150 m. "Twice as fast" needs two sensors that each find everything and help
-# each other on the way; neither sonar here does that with this camera.
+# has nothing left to add. The camera alone confirms all eleven on the 3 m grid at 86.7 m in
+# model mode, never in the pipeline. "Twice as fast" needs two sensors that each find everything
+# and help each other on the way; neither sonar here does that with this camera.
 #
 # `figures/claims_map.png` runs the same question over clutter density and temperature, under
 # both detection rules:

@@ -79,7 +79,7 @@ _ = ax.legend(fontsize=8)
 # %% [markdown]
 # With the shipped sonar silent, both strategies search with the camera alone, and where the
 # lawnmower's 12 m lanes miss objects the ratio is 0 (the lawnmower never finds all within
-# 150 m: active search wins outright; on random-4 both finish and active needs 0.60×). With the
-# sonar at `T = 1` both see farther: active search needs 0.17–0.24× the lawnmower's distance on
+# 150 m: active search wins outright; on random-4 both finish and active needs 0.48×). With the
+# sonar at `T = 1` both see farther: active search needs 0.17–0.25× the lawnmower's distance on
 # three layouts and ties on the two where the lawnmower's first lane passes the litter.
 # Notebook 09 repeats the comparison over 20 layouts.

@@ -46,10 +46,11 @@ print(f"alpha at which the two terms weigh the same there: {entropy[best] / max(
 
 # %% [markdown]
 # With 0.2 m voxels a field of view holds thousands of uncertain voxels but only the handful of
-# candidates that a few detections leave between 0.7 and 0.95 — and a good detection (camera
-# `t̂ ≈ 0.99`, `f̂ ≈ 0.002`) takes a voxel from 0.5 past 0.95 in one look, so few ever stay in
-# the interval. At `α = 5` the exploitation term is a rounding error; it starts to steer the
-# search at a few hundred.
+# candidates that a few detections leave between 0.7 and 0.95. A close look (camera `t̂ ≈ 0.99`
+# to 3.5 m, `f̂ ≈ 0.002`) takes a voxel from 0.5 past 0.95 at once; in coastal water the camera's
+# looks from 4–5 m are weaker (`t̂` 0.6–0.85), and those leave voxels in the interval. At
+# `α = 5` the exploitation term is still a rounding error beside the entropy; it starts to
+# steer the search at a few tens to hundreds.
 #
 # ## Distance to find all objects against alpha
 #
@@ -82,12 +83,16 @@ ax.text(6.5, ax.get_ylim()[1] * 0.92, "paper: alpha = 5", fontsize=8, color="0.4
 _ = ax.legend()
 
 # %% [markdown]
-# With the shipped sonar the camera searches alone, every detection confirms in one look, and
-# `α` changes nothing up to 1000 (75 m every time). With the noisier sonar at `T = 1` cut to 12 m,
-# `α` matters — and against eq. (6)'s intent a large one *hurts*: up to `α = 50` the UUV finds all
-# eleven in about 39 m; at 300–1000 the exploitation term drags it back to half-confirmed
-# candidates (voxels that one weak look left between 0.7 and 0.95) and the search takes about twice as
-# far. Notebook 09's `sensitivity_alpha` sweeps this over scenes and sensor sets.
+# With the shipped sonar the camera searches alone. Up to `α = 5` nothing changes (113.7 m, the
+# same path); at 50 the search is longer (121.6 m), at 300 shorter (84.2 m): the exploitation
+# term sends the UUV back to objects that a weak look from 4–5 m left half-confirmed, and a
+# second, closer look finishes them sooner than more exploring would. At 1000 and 3000 it clings
+# to candidates, and one seed of three runs out of its 150 m with 9 and 7 of 11 found (the
+# median is then "never", the missing points). With the noisier sonar at `T = 1` cut to 12 m,
+# up to `α = 50` the UUV finds all eleven in about 39 m; at 300 it takes twice as far (77 m),
+# at 1000–3000 56–64 m. So `α` matters where looks are weak and its best value depends on the
+# sensors; the paper's 5 is as good as 0 here, never better. Notebook 09's `sensitivity_alpha`
+# sweeps this over scenes and sensor sets.
 #
 # ## The final map in 3D
 #
@@ -107,7 +112,8 @@ _ = ax.set_title(f"scene 1 from the south, after {res.distance:.0f} m (sonar at 
 #
 # Move a slider and the episode reruns and redraws in place (ipympl); settings seen before
 # redraw at once. Alpha is on a log scale. The explorer starts with the sonar at `T = 1` cut to
-# 12 m, where alpha matters (the shipped sonar, "sonar T: shipped", is silent). Things to try:
+# 12 m, a short search to watch (the shipped sonar, "sonar T: shipped", is silent; with it the
+# camera searches alone, and alpha matters from about 50). Things to try:
 # push alpha past 300 and watch the trajectory change; give the sonar its full 30 m and see who
 # finds the upper-left cluster; narrow
 # `[b_lo, b_hi]` until nothing is ever a candidate; use the camera alone on the 6 m grid and then

@@ -59,11 +59,12 @@ for (reach, sensors, fam), c in sorted(sensitivity.alpha_curves(rows["alpha"]).i
 
 # %% [markdown]
 # Read it with notebook 08's count in mind: on this map the exploitation term needs alpha in
-# the hundreds to weigh anything against a field of view's entropy, and with the camera alone a
-# detection confirms in one look, so few voxels ever linger in `[b_lo, b_hi]`. On scene 1 and 2
-# every alpha from 0 to 500 gives the same median (75.2 m, 74.2 m) — alpha = 5 is as good as any,
-# because it changes nothing — and 2000 or 10⁴ make the UUV return to half-confirmed candidates
-# and search longer (scene 1: 103.4 and 85.1 m). The dashed "sonar alone" curves sit at the top:
+# the tens to hundreds to weigh anything against a field of view's entropy. In coastal water the
+# camera's looks from 4–5 m are weak, so voxels do linger in `[b_lo, b_hi]`, and alpha matters:
+# on scene 1 alpha 0–5 gives 113.7 m, 20–50 lengthens the search (140.9, 121.6 m), 200–500
+# shortens it by about a fifth (93.1, 90.2 m) — the UUV goes back for a closer look at what one
+# weak look left half-confirmed — and 2000 or 10⁴ give 111.6 m; scene 2 is best at 2000 (86.4 m).
+# The paper's alpha = 5 is the same as 0 here. The dashed "sonar alone" curves sit at the top:
 # never.
 #
 # ## The exploitation interval
@@ -72,9 +73,10 @@ for (reach, sensors, fam), c in sorted(sensitivity.alpha_curves(rows["alpha"]).i
 figures.show("sensitivity_bounds")
 
 # %% [markdown]
-# At alpha = 5 the interval cannot matter (the term is negligible). At alpha = 500 it would decide
-# which voxels pull the UUV back, but with the camera alone none lingers there: every
-# `(b_lo, b_hi)` of the grid gives 75.2 m on scene 1 at both alphas.
+# At alpha = 5 the interval cannot matter (the term is negligible): every `(b_lo, b_hi)` of the
+# grid gives 113.7 m on scene 1 (113.9 m with `b_hi = 0.99`). At alpha = 500 it decides which
+# voxels pull the UUV back, and the searches spread from 90.2 m (`[0.7, 0.95]`, the paper's) to
+# never within 150 m (`[0.55, 0.95]`, `[0.7, 0.99]`).
 #
 # ## Random layouts and sensor reach
 
@@ -92,9 +94,9 @@ for reach in sorted({k[1] for k in ratios}):
     print(f"sonar reach {reach:4.0f} m: active/lawnmower median {np.nanmedian(r):.2f}, worst {np.nanmax(r):.2f}")
 
 # %% [markdown]
-# With the camera alone the lawnmower's 12 m lanes are wider than its footprint: on 20 random
-# layouts it finds everything on 1 (a median 81 % of a layout's objects), active search on all
-# 20 (median 56.8 m). So active / lawnmower is 0 by the stats convention (only the lawnmower
-# never finishes) on every layout but one, and the same at every sonar reach. With a sonar that
-# sees litter (before issue 13's seabed) the advantage shrank towards a tie where the lawnmower's
-# first lane already saw most clusters; here nothing does.
+# With the camera alone the lawnmower's 12 m lanes are far wider than its footprint: on 20
+# random layouts it finds everything on 1 (a median 60 % of a layout's objects), active search on
+# 19 (median 78.6 m). So active / lawnmower is 0 by the stats convention (only the lawnmower
+# never finishes) on every layout but one (0.48), and the same at every sonar reach. With a sonar
+# that sees litter (before issue 13's seabed) the advantage shrank towards a tie where the
+# lawnmower's first lane already saw most clusters; here nothing does.
