@@ -10,10 +10,11 @@
 # over its mask and applies eq. (3) at temperature `T` to the pooled logits:
 # `P_c = exp(l_c/T) / Σ exp(l_c'/T)`. Two confidences come out:
 #
-# * `score = P_class` — how sure it is of *cube* or *sphere*: the paper's detection figures;
-# * `litter = 1 − P_background` — how sure it is that the blob is litter at all. The map only
-#   asks "is there litter here", and the paper's tables are per sensor, not per class, so the
-#   0.8 threshold of the sweeps and of the pipeline applies to this one.
+# * `score = P_class` — how sure it is of *cube* or *sphere*: the paper's detection figures,
+#   and what the paper's rule (the default, `rule="paper"`) thresholds at 0.8 in the sweeps and
+#   the pipeline;
+# * `litter = 1 − P_background` — how sure it is that the blob is litter at all, what the
+#   `rule="litter"` setting thresholds instead (the map only asks "is there litter here").
 #
 # (A first version averaged per-pixel probabilities instead. Sonar litter is a few cells across,
 # mostly boundary pixels near ½, so the edge drowned a sure interior: only a fifth of sonar
