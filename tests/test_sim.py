@@ -257,7 +257,7 @@ def test_sonar_equation_frames_are_deterministic_and_keep_the_geometry():
 def test_beam_attenuation_sets_how_far_the_camera_sees():
     from litterlab.sim.camera import BEAM_ATTENUATION, WATER_D, attenuation, turbidity_for
 
-    assert turbidity_for(0.07) == pytest.approx(1.0)  # the shipped water
+    assert turbidity_for(0.07) == pytest.approx(1.0)  # the earlier clear water at turbidity 1
     beta_d, beta_b = attenuation(0.58)
     assert beta_d[1] == pytest.approx(0.58)  # c is the green channel's beam attenuation
     assert (beta_d > beta_b).all()

@@ -43,9 +43,9 @@ from ..world.sensors import Camera, Pose
 from .world import world
 
 #: Per-channel (R, G, B) attenuation and backscatter (1/m) of particle-free seawater in the
-#: beam-attenuation model, and of the earlier clear water at turbidity 1: red hardest (pure water absorbs
-#: about 0.34 /m at 650 nm and 0.06 at 550 nm, Pope & Fry 1997; the blue value and the
-#: backscatter are ours).
+#: beam-attenuation model, and of the earlier clear water at turbidity 1: red hardest (pure
+#: water absorbs about 0.34 /m at 650 nm and 0.06 at 550 nm, Pope & Fry 1997; the blue value and
+#: the backscatter are ours).
 WATER_D = np.array([0.35, 0.07, 0.10], dtype=np.float32)
 WATER_B = np.array([0.25, 0.06, 0.08], dtype=np.float32)
 #: Coastal water's measured beam attenuation c (1/m, 532 nm), the camera's default water
@@ -126,7 +126,8 @@ def clutter_albedo(scene: Scene, item: np.ndarray, p: np.ndarray) -> np.ndarray:
 
 
 def turbidity_for(beam_attenuation: float) -> float:
-    """The shipped water's ``turbidity`` whose green-channel attenuation is ``c`` (1/m, 532 nm)."""
+    """The earlier clear water's ``turbidity`` (``beam_attenuation=None``) whose green-channel
+    attenuation is ``c`` (1/m, 532 nm)."""
     c = v.finite("beam_attenuation", beam_attenuation, 0.0, 20.0, lo_open=True)
     return c / float(WATER_D[1])
 

@@ -15,6 +15,7 @@ from matplotlib.patches import Rectangle
 
 from ...experiments.caches import Caches
 from ...experiments.claims import claims_grid
+from ...mapping.sensor_models import DEFAULT_RULE
 from ..plots import new_figure
 from .registry import register
 
@@ -44,7 +45,7 @@ PANELS = (
 def fig_claims_map(caches: Caches) -> Figure:
     d = caches.claims()
     dens, temps = d["densities"], d["temperatures"]
-    rules = d.get("rules", ["paper"])
+    rules = d.get("rules", [DEFAULT_RULE])
     fig, axes = new_figure(len(PANELS), height=2.7 * len(rules), nrows=len(rules))
     shipped = d["default"]
     ts = shipped["temperature"]
@@ -64,7 +65,7 @@ def fig_claims_map(caches: Caches) -> Figure:
                     txt = "neither" if np.isnan(x) else inf if np.isinf(x) else zero if x == 0 else f"{x:.2f}"
                     ok = bool(np.isfinite(x) and 0 < x <= target)
                     ax.text(j, i, txt, ha="center", va="center", fontsize=7, fontweight="bold" if ok else "normal")
-            if rule == shipped.get("rule", "paper"):
+            if rule == shipped.get("rule", DEFAULT_RULE):
                 # The shipped setting: default density, each detector at its own T (the last column).
                 j0 = temps.index("shipped")
                 i0 = int(np.argmin([abs(x - shipped["density"]) for x in dens]))
