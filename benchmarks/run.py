@@ -145,9 +145,17 @@ def bench_pipeline(scene: ll.Scene) -> dict:
     """Milliseconds per sensor sample of the pipeline loop, split by stage (a short lawnmower run),
     with both sensors at work: the sonar's network and tables at T = 1 (:func:`_survey_tables`;
     the shipped T = 8 sonar informs nothing, so its samples would be skipped unrendered)."""
+    import litterlab.sim as sim
     from litterlab.detect import load_detector
 
     detectors = {"camera": load_detector("camera"), "sonar": load_detector("sonar", temperature=1.0)}
+    # A detector's first frame exports its network to ONNX (once a process, about 0.1 s): timed
+    # apart, so that the rows below are the per-sample cost of a long episode.
+    t = time.perf_counter()
+    for det in detectors.values():
+        channels = (det.model.in_channels,) if det.model.in_channels > 1 else ()
+        det(np.zeros((*det.image_shape, *channels), dtype=np.uint8))
+    export_s = time.perf_counter() - t
     r = ll.run_episode(
         scene,
         ll.Lawnmower(),
@@ -161,6 +169,12 @@ def bench_pipeline(scene: ll.Scene) -> dict:
     n = sum(r.n_samples.values())
     out = {f"pipeline_frame_ms_{k}": v / n * 1e3 for k, v in r.timing.items()}
     out["pipeline_frame_ms"] = sum(r.timing.values()) / n * 1e3
+    out["pipeline_detector_export_s"] = export_s
+    # the floor under the segment stage: the network alone, per frame (ONNX Runtime, one thread)
+    frames = {"camera": sim.render_camera(scene, ll.Pose(20.0, 4.0, scene.depth, 0.0)).image,
+              "sonar": sim.render_sonar(scene, ll.Pose(20.0, 4.0, scene.depth, 0.0)).image}  # fmt: skip
+    for name, det in detectors.items():
+        out[f"pipeline_network_ms_{name}"] = timeit(lambda d=det, f=frames[name]: d.logits(f), number=10) * 1e3
     return out
 
 
@@ -272,16 +286,18 @@ def bench_kernel_load() -> dict:
 
 
 def _warm_kernels(scene: ll.Scene) -> None:
-    """Load the three compiled paths once (the view query, the model-mode draw, the precompute's
-    union of runs), so that no timed row pays numba's one-time cost."""
-    from litterlab.planning._kernels import union_runs
+    """Load the compiled paths once (the view query and its runs, the model-mode draw, the
+    precompute's union of runs), so that no timed row pays numba's one-time cost."""
+    from litterlab.planning._kernels import union_of_runs
 
     vmap = ll.VoxelMap.from_scene(scene)
     model = _survey_tables()["sonar"]
-    idx, bins = LatticeView(vmap).query(make_sensor("sonar"), ll.Pose(20.0, 12.0, scene.depth), None, model)
+    view, pose = LatticeView(vmap), ll.Pose(20.0, 12.0, scene.depth)
+    idx, bins = view.query(make_sensor("sonar"), pose, None, model)
     assert bins is not None  # a query with tables gives bins
     vmap.add_drawn(idx[:10], bins[:10], np.zeros(10, dtype=np.float32), model)
-    union_runs(idx[:10], idx[5:15], vmap.nx)
+    runs = view.query_runs(make_sensor("sonar"), pose, None, model, model.informative(0.05))
+    union_of_runs(*runs, *runs)
 
 
 def bench_side_by_side(distance: float = 12.0) -> dict:

@@ -364,7 +364,7 @@ def _short_sonar():
 
 
 def test_runs_from_voxel_indices_equal_the_mask_encoding(rng):
-    from litterlab.planning.fov import runs_of
+    from litterlab.mapping.lattice import runs_of
 
     masks = rng.random((4, 3, 7, 11)) < 0.4
     ref_s, ref_e, ref_o = encode_runs(masks)
@@ -374,9 +374,10 @@ def test_runs_from_voxel_indices_equal_the_mask_encoding(rng):
         assert np.array_equal(e, ref_e[ref_o == c])
 
 
-def test_compiled_union_runs_equal_the_numpy_reference(rng):
-    from litterlab.planning._kernels import union_runs
-    from litterlab.planning.fov import _sorted_union, runs_of
+def test_compiled_union_of_runs_equals_the_numpy_reference(rng):
+    from litterlab.mapping.lattice import runs_of
+    from litterlab.planning._kernels import union_of_runs
+    from litterlab.planning.fov import _sorted_union
 
     nx = 13
     for trial in range(60):
@@ -384,9 +385,29 @@ def test_compiled_union_runs_equal_the_numpy_reference(rng):
         a = np.flatnonzero(rng.random(size) < rng.uniform(0, 0.9))
         b = np.flatnonzero(rng.random(size) < (0.0 if trial % 5 == 0 else rng.uniform(0, 0.9)))
         want = runs_of(_sorted_union([a, b]), nx)
-        got = union_runs(a, b, nx)
+        got = union_of_runs(*runs_of(a, nx), *runs_of(b, nx))
         assert np.array_equal(got[0], want[0])
         assert np.array_equal(got[1], want[1])
+
+
+def test_lattice_runs_are_the_runs_of_the_query(scene1):
+    """``LatticeView.query_runs`` encodes exactly ``query``'s voxels, compiled or not."""
+    from litterlab.mapping import LatticeView
+    from litterlab.mapping.lattice import runs_of
+
+    view, rng = LatticeView(ll.VoxelMap.from_scene(scene1)), np.random.default_rng(4)
+    re, be = np.array([0.0, 1.0, 2.5, 5.0, 10.0, 20.0, 30.0]), np.radians([-60.0, -20.0, 0.0, 35.0, 60.0])
+    uneven = ll.SensorModel("sonar", re, be, np.full((6, 4), 0.6), np.full((6, 4), 0.1))  # the numpy path
+    for name in ("camera", "sonar"):
+        sensor, model = make_sensor(name), ll.SensorModel.load(name)
+        for k in range(30):
+            pose = ll.Pose(rng.uniform(0, 40), rng.uniform(-3, 27), scene1.depth, rng.uniform(-4, 4))
+            tables = (None, model, uneven if name == "sonar" else model)[k % 3]
+            info = tables.informative(0.05) if tables is not None and k % 2 else None
+            want = runs_of(view.query(sensor, pose, None, tables, info)[0], view.shape[2])
+            got = view.query_runs(sensor, pose, None, tables, info)
+            assert np.array_equal(got[0], want[0])
+            assert np.array_equal(got[1], want[1])
 
 
 @pytest.mark.parametrize("utility", ["paper", "informative"])
@@ -406,10 +427,11 @@ def test_fields_of_view_are_the_same_whatever_the_threads(scene1, monkeypatch, u
             assert np.array_equal(getattr(f, field), getattr(got[0], field))
     # and the runs are those of the numpy reference (runs_of of the sorted union), candidate by candidate
     from litterlab.mapping import LatticeView
-    from litterlab.planning.fov import _sorted_union, runs_of
+    from litterlab.mapping.lattice import runs_of
+    from litterlab.planning.fov import _sorted_union
 
     view = LatticeView(vmap)
-    for j in (0, 101, 863):
+    for j in range(0, len(cands), 37):
         x, y, yaw = cands[j]
         pose = ll.Pose(float(x), float(y), scene1.depth, float(yaw))
         parts = []

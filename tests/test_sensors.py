@@ -158,6 +158,29 @@ def test_compiled_query_equals_the_numpy_reference(sensor):
     assert n_voxels > 10_000  # the poses saw something
 
 
+@pytest.mark.parametrize("bearings", [(-60.0, 60.0, 24), (-30.0, 30.0, 6)], ids=["fine", "narrow"])
+def test_compiled_query_bins_tables_finer_or_narrower_than_the_fan(scene1, bearings):
+    """Uniform tables the vectorised bearing pass does not cover: more bearing bins than
+    ``MAX_BEARINGS`` (every voxel then takes the arctangent), or fewer bearings than the fan
+    spans (voxels outside the table's bearings land in the outside bin): the reference's bins."""
+    from litterlab.mapping._kernels import MAX_BEARINGS
+
+    lo, hi, nb = bearings
+    re, be = np.linspace(0.0, 30.0, 16), np.radians(np.linspace(lo, hi, nb + 1))
+    rng = np.random.default_rng(3)
+    tables = ll.SensorModel("sonar", re, be, rng.uniform(0.3, 0.9, (15, nb)), rng.uniform(0.0, 0.2, (15, nb)))
+    assert tables._uniform
+    assert nb > MAX_BEARINGS or hi < 60.0
+    view, sonar = LatticeView(ll.VoxelMap.from_scene(scene1)), ll.Sonar.paper()
+    for yaw in (0.0, 0.3, math.pi / 2, -2.0):
+        pose = ll.Pose(16.5, 12.0, scene1.depth, yaw)
+        idx, bins = view.query(sonar, pose, None, tables)
+        ref_idx, ref_bins = view.query_reference(sonar, pose, None, tables)
+        assert np.array_equal(idx, ref_idx)
+        assert np.array_equal(bins, ref_bins)
+        assert (bins == tables.n_flat - 1).any() == (hi < 60.0)  # the outside bin, where the table ends
+
+
 def test_compiled_query_serves_non_uniform_tables_and_edited_sensors(scene1):
     """Tables with uneven bins take the numpy path (the same answer); a sensor edited between two
     queries is never served the constants cached for its old geometry."""

@@ -70,6 +70,28 @@ class LatticeView:
         idx, bins = view_kernel(self.xs, self.ys, self.zflat, frame, consts, shape, keep, tan_edges)
         return idx, (bins if model is not None else None)
 
+    def query_runs(
+        self,
+        sensor: Sensor,
+        pose: Pose,
+        reach: float | None = None,
+        model: SensorModel | None = None,
+        informative: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`query`'s voxels as runs ``[start, end)`` along x, in prefix-sum indices (rows of
+        ``nx + 1``, the planner's encoding of a field of view): the runs of its indices, computed
+        without listing them (compiled), or from :meth:`query_reference` where :meth:`query` is."""
+        from ._kernels import view_runs
+
+        reach = sensor.max_range if reach is None else min(reach, sensor.max_range)
+        fov = type(sensor).fov_local
+        if (model is not None and not model._uniform) or fov not in (Camera.fov_local, Sonar.fov_local):
+            return runs_of(self.query_reference(sensor, pose, reach, model, informative)[0], self.shape[2])
+        ox, oy, oz = sensor.origin(pose)
+        consts, shape, keep, tan_edges = self._constants(sensor, model, informative)
+        frame = np.array([ox, oy, oz, math.cos(pose.yaw), math.sin(pose.yaw), reach])
+        return view_runs(self.xs, self.ys, self.zflat, frame, consts, shape, keep, tan_edges)
+
     def _constants(self, sensor: Sensor, model: SensorModel | None, informative: np.ndarray | None) -> tuple:
         """The kernel's per-sensor, per-table arguments, computed once: the numbers the numpy
         query computes from the sensor and the table on every call. Keyed on the objects and
@@ -131,6 +153,22 @@ class LatticeView:
             sel = informative[bins]
             idx, bins = idx[sel], bins[sel]
         return idx, bins
+
+
+def runs_of(idx: np.ndarray, nx: int) -> tuple[np.ndarray, np.ndarray]:
+    """Runs ``[start, end)`` (prefix-sum indices, rows of ``nx + 1``) of sorted unique voxel indices
+    ``idx`` of a ``(layers, ny, nx)`` map: maximal stretches of consecutive voxels along x in one
+    row. The same runs :func:`encode_runs` finds in a mask of those voxels, in the same order, at
+    a cost in proportion to the voxels rather than to the map."""
+    if idx.size == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    row, col = np.divmod(idx.astype(np.int64), nx)
+    new = np.ones(idx.size, dtype=bool)
+    new[1:] = (np.diff(idx) != 1) | (row[1:] != row[:-1])
+    first = np.flatnonzero(new)
+    last = np.append(first[1:], idx.size) - 1
+    base = row[first] * (nx + 1)
+    return base + col[first], base + col[last] + 1
 
 
 _ALL = np.zeros(0, dtype=bool)  # the kernel's "keep every bin"

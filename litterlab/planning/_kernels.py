@@ -1,7 +1,8 @@
-"""The planner's precompute compiled with numba: the union of the sensors' voxels in view and
-its runs along x in one pass (:func:`.fov.candidate_fov`); the same runs as
-:func:`.fov.runs_of` of :func:`.fov._sorted_union`, its readable numpy reference
-(``tests/test_planners.py`` compares them)."""
+"""The planner's precompute compiled with numba: the union of the sensors' fields of view, each
+given as runs along x (:meth:`~litterlab.mapping.LatticeView.query_runs`), merged into maximal
+runs (:func:`.fov.candidate_fov`); the same runs as :func:`~litterlab.mapping.lattice.runs_of` of
+:func:`.fov._sorted_union` of the voxels, its readable numpy reference (``tests/test_planners.py``
+compares them)."""
 
 from __future__ import annotations
 
@@ -10,28 +11,21 @@ from numba import njit
 
 
 @njit(cache=True, nogil=True)
-def union_runs(a, b, nx):
-    """Runs ``[start, end)`` (prefix-sum indices, rows of ``nx + 1``) of the union of two sorted,
-    each-unique voxel index arrays ``a`` and ``b`` of a map ``nx`` voxels wide."""
-    start = np.empty(a.size + b.size, dtype=np.int64)
-    end = np.empty(a.size + b.size, dtype=np.int64)
-    n, i, j = 0, 0, 0
-    last = -2  # the previous voxel of the union
-    while i < a.size or j < b.size:
-        if j >= b.size or (i < a.size and a[i] <= b[j]):
-            v = a[i]
+def union_of_runs(s1, e1, s2, e2):
+    """The maximal runs of the union of two ordered lists of disjoint runs ``[s, e)``."""
+    start = np.empty(s1.size + s2.size, dtype=np.int64)
+    end = np.empty(s1.size + s2.size, dtype=np.int64)
+    i, j, m = 0, 0, 0
+    while i < s1.size or j < s2.size:
+        if j >= s2.size or (i < s1.size and s1[i] <= s2[j]):
+            s, e = s1[i], e1[i]
             i += 1
-            if j < b.size and b[j] == v:
-                j += 1
         else:
-            v = b[j]
+            s, e = s2[j], e2[j]
             j += 1
-        row, col = v // nx, v % nx
-        if v == last + 1 and col != 0:  # the next voxel of the same row: the run goes on
-            end[n - 1] += 1
+        if m > 0 and s <= end[m - 1]:  # overlaps or touches the last run: one run
+            end[m - 1] = max(end[m - 1], e)
         else:
-            start[n] = row * (nx + 1) + col
-            end[n] = start[n] + 1
-            n += 1
-        last = v
-    return start[:n], end[:n]
+            start[m], end[m] = s, e
+            m += 1
+    return start[:m], end[:m]

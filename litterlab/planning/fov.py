@@ -137,34 +137,6 @@ def _sorted_union(parts: list[np.ndarray]) -> np.ndarray:
     return u[keep]
 
 
-def _union_runs(parts: list[np.ndarray], nx: int) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`runs_of` of :func:`_sorted_union` of one or two sensors' voxels, compiled
-    (:mod:`._kernels`); more sensors than two take the numpy path."""
-    if len(parts) > 2:
-        return runs_of(_sorted_union(parts), nx)
-    from ._kernels import union_runs
-
-    a = parts[0].astype(np.int64, copy=False)
-    b = parts[1].astype(np.int64, copy=False) if len(parts) == 2 else a[:0]
-    return union_runs(a, b, nx)
-
-
-def runs_of(idx: np.ndarray, nx: int) -> tuple[np.ndarray, np.ndarray]:
-    """Runs ``[start, end)`` (prefix-sum indices, rows of ``nx + 1``) of sorted unique voxel indices
-    ``idx`` of a ``(layers, ny, nx)`` map: maximal stretches of consecutive voxels along x in one
-    row. The same runs :func:`encode_runs` finds in a mask of those voxels, in the same order, at
-    a cost in proportion to the voxels rather than to the map."""
-    if idx.size == 0:
-        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    row, col = np.divmod(idx.astype(np.int64), nx)
-    new = np.ones(idx.size, dtype=bool)
-    new[1:] = (np.diff(idx) != 1) | (row[1:] != row[:-1])
-    first = np.flatnonzero(new)
-    last = np.append(first[1:], idx.size) - 1
-    base = row[first] * (nx + 1)
-    return base + col[first], base + col[last] + 1
-
-
 def encode_runs(masks: np.ndarray, first: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Run-length encode ``masks`` (C, layers, ny, nx) along x; returns ``(start, end, owner)``."""
     c, layers, ny, nx = masks.shape
@@ -199,8 +171,9 @@ def candidate_fov(
     if key in _FOV_CACHE:
         _FOV_CACHE.move_to_end(key)
         return _FOV_CACHE[key]
+    from ._kernels import union_of_runs
+
     view = LatticeView(vmap)
-    nx = vmap.shape[2]
     # int32 where the indices fit (any map under 2^31 prefix-sum entries): half the memory, and
     # cast per candidate, so the concatenation never holds the int64 runs of the whole map
     kind = np.int32 if vmap.size + vmap.n_layers * vmap.ny < 2**31 else np.int64
@@ -216,8 +189,9 @@ def candidate_fov(
     def runs(j: int) -> tuple[np.ndarray, np.ndarray]:
         x, y, yaw = candidates[j]
         pose = Pose(float(x), float(y), depth, float(yaw))
-        parts = [view.query(sensor, pose, reach, model, info)[0] for sensor, reach, model, info in looks]
-        s, e = _union_runs(parts, nx)
+        (s, e), *others = [view.query_runs(sensor, pose, reach, model, info) for sensor, reach, model, info in looks]
+        for other in others:  # the union of the sensors' fields of view
+            s, e = union_of_runs(s, e, *other)
         return s.astype(kind), (e - s).astype(span)
 
     # Candidates are independent and the compiled queries release the GIL: threads share them

@@ -96,17 +96,43 @@ def sand_texture(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 
 def _value_noise(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Value noise: a hash per integer lattice point, blended smoothly between the four lattice
+    points around each of ``(x, y)``."""
     xi, yi = np.floor(x), np.floor(y)
     fx, fy = x - xi, y - yi
     fx, fy = fx * fx * (3 - 2 * fx), fy * fy * (3 - 2 * fy)
-
-    def h(a, b):
-        n = np.sin(a * 127.1 + b * 311.7) * 43758.5453
-        return n - np.floor(n)
-
-    top = h(xi, yi) * (1 - fx) + h(xi + 1, yi) * fx
-    bottom = h(xi, yi + 1) * (1 - fx) + h(xi + 1, yi + 1) * fx
+    h00, h10, h01, h11 = _corner_hashes(xi, yi)
+    top = h00 * (1 - fx) + h10 * fx
+    bottom = h01 * (1 - fx) + h11 * fx
     return top * (1 - fy) + bottom * fy
+
+
+def _hash(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Value noise's hash of the lattice point ``(a, b)``, in [0, 1)."""
+    n = np.sin(a * 127.1 + b * 311.7) * 43758.5453
+    return n - np.floor(n)
+
+
+def _corner_hashes(xi: np.ndarray, yi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The hash at ``(xi, yi)``, ``(xi + 1, yi)``, ``(xi, yi + 1)`` and ``(xi + 1, yi + 1)``.
+
+    Neighbouring pixels share lattice points: a frame's floor spans a few hundred of them at
+    the fine octave and a few thousand at the grain, against four lookups for each of up to
+    19 200 pixels. So the hash is evaluated once per lattice point of the span and gathered
+    whenever that table is the smaller: the same floats at the same lattice coordinates, hence
+    the same values bit for bit as evaluating it per pixel.
+    """
+    finite = xi.size > 0 and bool(np.isfinite(xi).all() and np.isfinite(yi).all())
+    if finite:
+        x0, y0 = xi.min(), yi.min()
+        nx, ny = int(xi.max() - x0) + 2, int(yi.max() - y0) + 2
+    if not finite or nx * ny >= 4 * xi.size:
+        return _hash(xi, yi), _hash(xi + 1, yi), _hash(xi, yi + 1), _hash(xi + 1, yi + 1)
+    gx = (x0 + np.arange(nx)).astype(xi.dtype)  # integers: exact, as xi + 1 is
+    gy = (y0 + np.arange(ny)).astype(yi.dtype)
+    table = _hash(gx[:, None], gy[None, :])
+    i, j = (xi - x0).astype(np.intp), (yi - y0).astype(np.intp)
+    return table[i, j], table[i + 1, j], table[i, j + 1], table[i + 1, j + 1]
 
 
 def object_albedo(scene: Scene) -> np.ndarray:

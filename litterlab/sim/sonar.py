@@ -98,7 +98,8 @@ def _ray_dirs(son: Sonar, height: float, rng: np.random.Generator) -> tuple[np.n
         q = q + (nr / n) * np.where(in_band, rr * rr * np.cos(psi) / height / (r_b - r_a), 0.0)
     weight = 1.0 / (n * q)
     az = son.bearings[:, None] + son.bearing_res * (rng.uniform(0, 1, el.shape) - 0.5)
-    d = np.stack([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)], axis=-1)
+    cos_el = np.cos(el)
+    d = np.stack([cos_el * np.cos(az), cos_el * np.sin(az), np.sin(el)], axis=-1)
     beam = np.broadcast_to(np.arange(nb)[:, None], el.shape)
     return d.reshape(-1, 3), beam.reshape(-1), weight.reshape(-1)
 
@@ -183,9 +184,9 @@ def _physics_energy(physics, scene, son, t, obj, rock, cos_i, weight, cell, shap
     energy = physics.smear(energy) * physics.tvg(son.ranges)[:, None] * DISPLAY_SCALE
     # reverberation: the K shape of the material returning most into each cell (sand where none)
     nus = np.array([MATERIALS[nm].nu for nm in names])
-    counts = np.zeros((len(names), n))
-    np.add.at(counts, (code, cell), 1.0)
-    nu = np.where(counts.sum(axis=0) > 0, nus[counts.argmax(axis=0)], MATERIALS[physics.floor].nu).reshape(shape)
+    counts = np.bincount(code * n + cell, minlength=len(names) * n).reshape(len(names), n)
+    most, top = _argmax_rows(counts)
+    nu = np.where(top > 0, nus[most], MATERIALS[physics.floor].nu).reshape(shape)
     return energy * physics.reverberation(nu, rng)
 
 
@@ -212,11 +213,23 @@ def _majority(cell: np.ndarray, owner: np.ndarray, shape: tuple[int, int]) -> np
     if not on.any():
         return np.full(shape, -1, dtype=np.int32)
     ids = np.unique(owner[on])
-    counts = np.zeros((ids.size, shape[0] * shape[1]), dtype=np.int32)
-    np.add.at(counts, (np.searchsorted(ids, owner[on]), cell[on]), 1)
-    best = counts.argmax(axis=0)
-    any_hit = counts.max(axis=0) > 0
-    return np.where(any_hit, ids[best], -1).reshape(shape).astype(np.int32)
+    n = shape[0] * shape[1]
+    counts = np.bincount(np.searchsorted(ids, owner[on]) * n + cell[on], minlength=ids.size * n).reshape(ids.size, n)
+    best, top = _argmax_rows(counts)
+    return np.where(top > 0, ids[best], -1).reshape(shape).astype(np.int32)
+
+
+def _argmax_rows(counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``counts.argmax(axis=0)`` and ``counts.max(axis=0)`` of a few rows of counts: the first row
+    holding the largest count, row by row (``argmax`` along the short axis of a few rows by
+    19 200 cells is strided and several times slower)."""
+    best = np.zeros(counts.shape[1], dtype=np.intp)
+    top = counts[0].copy()
+    for r in range(1, counts.shape[0]):
+        more = counts[r] > top  # strictly: ties keep the first row, as argmax does
+        best[more] = r
+        top[more] = counts[r][more]
+    return best, top
 
 
 def _instance_mask(cell: np.ndarray, obj: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
