@@ -178,6 +178,7 @@ def test_time_counts_turns_and_is_recorded_beside_distance(small):
     back = ll.EpisodeResult.from_record(res.to_record())
     assert np.array_equal(back.found_at_time, res.found_at_time, equal_nan=True)
     assert back.time == res.time
+    assert back.to_record()["n_waypoints"] == len(res.waypoints) > 0  # a cache written twice keeps it
     d = res.to_dict()
     assert d["time"] == round(res.time, 3)
     assert len(d["found_at_time"]) == res.n_objects

@@ -60,15 +60,18 @@ def softmax(logits: np.ndarray, temperature: float = 1.0) -> np.ndarray:
 def instances_from_logits(logits: np.ndarray, temperature: float = 1.0, min_pixels: int = MIN_PIXELS) -> list[Instance]:
     """Instances of one image's logits (classes, H, W), highest class score first."""
     logits = np.asarray(logits, dtype=np.float64)
-    cls = logits.argmax(axis=0)  # the temperature never changes the argmax: T only reshapes confidence
+    cls = _argmax_classes(logits)  # the temperature never changes the argmax: T only reshapes confidence
     out = []
     for c, name in LABELS.items():
         comp, n = ndimage.label(cls == c, structure=_EIGHT)
         if n == 0:
             continue
-        idx = np.arange(1, n + 1)
-        sizes = ndimage.sum_labels(np.ones_like(comp), comp, idx)
-        prob = softmax(np.stack([ndimage.mean(lg, comp, idx) for lg in logits]), temperature)  # (classes, n)
+        # per blob, its size and its mean logit per class (ndimage.mean's own sums: a bincount
+        # of the values by label, divided by the counts)
+        flat = comp.ravel()
+        sizes = np.bincount(flat, minlength=n + 1)[1:]
+        sums = np.stack([np.bincount(flat, weights=lg.ravel(), minlength=n + 1)[1:] for lg in logits])
+        prob = softmax(sums / sizes.astype(np.float64), temperature)  # (classes, n)
         for k, sl in enumerate(ndimage.find_objects(comp)):
             if sizes[k] < min_pixels:
                 continue
@@ -76,3 +79,15 @@ def instances_from_logits(logits: np.ndarray, temperature: float = 1.0, min_pixe
             out.append(Instance(comp == k + 1, name, float(prob[c, k]), box, float(1.0 - prob[0, k])))
     out.sort(key=lambda i: -i.score)
     return out
+
+
+def _argmax_classes(logits: np.ndarray) -> np.ndarray:
+    """``logits.argmax(axis=0)`` for a few classes: the first class holding the largest logit,
+    class by class (``argmax`` across the short leading axis is strided and several times slower)."""
+    best = np.zeros(logits.shape[1:], dtype=np.intp)
+    top = logits[0]
+    for c in range(1, logits.shape[0]):
+        more = logits[c] > top  # strictly: ties keep the first class, as argmax does
+        best[more] = c
+        top = np.where(more, logits[c], top)
+    return best

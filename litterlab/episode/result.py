@@ -100,17 +100,19 @@ class EpisodeResult:
         }
 
     def to_record(self, path: bool = False) -> dict:
-        """Plain-data record for caches; with ``path``, the trajectory too (rounded to 1 mm)."""
+        """Plain-data record for caches, with the waypoints (rounded to 1 mm); with ``path``, the
+        trajectory too. (The waypoints are always kept, so that a record read back and written
+        again keeps its ``n_waypoints``.)"""
         rec = {
             **self.to_dict(),
             "found_at": [None if not math.isfinite(x) else float(x) for x in self.found_at],
             "distance": float(self.distance),
             "found_at_time": [None if not math.isfinite(x) else float(x) for x in self.found_at_time],
             "time": None if not math.isfinite(self.time) else float(self.time),
+            "waypoints": np.round(self.waypoints, 3).tolist(),
         }
         if path:
             rec["path"] = np.round(self.path, 3).tolist()
-            rec["waypoints"] = np.round(self.waypoints, 3).tolist()
         return rec
 
     @classmethod
