@@ -56,7 +56,8 @@ class ModelMeasurement(Measurement):
         idx, bins = self.in_view(pose)
         # z ~ Bernoulli(p_detect[bin, m]), then eq. (1): update(idx, bins, z), in one pass
         z = self.vmap.add_drawn(idx, bins, rng.random(idx.size, dtype=np.float32), self.model)
-        self.last = {"positives": idx[z], "n_view": idx.size}  # what a recording keeps of the sample
+        # what a recording keeps of the sample (its positives, idx[z], picked only if it records)
+        self.last = {"in_view": idx, "z": z, "n_view": idx.size}
         return idx.size
 
 

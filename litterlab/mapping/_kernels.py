@@ -248,6 +248,10 @@ def _bin(x, y, r2, tabs):
     return b, near
 
 
+# Four passes, one per field of view with and without bins, each a straight loop the compiler
+# vectorises; one pass with the sensor as a flag inside the loop measured half as fast.
+
+
 @njit(cache=True, nogil=True)
 def _pass_sonar(zc, fwd, lat, geo, flag):
     oz32, cb, sb, cb32, sb32, tan_h, tan_v, rmax2, rmin2, reach2 = geo

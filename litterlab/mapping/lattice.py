@@ -59,15 +59,10 @@ class LatticeView:
         """
         from ._kernels import view_kernel  # numba compiles (or loads its cache) on first use
 
-        reach = sensor.max_range if reach is None else min(reach, sensor.max_range)
-        fov = type(sensor).fov_local
-        if (model is not None and not model._uniform) or fov not in (Camera.fov_local, Sonar.fov_local):
-            # uneven tables, or a sensor with a field of view of its own: the numpy definition
+        args = self._kernel_args(sensor, pose, reach, model, informative)
+        if args is None:  # uneven tables, or a sensor with a field of view of its own
             return self.query_reference(sensor, pose, reach, model, informative)
-        ox, oy, oz = sensor.origin(pose)
-        consts, shape, keep, tan_edges = self._constants(sensor, model, informative)
-        frame = np.array([ox, oy, oz, math.cos(pose.yaw), math.sin(pose.yaw), reach])
-        idx, bins = view_kernel(self.xs, self.ys, self.zflat, frame, consts, shape, keep, tan_edges)
+        idx, bins = view_kernel(*args)
         return idx, (bins if model is not None else None)
 
     def query_runs(
@@ -83,14 +78,24 @@ class LatticeView:
         without listing them (compiled), or from :meth:`query_reference` where :meth:`query` is."""
         from ._kernels import view_runs
 
+        args = self._kernel_args(sensor, pose, reach, model, informative)
+        if args is None:
+            return runs_of(self.query_reference(sensor, pose, reach, model, informative)[0], self.shape[2])
+        return view_runs(*args)
+
+    def _kernel_args(
+        self, sensor: Sensor, pose: Pose, reach: float | None, model: SensorModel | None, informative: np.ndarray | None
+    ) -> tuple | None:
+        """The compiled query's arguments, or None where the numpy definition must answer
+        (uneven tables, or a sensor with a field of view of its own)."""
         reach = sensor.max_range if reach is None else min(reach, sensor.max_range)
         fov = type(sensor).fov_local
         if (model is not None and not model._uniform) or fov not in (Camera.fov_local, Sonar.fov_local):
-            return runs_of(self.query_reference(sensor, pose, reach, model, informative)[0], self.shape[2])
+            return None
         ox, oy, oz = sensor.origin(pose)
         consts, shape, keep, tan_edges = self._constants(sensor, model, informative)
         frame = np.array([ox, oy, oz, math.cos(pose.yaw), math.sin(pose.yaw), reach])
-        return view_runs(self.xs, self.ys, self.zflat, frame, consts, shape, keep, tan_edges)
+        return self.xs, self.ys, self.zflat, frame, consts, shape, keep, tan_edges
 
     def _constants(self, sensor: Sensor, model: SensorModel | None, informative: np.ndarray | None) -> tuple:
         """The kernel's per-sensor, per-table arguments, computed once: the numbers the numpy

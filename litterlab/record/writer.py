@@ -150,8 +150,8 @@ class Recorder:
             "pose": [pose.x, pose.y, pose.z, pose.yaw],
             "n_view": int(last.get("n_view", 0)),
         }
-        if "positives" in last:
-            payload["positives"] = np.asarray(last["positives"]).tolist()
+        if "z" in last:  # model mode: the voxels in view that measured z = 1
+            payload["positives"] = last["in_view"][last["z"]].tolist()
         self._seq += 1
         self._log_json(T.SAMPLE, payload, tick)
         self._log(
