@@ -1,4 +1,4 @@
-"""The two hot paths of an episode compiled with numba, each one pass without temporaries.
+"""The hot paths of an episode and of the planner's precompute, compiled with numba.
 
 :func:`view_kernel` is the lattice field-of-view query (:meth:`LatticeView.query`). It computes
 what :meth:`LatticeView.query_reference` computes with numpy, operation for operation and in the
@@ -7,7 +7,7 @@ the float32 heights), so the voxels in view and their order are the same. It run
 steps: the columns that pass the 2-D cull (scalar, a few thousand); per layer, one straight
 pass over those columns' voxels with no branch and no compaction, which the compiler
 vectorises (the sensor-frame point, the field-of-view test, the range bin, and the bearing bin
-as the number of bin edges ``tan(edge) x <= y`` below the point, ``x > 0`` in view); then a
+as the number of bin edges with ``tan(edge) x <= y``, ``x > 0`` in view); then a
 scalar pass that keeps the voxels in view, in order. The one step done differently from the
 numpy query is that bearing bin, found by comparing with the tangents of the edges instead of
 scaling an arctangent; within 1e-12 of an edge's tangent (and outside the table's bearings)
