@@ -163,8 +163,9 @@ class LatticeView:
 def runs_of(idx: np.ndarray, nx: int) -> tuple[np.ndarray, np.ndarray]:
     """Runs ``[start, end)`` (prefix-sum indices, rows of ``nx + 1``) of sorted unique voxel indices
     ``idx`` of a ``(layers, ny, nx)`` map: maximal stretches of consecutive voxels along x in one
-    row. The same runs :func:`encode_runs` finds in a mask of those voxels, in the same order, at
-    a cost in proportion to the voxels rather than to the map."""
+    row. The same runs :func:`litterlab.planning.encode_runs` finds in a mask of those voxels, in
+    the same order, at a cost in proportion to the voxels rather than to the map (the numpy
+    reference of :meth:`LatticeView.query_runs`)."""
     if idx.size == 0:
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
     row, col = np.divmod(idx.astype(np.int64), nx)

@@ -127,7 +127,9 @@ def _ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
 
 def _sorted_union(parts: list[np.ndarray]) -> np.ndarray:
     """Sorted unique union of index arrays that are each sorted (a query's are): a stable sort
-    of the concatenation merges the sorted runs in linear time."""
+    of the concatenation merges the sorted runs in linear time. With
+    :func:`~litterlab.mapping.lattice.runs_of`, the numpy reference of the compiled
+    :func:`._kernels.union_of_runs` (``tests/test_planners.py``)."""
     if len(parts) == 1:
         return parts[0]
     u = np.concatenate(parts)
