@@ -149,8 +149,9 @@ def bench_pipeline(scene: ll.Scene) -> dict:
     from litterlab.detect import load_detector
 
     detectors = {"camera": load_detector("camera"), "sonar": load_detector("sonar", temperature=1.0)}
-    # A detector's first frame exports its network to ONNX (once a process, about 0.1 s): timed
-    # apart, so that the rows below are the per-sample cost of a long episode.
+    # A detector's first frame exports its network to ONNX and opens its session (once a process;
+    # the exporter's import included): timed apart, so that the rows below are the per-sample
+    # cost of a long episode.
     t = time.perf_counter()
     for det in detectors.values():
         channels = (det.model.in_channels,) if det.model.in_channels > 1 else ()

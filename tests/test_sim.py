@@ -282,3 +282,16 @@ def test_beam_attenuation_sets_how_far_the_camera_sees():
     assert contrast(1.5, BEAM_ATTENUATION) > 4 * contrast(6.5, BEAM_ATTENUATION)
     with pytest.raises(ValueError, match="beam_attenuation"):
         ll.sim.render_camera(scene_with(("cube", 8.0, 15.0, 0.5)), POSE, beam_attenuation=-1.0)
+
+
+def test_row_wise_argmax_is_numpys_including_ties():
+    """The sonar's per-cell majorities and the instances' class map use ``argmax_rows``: the same
+    indices and maxima as numpy's argmax/max over the leading axis, ties to the first row."""
+    from litterlab._util.arrays import argmax_rows
+
+    rng = np.random.default_rng(5)
+    for shape in ((1, 7), (3, 40, 50), (6, 200)):
+        for a in (rng.normal(size=shape), rng.integers(0, 3, size=shape)):  # integers: many ties
+            best, top = argmax_rows(a)
+            assert np.array_equal(best, a.argmax(axis=0))
+            assert np.array_equal(top, a.max(axis=0))

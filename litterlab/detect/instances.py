@@ -25,6 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
+from .._util.arrays import argmax_rows
+
 LABELS = {1: "cube", 2: "sphere"}
 #: Components smaller than this many pixels are dropped (and ground truth below it is ignored
 #: in evaluation): a 2-pixel blob is not an object anyone can segment.
@@ -60,7 +62,7 @@ def softmax(logits: np.ndarray, temperature: float = 1.0) -> np.ndarray:
 def instances_from_logits(logits: np.ndarray, temperature: float = 1.0, min_pixels: int = MIN_PIXELS) -> list[Instance]:
     """Instances of one image's logits (classes, H, W), highest class score first."""
     logits = np.asarray(logits, dtype=np.float64)
-    cls = _argmax_classes(logits)  # the temperature never changes the argmax: T only reshapes confidence
+    cls = argmax_rows(logits)[0]  # the temperature never changes the argmax: T only reshapes confidence
     out = []
     for c, name in LABELS.items():
         comp, n = ndimage.label(cls == c, structure=_EIGHT)
@@ -79,15 +81,3 @@ def instances_from_logits(logits: np.ndarray, temperature: float = 1.0, min_pixe
             out.append(Instance(comp == k + 1, name, float(prob[c, k]), box, float(1.0 - prob[0, k])))
     out.sort(key=lambda i: -i.score)
     return out
-
-
-def _argmax_classes(logits: np.ndarray) -> np.ndarray:
-    """``logits.argmax(axis=0)`` for a few classes: the first class holding the largest logit,
-    class by class (``argmax`` across the short leading axis is strided and several times slower)."""
-    best = np.zeros(logits.shape[1:], dtype=np.intp)
-    top = logits[0]
-    for c in range(1, logits.shape[0]):
-        more = logits[c] > top  # strictly: ties keep the first class, as argmax does
-        best[more] = c
-        top = np.where(more, logits[c], top)
-    return best

@@ -30,6 +30,7 @@ import numpy as np
 from scipy import ndimage
 
 from .._util import validate as v
+from .._util.arrays import argmax_rows
 from ..world.scene import Scene
 from ..world.sensors import Pose, Sonar
 from .acoustics import DEFAULT_PHYSICS, DISPLAY_SCALE, MATERIALS, SonarPhysics
@@ -185,7 +186,7 @@ def _physics_energy(physics, scene, son, t, obj, rock, cos_i, weight, cell, shap
     # reverberation: the K shape of the material returning most into each cell (sand where none)
     nus = np.array([MATERIALS[nm].nu for nm in names])
     counts = np.bincount(code * n + cell, minlength=len(names) * n).reshape(len(names), n)
-    most, top = _argmax_rows(counts)
+    most, top = argmax_rows(counts)
     nu = np.where(top > 0, nus[most], MATERIALS[physics.floor].nu).reshape(shape)
     return energy * physics.reverberation(nu, rng)
 
@@ -215,21 +216,8 @@ def _majority(cell: np.ndarray, owner: np.ndarray, shape: tuple[int, int]) -> np
     ids = np.unique(owner[on])
     n = shape[0] * shape[1]
     counts = np.bincount(np.searchsorted(ids, owner[on]) * n + cell[on], minlength=ids.size * n).reshape(ids.size, n)
-    best, top = _argmax_rows(counts)
+    best, top = argmax_rows(counts)
     return np.where(top > 0, ids[best], -1).reshape(shape).astype(np.int32)
-
-
-def _argmax_rows(counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``counts.argmax(axis=0)`` and ``counts.max(axis=0)`` of a few rows of counts: the first row
-    holding the largest count, row by row (``argmax`` along the short axis of a few rows by
-    19 200 cells is strided and several times slower)."""
-    best = np.zeros(counts.shape[1], dtype=np.intp)
-    top = counts[0].copy()
-    for r in range(1, counts.shape[0]):
-        more = counts[r] > top  # strictly: ties keep the first row, as argmax does
-        best[more] = r
-        top[more] = counts[r][more]
-    return best, top
 
 
 def _instance_mask(cell: np.ndarray, obj: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
