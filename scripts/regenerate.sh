@@ -5,8 +5,8 @@
 #   the notebooks and the figures. Measured on 2 cores (issue 13's seabed, coastal water): training
 #   about 27 min (the two detectors side by side; the camera 16 epochs, the sonar 8), calibration
 #   4-5 min, `figures --recompute` (the paper's experiments in pipeline mode, claims_map, the
-#   detectors' rule reports and the preset sweeps) about 1 h 45 min (README, "Figures"; the five
-#   pipeline-mode experiments are about 90 min).
+#   detectors' rule reports and the preset sweeps) about 1 h 15 min (README, "Figures"; the five
+#   pipeline-mode experiments are 64 min).
 #   Each step logs to logs/regenerate/STEP.log. After a kill, rerun with --from the step that was
 #   running: finished steps are skipped, an experiment resumes its unfinished episodes from its
 #   partial log, and the sweeps step resumes its CSV tables (figures --recompute reruns the
