@@ -4,7 +4,8 @@ The research companion to Rețe, Boros and Bușoniu, *Active Mapping of Underwat
 Camera-Sonar Fusion*. ``import litterlab as ll`` gives the scene, the voxel map, the sensors and
 their tables, the planners and the episode runner. The subpackages follow the data flow:
 
-- :mod:`litterlab.world`: scenes and sensor geometry;
+- :mod:`litterlab.world`: scenes, sensor geometry and the two worlds (``ll.worlds``: ``paper``,
+  ``seabed``);
 - :mod:`litterlab.sim`: the ray-cast camera and sonar (open3d);
 - :mod:`litterlab.detect`: the torch segmenters and temperature scaling;
 - :mod:`litterlab.mapping`: the voxel map, eq. (1)/(2), sensor tables and their calibration;
@@ -27,7 +28,7 @@ from ._version import __version__
 from .episode import EpisodeResult, run_episode
 from .mapping import SensorModel, VoxelMap
 from .planning import ActivePlanner, Lawnmower, Planner, make_planner
-from .world import Camera, LitterObject, Pose, Scene, Seafloor, Sonar, make_sensor
+from .world import Camera, LitterObject, Pose, Scene, Seafloor, Sonar, make_sensor, worlds
 
 __all__ = [
     "ActivePlanner",
@@ -46,6 +47,7 @@ __all__ = [
     "make_planner",
     "make_sensor",
     "run_episode",
+    "worlds",
 ]
 
 #: Subpackages and modules that load on first use, by the name ``ll.NAME`` gives them.

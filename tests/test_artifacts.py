@@ -1,5 +1,6 @@
 """Every shipped artifact is regenerable by its documented command: each path, on small data."""
 
+import dataclasses
 import json
 import shutil
 from pathlib import Path
@@ -15,6 +16,20 @@ pytest.importorskip("open3d")
 REPO_DATA = data_dir()
 
 
+def _copy_weights(tmp_data: Path, sensor: str, world: str = "paper") -> None:
+    """The shipped weights of ``world``'s ``sensor`` into the test's data folder."""
+    src = REPO_DATA / "worlds" / world / "models"
+    dst = tmp_data / "worlds" / world / "models"
+    dst.mkdir(parents=True, exist_ok=True)
+    for f in (f"{sensor}.pt", f"{sensor}.json"):
+        shutil.copy(src / f, dst / f)
+
+
+def _with(monkeypatch, module, exp) -> None:
+    """Register experiment ``exp`` in its world for the test's lifetime."""
+    monkeypatch.setitem(module.EXPERIMENTS[exp.world], exp.name, exp)
+
+
 @pytest.fixture
 def tmp_data(tmp_path, monkeypatch):
     monkeypatch.setenv("LITTERLAB_DATA", str(tmp_path))
@@ -27,12 +42,15 @@ def test_train_writes_weights_and_card(tmp_data):
     from litterlab.detect.train import train_detector
 
     det, _card = train_detector("camera", {"train": 16, "val": 8, "test": 8}, epochs=1, progress=False)
-    assert (tmp_data / "models" / "camera.pt").is_file()
-    assert (tmp_data / "datasets" / "camera_train.npz").is_file()
+    models = tmp_data / "worlds" / "paper" / "models"
+    assert (models / "camera.pt").is_file()
+    assert (tmp_data / "datasets" / "paper" / "camera_train.npz").is_file()
     back = ll.detect.load_detector("camera")
-    assert back.temperature == det.temperature
+    assert back.temperature == det.temperature == ll.worlds.get("paper").temperature["camera"]
     assert back.card["dataset"]["sizes"]["train"] == 16
-    assert json.loads((tmp_data / "models" / "camera.json").read_text())["metrics"]
+    card = json.loads((models / "camera.json").read_text())
+    assert card["metrics"]
+    assert card["world"] == "paper"
     img = np.zeros((120, 160, 3), np.uint8)
     assert np.array_equal(back.logits(img), det.logits(img))
 
@@ -42,9 +60,7 @@ def test_calibrate_writes_tables(tmp_data):
     from litterlab.experiments.calibration import calibrate
     from litterlab.mapping.calibrate import Sweep, sweep_path
 
-    (tmp_data / "models").mkdir()
-    for f in ("sonar.pt", "sonar.json"):
-        shutil.copy(REPO_DATA / "models" / f, tmp_data / "models" / f)
+    _copy_weights(tmp_data, "sonar")
     models = calibrate("sonar", seeds=(0,), progress=False, stride=9)
     assert set(models) == {"paper", "litter"}
     for rule, m in models.items():
@@ -58,7 +74,7 @@ def test_calibrate_writes_tables(tmp_data):
     assert np.array_equal(models["paper"].counts_tp, models["litter"].counts_tp)
     sw = Sweep.load(sweep_path("sonar"))
     assert (~sw.present).sum() > sw.present.sum()  # background points besides the target spot
-    assert {1.0, 2.0} <= set(sw.temperatures("paper")) == set(sw.temperatures("litter"))
+    assert {1.0, 1.5, 2.0} <= set(sw.temperatures("paper")) == set(sw.temperatures("litter"))
     assert (sw.at(rule="litter").detected >= sw.at(rule="paper").detected).all()
     # Conditioned on the target in view: every kept frame has it inside the sonar's aperture.
     s = ll.make_sensor("sonar")
@@ -71,7 +87,7 @@ def test_figure_cache_is_atomic_and_recomputed_when_corrupt(tmp_data, monkeypatc
     from litterlab.experiments import our_runs as figures
 
     exp = figures.Experiment("tiny", "scene1", (figures.Run("active", "active"),), seeds=(0,), measurement="model")
-    monkeypatch.setitem(figures.EXPERIMENTS, "tiny", exp)
+    _with(monkeypatch, figures, exp)
     a = figures.load_results("tiny", progress=False)
     path = figures.cache_path("tiny")
     assert path.is_file()
@@ -91,7 +107,7 @@ def test_interrupted_recompute_keeps_the_old_cache_and_resumes(tmp_data, monkeyp
     exp = figures.Experiment(
         "tiny2", "scene1", (figures.Run("active", "active"),), seeds=(0, 1, 2), measurement="model"
     )
-    monkeypatch.setitem(figures.EXPERIMENTS, "tiny2", exp)
+    _with(monkeypatch, figures, exp)
     first = figures.load_results("tiny2", progress=False)
     path = figures.cache_path("tiny2")
     before = path.read_bytes()
@@ -161,7 +177,7 @@ def test_a_changed_scene_makes_the_cached_experiment_stale(tmp_data, monkeypatch
     from litterlab.experiments import our_runs as paper
 
     exp = paper.Experiment("tiny4", "scene2", (paper.Run("active", "active"),), seeds=(0,), measurement="model")
-    monkeypatch.setitem(paper.EXPERIMENTS, "tiny4", exp)
+    _with(monkeypatch, paper, exp)
     before = paper._key(exp)
     paper.load_results("tiny4", progress=False)
     scene = json.loads((tmp_data / "scenes" / "scene2.json").read_text())
@@ -176,11 +192,9 @@ def test_a_changed_scene_makes_the_cached_experiment_stale(tmp_data, monkeypatch
 def test_rule_report_regenerates_on_small_data(tmp_data):
     from litterlab.experiments.detection import rule_report, rules_path
 
-    (tmp_data / "models").mkdir()
-    for f in ("sonar.pt", "sonar.json"):
-        shutil.copy(REPO_DATA / "models" / f, tmp_data / "models" / f)
-    r = rule_report("sonar", progress=False, n=6)
-    assert rules_path("sonar").is_file()
+    _copy_weights(tmp_data, "sonar", "seabed")
+    r = rule_report("sonar", progress=False, n=6, world="seabed")
+    assert rules_path("sonar", "seabed").is_file()
     assert r["n_frames"] == 6
     for rule in ("paper", "litter"):
         fa = r[rule]["false_alarms_per_frame"]
@@ -189,7 +203,7 @@ def test_rule_report_regenerates_on_small_data(tmp_data):
         assert set(r[rule]["ap50"]) == {"cube", "sphere"}
     assert r["litter"]["kept_per_frame"] >= r["paper"]["kept_per_frame"]
     assert set(r["by_temperature"]) == {"1", f"{r['temperature']:g}"}
-    assert rule_report("sonar", progress=False) == r  # read back from the cache, not recomputed
+    assert rule_report("sonar", progress=False, world="seabed") == r  # read back from the cache
 
 
 def test_an_experiment_at_another_temperature_uses_that_ts_tables_and_detector(monkeypatch):
@@ -197,12 +211,13 @@ def test_an_experiment_at_another_temperature_uses_that_ts_tables_and_detector(m
     from litterlab.experiments import our_runs as paper
     from litterlab.mapping.calibrate import tables_at
 
-    exp = paper.EXPERIMENTS["scene1_sensor_sets_sonar_t1"]
+    base = paper.EXPERIMENTS["paper"]["scene1_sensor_sets"]
+    exp = dataclasses.replace(base, temperatures=(("sonar", 3.0),))
     models = exp.models()
-    assert np.array_equal(models["sonar"].flat_tp, tables_at("sonar", 1.0).flat_tp)
-    assert models["sonar"].reach(0.0) > 0
-    assert ll.SensorModel.load("sonar").reach(0.0) == 0  # the shipped sonar is silent
-    assert paper._key(exp) != paper._key(paper.EXPERIMENTS["scene1_sensor_sets"])
+    assert np.array_equal(models["sonar"].flat_tp, tables_at("sonar", 3.0).flat_tp)
+    assert not np.array_equal(models["sonar"].flat_tp, ll.SensorModel.load("sonar").flat_tp)
+    assert paper._key(exp) != paper._key(base)
+    assert paper._key(dataclasses.replace(base, world="seabed")) != paper._key(base)
     seen = {}
 
     def fake_episode(scene, planner, **kw):
@@ -213,6 +228,7 @@ def test_an_experiment_at_another_temperature_uses_that_ts_tables_and_detector(m
     _run, _seed, job = exp.jobs()[0]
     with pytest.raises(StopIteration):
         job.run()
-    assert seen["detectors"]["sonar"].temperature == 1.0
+    assert seen["detectors"]["sonar"].temperature == 3.0
+    assert seen["world"] == "paper"
     assert np.array_equal(seen["models"]["sonar"].flat_fp, models["sonar"].flat_fp)
     assert seen["models"]["camera"].meta == ll.SensorModel.load("camera").meta

@@ -1,3 +1,5 @@
+import functools
+
 import numpy as np
 import pytest
 
@@ -107,12 +109,14 @@ def test_a_few_training_steps_lower_the_loss():
     assert hist["train_loss"][-1] < hist["train_loss"][0]
 
 
+@pytest.mark.parametrize("world", ["paper", "seabed"])
 @pytest.mark.parametrize("sensor", ["camera", "sonar"])
-def test_shipped_detectors(sensor):
-    det = load_detector(sensor)
-    assert det.temperature >= 1
+def test_shipped_detectors(sensor, world):
+    det = load_detector(sensor, world=world)
+    assert det.temperature == ll.worlds.get(world).temperature[sensor]
     assert det.card["sensor"] == sensor
-    render = ll.sim.render_camera if sensor == "camera" else ll.sim.render_sonar
+    assert det.card.get("world", "seabed") == world
+    render = functools.partial(ll.sim.render_camera if sensor == "camera" else ll.sim.render_sonar, world=world)
     # an object in clear view, and nothing at all
     cam = ll.Camera.paper()
     ahead = cam.mount(POSE)[0][0] + (3.0 if sensor == "camera" else 9.0)
@@ -143,10 +147,10 @@ def test_bad_weights_are_one_clear_error(tmp_path):
     bad.write_bytes(b"not a torch file")
     with pytest.raises(ValueError, match="not a valid camera detector"):
         load_detector("camera", path=bad)
-    from litterlab.detect.detector import weights_path
-
     with pytest.raises(ValueError, match="not a valid sonar detector"):
-        load_detector("sonar", path=weights_path("camera"))  # mismatched: a camera model
+        load_detector("sonar", path=ll.worlds.get("paper").weights_path("camera"))  # mismatched: a camera model
+    with pytest.raises(ValueError, match="unknown world"):
+        load_detector("sonar", world="moon")
     with pytest.raises(ValueError, match="sensor"):
         load_detector("lidar")
     with pytest.raises(ValueError, match="channel"):

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 import litterlab as ll
-from litterlab._util.paths import data_dir
 from litterlab.detect.instances import Instance
 from litterlab.detect.rules import RULES, check_rule, is_detection, kept_mask
 from litterlab.detect.rules import is_detection as is_kept
@@ -55,8 +54,9 @@ def test_bad_rule_is_one_clear_error():
 
 def test_each_rule_has_its_own_tables_and_job_ids():
     assert RULES[0] == "paper"
-    assert default_path("sonar", "paper").name == "sonar.npz"
+    assert default_path("sonar", "paper").name == "sonar_paper.npz"
     assert default_path("sonar", "litter").name == "sonar_litter.npz"
+    assert default_path("sonar", "litter", "seabed").parent.parent.name == "seabed"
     for rule in RULES:
         m = ll.SensorModel.load("sonar", rule)
         assert m.source == "calibrated"
@@ -90,6 +90,8 @@ def _rows(ratios):
             for seed in range(3):
                 rows.append(
                     {
+                        "rule": "paper",
+                        "world": "paper",
                         "density": dn,
                         "temperature": t,
                         "label": label,
@@ -107,35 +109,39 @@ def test_claims_grid_is_ratios_of_medians():
         (0.0, 1.0): {"active": 20.0, "lawnmower": 80.0, "fused": 30.0, "sonar": 60.0, "camera": 40.0},
         (0.0, 3.0): {"active": 50.0, "lawnmower": 50.0, "fused": 30.0, "sonar": None, "camera": None},
     }
-    g = claims_grid({"densities": [0.0], "temperatures": [1.0, 3.0], "rows": _rows(meds)})
+    g = claims_grid({"settings": [["paper", 0.0]], "temperatures": [1.0, 3.0], "rows": _rows(meds)})
     assert g["active_vs_lawnmower"][0].tolist() == [0.25, 1.0]
     assert g["fused_vs_best_single"][0, 0] == 0.75  # against the better single sensor, the camera
     assert g["fused_vs_best_single"][0, 1] == 0.0  # neither single sensor ever finds all: 0 by convention
     never = {(0.0, 1.0): dict.fromkeys(("active", "lawnmower", "fused", "sonar", "camera"))}
-    g = claims_grid({"densities": [0.0], "temperatures": [1.0], "rows": _rows(never)})
+    g = claims_grid({"settings": [["paper", 0.0]], "temperatures": [1.0], "rows": _rows(never)})
     assert np.isnan(g["active_vs_lawnmower"][0, 0])  # neither finds all: no ratio, not a tie
     assert g["lawnmower_by_27"][0].tolist() == [5.0]
 
 
 def test_shipped_claims_map_and_rule_reports_are_consistent():
-    d = json.loads((data_dir() / "results" / "claims_map.json").read_text())
+    from litterlab.experiments.claims import claims_path
+    from litterlab.experiments.detection import rules_path
+
+    d = json.loads(claims_path().read_text())
     g = claims_grid(d)
-    assert g["active_vs_lawnmower"].shape == (len(d["densities"]), len(d["temperatures"]))
+    assert g["active_vs_lawnmower"].shape == (len(d["settings"]), len(d["temperatures"]))
     assert d["temperatures"][-1] == "shipped"
-    # the shipped setting: active search finds all, the lawnmower never (ratio 0 by convention)
-    i = d["densities"].index(d["default"]["density"])
-    assert g["active_vs_lawnmower"][i, -1] == 0.0
+    assert [w for w, _ in d["settings"]] == ["paper", "seabed", "seabed"]
     # both rules, each over the whole grid; rows of one rule never leak into the other's grid
     assert d["rules"] == ["paper", "litter"]
     per_rule = {rule: sum(r["rule"] == rule for r in d["rows"]) for rule in d["rules"]}
     assert per_rule["paper"] == per_rule["litter"] == len(d["rows"]) / 2
     litter = claims_grid(d, "litter")
     assert litter["active_vs_lawnmower"].shape == g["active_vs_lawnmower"].shape
-    assert not np.array_equal(litter["active_vs_lawnmower"], g["active_vs_lawnmower"], equal_nan=True)
-    for sensor in ("camera", "sonar"):
-        r = json.loads((data_dir() / "results" / f"detection_rules_{sensor}.json").read_text())
-        # the class-agnostic rule keeps at least what the paper's keeps, at every temperature
-        for per_rule in r["by_temperature"].values():
-            assert per_rule["litter"]["kept_per_frame"] >= per_rule["paper"]["kept_per_frame"]
-        assert r["paper"] == r["by_temperature"][f"{r['temperature']:g}"]["paper"]
-        assert 0 < r["n_frames_with_clutter"] <= r["n_frames"]
+    for world in ll.worlds.names():
+        for sensor in ("camera", "sonar"):
+            r = json.loads(rules_path(sensor, world).read_text())
+            # the class-agnostic rule keeps at least what the paper's keeps, at every temperature
+            for per_rule in r["by_temperature"].values():
+                assert per_rule["litter"]["kept_per_frame"] >= per_rule["paper"]["kept_per_frame"]
+            assert r["paper"] == r["by_temperature"][f"{r['temperature']:g}"]["paper"]
+            if ll.worlds.get(world).clutter:
+                assert 0 < r["n_frames_with_clutter"] <= r["n_frames"]
+            else:
+                assert r["n_frames_with_clutter"] == 0

@@ -20,6 +20,7 @@ EPISODE_CHANGES = {
     "sensors": lambda j: ("sonar",),
     "measurement": lambda j: "pipeline",
     "rule": lambda j: "litter",
+    "world": lambda j: "seabed",
     "seed": lambda j: 1,
     "max_distance": lambda j: 60.0,
     "temperatures": lambda j: (("sonar", 1.0),),
@@ -50,9 +51,13 @@ def test_an_episode_jobs_digests_follow_its_inputs():
     assert EpisodeJob.make(scene, "active", temperatures=(("sonar", 1.0),)).tables != base.tables
     # the planner's defaults, through its describe()
     assert EpisodeJob.make(scene, "active", planner_kw=(("alpha", 6.0),)).planner_settings != base.planner_settings
-    # the detector weights, in pipeline mode only
+    # the detector weights, in pipeline mode only, and the world's own
     assert base.weights == ""
-    assert EpisodeJob.make(scene, "active", measurement="pipeline").weights != ""
+    piped = EpisodeJob.make(scene, "active", measurement="pipeline")
+    assert piped.weights != ""
+    assert EpisodeJob.make(scene, "active", measurement="pipeline", world="seabed").weights != piped.weights
+    # the world's tables
+    assert EpisodeJob.make(scene, "active", world="seabed").tables != base.tables
 
 
 def test_every_setting_of_a_sweep_job_is_in_its_key():
@@ -64,7 +69,8 @@ def test_every_setting_of_a_sweep_job_is_in_its_key():
 
 
 def test_every_setting_of_a_claims_sweep_job_is_in_its_key():
-    job = SweepJob(0.02, "sonar")
+    job = SweepJob("seabed", 0.02, "sonar")
+    assert job_key(dataclasses.replace(job, world="paper")) != job_key(job)
     assert job_key(dataclasses.replace(job, density=0.04)) != job_key(job)
     assert job_key(dataclasses.replace(job, sensor="camera")) != job_key(job)
 

@@ -42,7 +42,8 @@ def test_save_load_round_trip(tmp_path):
 
 
 def test_calibrated_tables_become_the_default(tmp_path, monkeypatch):
-    (tmp_path / "sensor_models").mkdir()
+    folder = tmp_path / "worlds" / "paper" / "sensor_models"
+    folder.mkdir(parents=True)
     m = SensorModel.analytic("camera")
     SensorModel(
         "camera",
@@ -53,10 +54,11 @@ def test_calibrated_tables_become_the_default(tmp_path, monkeypatch):
         source="calibrated",
         counts_tp=np.ones(m.shape),
         counts_fp=np.ones(m.shape),
-    ).save(tmp_path / "sensor_models" / "camera.npz")
+    ).save(folder / "camera_paper.npz")
     monkeypatch.setenv("LITTERLAB_DATA", str(tmp_path))
     assert SensorModel.load("camera").source == "calibrated"
     assert SensorModel.load("sonar").source == "analytic"
+    assert SensorModel.load("camera", world="seabed").source == "analytic"  # each world its own
 
 
 def test_bad_tables_are_rejected(tmp_path):
@@ -100,9 +102,10 @@ def test_bins_finite_matches_bin_index():
     assert np.array_equal(m.bins_finite(r, th), m.bin_index(r, th))
 
 
+@pytest.mark.parametrize("world", ["paper", "seabed"])
 @pytest.mark.parametrize("sensor", ["camera", "sonar"])
-def test_shipped_calibrated_tables(sensor):
-    m = SensorModel.load(sensor)
+def test_shipped_calibrated_tables(sensor, world):
+    m = SensorModel.load(sensor, world=world)
     assert m.source == "calibrated"
     assert m.counts_tp is not None
     assert m.meta["seeds"]
@@ -120,23 +123,24 @@ def test_shipped_tables_are_their_sweeps_at_the_detectors_temperature():
     from litterlab.detect import load_detector
     from litterlab.mapping.calibrate import Sweep, sweep_path, tables_from_sweep
 
+    for world in ll.worlds.names():
+        for sensor in ("camera", "sonar"):
+            t = load_detector(sensor, world=world).temperature
+            assert t == ll.worlds.get(world).temperature[sensor]
+            sweep = Sweep.load(sweep_path(sensor, world))
+            for rule in ("paper", "litter"):
+                shipped = SensorModel.load(sensor, rule, world)
+                again = tables_from_sweep(sweep.at(t, rule), t)
+                assert np.allclose(shipped.tp_table, again.tp_table)
+                assert np.allclose(shipped.fp_table, again.fp_table)
+
+
+def test_in_the_papers_world_the_sonar_out_reaches_the_camera_and_t_shortens_its_reach():
+    from litterlab.mapping.calibrate import tables_at
+
+    sonar, camera = SensorModel.load("sonar"), SensorModel.load("camera")
+    assert sonar.reach_ahead() > 2 * camera.reach_ahead()  # t_hat >= 0.5 straight ahead
     for sensor in ("camera", "sonar"):
-        t = load_detector(sensor).temperature
-        sweep = Sweep.load(sweep_path(sensor))
-        for rule in ("paper", "litter"):
-            shipped = SensorModel.load(sensor, rule)
-            again = tables_from_sweep(sweep.at(t, rule), t)
-            assert np.allclose(shipped.tp_table, again.tp_table)
-            assert np.allclose(shipped.fp_table, again.fp_table)
-
-
-def test_sonar_out_reaches_the_camera_where_it_passes_the_threshold():
-    from litterlab.mapping.calibrate import Sweep, sweep_path, tables_from_sweep
-
-    # At T = 1 the sonar's detections pass 0.8 and it out-reaches the camera; at its shipped
-    # T = 8 none does, and its tables carry no information at all (README, "Sensor models").
-    son1 = tables_from_sweep(Sweep.load(sweep_path("sonar")).at(1.0, "paper"), 1.0)
-    assert son1.reach() > 2 * SensorModel.load("camera").reach()
-    shipped = SensorModel.load("sonar")
-    assert shipped.meta["temperature"] == 8.0
-    assert shipped.reach(threshold=0.0) == 0.0
+        reach = [tables_at(sensor, t).reach_ahead() for t in (1.0, 2.0, 4.0)]
+        assert reach[0] >= reach[1] >= reach[2]  # a raised T shortens the reach
+        assert reach[0] > reach[2]

@@ -1,3 +1,4 @@
+import dataclasses
 import math
 
 import numpy as np
@@ -100,7 +101,8 @@ def test_sonar_acoustic_shadow_and_occlusion():
     rows, cols = np.nonzero(f.instance == 0)
     beams = np.unique(cols)[1:-1]  # the beams the cube covers fully
     far = slice(rows.max() + 3, rows.max() + 40)
-    assert f.echo[far][:, beams].sum() < 0.05 * fe.echo[far][:, beams].sum()
+    # (what is left there leaks in through the beam pattern's side lobes, at -13 dB and below)
+    assert np.median(f.echo[far][:, beams]) < 0.05 * np.median(fe.echo[far][:, beams])
     assert son.n_beams > beams.size
 
 
@@ -196,7 +198,9 @@ def test_clutter_is_seen_but_is_never_an_instance():
     assert len(rocky.clutter) > 20
     pose = ll.Pose(8.0, 10.0, -18.0, 0.0)
     for render in (ll.sim.render_camera, ll.sim.render_sonar):
-        a, b = render(bare, pose, seed=0), render(rocky, pose, seed=0)
+        a, b = render(bare, pose, seed=0, world="seabed"), render(rocky, pose, seed=0, world="seabed")
+        # the paper's world has no natural clutter: the same scene renders as on a bare floor
+        assert np.array_equal(render(rocky, pose, seed=0, world="paper").image, render(bare, pose, seed=0).image)
         assert (a.clutter == -1).all()
         assert (b.clutter >= 0).any()  # the clutter mask shows the rocks ...
         assert set(np.unique(b.instance)) <= {-1, 0}  # ... and the only instance is the cube
@@ -234,9 +238,13 @@ def test_the_sonar_equation_model_smears_echoes_and_gives_rock_heavier_tails():
     assert sand.mean() == pytest.approx(1.0, abs=0.02)
     assert rock.mean() == pytest.approx(1.0, abs=0.03)
     assert np.quantile(rock, 0.999) > 1.5 * np.quantile(sand, 0.999)  # heavier tail over rock
-    # the TVG undoes spreading and absorption exactly
+    # per ray (a fixed solid angle) the echo falls as r^-2 10^(-2 alpha r / 10); an object of fixed
+    # size subtends r^-2 of solid angle, so its echo falls as r^-4: a TVG of 40 log r + 2 alpha r
+    # would undo that exactly, the partial 30 log r real sonars apply leaves it 10 log r dimmer
     r = np.linspace(1, 30, 7)
-    assert np.allclose(phys.tvg(r) * phys.transmission(r), 1.0)
+    full = dataclasses.replace(phys, tvg_spreading=40.0)
+    assert np.allclose(10 ** (full.tvg_db(r) / 10) * phys.transmission(r) * r**-2, 1.0)
+    assert np.allclose(full.tvg_db(r) - phys.tvg_db(r), 10 * np.log10(r))
 
 
 def test_sonar_equation_frames_are_deterministic_and_keep_the_geometry():
@@ -245,19 +253,38 @@ def test_sonar_equation_frames_are_deterministic_and_keep_the_geometry():
     s = scene_with(("cube", 15.0, 15.0, 0.5))
     a = ll.sim.render_sonar(s, POSE, seed=0, physics=SonarPhysics())
     b = ll.sim.render_sonar(s, POSE, seed=0, physics=SonarPhysics())
-    legacy = ll.sim.render_sonar(s, POSE, seed=0, physics=None)
+    loud = ll.sim.render_sonar(s, POSE, seed=0, physics=SonarPhysics(source_level_db=200.0))
     assert np.array_equal(a.image, ll.sim.render_sonar(s, POSE, seed=0).image)  # the default
     assert np.array_equal(a.image, b.image)
-    assert np.array_equal(a.instance, legacy.instance)  # same rays, same masks
-    assert not np.array_equal(a.image, legacy.image)
+    assert np.array_equal(a.instance, loud.instance)  # same rays, same masks
+    assert loud.image.astype(int).sum() > a.image.astype(int).sum()  # 10 dB more: brighter
     inside = a.image[a.instance >= 0].astype(float)
     assert inside.mean() > np.median(a.image)  # the cube stands out from the floor
 
 
-def test_beam_attenuation_sets_how_far_the_camera_sees():
-    from litterlab.sim.camera import BEAM_ATTENUATION, WATER_D, attenuation, turbidity_for
+def test_the_echo_fades_with_range_and_noise_rises_with_the_gain():
+    """The echo chain of the module docstring: a 0.5 m cube's echo level falls with range
+    faster than the partial TVG makes up, its SNR falls, and plastic does not clip."""
+    from litterlab.sim.acoustics import DEFAULT_PHYSICS as phys
 
-    assert turbidity_for(0.07) == pytest.approx(1.0)  # the earlier clear water at turbidity 1
+    son = ll.Sonar.paper()
+    noise = phys.noise_db(son.range_res, son.bearing_res, son.vfov)
+    peaks, shown = [], []
+    for ahead in (4.0, 12.0, 25.0):
+        s = scene_with(("cube", POSE.x + ahead, 15.0, 0.5))
+        f = ll.sim.render_sonar(s, POSE, seed=0)
+        on = f.instance >= 0
+        peaks.append(10 * np.log10(f.echo[on].max()))
+        shown.append(int(f.image[on].max()))
+    snr = np.array(peaks) - noise
+    assert snr[0] > snr[1] > snr[2] > 10  # fading, yet above the receiver's noise at 25 m
+    assert max(shown) < 255  # the display keeps headroom above plastic litter
+
+
+def test_beam_attenuation_sets_how_far_the_camera_sees():
+    from litterlab.sim.camera import WATER_D, attenuation
+
+    coastal = ll.worlds.get("seabed").beam_attenuation
     beta_d, beta_b = attenuation(0.58)
     assert beta_d[1] == pytest.approx(0.58)  # c is the green channel's beam attenuation
     assert (beta_d > beta_b).all()
@@ -279,7 +306,9 @@ def test_beam_attenuation_sets_how_far_the_camera_sees():
     for ahead in (1.5, 4.0):
         assert contrast(ahead, 0.9) < 0.5 * contrast(ahead, 0.2)
     assert contrast(4.0, 0.2) < contrast(1.5, 0.2)
-    assert contrast(1.5, BEAM_ATTENUATION) > 4 * contrast(6.5, BEAM_ATTENUATION)
+    assert contrast(1.5, coastal) > 4 * contrast(6.5, coastal)
+    clear = ll.worlds.get("paper").beam_attenuation  # the paper's world sees farther
+    assert contrast(4.0, clear) > contrast(4.0, coastal)
     with pytest.raises(ValueError, match="beam_attenuation"):
         ll.sim.render_camera(scene_with(("cube", 8.0, 15.0, 0.5)), POSE, beam_attenuation=-1.0)
 

@@ -175,13 +175,14 @@ def test_preset_tables_are_regenerated_by_their_command(tmp_path, monkeypatch, c
     from litterlab._util.paths import data_dir
     from litterlab.experiments import presets as sw
 
-    for sub in ("scenes", "sensor_models"):  # what an episode reads; results go to the copy
+    for sub in ("scenes", "worlds/paper/sensor_models"):  # what an episode reads; results go to the copy
         shutil.copytree(data_dir() / sub, tmp_path / sub)
     monkeypatch.setenv("LITTERLAB_DATA", str(tmp_path))
     monkeypatch.setitem(sw.PRESETS, "tiny", SweepSpec(scene=["scene1"], alpha=[5.0], seeds=1, max_distance=5.0))
     assert main(["sweep", "--preset", "tiny", "--workers", "1", "--quiet"]) == 0
     path = sw.preset_path("tiny")
-    assert path.parent == tmp_path / "results"
+    assert path.parent == tmp_path / "worlds" / "paper" / "results"
+    assert read_rows(path)[0]["world"] == "paper"
     assert len(read_rows(path)) == 1
     again = sw.preset_rows("tiny", recompute=True, workers=1, progress=False)  # rerun from scratch
     assert len(again) == 1

@@ -31,12 +31,15 @@ def test_explorer_reruns_and_redraws_in_place(explorer):
     explorer.set(spacing=6.0)
 
 
-def test_explorer_sonar_temperature_brings_the_sonar_back(explorer):
+def test_explorer_sonar_temperature_changes_what_the_sonar_reports(explorer):
+    from litterlab.viz.widgets import sonar_tables
+
     shipped = explorer.result
-    t1 = explorer.set(sonar_temperature=1.0)
-    assert explorer.controls["sonar_temperature"].value == 1.0
-    # the shipped sonar (T = 8) reports nothing; at T = 1 it finds objects from afar
-    assert np.nanmin(t1.found_at) < np.nanmin(shipped.found_at)
+    hot = explorer.set(sonar_temperature=8.0)
+    assert explorer.controls["sonar_temperature"].value == 8.0
+    # a hotter sonar keeps fewer detections: its tables reach less far, and the search changes
+    assert sonar_tables(8.0).reach_ahead() < sonar_tables(0.0).reach_ahead()
+    assert not np.array_equal(hot.path, shipped.path)
     explorer.set(sonar_temperature=0.0)
 
 
@@ -71,8 +74,8 @@ def test_sonar_reach_truncates_the_tables():
 def test_a_shorter_sonar_needs_longer_searches():
     scene = ll.Scene.paper("scene1")
     # the sonar at T = 1, where it passes 0.8 (the shipped one is silent: reach changes nothing)
-    full = explore_episode(scene, Settings(sonar_temperature=1.0))
-    short = explore_episode(scene, Settings(sonar_temperature=1.0, sonar_reach=8.0))
+    full = explore_episode(scene, Settings())
+    short = explore_episode(scene, Settings(sonar_reach=8.0))
     assert short.distance_all_found > full.distance_all_found or not np.isfinite(short.distance_all_found)
 
 
@@ -105,24 +108,23 @@ def test_results_table_is_computed_from_the_cached_experiments():
     from litterlab.experiments import Caches, found_stats, results_markdown, results_rows
     from litterlab.experiments.paper_numbers import _m
 
-    caches = Caches(progress=False)
-    rows = results_rows(caches)
-    assert len(rows) == 11
+    caches = {w: Caches(progress=False, world=w) for w in ll.worlds.names()}
+    rows = results_rows(caches["paper"])
+    assert len(rows) == 16
     assert all(len(r) == 4 for r in rows)
-    st = found_stats(caches.experiment("scene1_active_vs_lawnmower").episodes)
+    st = found_stats(caches["paper"].experiment("scene1_active_vs_lawnmower").episodes)
     assert rows[0][2] == f"{st['active']['single']:.1f} m"
+    assert rows[0][3].startswith(_m(st["active"]["median"]))
     md = results_markdown(caches)
     main = md.split("## ")[0]
-    assert main.count("\n|") == 13  # header, rule and the 11 rows
-    # beside the paper's setting: the litter rule (2 + 2 rows), the sonar at T = 1 (3 + 2 rows)
-    beside = md.split("## ")[1]
-    assert beside.startswith("Beside the paper's setting")
-    assert beside.count("\n|") == 2 + 9
-    st1 = found_stats(caches.experiment("scene1_sensor_sets_sonar_t1").episodes)
-    assert f"sonar at T = 1, 3 m grid: sonar, distance to find all | {_m(st1['sonar']['single'])}" in beside
-    # the detectors under both rules: per sensor, the shipped T and T = 1, two rules each
-    assert md.split("## ")[2].count("\n|") == 2 + 2 * 2 * 2
-    assert "paper" in md
+    assert main.count("\n|") == 18  # header, rule and the 16 rows
+    assert "ours, paper world" in main
+    assert "ours, seabed world" in main
+    seabed = results_rows(caches["seabed"])
+    assert all(f"| {s[3]} |" in main for s in seabed if s[3])  # the seabed's column is its own
+    # the detectors under both rules: per world and sensor, the world's T and T = 1, two rules each
+    for part in md.split("## ")[1:]:
+        assert part.count("\n|") == 2 + 2 * 2 * 2
 
 
 def test_readme_and_results_md_carry_the_table_the_caches_give():

@@ -18,6 +18,12 @@ def figures_dir() -> Path:
     return Path(env) if env else Path(__file__).resolve().parents[2] / "figures"
 
 
-def weights_path(sensor: str) -> Path:
-    """Where ``sensor``'s detector weights are shipped (torch-free, so cache keys need no torch)."""
-    return data_dir() / "models" / f"{sensor}.pt"
+def world_dir(world: str) -> Path:
+    """``data/worlds/WORLD``: one world's shipped artefacts (:mod:`litterlab.world.worlds`)."""
+    return data_dir() / "worlds" / world
+
+
+def weights_path(sensor: str, world: str) -> Path:
+    """Where ``world``'s ``sensor`` detector weights are shipped (torch-free, so cache keys need
+    no torch)."""
+    return world_dir(world) / "models" / f"{sensor}.pt"

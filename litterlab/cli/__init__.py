@@ -1,7 +1,7 @@
 """The ``litterlab`` command line: one module per subcommand, its parser beside its handler.
 
 Each module (:mod:`.episode`, :mod:`.map`, :mod:`.compare`, :mod:`.figures`, :mod:`.dataset`,
-:mod:`.train`, :mod:`.sweep`, :mod:`.calibrate`) has ``add(subparsers)``, which builds its
+:mod:`.train`, :mod:`.sweep`, :mod:`.calibrate`, :mod:`.infer_t`) has ``add(subparsers)``, which builds its
 parser, and ``run(args) -> int``, its handler; choices come from the package's constants.
 Bad input exits with status 2 and one line on stderr naming the problem, never a traceback.
 Start-up stays light: the handlers import what they need, so ``litterlab --help`` and
@@ -13,11 +13,11 @@ from __future__ import annotations
 import sys
 from collections.abc import Sequence
 
-from . import calibrate, compare, dataset, episode, figures, map, sweep, train
+from . import calibrate, compare, dataset, episode, figures, infer_t, map, sweep, train
 from ._common import Parser
 
 #: The subcommands, in the order ``litterlab --help`` lists them.
-COMMANDS = (episode, map, compare, figures, dataset, train, sweep, calibrate)
+COMMANDS = (episode, map, compare, figures, dataset, train, sweep, calibrate, infer_t)
 
 
 def parser() -> Parser:

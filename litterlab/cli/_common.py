@@ -46,3 +46,13 @@ def scene(spec: str):
     if len(scenes) != 1:
         raise ValueError(f"--scene names one scene; {spec!r} gives {len(scenes)}")
     return scenes[0]
+
+
+def add_world(p: argparse.ArgumentParser, default: str | None = None, help_extra: str = "") -> None:
+    """``--world paper|seabed`` (:mod:`litterlab.world.worlds`), default the paper's."""
+    from ..world.worlds import DEFAULT_WORLD, WORLDS
+
+    default = DEFAULT_WORLD if default is None else default
+    p.add_argument(
+        "--world", choices=tuple(WORLDS), default=default, help=f"what the sensors meet (default {default}){help_extra}"
+    )

@@ -5,12 +5,19 @@ from __future__ import annotations
 import argparse
 
 from ..world.sensors import SENSORS
+from ._common import add_world
 
 
 def add(sub) -> None:
     p = sub.add_parser("calibrate", help="learn a sensor's t_hat/f_hat tables from sweeps (paper III-B)")
     p.add_argument("--sensor", choices=tuple(SENSORS), required=True)
     p.add_argument("--seeds", default="0,1,2,3", help="one target-present and one empty sweep per seed and class")
+    add_world(p)
+    p.add_argument(
+        "--from-sweep",
+        action="store_true",
+        help="render nothing: rebin the tables from the shipped sweep record at the world's T",
+    )
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=run)
 
@@ -23,12 +30,12 @@ def run(args: argparse.Namespace) -> int:
         seeds = tuple(int(x) for x in args.seeds.split(","))
     except ValueError:
         raise ValueError(f"--seeds must be comma-separated integers, got {args.seeds!r}") from None
-    models = calibrate(args.sensor, seeds, progress=not args.quiet)
+    models = calibrate(args.sensor, seeds, progress=not args.quiet, world=args.world, from_sweep=args.from_sweep)
     for rule, m in models.items():
         n_tp = 0 if m.counts_tp is None else int(m.counts_tp.sum())
         n_fp = 0 if m.counts_fp is None else int(m.counts_fp.sum())
         print(
-            f"wrote {default_path(args.sensor, rule)} (rule {rule}): {m}; t_hat >= 0.5 straight ahead out to "
-            f"{m.reach_ahead():.1f} m, {n_tp} target-present frames, {n_fp} background samples"
+            f"wrote {default_path(args.sensor, rule, args.world)} (rule {rule}): {m}; t_hat >= 0.5 "
+            f"straight ahead out to {m.reach_ahead():.1f} m, {n_tp} target-present frames, {n_fp} background samples"
         )
     return 0

@@ -7,6 +7,7 @@ import json
 
 from ..episode.loop import MAX_DISTANCE
 from ..experiments.compare import STRATEGIES
+from ._common import add_world
 
 
 def add(sub) -> None:
@@ -19,6 +20,7 @@ def add(sub) -> None:
         "--max-distance", type=float, default=MAX_DISTANCE, help=f"episode cap in m (default {MAX_DISTANCE:g})"
     )
     p.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
+    add_world(p)
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=run)
 
@@ -45,6 +47,7 @@ def run(args: argparse.Namespace) -> int:
         progress=not args.json,
         max_distance=args.max_distance,
         workers=args.workers,
+        world=args.world,
     )
     summary = summarise(rows)
     if args.json:

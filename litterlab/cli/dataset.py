@@ -6,6 +6,7 @@ import argparse
 
 from ..sim.datasets import SPLITS
 from ..world.sensors import SENSORS
+from ._common import add_world
 
 
 def add(sub) -> None:
@@ -14,7 +15,8 @@ def add(sub) -> None:
     p.add_argument("--split", choices=tuple(SPLITS), required=True)
     p.add_argument("--n", type=int, required=True, help="number of frames")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", help="output .npz (default data/datasets/SENSOR_SPLIT.npz)")
+    p.add_argument("--out", help="output .npz (default data/datasets/WORLD/SENSOR_SPLIT.npz)")
+    add_world(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -22,8 +24,8 @@ def add(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..sim.datasets import default_path, make_dataset
 
-    ds = make_dataset(args.sensor, args.split, args.n, seed=args.seed, progress=not args.quiet)
-    path = ds.save(args.out or default_path(args.sensor, args.split))
+    ds = make_dataset(args.sensor, args.split, args.n, seed=args.seed, progress=not args.quiet, world=args.world)
+    path = ds.save(args.out or default_path(args.sensor, args.split, args.world))
     n_obj = len(ds.objects)
     print(
         f"wrote {path}: {len(ds)} {args.sensor} frames, {n_obj} objects, "

@@ -6,10 +6,10 @@ import argparse
 import json
 from typing import Any
 
-from ..detect.rules import DEFAULT_RULE, RULES
+from ..detect.rules import RULES
 from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
 from ..planning.active import TRAVEL, UTILITIES
-from ._common import bounds, scene
+from ._common import add_world, bounds, scene
 
 
 def add(sub) -> None:
@@ -21,9 +21,9 @@ def add(sub) -> None:
     )
     p.add_argument(
         "--planner",
-        default="active",
+        default=None,
         help="lawnmower, or active[-paper|-informative|-gain][-exp|-relative][-hN], e.g. active-h3-relative "
-        "(default active)",
+        "(default: the world's, active-paper: eq. 6 as the paper writes it)",
     )
     p.add_argument("--sensors", default="camera,sonar", help="comma-separated: camera, sonar (default both)")
     p.add_argument("--alpha", type=float, default=None, help="exploitation weight of eq. (6) (default 5)")
@@ -54,9 +54,10 @@ def add(sub) -> None:
     p.add_argument(
         "--rule",
         choices=RULES,
-        default=DEFAULT_RULE,
-        help="what counts as a detection: class score >= 0.8 (paper, default) or litter confidence >= 0.8",
+        default=None,
+        help="what counts as a detection: class score >= 0.8 (paper; the worlds' default) or litter confidence >= 0.8",
     )
+    add_world(p)
     p.add_argument(
         "--max-distance",
         type=float,
@@ -74,9 +75,10 @@ def add(sub) -> None:
 def planner(args: argparse.Namespace):
     """The planner named by ``--planner``, with the options given (``None``: not given)."""
     from ..planning.factory import make_planner
+    from ..world.worlds import get
 
     return make_planner(
-        args.planner,
+        args.planner or get(getattr(args, "world", "paper")).planner,
         alpha=args.alpha,
         bounds=args.bounds,
         spacing=args.spacing,
@@ -103,6 +105,7 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         max_distance=args.max_distance,
         rule=args.rule,
+        world=args.world,
         keep_map=False,
         progress=args.progress,
         **kw,
@@ -117,7 +120,8 @@ def run(args: argparse.Namespace) -> int:
         else f"all found at {d['distance_all_found']} m ({d['time_all_found']} s)"
     )
     print(
-        f"{res.planner['planner']} on {args.scene}: {d['n_found']}/{d['n_objects']} objects, {dist_all}; "
+        f"{res.planner['planner']} on {args.scene} ({args.world} world): {d['n_found']}/{d['n_objects']} objects, "
+        f"{dist_all}, {d.get('false_finds', 0)} false finds; "
         f"travelled {d['distance']} m in {d['time']} s, ended: {d['end_reason']} "
         f"(computed in {d['wall_time_s']} s)"
     )

@@ -4,13 +4,16 @@ from __future__ import annotations
 
 import argparse
 
+from ..world.worlds import WORLDS
+
 
 def add(sub) -> None:
     p = sub.add_parser("figures", help="draw the paper's figures into figures/ (cached experiments)")
     p.add_argument("--only", help="comma-separated figure names (see --list)")
     p.add_argument("--list", action="store_true", help="list the registered figures")
-    p.add_argument("--recompute", action="store_true", help="rerun the experiments instead of using data/results/")
-    p.add_argument("--out", help="output folder (default figures/)")
+    p.add_argument("--recompute", action="store_true", help="rerun the experiments instead of using the cached results")
+    p.add_argument("--out", help="output folder (default figures/, the seabed world's in figures/seabed/)")
+    p.add_argument("--world", choices=tuple(WORLDS), default=None, help="draw one world's figures (default: both)")
     p.add_argument(
         "--workers", type=int, default=1, help="processes for recomputed experiments (default 1; e.g. 2 on 2 cores)"
     )
@@ -31,6 +34,9 @@ def run(args: argparse.Namespace) -> int:
     if args.dask and not args.recompute:
         raise ValueError("--dask runs a recompute: give --recompute too")
     only = args.only.split(",") if args.only else None
-    for p in make_figures(only, recompute=args.recompute, out=args.out, workers=args.workers, dask=args.dask):
+    written = make_figures(
+        only, recompute=args.recompute, out=args.out, workers=args.workers, dask=args.dask, world=args.world
+    )
+    for p in written:
         print(p)
     return 0

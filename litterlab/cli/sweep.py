@@ -32,6 +32,9 @@ def add(sub) -> None:
     p.add_argument("--sensors", default=sets[0], help="comma-separated: " + ", ".join(sets))
     p.add_argument("--measurement", default=MEASUREMENTS[0], help="comma-separated: " + ", ".join(MEASUREMENTS))
     p.add_argument("--rule", default=DEFAULT_RULE, help="comma-separated detection rules: paper, litter")
+    p.add_argument(
+        "--world", default="paper", help="comma-separated worlds: paper, seabed (a preset runs in the first)"
+    )
     p.add_argument("--sonar-reach", default="30", help="comma-separated sonar reaches in m (tables cut beyond)")
     p.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 per setting (default 3)")
     p.add_argument(
@@ -72,6 +75,7 @@ def spec_from_args(args: argparse.Namespace):
         sensors=csv_list(args.sensors, str, "sensors"),
         measurement=csv_list(args.measurement, str, "measurement"),
         rule=csv_list(args.rule, str, "rule"),
+        world=csv_list(args.world, str, "world"),
         sonar_reach=csv_list(args.sonar_reach, float, "sonar-reach"),
         seeds=args.seeds,
         max_distance=args.max_distance,
@@ -81,18 +85,21 @@ def spec_from_args(args: argparse.Namespace):
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from ..experiments.presets import preset_path, preset_rows
+    from ..experiments.presets import preset_path, preset_rows, preset_spec
     from ..experiments.sweep import sweep
+    from ..world.worlds import get
 
     if args.preset and args.preset not in PRESETS:
         raise ValueError(f"unknown preset {args.preset!r}; presets: {', '.join(PRESETS)}")
+    world = get(csv_list(args.world, str, "world")[0]).name
     if args.preset and args.out:
         # the preset's episodes into a table of one's own (fresh, or resumed), the committed one untouched
         out = Path(args.out)
-        rows = sweep(PRESETS[args.preset], out, workers=args.workers, dask=args.dask, progress=not args.quiet)
+        spec = preset_spec(args.preset, world)
+        rows = sweep(spec, out, workers=args.workers, dask=args.dask, progress=not args.quiet)
     elif args.preset:
-        rows = preset_rows(args.preset, workers=args.workers, progress=not args.quiet, dask=args.dask)
-        out = preset_path(args.preset)
+        rows = preset_rows(args.preset, workers=args.workers, progress=not args.quiet, dask=args.dask, world=world)
+        out = preset_path(args.preset, world)
     else:
         spec = spec_from_args(args)
         if not args.out:

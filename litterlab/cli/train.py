@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..world.sensors import SENSORS
+from ._common import add_world
 
 
 def add(sub) -> None:
@@ -21,6 +22,7 @@ def add(sub) -> None:
         action="store_true",
         help="keep the shipped weights; redo only the choice of T, the evaluation and the card",
     )
+    add_world(p)
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=run)
 
@@ -41,12 +43,20 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         progress=not args.quiet,
         skip_training=args.skip_training,
+        world=args.world,
     )
     m = card["metrics"]
     print(
-        f"{args.sensor}: trained {card['training']['epochs']} epochs in {card['train_minutes']:.1f} min; "
-        f"T = {det.temperature:g}"
+        f"{args.sensor} ({args.world} world): trained {card['training']['epochs']} epochs in "
+        f"{card['train_minutes']:.1f} min; T = {det.temperature:g} (the world's; by validation Brier score "
+        f"{card['temperature_brier']:g})"
     )
     for t, r in m.items():
-        print(f"  T={t}: AP50 {r['AP50']:.3f}, AP {r['AP']:.3f}, detections >= 0.8: {100 * r['share_above_0.8']:.0f} %")
+        per = ", ".join(
+            f"{c} {r['per_class'][c]['AP50']:.3f} (AP25 {r['per_class'][c]['AP25']:.3f})" for c in r["per_class"]
+        )
+        print(
+            f"  T={t}: AP50 {r['AP50']:.3f} ({per}), AP {r['AP']:.3f}, detections >= 0.8: "
+            f"{100 * r['share_above_0.8']:.0f} %, true ones >= 0.9: {100 * r['share_tp_above_0.9']:.0f} %"
+        )
     return 0

@@ -22,8 +22,9 @@ import torch
 from numpy.typing import ArrayLike
 
 from .._util import validate as v
-from .._util.paths import weights_path
-from .instances import Instance, instances_from_logits
+from ..world import worlds
+from ..world.worlds import DEFAULT_WORLD, World
+from .instances import BOTH_CLASSES, Instance, instances_from_logits
 from .model import UNet, to_input
 
 #: Input channels of each sensor's network (the sensors are :data:`~litterlab.world.sensors.SENSORS`).
@@ -61,8 +62,10 @@ class Detector:
         temperature: float = 1.0,
         card: dict | None = None,
         runtime: str | None = None,
+        classes: tuple[str, ...] = BOTH_CLASSES,
     ):
         self.sensor, self.model, self.card = sensor, model.eval(), dict(card or {})
+        self.classes = tuple(classes)
         self.temperature = v.finite("temperature", temperature, 0.01, 1000.0)
         self.image_shape = tuple(self.card.get("image_shape", ())) or None
         self.runtime = runtime or RUNTIME
@@ -114,21 +117,28 @@ class Detector:
 
     def __call__(self, image, temperature: float | None = None) -> list[Instance]:
         t = self.temperature if temperature is None else v.finite("temperature", temperature, 0.01, 1000.0)
-        return instances_from_logits(self.logits(image)[0], t)
+        return self.instances(self.logits(image)[0], t)
 
     def batch(self, images, temperature: float | None = None) -> list[list[Instance]]:
         t = self.temperature if temperature is None else temperature
-        return [instances_from_logits(lg, t) for lg in self.logits(images)]
+        return [self.instances(lg, t) for lg in self.logits(images)]
+
+    def instances(self, logits: np.ndarray, temperature: float | None = None) -> list[Instance]:
+        """Instances of one image's logits at ``temperature`` (default the detector's), in the
+        classes it resolves (:attr:`classes`)."""
+        t = self.temperature if temperature is None else temperature
+        return instances_from_logits(logits, t, classes=self.classes)
 
     def __repr__(self) -> str:
-        return f"Detector({self.sensor!r}, T={self.temperature:g}, widths={self.model.widths})"
+        return f"Detector({self.sensor!r}, T={self.temperature:g}, classes={self.classes}, widths={self.model.widths})"
 
 
-def save_detector(det: Detector, path: Path | None = None) -> Path:
-    """Write weights (``.pt``) and the model card (``.json``) atomically."""
+def save_detector(det: Detector, path: Path | None = None, world: str | World = DEFAULT_WORLD) -> Path:
+    """Write weights (``.pt``) and the model card (``.json``) atomically, by default where
+    ``world``'s are shipped."""
     from .._util.io import atomic_write, atomic_write_text
 
-    path = Path(path or weights_path(det.sensor))
+    path = Path(path or worlds.get(world).weights_path(det.sensor))
     payload = {
         "state_dict": det.model.state_dict(),
         "sensor": det.sensor,
@@ -142,19 +152,28 @@ def save_detector(det: Detector, path: Path | None = None) -> Path:
 
 
 def load_detector(
-    sensor: str, temperature: float | None = None, path: str | Path | None = None, runtime: str | None = None
+    sensor: str,
+    temperature: float | None = None,
+    path: str | Path | None = None,
+    runtime: str | None = None,
+    world: str | World = DEFAULT_WORLD,
 ) -> Detector:
-    """The shipped (or given) segmenter for ``"camera"`` or ``"sonar"``.
+    """``world``'s shipped (or the given) segmenter for ``"camera"`` or ``"sonar"``.
 
-    ``temperature=None`` uses the shipped default ``T`` from the model card; ``runtime`` where
-    it runs (:class:`Detector`). A missing, corrupt or mismatched weights file raises one
-    ``ValueError`` saying what to do.
+    ``temperature=None`` uses the world's ``T`` (:attr:`~litterlab.world.worlds.World.temperature`);
+    the detector reports the classes the world says it resolves (:attr:`~litterlab.world.worlds.World.classes`);
+    ``runtime`` where it runs (:class:`Detector`). A missing, corrupt or mismatched weights file
+    raises one ``ValueError`` saying what to do.
     """
     if sensor not in IN_CHANNELS:
         raise ValueError(f"sensor must be 'camera' or 'sonar', got {sensor!r}")
-    path = Path(path or weights_path(sensor))
+    w = worlds.get(world)
+    path = Path(path or w.weights_path(sensor))
     if not path.is_file():
-        raise ValueError(f"no trained {sensor} detector at {path}; train one with `litterlab train --sensor {sensor}`")
+        raise ValueError(
+            f"no trained {sensor} detector at {path}; train one with "
+            f"`litterlab train --sensor {sensor} --world {w.name}`"
+        )
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
         if payload.get("sensor") != sensor or payload.get("in_channels") != IN_CHANNELS[sensor]:
@@ -178,5 +197,5 @@ def load_detector(
     card_file = path.with_suffix(".json")
     card = json.loads(card_file.read_text()) if card_file.is_file() else {}
     torch.set_num_threads(INFERENCE_THREADS)
-    t = payload.get("temperature", 1.0) if temperature is None else temperature
-    return Detector(sensor, model, t, card, runtime)
+    t = float(w.temperature[sensor]) if temperature is None else temperature
+    return Detector(sensor, model, t, card, runtime, tuple(w.classes[sensor]))

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .instances import LABELS, MIN_PIXELS, Instance
+from .instances import BOTH_CLASSES, LABELS, LITTER_ID, LITTER_ONLY, MIN_PIXELS, Instance
 
 
 @dataclass
@@ -24,13 +24,22 @@ class GroundTruth:
     mask: np.ndarray
 
 
-def ground_truth(instance: np.ndarray, label: np.ndarray, image: int) -> list[GroundTruth]:
-    """Objects of one frame from its instance and label maps (tiny ones left out)."""
+def class_ids(classes: tuple[str, ...] = BOTH_CLASSES) -> dict[int, str]:
+    """Class id -> name of a detector that resolves ``classes``."""
+    return {LITTER_ID: "litter"} if tuple(classes) == LITTER_ONLY else dict(LABELS)
+
+
+def ground_truth(
+    instance: np.ndarray, label: np.ndarray, image: int, classes: tuple[str, ...] = BOTH_CLASSES
+) -> list[GroundTruth]:
+    """Objects of one frame from its instance and label maps (tiny ones left out), in the
+    ``classes`` a detector resolves (every object is ``litter`` to a litter-only one)."""
     out = []
+    litter_only = tuple(classes) == LITTER_ONLY
     for j in np.unique(instance[instance >= 0]):
         m = instance == j
         if m.sum() >= MIN_PIXELS:
-            out.append(GroundTruth(image, int(np.bincount(label[m]).argmax()), m))
+            out.append(GroundTruth(image, LITTER_ID if litter_only else int(np.bincount(label[m]).argmax()), m))
     return out
 
 
@@ -91,15 +100,21 @@ def average_precision(precision: np.ndarray, recall: np.ndarray) -> float:
     return float(np.where(idx < p.size, p[np.minimum(idx, p.size - 1)], 0.0).mean())
 
 
-def coco_ap(gts: list[list[GroundTruth]], dets: list[list[Instance]], shape: tuple[int, int]) -> dict:
-    """COCO mask AP via pycocotools: AP@0.5 and AP@[.5:.95] per class and overall."""
+def coco_ap(
+    gts: list[list[GroundTruth]],
+    dets: list[list[Instance]],
+    shape: tuple[int, int],
+    classes: tuple[str, ...] = BOTH_CLASSES,
+) -> dict:
+    """COCO mask AP via pycocotools: AP@0.5 and AP@[.5:.95] per class (of ``classes``) and overall."""
+    labels = class_ids(classes)
     from pycocotools import mask as mask_util
     from pycocotools.coco import COCO
     from pycocotools.cocoeval import COCOeval
 
     h, w = shape
     images = [{"id": i, "height": h, "width": w} for i in range(len(gts))]
-    cats = [{"id": c, "name": n} for c, n in LABELS.items()]
+    cats = [{"id": c, "name": n} for c, n in labels.items()]
 
     def rle(m):
         r = mask_util.encode(np.asfortranarray(m.astype(np.uint8)))
@@ -132,7 +147,7 @@ def coco_ap(gts: list[list[GroundTruth]], dets: list[list[Instance]], shape: tup
         gt.dataset = {"images": images, "annotations": anns, "categories": cats}
         gt.createIndex()
         dt = gt.loadRes(results) if results else None
-        for c, name in [(None, "all"), *LABELS.items()]:
+        for c, name in [(None, "all"), *labels.items()]:
             if dt is None:
                 out[name] = {"AP50": 0.0, "AP": 0.0}
                 continue

@@ -11,6 +11,11 @@ pooled region, and eq. (3) is applied to the pooled logits at temperature ``T``:
   asks "is there litter in this voxel", and the paper's tables are per sensor, not per class, so
   this is the confidence that the 0.8 threshold applies to in the sweeps and the pipeline.
 
+A detector that cannot tell the litter classes apart reports the one class it resolves,
+``litter`` (``classes=LITTER_ONLY``): each 8-connected blob of foreground pixels (argmax not
+background) is one instance, its ``score`` and ``litter`` both ``1 - P_background`` of the
+pooled logits. The paper's rule, "the target class above 0.8", then reads the litter class.
+
 Why pooled logits and not the mean per-pixel probability: sonar litter is a few cells across,
 mostly boundary pixels whose probabilities sit near 1/2; averaging probabilities lets the edge
 drown a sure interior, which no region classifier does. (Blobs of the foreground as a whole,
@@ -28,6 +33,11 @@ from scipy import ndimage
 from .._util.arrays import argmax_rows
 
 LABELS = {1: "cube", 2: "sphere"}
+#: The class id and name of a litter-only detector's instances.
+LITTER_ID, LITTER = 3, "litter"
+#: The class sets a detector may resolve: both litter classes, or litter alone.
+BOTH_CLASSES, LITTER_ONLY = ("cube", "sphere"), (LITTER,)
+_IDS = {**{n: c for c, n in LABELS.items()}, LITTER: LITTER_ID}
 #: Components smaller than this many pixels are dropped (and ground truth below it is ignored
 #: in evaluation): a 2-pixel blob is not an object anyone can segment.
 MIN_PIXELS = 4
@@ -36,7 +46,8 @@ _EIGHT = np.ones((3, 3), dtype=bool)
 
 @dataclass
 class Instance:
-    """One detected object: ``mask`` (bool, image-shaped), ``label`` ("cube"/"sphere"),
+    """One detected object: ``mask`` (bool, image-shaped), ``label`` ("cube"/"sphere", or
+    "litter" from a detector that resolves litter alone),
     ``score`` (class confidence) and ``litter`` (confidence of litter of any class), both in
     [0, 1], and ``box`` (col0, row0, col1, row1), exclusive ends."""
 
@@ -48,7 +59,7 @@ class Instance:
 
     @property
     def class_id(self) -> int:
-        return 1 if self.label == "cube" else 2
+        return _IDS[self.label]
 
 
 def softmax(logits: np.ndarray, temperature: float = 1.0) -> np.ndarray:
@@ -59,13 +70,24 @@ def softmax(logits: np.ndarray, temperature: float = 1.0) -> np.ndarray:
     return e / e.sum(axis=0, keepdims=True)
 
 
-def instances_from_logits(logits: np.ndarray, temperature: float = 1.0, min_pixels: int = MIN_PIXELS) -> list[Instance]:
-    """Instances of one image's logits (classes, H, W), highest class score first."""
+def instances_from_logits(
+    logits: np.ndarray,
+    temperature: float = 1.0,
+    min_pixels: int = MIN_PIXELS,
+    classes: tuple[str, ...] = BOTH_CLASSES,
+) -> list[Instance]:
+    """Instances of one image's logits (classes, H, W), highest class score first; ``classes``
+    the detector resolves (:data:`BOTH_CLASSES`, or :data:`LITTER_ONLY`: foreground blobs
+    labelled ``litter``, module docstring)."""
     logits = np.asarray(logits, dtype=np.float64)
     cls = argmax_rows(logits)[0]  # the temperature never changes the argmax: T only reshapes confidence
+    litter_only = tuple(classes) == LITTER_ONLY
+    if not litter_only and tuple(classes) != BOTH_CLASSES:
+        raise ValueError(f"classes must be {BOTH_CLASSES} or {LITTER_ONLY}, got {classes!r}")
     out = []
-    for c, name in LABELS.items():
-        comp, n = ndimage.label(cls == c, structure=_EIGHT)
+    regions = {LITTER_ID: (cls > 0, LITTER)} if litter_only else {c: (cls == c, n) for c, n in LABELS.items()}
+    for c, (where, name) in regions.items():
+        comp, n = ndimage.label(where, structure=_EIGHT)
         if n == 0:
             continue
         # per blob, its size and its mean logit per class (ndimage.mean's own sums: a bincount
@@ -78,6 +100,7 @@ def instances_from_logits(logits: np.ndarray, temperature: float = 1.0, min_pixe
             if sizes[k] < min_pixels:
                 continue
             box = (sl[1].start, sl[0].start, sl[1].stop, sl[0].stop)
-            out.append(Instance(comp == k + 1, name, float(prob[c, k]), box, float(1.0 - prob[0, k])))
+            litter = float(1.0 - prob[0, k])
+            out.append(Instance(comp == k + 1, name, litter if litter_only else float(prob[c, k]), box, litter))
     out.sort(key=lambda i: -i.score)
     return out

@@ -5,7 +5,9 @@ One named setting through calibration, tables, the pipeline, the CLI (``--rule``
 * ``"paper"`` (the default): an instance of a litter class whose class score ``P_c`` (eq. 3 at
   the detector's T) is >= 0.8, "the target class detected above a fixed confidence threshold,
   chosen as 0.8" (paper §III-B). In the calibration sweeps the target class is the swept
-  object's; in the pipeline either litter class is a target.
+  object's; in the pipeline either litter class is a target. A detector that resolves litter
+  alone (:data:`~litterlab.detect.instances.LITTER_ONLY`) reports ``litter`` instances, and
+  ``litter`` is then the target class of every object.
 * ``"litter"``: an instance whose litter confidence ``1 - P_background`` is >= 0.8, whatever
   its class (this package's earlier default; class-agnostic, so more detections pass).
 
@@ -43,7 +45,7 @@ def confidence(instance: Any, rule: str = DEFAULT_RULE) -> float:
 def is_detection(instance: Any, rule: str = DEFAULT_RULE, target: str | None = None) -> bool:
     """Does ``instance`` count as a detection ``z = 1`` under ``rule``? ``target`` (a class name)
     asks the paper's question of a sweep: was *that* class detected (ignored by ``"litter"``)."""
-    if target is not None and rule == "paper" and instance.label != target:
+    if target is not None and rule == "paper" and instance.label not in (target, "litter"):
         return False
     return confidence(instance, rule) >= DETECTION_THRESHOLD
 

@@ -19,11 +19,11 @@ import torch
 from torch import nn
 
 from .._util.io import atomic_write_text
-from .._util.paths import data_dir
 from ..sim.datasets import Dataset, default_path, make_dataset
+from ..world import worlds
+from ..world.worlds import DEFAULT_WORLD, World
 from .detector import IN_CHANNELS, Detector, save_detector
-from .evaluate import average_precision, coco_ap, ground_truth, match, match_litter, pr_curve
-from .instances import instances_from_logits
+from .evaluate import average_precision, class_ids, coco_ap, ground_truth, match, match_litter, pr_curve
 from .model import UNet, to_input
 from .rules import DETECTION_THRESHOLD
 
@@ -36,24 +36,30 @@ DEFAULT_EPOCHS = {"camera": 16, "sonar": 8}
 TEMPERATURES = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0)
 
 
-def get_dataset(sensor: str, split: str, n: int, seed: int = 0, progress: bool = True) -> Dataset:
-    """The split from ``data/datasets/`` if it holds at least ``n`` frames of that seed, else rendered."""
-    path = default_path(sensor, split)
+def get_dataset(
+    sensor: str, split: str, n: int, seed: int = 0, progress: bool = True, world: str | World = DEFAULT_WORLD
+) -> Dataset:
+    """The split from ``data/datasets/WORLD/`` if it holds at least ``n`` frames of that seed and
+    world, else rendered."""
+    name = worlds.get(world).name
+    path = default_path(sensor, split, name)
     if path.is_file():
         try:
             ds = Dataset.load(path)
-            if ds.seed == seed and len(ds) >= n:
+            if ds.seed == seed and ds.world == name and len(ds) >= n:
                 return _head(ds, n)
         except ValueError as e:
             print(f"litterlab: {e}; rendering it again", file=sys.stderr)
-    ds = make_dataset(sensor, split, n, seed=seed, progress=progress)
+    ds = make_dataset(sensor, split, n, seed=seed, progress=progress, world=name)
     ds.save(path)
     return ds
 
 
 def _head(ds: Dataset, n: int) -> Dataset:
     keep = ds.objects[:, 0] < n
-    return Dataset(ds.sensor, ds.split, ds.seed, ds.images[:n], ds.instance[:n], ds.label[:n], ds.objects[keep])
+    return Dataset(
+        ds.sensor, ds.split, ds.seed, ds.images[:n], ds.instance[:n], ds.label[:n], ds.objects[keep], ds.world
+    )
 
 
 def class_weights(labels: np.ndarray) -> torch.Tensor:
@@ -147,7 +153,7 @@ CALIBRATION_IOU = 0.25
 def truth_and_logits(det: Detector, ds: Dataset, batch: int = 32):
     """Ground-truth objects of every frame of ``ds`` and the detector's logits for them (the
     network runs once; instances at any ``T`` follow from the logits)."""
-    gts = [ground_truth(ds.instance[i], ds.label[i], i) for i in range(len(ds))]
+    gts = [ground_truth(ds.instance[i], ds.label[i], i, det.classes) for i in range(len(ds))]
     logits = np.concatenate([det.logits(ds.images[k : k + batch]) for k in range(0, len(ds), batch)])
     return gts, logits
 
@@ -161,8 +167,8 @@ def choose_temperature(det: Detector, val: Dataset, temperatures=TEMPERATURES) -
     gts, logits = truth_and_logits(det, val)
     brier: dict[float, float] = {}
     for t in temperatures:
-        dets = [instances_from_logits(lg, t) for lg in logits]
-        parts = [match(gts, dets, c, CALIBRATION_IOU) for c in (1, 2)]
+        dets = [det.instances(lg, t) for lg in logits]
+        parts = [match(gts, dets, c, CALIBRATION_IOU) for c in class_ids(det.classes)]
         s = np.concatenate([p[0] for p in parts])
         tp = np.concatenate([p[1] for p in parts])
         brier[t] = float(np.mean((s - tp) ** 2)) if s.size else math.inf
@@ -176,16 +182,19 @@ def evaluate(det: Detector, test: Dataset, temperatures: tuple[float, ...]) -> d
     gts, logits = truth_and_logits(det, test)
     out = {}
     for t in temperatures:
-        dets = [instances_from_logits(lg, t) for lg in logits]
-        res: dict[str, Any] = {"coco": coco_ap(gts, dets, shape), "classes": {}}
+        dets = [det.instances(lg, t) for lg in logits]
+        res: dict[str, Any] = {"coco": coco_ap(gts, dets, shape, det.classes), "classes": {}}
         all_scores = np.array([d.score for ds in dets for d in ds])
-        for c, name in ((1, "cube"), (2, "sphere")):
+        for c, name in class_ids(det.classes).items():
             s, tp, n_gt = match(gts, dets, c)
             p, r, thr = pr_curve(s, tp, n_gt)
+            s25, tp25, _ = match(gts, dets, c, CALIBRATION_IOU)
+            p25, r25, _ = pr_curve(s25, tp25, n_gt)
             res["classes"][name] = {
                 "n_gt": n_gt,
                 "n_det": int(s.size),
                 "ap50_own": average_precision(p, r),
+                "ap25_own": average_precision(p25, r25),
                 "precision": p.tolist(),
                 "recall": r.tolist(),
                 "threshold": thr.tolist(),
@@ -199,6 +208,8 @@ def evaluate(det: Detector, test: Dataset, temperatures: tuple[float, ...]) -> d
         kept = s >= DETECTION_THRESHOLD
         res["litter_precision_kept"] = float(tp[kept].mean()) if kept.any() else 0.0
         res["n_detections"] = int(all_scores.size)
+        tp_scores = np.concatenate([res["classes"][n]["scores_tp"] for n in det.classes])
+        res["share_tp_above_0.9"] = float((tp_scores >= 0.9).mean()) if tp_scores.size else 0.0
         out[str(t)] = res
     return out
 
@@ -212,22 +223,29 @@ def train_detector(
     save: bool = True,
     max_seconds: float | None = None,
     skip_training: bool = False,
+    world: str | World = DEFAULT_WORLD,
 ) -> tuple[Detector, dict]:
-    """The whole recipe behind ``litterlab train``: data, training, T, evaluation, card, files.
+    """The whole recipe behind ``litterlab train``: data, training, evaluation, card, files.
 
-    ``skip_training`` keeps the shipped weights (and their recorded training history) and redoes
-    only the choice of ``T``, the evaluation and the card. ``epochs=None``: the sensor's
-    :data:`DEFAULT_EPOCHS`.
+    Trains on ``world``'s frames and writes that world's weights. The detector runs at the
+    world's T (:attr:`~litterlab.world.worlds.World.temperature`); the T that the validation
+    Brier score would choose is recorded in the card beside it (``temperature_brier``), and the
+    test split is evaluated at T = 1 and at the world's T. ``skip_training`` keeps the shipped
+    weights (and their recorded training history) and redoes only the evaluation and the card.
+    ``epochs=None``: the sensor's :data:`DEFAULT_EPOCHS`.
     """
+    wld = worlds.get(world)
     sizes = {**DEFAULT_SIZES, **(sizes or {})}
     epochs = DEFAULT_EPOCHS[sensor] if epochs is None else epochs
     splits = ("val", "test") if skip_training else ("train", "val", "test")
-    data: dict[str, Dataset] = {s: get_dataset(sensor, s, sizes[s], seed=seed, progress=progress) for s in splits}
+    data: dict[str, Dataset] = {
+        s: get_dataset(sensor, s, sizes[s], seed=seed, progress=progress, world=wld) for s in splits
+    }
     t0 = time.perf_counter()
     if skip_training:
         from .detector import load_detector
 
-        old = load_detector(sensor)
+        old = load_detector(sensor, world=wld)
         model, history = old.model, old.card["training"]
         train_minutes = old.card.get("train_minutes")
     else:
@@ -235,10 +253,10 @@ def train_detector(
             data["train"], data["val"], epochs=epochs, seed=seed, progress=progress, max_seconds=max_seconds
         )
         train_minutes = (time.perf_counter() - t0) / 60
-    det = Detector(sensor, model, 1.0)
+    det = Detector(sensor, model, 1.0, classes=tuple(wld.classes[sensor]))
     t_best, brier = choose_temperature(det, data["val"])
-    det.temperature = t_best
-    ev = evaluate(det, data["test"], tuple(dict.fromkeys((1.0, t_best))))
+    det.temperature = float(wld.temperature[sensor])
+    ev = evaluate(det, data["test"], tuple(dict.fromkeys((1.0, det.temperature))))
     with torch.inference_mode():
         x = data["test"].images[:1]
         det.logits(x)
@@ -255,21 +273,25 @@ def train_detector(
             "sizes": {
                 s: (len(data[s]) if s in data else sizes[s]) for s in [*splits, *(["train"] if skip_training else [])]
             },
-            "command": f"litterlab dataset --sensor {sensor} --split SPLIT --n N --seed {seed}",
+            "command": f"litterlab dataset --sensor {sensor} --split SPLIT --n N --seed {seed} --world {wld.name}",
         },
         "image_shape": list(data["test"].images.shape[1:3]),
         "training": dict(history.items()),
         "train_minutes": train_minutes,
-        "temperature": t_best,
+        "world": wld.name,
+        "classes": list(det.classes),
+        "temperature": det.temperature,
+        "temperature_brier": t_best,
         "temperature_brier_val": {str(k): v for k, v in brier.items()},
         "metrics": {
             t: {
                 "AP50": r["coco"]["all"]["AP50"],
                 "AP": r["coco"]["all"]["AP"],
-                "per_class": {n: r["coco"][n] for n in ("cube", "sphere")},
+                "per_class": {n: {**r["coco"][n], "AP25": r["classes"][n]["ap25_own"]} for n in det.classes},
                 "share_above_0.8": r["share_above_threshold"],
                 "litter_share_above_0.8": r["litter_share_above_threshold"],
                 "litter_precision_kept": r["litter_precision_kept"],
+                "share_tp_above_0.9": r["share_tp_above_0.9"],
                 "n_detections": r["n_detections"],
             }
             for t, r in ev.items()
@@ -282,6 +304,6 @@ def train_detector(
             cls.pop("precision_at_iou50", None)
     det.card = card
     if save:
-        save_detector(det)
-        atomic_write_text(data_dir() / "results" / f"detection_{sensor}.json", json.dumps(ev))
+        save_detector(det, world=wld)
+        atomic_write_text(wld.results / f"detection_{sensor}.json", json.dumps(ev))
     return det, card

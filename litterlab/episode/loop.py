@@ -20,8 +20,10 @@ from ..mapping.lattice import LatticeView
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import PAPER_BOUNDS, VoxelMap
 from ..planning.base import Planner
+from ..world import worlds
 from ..world.scene import Scene
 from ..world.sensors import Pose, Sensor, make_sensor, sensor_names
+from ..world.worlds import DEFAULT_WORLD, World
 from .measurement import Measurement, ModelMeasurement, PersistentModelMeasurement, PipelineMeasurement
 from .motion import CLOCK_HZ, START, fly, ticks
 from .observer import EpisodeObserver
@@ -53,7 +55,8 @@ def run_episode(
     detectors: dict[str, Any] | None = None,
     observer: EpisodeObserver | None = None,
     progress: bool = False,
-    rule: str = DEFAULT_RULE,
+    rule: str | None = None,
+    world: str | World = DEFAULT_WORLD,
 ) -> EpisodeResult:
     """Run one search episode.
 
@@ -75,7 +78,7 @@ def run_episode(
     max_distance : float
         Stop after translating this far (m); default :data:`MAX_DISTANCE`.
     models : dict, optional
-        ``{sensor: SensorModel}``; default ``SensorModel.load(sensor, rule)``.
+        ``{sensor: SensorModel}``; default the world's tables, ``SensorModel.load(sensor, rule, world)``.
     found_threshold : float, optional
         An object is found once a voxel inside it has ``b >`` this. Default: the paper's rule,
         ``b_hi`` of the planner's exploitation interval (its ``bounds``), or the paper's ``b_hi``
@@ -93,16 +96,20 @@ def run_episode(
     snapshot_every : int
         If > 0, keep a copy of the occupancy ``b`` every that many legs (``snapshots``).
     detectors : dict, optional
-        ``{sensor: Detector}`` for pipeline mode; default ``ll.detect.load_detector(sensor)``.
+        ``{sensor: Detector}`` for pipeline mode; default the world's,
+        ``ll.detect.load_detector(sensor, world=world)``.
     progress : bool
         A progress bar over the distance cap (for long, survey-sized episodes).
     observer : EpisodeObserver, optional
         Told of every sample, decision, find and once a second of the map (:mod:`.observer`);
         :class:`litterlab.record.Recorder` writes the episode to an ``.mcap`` file this way
         (:func:`litterlab.record.record_episode`). ``res.timing["record"]`` says what it cost.
-    rule : {"paper", "litter"}
-        What counts as a detection ``z = 1`` (:data:`~litterlab.mapping.sensor_models.RULES`):
-        which tables are loaded by default, and which instances the pipeline keeps.
+    rule : {"paper", "litter"}, optional
+        What counts as a detection ``z = 1`` (:data:`~litterlab.detect.rules.RULES`): which
+        tables are loaded by default, and which instances the pipeline keeps; default the world's.
+    world : str or World
+        What the sensors meet (:mod:`litterlab.world.worlds`): the scene's natural clutter or
+        none, the water, the detectors and tables. Default the paper's world.
     """
     t_wall = time.perf_counter()
     if measurement not in MEASUREMENTS:
@@ -113,13 +120,15 @@ def run_episode(
             f"got {type(planner).__name__}"
         )
     names = sensor_names(sensors)
-    rule = check_rule(rule)
+    wld = worlds.get(world)
+    rule = check_rule(wld.rule if rule is None else rule)
     seed = v.positive_int("seed", seed, 0, 2**63 - 1)
+    scene = wld.scene(scene)
     ep = _Episode(
         scene,
         planner,
         names,
-        {n: (models or {}).get(n) or SensorModel.load(n, rule) for n in names},
+        {n: (models or {}).get(n) or SensorModel.load(n, rule, wld) for n in names},
         seed,
         max_distance=v.finite("max_distance", max_distance, 0.0, 1e6),
         max_legs=v.positive_int("max_legs", max_legs, 1, 10**6),
@@ -127,19 +136,27 @@ def run_episode(
         observer=observer,
     )
     ep.measure = make_measurements(
-        measurement, ep.sensors, ep.models, ep.view, ep.vmap, scene, detectors, rule, ep.timing
+        measurement, ep.sensors, ep.models, ep.view, ep.vmap, scene, detectors, rule, ep.timing, wld
     )
     sx, sy, syaw = (v.finite(f"start[{i}]", c) for i, c in enumerate(start))
     planner.reset(scene, ep.vmap, ep.sensors, ep.models)
     if observer is not None:
-        settings = {"measurement": measurement, "rule": rule, "seed": seed, "planner": planner.describe()}
+        settings = {
+            "measurement": measurement,
+            "rule": rule,
+            "world": wld.name,
+            "seed": seed,
+            "planner": planner.describe(),
+        }
         in_order: dict[str, Sensor] = {n: ep.sensors[n] for n in ep.order}
         observer.start(scene, in_order, {n: ep.models[n] for n in ep.order}, {**settings, "clock_hz": CLOCK_HZ})
     end = ep.search(Pose(sx, sy, scene.depth, syaw), stall_legs, stall_tol, snapshot_every, progress)
     if observer is not None:
         observer.close(ep.tick, ep.vmap)
         ep.timing["record"] = observer.seconds
-    return ep.result(end, measurement, keep_map, time.perf_counter() - t_wall)
+    res = ep.result(end, measurement, keep_map, time.perf_counter() - t_wall)
+    res.world = wld.name
+    return res
 
 
 def make_measurements(
@@ -152,6 +169,7 @@ def make_measurements(
     detectors: dict[str, Any] | None = None,
     rule: str = DEFAULT_RULE,
     timing: dict[str, float] | None = None,
+    world: str | World = DEFAULT_WORLD,
 ) -> dict[str, Measurement]:
     """The measurement factory: one :class:`~.measurement.Measurement` per sensor in the mode
     ``measurement`` names (``"pipeline"`` loads the shipped detectors unless ``detectors`` holds
@@ -177,6 +195,8 @@ def make_measurements(
         What counts as a detection.
     timing : dict, optional
         Where the pipeline adds its stages' seconds.
+    world : str or World
+        Whose detectors are loaded and in which world frames are rendered.
     """
     if measurement == "model":
         return {n: ModelMeasurement(s, models[n], view, vmap) for n, s in sensors.items()}
@@ -187,9 +207,10 @@ def make_measurements(
     from ..detect import load_detector
 
     timing = {} if timing is None else timing
+    wld = worlds.get(world)
     return {
         n: PipelineMeasurement(
-            s, models[n], view, vmap, scene, (detectors or {}).get(n) or load_detector(n), timing, rule
+            s, models[n], view, vmap, scene, (detectors or {}).get(n) or load_detector(n, world=wld), timing, rule, wld
         )
         for n, s in sensors.items()
     }

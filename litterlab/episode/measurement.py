@@ -23,8 +23,10 @@ from ..mapping.lattice import LatticeView
 from ..mapping.observe import SensorUpdate, mask_measurements
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import VoxelMap
+from ..world import worlds
 from ..world.scene import Scene
 from ..world.sensors import Camera, Pose, Sensor, Sonar
+from ..world.worlds import DEFAULT_WORLD, World
 
 
 class Measurement(SensorUpdate, ABC):
@@ -154,6 +156,8 @@ class PipelineMeasurement(Measurement):
         Where each stage's seconds are added (render, segment, project, update).
     rule : {"paper", "litter"}
         What counts as a detection.
+    world : str or World
+        The world frames are rendered in (:mod:`litterlab.world.worlds`).
     """
 
     def __init__(
@@ -166,12 +170,14 @@ class PipelineMeasurement(Measurement):
         detector: Any,
         timing: dict[str, float],
         rule: str = DEFAULT_RULE,
+        world: str | World = DEFAULT_WORLD,
     ):
         from .. import sim
 
         super().__init__(sensor, model, view, vmap)
         self.scene, self.detector, self.timing = scene, detector, timing
         self.rule = check_rule(rule)
+        self.world = worlds.get(world)
         self.sim = sim
         self.centers = vmap.centers
         for k in ("render", "segment", "project", "update"):
@@ -193,9 +199,9 @@ class PipelineMeasurement(Measurement):
         t0 = tick()
         frame: Any
         if isinstance(self.sensor, Camera):
-            frame = self.sim.render_camera(self.scene, pose, seed=seed, camera=self.sensor)
+            frame = self.sim.render_camera(self.scene, pose, seed=seed, camera=self.sensor, world=self.world)
         elif isinstance(self.sensor, Sonar):
-            frame = self.sim.render_sonar(self.scene, pose, seed=seed, sonar=self.sensor)
+            frame = self.sim.render_sonar(self.scene, pose, seed=seed, sonar=self.sensor, world=self.world)
         else:
             raise ValueError(f"no simulator for a {type(self.sensor).__name__}")
         t1 = tick()

@@ -59,6 +59,9 @@ class EpisodeResult:
         Places past the found threshold that hold no litter (:meth:`VoxelMap.false_finds`).
     lifted_by : dict
         Per level (``"b_lo"``, ``"b_hi"``), which sensor's sample first lifted each object past it.
+    world : str, optional
+        The world the episode ran in (:mod:`litterlab.world.worlds`); None for records written
+        before worlds existed.
     """
 
     found_at: np.ndarray
@@ -87,6 +90,7 @@ class EpisodeResult:
     #: Per level (``"b_lo"``, ``"b_hi"``), the sensor whose sample first lifted some voxel of each
     #: object past it (None: never); empty for records written before it was kept.
     lifted_by: dict[str, list[str | None]] = field(default_factory=dict)
+    world: str | None = None
 
     def __post_init__(self) -> None:
         if self.found_at_time.size != self.found_at.size:
@@ -149,6 +153,7 @@ class EpisodeResult:
             "planner": self.planner,
             "sensors": list(self.sensors),
             "measurement": self.measurement,
+            **({"world": self.world} if self.world is not None else {}),
             "seed": self.seed,
             "n_waypoints": len(self.waypoints),
             "n_samples": self.n_samples,
@@ -208,4 +213,5 @@ class EpisodeResult:
             time=math.nan if rec.get("time") is None else float(rec["time"]),
             false_finds=None if rec.get("false_finds") is None else int(rec["false_finds"]),
             lifted_by={k: list(v) for k, v in rec.get("lifted_by", {}).items()},
+            world=rec.get("world"),
         )

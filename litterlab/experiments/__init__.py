@@ -40,7 +40,7 @@ if TYPE_CHECKING:
     from .compare import STRATEGIES, Row, compare, ratio_table, summarise
     from .episodes import EpisodeJob
     from .our_runs import EXPERIMENTS, Experiment, Results, Run, load_results, run_experiment
-    from .paper_numbers import PAPER, beside_rows, results_markdown, results_rows
+    from .paper_numbers import PAPER, results_markdown, results_rows
     from .presets import PRESETS, preset_path, preset_rows
     from .runner import JsonLines, job_key, run_jobs
     from .settings import MAX_DISTANCE, N_SEEDS
@@ -52,7 +52,7 @@ _LAZY = {
     ".compare": ("STRATEGIES", "Row", "compare", "ratio_table", "summarise"),
     ".episodes": ("EpisodeJob",),
     ".our_runs": ("EXPERIMENTS", "Experiment", "Results", "Run", "load_results", "run_experiment"),
-    ".paper_numbers": ("PAPER", "beside_rows", "results_markdown", "results_rows"),
+    ".paper_numbers": ("PAPER", "results_markdown", "results_rows"),
     ".presets": ("PRESETS", "preset_path", "preset_rows"),
     ".runner": ("JsonLines", "job_key", "run_jobs"),
     ".settings": ("MAX_DISTANCE", "N_SEEDS"),
@@ -77,7 +77,6 @@ __all__ = [
     "Row",
     "Run",
     "SweepSpec",
-    "beside_rows",
     "compare",
     "expand",
     "found_by",

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .._util import validate as v
+from ..world.worlds import DEFAULT_WORLD
 from .claims import load_claims
 from .detection import detection_results, rule_report
 from .our_runs import Results, load_results
@@ -25,19 +26,22 @@ class Caches:
     Parameters
     ----------
     recompute : bool
-        Rerun what is drawn instead of reading ``data/results/`` (once per name).
+        Rerun what is drawn instead of reading the world's cached results (once per name).
     progress : bool
         Progress bars on anything recomputed.
     workers : int
         Processes for recomputed experiments and sweeps (or Dask workers, with ``dask="local"``).
     dask : str, optional
         Recompute on a Dask cluster: a scheduler address, or ``"local"`` for a ``LocalCluster``.
+    world : str
+        Whose results (:mod:`litterlab.world.worlds`).
     """
 
     recompute: bool = False
     progress: bool = True
     workers: int = 1
     dask: str | None = None
+    world: str = DEFAULT_WORLD
     _memo: dict[tuple[str, str], Any] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
@@ -51,16 +55,20 @@ class Caches:
     def experiment(self, name: str) -> Results:
         """:func:`~.our_runs.load_results` of experiment ``name``."""
         return self._once(
-            "experiment", name, lambda: load_results(name, self.recompute, self.progress, self.workers, self.dask)
+            "experiment",
+            name,
+            lambda: load_results(name, self.recompute, self.progress, self.workers, self.dask, self.world),
         )
 
     def detection(self, sensor: str) -> dict:
         """:func:`~.detection.detection_results` of ``sensor``."""
-        return self._once("detection", sensor, lambda: detection_results(sensor, self.recompute, self.progress))
+        return self._once(
+            "detection", sensor, lambda: detection_results(sensor, self.recompute, self.progress, self.world)
+        )
 
     def rules(self, sensor: str) -> dict:
         """:func:`~.detection.rule_report` of ``sensor``: the cluttered test split under both rules."""
-        return self._once("rules", sensor, lambda: rule_report(sensor, self.recompute, self.progress))
+        return self._once("rules", sensor, lambda: rule_report(sensor, self.recompute, self.progress, world=self.world))
 
     def claims(self) -> dict:
         """:func:`~.claims.load_claims`: the findings over clutter density x temperature."""
@@ -71,5 +79,7 @@ class Caches:
         return self._once(
             "preset",
             name,
-            lambda: preset_rows(name, self.recompute, workers=self.workers, progress=self.progress, dask=self.dask),
+            lambda: preset_rows(
+                name, self.recompute, workers=self.workers, progress=self.progress, dask=self.dask, world=self.world
+            ),
         )

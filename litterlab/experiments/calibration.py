@@ -1,22 +1,25 @@
 """The paper's §III-B calibration sweeps, the experiment behind ``litterlab calibrate``: sensor
 models learned from sweeps.
 
-Target-present runs put one object at a fixed known spot on a cluttered seafloor (natural
-clutter at :data:`~litterlab.world.clutter.DEFAULT_DENSITY`, never on the target) and move the
-UUV so that range and bearing to it are sampled widely: yaw rotations at a series of stand-off
-distances along a forward-backward line, and circular orbits at several radii with the heading
-offset from the target swept across the fan. The same motion is replayed in the empty scene:
-the same floor and the same clutter with the target removed, so ``f_hat`` measures what rocks,
-shell and sand make the detector say. At every pose the sensor frame is rendered and segmented
-by the trained detector; the measurement is 1 if the target's centre projects inside the mask of
-a detection that passes the rule (:data:`~litterlab.detect.rules.RULES`): under
-``"paper"`` the target's class with class score >= 0.8, as the paper words it, under ``"litter"``
-any instance with litter confidence >= 0.8. That is how the pipeline sets ``z_i`` for a voxel,
-so the tables are the per-voxel ``P(z_i = 1 | m_i)`` that eq. (1) needs; counting a detection
-anywhere in the frame (the paper's words read literally, and this module until the floors had
-clutter) would charge a false alarm on a rock 20 m away to the target's bin. Both rules, and
-every temperature of :data:`SWEEP_TEMPERATURES`, are scored from one rendering and one network
-pass per frame.
+Sweeps run in a world (:mod:`litterlab.world.worlds`): its detector, water and echo chain, and
+its floor — bare in the paper's world, with natural clutter at
+:data:`~litterlab.world.clutter.DEFAULT_DENSITY` (never on the target) on the seabed.
+Target-present runs put one object at a fixed known spot and move the UUV so that range and
+bearing to it are sampled widely: yaw rotations at a series of stand-off distances along a
+forward-backward line, and circular orbits at several radii with the heading offset from the
+target swept across the fan. The same motion is replayed in the empty scene: the same floor and
+the same clutter with the target removed, so ``f_hat`` measures what rocks, shell and sand make
+the detector say. At every pose the sensor frame is rendered and segmented by the world's
+detector. A target-present frame counts as a detection when a kept instance (one that passes
+the rule, :data:`~litterlab.detect.rules.RULES`: under ``"paper"`` the target's class with class
+score >= 0.8, as the paper words it, under ``"litter"`` any instance with litter confidence >=
+0.8) overlaps the target's ground-truth pixels or cells: a sphere's sonar echo comes from its
+front surface, ahead of its centre, and a test at the centre cell alone would miss it from
+16 m on. In the empty frames ``z`` is read where the pipeline reads it for a voxel (its centre
+inside a kept mask), so ``f_hat`` is the per-voxel false-alarm rate eq. (1) needs; counting a
+detection anywhere in the frame would charge a false alarm on a rock 20 m away to the target's
+bin. Both rules, and every temperature of :data:`SWEEP_TEMPERATURES`, are scored from one
+rendering and one network pass per frame.
 
 ``f_hat`` is read at the removed target's spot and at :data:`N_BACKGROUND` background points per
 empty frame (:func:`background_points`): the target's spot alone is always bare sand, since
@@ -39,13 +42,15 @@ import sys
 import numpy as np
 
 from .._util import validate as v
-from ..detect.rules import DEFAULT_RULE, RULES, kept_mask
+from ..detect.rules import RULES, kept_mask
 from ..mapping.calibrate import SWEEP_TEMPERATURES, Sweep, sweep_path, table_extent, tables_from_sweep
 from ..mapping.observe import mask_measurements
 from ..mapping.sensor_models import SensorModel, default_path
+from ..world import worlds
 from ..world.clutter import DEFAULT_DENSITY
 from ..world.scene import Scene
 from ..world.sensors import Pose, make_sensor
+from ..world.worlds import DEFAULT_WORLD, World
 
 #: Horizontal stand-off distances (m) of the sweeps, per sensor.
 STANDOFF = {"sonar": np.arange(1.0, 29.5, 1.0), "camera": np.arange(0.5, 8.01, 0.25)}
@@ -88,17 +93,26 @@ def run_sweeps(
     detector=None,
     progress: bool = True,
     stride: int = 1,
-    clutter_density: float = DEFAULT_DENSITY,
+    clutter_density: float | None = None,
+    world: str | World = DEFAULT_WORLD,
 ) -> Sweep:
-    """Target-present and empty sweeps for both classes, one per seed and class, on floors with
-    natural clutter at ``clutter_density`` (items per m²; 0 for a bare floor)."""
-    from ..detect import instances_from_logits, load_detector
+    """Target-present and empty sweeps for both classes, one per seed and class, in ``world``
+    (its detector, water and echo chain), on floors with natural clutter at ``clutter_density``
+    (items per m²; default the world's: none in the paper's, the default density on the seabed).
+
+    A target-present frame is a hit when a kept instance overlaps the target's ground-truth
+    pixels or cells (a sphere's sonar echo lies ahead of its centre); an empty frame's ``z`` is
+    read, as the pipeline reads it, at the removed target's spot and at background points."""
+    from ..detect import load_detector
     from ..sim import render_camera, render_sonar
 
     if sensor not in ("camera", "sonar"):
         raise ValueError(f"sensor must be 'camera' or 'sonar', got {sensor!r}")
+    wld = worlds.get(world)
+    if clutter_density is None:
+        clutter_density = DEFAULT_DENSITY if wld.clutter else 0.0
     clutter_density = v.finite("clutter_density", clutter_density, 0.0, 0.5)
-    det = detector or load_detector(sensor)
+    det = detector or load_detector(sensor, world=wld)
     s = make_sensor(sensor)
     render = render_camera if sensor == "camera" else render_sonar
     jobs = []
@@ -136,19 +150,28 @@ def run_sweeps(
         if r[0] > r_max or abs(th[0]) > b_max or not s.in_view(pose, target)[0]:
             continue  # outside the tables or outside the view: such a frame informs no voxel there
         for scene, is_present in ((present, True), (empty, False)):
-            logits = det.logits(render(scene, pose, seed=frame_seed).image)[0]
-            inst = {t: instances_from_logits(logits, t) for t in temps}
-            # Where z is read: the target's centre; in the empty run also background points.
-            points = target if is_present else np.vstack([target, background_points(s, empty, pose, frame_seed)])
+            frame = render(scene, pose, seed=frame_seed, world=wld)
+            logits = det.logits(frame.image)[0]
+            inst = {t: det.instances(logits, t) for t in temps}
+            if is_present:  # a hit: a kept instance overlaps the target's ground truth
+                points, truth = target, frame.instance == 0
+                z = [[_overlaps(kept_mask(inst[t], rule, klass), truth)] for rule, t in keys]
+            else:  # z where the pipeline reads it: the removed target's spot and background points
+                points = np.vstack([target, background_points(s, empty, pose, frame_seed)])
+                z = [mask_measurements(s, pose, points, kept_mask(inst[t], rule, klass)) for rule, t in keys]
             pr, pth = s.range_bearing(pose, points)
-            z = [mask_measurements(s, pose, points, kept_mask(inst[t], rule, klass)) for rule, t in keys]
             hits.append(np.column_stack(z))
             rows.append(np.column_stack([pr, pth, np.full(len(points), is_present)]))
     a = np.concatenate(rows).astype(float).reshape(-1, 3) if rows else np.zeros((0, 3))
     h = np.concatenate(hits).reshape(-1, len(keys)) if hits else np.zeros((0, len(keys)), bool)
     at = {key: h[:, k] for k, key in enumerate(keys)}
     t0 = det.temperature
-    return Sweep(sensor, a[:, 0], a[:, 1], a[:, 2].astype(bool), at[DEFAULT_RULE, t0], list(seeds), t0, at)
+    return Sweep(sensor, a[:, 0], a[:, 1], a[:, 2].astype(bool), at[wld.rule, t0], list(seeds), t0, at, wld.rule)
+
+
+def _overlaps(mask: np.ndarray | None, truth: np.ndarray) -> bool:
+    """Does a kept mask (None: nothing kept) share a pixel or cell with ``truth``?"""
+    return bool(mask is not None and (mask & truth).any())
 
 
 #: Background points at which each empty frame's ``z`` is also read (besides the removed target's
@@ -170,18 +193,30 @@ def background_points(sensor, scene: Scene, pose: Pose, seed: int, n: int = N_BA
 
 
 def calibrate(
-    sensor: str, seeds=(0, 1, 2, 3), progress: bool = True, save: bool = True, stride: int = 1
+    sensor: str,
+    seeds=(0, 1, 2, 3),
+    progress: bool = True,
+    save: bool = True,
+    stride: int = 1,
+    world: str | World = DEFAULT_WORLD,
+    from_sweep: bool = False,
 ) -> dict[str, SensorModel]:
-    """Sweeps and the tables under every detection rule, ``{rule: SensorModel}``; with ``save``,
-    the sweep record and ``data/sensor_models/SENSOR[_RULE].npz``
-    (:func:`~litterlab.mapping.sensor_models.default_path`)."""
-    from ..detect import load_detector
+    """``world``'s sweeps and the tables under every detection rule, ``{rule: SensorModel}``;
+    with ``save``, the sweep record and ``data/worlds/WORLD/sensor_models/SENSOR_RULE.npz``
+    (:func:`~litterlab.mapping.sensor_models.default_path`). ``from_sweep`` renders nothing:
+    the tables are rebinned from the shipped sweep record at the world's T (after the T fit)."""
+    wld = worlds.get(world)
+    t = float(wld.temperature[sensor])
+    if from_sweep:
+        sweep = Sweep.load(sweep_path(sensor, wld))
+        sweep = dataclasses.replace(sweep.at(t, wld.rule), seeds=list(sweep.seeds))
+    else:
+        from ..detect import load_detector
 
-    det = load_detector(sensor)
-    sweep = run_sweeps(sensor, seeds, det, progress, stride=stride)
-    models = {rule: tables_from_sweep(sweep.at(rule=rule), det.temperature) for rule in RULES}
+        sweep = run_sweeps(sensor, seeds, load_detector(sensor, world=wld), progress, stride=stride, world=wld)
+    models = {rule: tables_from_sweep(sweep.at(t, rule), t) for rule in RULES}
     if save:
-        sweep.save(sweep_path(sensor))
+        sweep.save(sweep_path(sensor, wld))
         for rule, model in models.items():
-            model.save(default_path(sensor, rule))
+            model.save(default_path(sensor, rule, wld))
     return models

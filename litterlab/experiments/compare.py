@@ -14,6 +14,7 @@ from typing import Any
 from ..detect.rules import DEFAULT_RULE
 from ..planning.factory import make_planner
 from ..world.scene import Scene
+from ..world.worlds import DEFAULT_WORLD
 from .episodes import EpisodeJob, sensor_models
 from .runner import run_jobs
 from .stats import quartiles, ratio
@@ -48,7 +49,8 @@ def compare(
 ) -> list[Row]:
     """Run every strategy (a planner name) on every scene with every seed through the runner
     (:func:`~.runner.run_jobs`; model mode unless ``settings`` say otherwise: they are
-    :class:`~.episodes.EpisodeJob` fields such as ``measurement``, ``rule``, ``max_distance``)."""
+    :class:`~.episodes.EpisodeJob` fields such as ``measurement``, ``rule``, ``world``,
+    ``max_distance``)."""
     for name in strategies:
         make_planner(name)  # a bad name fails before any episode
     items = [(s, name, seed) for s in scenes for name in strategies for seed in seeds]
@@ -57,7 +59,8 @@ def compare(
     given = dict(settings.pop("models", None) or {})
     missing = tuple(n for n in sensors if n not in given)
     rule, temperatures = settings.get("rule", DEFAULT_RULE), settings.get("temperatures", ())
-    models = {**sensor_models(rule, temperatures, missing), **given} if missing else given
+    world = settings.get("world", DEFAULT_WORLD)
+    models = {**sensor_models(rule, temperatures, missing, world), **given} if missing else given
     jobs = [EpisodeJob.make(s, name, models, sensors=tuple(sensors), seed=seed, **settings) for s, name, seed in items]
     results = run_jobs(jobs, _row, workers=workers, dask=dask, progress=progress)
     return [Row(scene.name, name, seed, **res) for (scene, name, seed), res in zip(items, results, strict=True)]

@@ -11,7 +11,8 @@ from typing import Any
 import numpy as np
 
 from .._util.io import atomic_write_text
-from .._util.paths import data_dir
+from ..world import worlds
+from ..world.worlds import DEFAULT_WORLD
 
 
 def _cached(path: Path) -> dict | None:
@@ -25,19 +26,20 @@ def _cached(path: Path) -> dict | None:
         return None
 
 
-def detection_results(sensor: str, recompute: bool = False, progress: bool = True) -> dict:
-    """Test-split evaluation of the shipped detector (``data/results/detection_SENSOR.json``,
-    written by ``litterlab train``); recomputed from the shipped weights when asked or missing."""
-    path = data_dir() / "results" / f"detection_{sensor}.json"
+def detection_results(sensor: str, recompute: bool = False, progress: bool = True, world: str = DEFAULT_WORLD) -> dict:
+    """Test-split evaluation of ``world``'s shipped detector
+    (``data/worlds/WORLD/results/detection_SENSOR.json``, written by ``litterlab train``);
+    recomputed from the shipped weights when asked or missing."""
+    path = worlds.get(world).results / f"detection_{sensor}.json"
     cached = None if recompute else _cached(path)
     if cached is not None:
         return cached
     from ..detect import load_detector
     from ..detect.train import DEFAULT_SIZES, evaluate, get_dataset
 
-    det = load_detector(sensor)
+    det = load_detector(sensor, world=world)
     seed = det.card.get("dataset", {}).get("seed", 0)
-    test = get_dataset(sensor, "test", DEFAULT_SIZES["test"], seed=seed, progress=progress)
+    test = get_dataset(sensor, "test", DEFAULT_SIZES["test"], seed=seed, progress=progress, world=world)
     ev = evaluate(det, test, tuple(dict.fromkeys((1.0, det.temperature))))
     atomic_write_text(path, json.dumps(ev))
     return ev
@@ -48,8 +50,8 @@ def detection_results(sensor: str, recompute: bool = False, progress: bool = Tru
 ON_CLUTTER = 0.5
 
 
-def rules_path(sensor: str) -> Path:
-    return data_dir() / "results" / f"detection_rules_{sensor}.json"
+def rules_path(sensor: str, world: str = DEFAULT_WORLD) -> Path:
+    return worlds.get(world).results / f"detection_rules_{sensor}.json"
 
 
 #: Temperatures the rule report is computed at besides the detector's own: T = 1, where the
@@ -57,8 +59,11 @@ def rules_path(sensor: str) -> Path:
 REPORT_TEMPERATURES = (1.0,)
 
 
-def rule_report(sensor: str, recompute: bool = False, progress: bool = True, n: int | None = None) -> dict:
-    """The cluttered test split under both detection rules (``data/results/detection_rules_SENSOR.json``).
+def rule_report(
+    sensor: str, recompute: bool = False, progress: bool = True, n: int | None = None, world: str = DEFAULT_WORLD
+) -> dict:
+    """``world``'s test split under both detection rules
+    (``data/worlds/WORLD/results/detection_rules_SENSOR.json``).
 
     The test frames are rendered again from their seeds (the same frames the card's metrics come
     from, now with their clutter masks). Per temperature (the detector's own, ``"temperature"``,
@@ -72,18 +77,18 @@ def rule_report(sensor: str, recompute: bool = False, progress: bool = True, n: 
       least :data:`ON_CLUTTER` of their pixels on a clutter item) and those on the bare floor,
       over all frames and over the frames with clutter in view.
     """
-    path = rules_path(sensor)
+    path = rules_path(sensor, world)
     cached = None if recompute else _cached(path)
     if cached is not None:
         return cached
-    from ..detect import instances_from_logits, load_detector
+    from ..detect import load_detector
     from ..detect.evaluate import ground_truth
     from ..detect.rules import RULES
     from ..detect.train import DEFAULT_SIZES
     from ..sim import render_camera, render_sonar
     from ..sim.datasets import sample
 
-    det = load_detector(sensor)
+    det = load_detector(sensor, world=world)
     seed = det.card.get("dataset", {}).get("seed", 0)
     n = n or DEFAULT_SIZES["test"]
     temps = tuple(dict.fromkeys((det.temperature, *REPORT_TEMPERATURES)))
@@ -96,16 +101,16 @@ def rule_report(sensor: str, recompute: bool = False, progress: bool = True, n: 
     clutter: list = []
     dets: dict[float, list] = {t: [] for t in temps}
     for i in it:
-        scene, pose, st = sample(sensor, "test", seed, i)
+        scene, pose, st = sample(sensor, "test", seed, i, world)
         f: Any = (
-            render_camera(scene, pose, seed=st["seed"], turbidity=st["turbidity"])
+            render_camera(scene, pose, seed=st["seed"], turbidity=st["turbidity"], world=world)
             if sensor == "camera"
-            else render_sonar(scene, pose, seed=st["seed"])
+            else render_sonar(scene, pose, seed=st["seed"], world=world)
         )
-        gts.append(ground_truth(f.instance, f.label, i))
+        gts.append(ground_truth(f.instance, f.label, i, det.classes))
         logits = det.logits(f.image)[0]
         for t in temps:
-            dets[t].append(instances_from_logits(logits, t))
+            dets[t].append(det.instances(logits, t))
         clutter.append(np.asarray(f.clutter) >= 0)
     with_clutter = np.array([c.any() for c in clutter])
     out: dict = {
@@ -116,7 +121,7 @@ def rule_report(sensor: str, recompute: bool = False, progress: bool = True, n: 
         "by_temperature": {},
     }
     for t in temps:
-        per_rule = {rule: _rule_stats(gts, dets[t], clutter, with_clutter, rule) for rule in RULES}
+        per_rule = {rule: _rule_stats(gts, dets[t], clutter, with_clutter, rule, det.classes) for rule in RULES}
         out["by_temperature"][f"{t:g}"] = per_rule
         if t == det.temperature:
             out.update(per_rule)
@@ -124,14 +129,14 @@ def rule_report(sensor: str, recompute: bool = False, progress: bool = True, n: 
     return out
 
 
-def _rule_stats(gts, dets, clutter, with_clutter, rule: str) -> dict:
-    from ..detect.evaluate import average_precision, iou, match, pr_curve
+def _rule_stats(gts, dets, clutter, with_clutter, rule: str, classes: tuple[str, ...]) -> dict:
+    from ..detect.evaluate import average_precision, class_ids, iou, match, pr_curve
     from ..detect.rules import confidence, is_detection
 
     n = len(gts)
     ap = {}
     ranked = [[dataclasses.replace(x, score=confidence(x, rule)) for x in d] for d in dets]
-    for c, name in ((1, "cube"), (2, "sphere")):
+    for c, name in class_ids(classes).items():
         s, tp, n_gt = match(gts, ranked, c)
         p, r, _ = pr_curve(s, tp, n_gt)
         ap[name] = average_precision(p, r)

@@ -4,7 +4,7 @@ changes its result a field of it.
 :class:`EpisodeJob` is what the paper's experiments (:mod:`.our_runs`), the claims grid
 (:mod:`.claims`) and ``litterlab compare`` (:mod:`.compare`) hand the runner. It carries the
 scene itself (its JSON), the planner by name and overrides, the sensors, the measurement mode,
-the detection rule, the seed and the cap, the detectors' temperatures where they differ from the
+the detection rule, the world, the seed and the cap, the detectors' temperatures where they differ from the
 shipped ones, and digests of what it reads besides its settings — the sensor tables and, in
 pipeline mode, the detector weights — so its :func:`~.runner.job_key` changes with any of them.
 """
@@ -28,6 +28,7 @@ from ..planning.base import Planner
 from ..planning.factory import make_planner
 from ..world.scene import Scene
 from ..world.sensors import SENSORS
+from ..world.worlds import DEFAULT_WORLD
 
 
 @dataclass(frozen=True)
@@ -41,6 +42,7 @@ class EpisodeJob:
     sensors: tuple[str, ...] = ("camera", "sonar")
     measurement: str = "model"
     rule: str = DEFAULT_RULE
+    world: str = DEFAULT_WORLD
     seed: int = 0
     max_distance: float = MAX_DISTANCE
     #: ``((sensor, T), ...)``: detectors run at another temperature than their shipped one, with
@@ -65,18 +67,18 @@ class EpisodeJob:
         h = hashlib.sha1()
         for n in sorted(tables):
             h.update(n.encode() + tables[n].flat_tp.tobytes() + tables[n].flat_fp.tobytes())
-        weights = weights_digest(job.sensors) if job.measurement == "pipeline" else ""
+        weights = weights_digest(job.sensors, job.world) if job.measurement == "pipeline" else ""
         planner_settings = json.dumps(job.make_planner().describe(), sort_keys=True)
         return cls(
             **{**job.__dict__, "planner_settings": planner_settings, "tables": h.hexdigest()[:16], "weights": weights}
         )
 
     def sensor_models(self) -> dict[str, SensorModel]:
-        """The tables of every sensor the episode uses: explicit, or shipped under :attr:`rule`,
-        or calibrated at the sensor's T in :attr:`temperatures`."""
+        """The tables of every sensor the episode uses: explicit, or :attr:`world`'s shipped under
+        :attr:`rule`, or calibrated at the sensor's T in :attr:`temperatures`."""
         if self.models is not None:
             return {n: self.models[n] for n in self.sensors}
-        return sensor_models(self.rule, self.temperatures, self.sensors)
+        return sensor_models(self.rule, self.temperatures, self.sensors, self.world)
 
     def make_planner(self) -> Planner:
         return make_planner(self.planner, **dict(self.planner_kw))
@@ -87,7 +89,7 @@ class EpisodeJob:
         if self.temperatures and self.measurement == "pipeline":
             from ..detect import load_detector
 
-            detectors = {n: load_detector(n, temperature=t) for n, t in self.temperatures}
+            detectors = {n: load_detector(n, temperature=t, world=self.world) for n, t in self.temperatures}
         return run_episode(
             Scene.from_dict(json.loads(self.scene)),
             self.make_planner(),
@@ -99,26 +101,30 @@ class EpisodeJob:
             rule=self.rule,
             models=self.sensor_models() if self.models is not None or self.temperatures else None,
             detectors=detectors,
+            world=self.world,
         )
 
 
 def sensor_models(
-    rule: str, temperatures: tuple[tuple[str, float], ...] = (), sensors: tuple[str, ...] = tuple(SENSORS)
+    rule: str,
+    temperatures: tuple[tuple[str, float], ...] = (),
+    sensors: tuple[str, ...] = tuple(SENSORS),
+    world: str = DEFAULT_WORLD,
 ) -> dict[str, SensorModel]:
-    """The sensors' tables under ``rule``: the shipped ones, or for a sensor in ``temperatures``
-    those calibrated at its T (:func:`~litterlab.mapping.calibrate.tables_at`)."""
+    """``world``'s tables of the sensors under ``rule``: the shipped ones, or for a sensor in
+    ``temperatures`` those calibrated at its T (:func:`~litterlab.mapping.calibrate.tables_at`)."""
     from ..mapping.calibrate import tables_at
 
     t = dict(temperatures)
-    return {n: tables_at(n, t[n], rule) if n in t else SensorModel.load(n, rule) for n in sensors}
+    return {n: tables_at(n, t[n], rule, world) if n in t else SensorModel.load(n, rule, world) for n in sensors}
 
 
-def weights_digest(sensors: tuple[str, ...]) -> str:
-    """Digest of the shipped detector weights of ``sensors`` (what a pipeline episode segments
-    with); each file is read once per process while it is unchanged (:func:`_file_digest`)."""
+def weights_digest(sensors: tuple[str, ...], world: str = DEFAULT_WORLD) -> str:
+    """Digest of ``world``'s shipped detector weights of ``sensors`` (what a pipeline episode
+    segments with); each file is read once per process while it is unchanged."""
     files = []
     for n in sorted(sensors):
-        path = weights_path(n)
+        path = weights_path(n, world)
         stat = path.stat() if path.is_file() else None
         files.append((n, str(path), (stat.st_size, stat.st_mtime_ns) if stat else None))
     return _weights_digest(tuple(files))

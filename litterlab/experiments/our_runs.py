@@ -5,7 +5,7 @@ Each experiment is a set of curves (a planner and a sensor set) on one paper sce
 :data:`~.settings.N_SEEDS` seeds in pipeline mode (render, segment, threshold at 0.8, project
 masks into ``z_i``, update with the calibrated tables; the paper's detection rule unless an
 experiment names another), each episode capped at
-:data:`~.settings.MAX_DISTANCE`. Results are cached as JSON under ``data/results/`` (written
+:data:`~.settings.MAX_DISTANCE`. Results are cached per world as JSON under ``data/worlds/WORLD/results/`` (written
 atomically, keyed by everything they depend on), so figures redraw in seconds; a cache that is
 missing, corrupt or computed under other settings is recomputed, with a note. Recomputing all
 of them takes about 64 minutes on 2 cores, the paper's three 36 (``litterlab figures --recompute
@@ -22,14 +22,15 @@ from pathlib import Path
 
 from .._util import validate as v
 from .._util.io import atomic_write_text
-from .._util.paths import data_dir
 from .._version import __version__
 from ..detect.rules import DEFAULT_RULE
 from ..episode.result import EpisodeResult
 from ..mapping.sensor_models import SensorModel
 from ..planning.base import Planner
 from ..planning.factory import make_planner
+from ..world import worlds
 from ..world.scene import Scene
+from ..world.worlds import DEFAULT_WORLD
 from .episodes import EpisodeJob, episode_record, sensor_models
 from .runner import JsonLines, job_key, run_jobs
 from .settings import MAX_DISTANCE, N_SEEDS
@@ -40,13 +41,19 @@ class Run:
     """One curve of an experiment: a planner and a sensor set."""
 
     label: str
+    #: A :data:`~litterlab.planning.PLANNERS` name; ``"active"`` here means the world's active
+    #: planner (:attr:`~litterlab.world.worlds.World.planner`: eq. 6 as the paper writes it).
     planner: str  # "active" or "lawnmower"
     sensors: tuple[str, ...] = ("camera", "sonar")
     spacing: float | None = None
 
-    def make_planner(self) -> Planner:
+    def planner_name(self, world: str = DEFAULT_WORLD) -> str:
+        """The planner this curve runs in ``world``."""
+        return worlds.get(world).planner if self.planner == "active" else self.planner
+
+    def make_planner(self, world: str = DEFAULT_WORLD) -> Planner:
         """The curve's planner (spacing ``None``: the planner's default, 6 m grid or 12 m lanes)."""
-        return make_planner(self.planner, spacing=self.spacing)
+        return make_planner(self.planner_name(world), spacing=self.spacing)
 
 
 @dataclass(frozen=True)
@@ -65,13 +72,15 @@ class Experiment:
     max_distance: float = MAX_DISTANCE
     #: What counts as a detection (:data:`~litterlab.detect.rules.RULES`).
     rule: str = DEFAULT_RULE
+    #: The world it runs in (:mod:`litterlab.world.worlds`).
+    world: str = DEFAULT_WORLD
     #: ``((sensor, T), ...)``: sensors whose detector runs at another temperature than its
     #: shipped one, with the tables calibrated at that T (:func:`~litterlab.mapping.calibrate.tables_at`).
     temperatures: tuple[tuple[str, float], ...] = ()
 
     def models(self) -> dict[str, SensorModel]:
         """The tables every curve uses: shipped under :attr:`rule`, or at :attr:`temperatures`."""
-        return sensor_models(self.rule, self.temperatures)
+        return sensor_models(self.rule, self.temperatures, world=self.world)
 
     def jobs(self) -> list[tuple[Run, int, EpisodeJob]]:
         """Every episode: ``(curve, seed, job)``, the path kept for the first seed. The tables are
@@ -83,12 +92,13 @@ class Experiment:
                 seed,
                 EpisodeJob.make(
                     scene,
-                    run.planner,
+                    run.planner_name(self.world),
                     models,
                     planner_kw=(("spacing", run.spacing),) if run.spacing is not None else (),
                     sensors=run.sensors,
                     measurement=self.measurement,
                     rule=self.rule,
+                    world=self.world,
                     seed=seed,
                     max_distance=self.max_distance,
                     temperatures=self.temperatures,
@@ -109,18 +119,16 @@ SENSOR_SET_RUNS = (
     Run("camera", "active", ("camera",), 3.0),
 )
 
-EXPERIMENTS = {
-    e.name: e
-    for e in (
-        Experiment("scene1_active_vs_lawnmower", "scene1", ACTIVE_VS_LAWNMOWER),
-        Experiment("scene1_sensor_sets", "scene1", SENSOR_SET_RUNS),
-        Experiment("scene2_active_vs_lawnmower", "scene2", ACTIVE_VS_LAWNMOWER),
-        # Beside the paper's setting: the other detection rule (issue 13: "report both"), and the
-        # fusion experiment with the sonar's network at T = 1 (its own, untempered confidence,
-        # where its detections pass 0.8; the shipped T = 8 silences it).
-        Experiment("scene1_active_vs_lawnmower_litter", "scene1", ACTIVE_VS_LAWNMOWER, rule="litter"),
-        Experiment("scene1_sensor_sets_sonar_t1", "scene1", SENSOR_SET_RUNS, temperatures=(("sonar", 1.0),)),
-    )
+#: The paper's three experiments, by name.
+PAPER_EXPERIMENTS = {
+    "scene1_active_vs_lawnmower": ("scene1", ACTIVE_VS_LAWNMOWER),
+    "scene1_sensor_sets": ("scene1", SENSOR_SET_RUNS),
+    "scene2_active_vs_lawnmower": ("scene2", ACTIVE_VS_LAWNMOWER),
+}
+#: Every experiment in every world: ``EXPERIMENTS[world][name]``.
+EXPERIMENTS: dict[str, dict[str, Experiment]] = {
+    w: {name: Experiment(name, scene, runs, world=w) for name, (scene, runs) in PAPER_EXPERIMENTS.items()}
+    for w in worlds.names()
 }
 
 
@@ -143,13 +151,14 @@ def _key(exp: Experiment) -> str:
     return h.hexdigest()
 
 
-def cache_path(name: str) -> Path:
-    return data_dir() / "results" / f"{name}.json"
+def cache_path(name: str, world: str = DEFAULT_WORLD) -> Path:
+    """``data/worlds/WORLD/results/NAME.json``."""
+    return worlds.get(world).results / f"{name}.json"
 
 
-def partial_path(name: str) -> Path:
+def partial_path(name: str, world: str = DEFAULT_WORLD) -> Path:
     """Episodes of an unfinished recompute, one JSON line each, so an interrupted run resumes."""
-    return data_dir() / "results" / f"{name}.partial.jsonl"
+    return worlds.get(world).results / f"{name}.partial.jsonl"
 
 
 def run_experiment(
@@ -167,7 +176,7 @@ def run_experiment(
     recs = run_jobs(
         [job for _, _, job in items],
         episode_record,
-        store=JsonLines(partial_path(exp.name)) if resume else None,
+        store=JsonLines(partial_path(exp.name, exp.world)) if resume else None,
         workers=workers,
         dask=dask,
         progress=progress,
@@ -179,20 +188,27 @@ def run_experiment(
 
 
 def load_results(
-    name: str, recompute: bool = False, progress: bool = True, workers: int = 1, dask: str | None = None
+    name: str,
+    recompute: bool = False,
+    progress: bool = True,
+    workers: int = 1,
+    dask: str | None = None,
+    world: str = DEFAULT_WORLD,
 ) -> Results:
-    """Cached results of experiment ``name``; (re)computed when asked, missing, stale or corrupt.
+    """Cached results of experiment ``name`` in ``world``; (re)computed when asked, missing,
+    stale or corrupt.
 
     The cache is replaced atomically only once every episode has finished, so an interrupted
     recompute leaves the previous cache usable (and the next recompute resumes the partial log).
     Figures that share an experiment go through one :class:`~.caches.Caches`, which loads (or
     recomputes) it once.
     """
-    if name not in EXPERIMENTS:
-        raise ValueError(f"unknown experiment {name!r}; experiments: {list(EXPERIMENTS)}")
-    exp = EXPERIMENTS[name]
+    world = worlds.get(world).name
+    if name not in EXPERIMENTS[world]:
+        raise ValueError(f"unknown experiment {name!r}; experiments: {list(EXPERIMENTS[world])}")
+    exp = EXPERIMENTS[world][name]
     workers = v.positive_int("workers", workers, 1, 256)
-    path, key = cache_path(name), _key(exp)
+    path, key = cache_path(name, world), _key(exp)
     if not recompute and path.is_file():
         try:
             d = json.loads(path.read_text())
@@ -206,10 +222,11 @@ def load_results(
     payload = {
         "key": key,
         "experiment": name,
+        "world": world,
         "version": __version__,
         "tables": res.tables,
         "episodes": {lab: [r.to_record(path=len(r.path) > 0) for r in eps] for lab, eps in res.episodes.items()},
     }
     atomic_write_text(path, json.dumps(payload, separators=(",", ":")))
-    JsonLines(partial_path(name)).remove()
+    JsonLines(partial_path(name, world)).remove()
     return res

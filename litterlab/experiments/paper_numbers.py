@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
+from ..world import worlds
 from .caches import Caches
 from .settings import MAX_DISTANCE
 from .stats import count_quartiles, found_by, found_stats, never_as_inf, ratio
@@ -83,110 +85,100 @@ def _fusion_rows(episodes: dict, what: str) -> list[tuple[str, str, str]]:
     return rows
 
 
-def _with_paper(rows: list[tuple[str, str, str]], paper: list[str]) -> list[tuple[str, str, str, str]]:
-    """(quantity, single run, median) rows with the paper's column beside them."""
-    return [(q, p, s, m) for (q, s, m), p in zip(rows, paper, strict=True)]
+def _false_find_rows(episodes: dict, labels, what: str) -> list[tuple[str, str, str]]:
+    """(quantity, single run, median [IQR]) of the false finds at the end of each curve's episodes."""
+    rows = []
+    for lab in labels:
+        k = [e.false_finds for e in episodes[lab] if e.false_finds is not None]
+        if not k:
+            rows.append((what.format(lab=lab), "", ""))
+            continue
+        q1, med, q3 = count_quartiles(np.asarray(k))
+        rows.append((what.format(lab=lab), str(k[0]), f"{med:g} [{q1:g}, {q3:g}]"))
+    return rows
 
 
 def results_rows(caches: Caches | None = None) -> list[tuple[str, str, str, str]]:
-    """The results table: (quantity, paper, ours single run, ours median [IQR] over seeds)."""
+    """One world's results table: (quantity, the paper's number, ours single run, ours median
+    [IQR] over seeds)."""
     caches = caches or Caches()
     lanes = ("active", "lawnmower")
+    singles = ("fused", "sonar", "camera")
     a = caches.experiment("scene1_active_vs_lawnmower").episodes
     f = caches.experiment("scene1_sensor_sets").episodes
     b = caches.experiment("scene2_active_vs_lawnmower").episodes
-    return [
-        *_with_paper(
-            _all_found_rows(a, lanes, "scene 1: {lab}, distance to find all 11"),
-            [f"{PAPER[lab + '_all_m']:.0f} m" for lab in lanes],
-        ),
-        *_with_paper(
-            _by_27_rows(a, lanes, "scene 1: {lab}, objects found by 27 m"),
-            [str(PAPER[lab + "_by_27"]) for lab in lanes],
-        ),
-        *_with_paper(
-            _all_found_rows(f, ("fused", "sonar", "camera"), "scene 1, 3 m grid: {lab}, distance to find all"),
-            ["", "", ""],
-        ),
-        *_with_paper(_fusion_rows(f, "speed-up of fusion over {lab} alone"), [PAPER["fusion_speedup"]] * 2),
-        *_with_paper(
-            _all_found_rows(b, lanes, "scene 2: {lab}, distance to find all"), ["active keeps its advantage", ""]
-        ),
+    paper: list[str] = [
+        *(f"{PAPER[lab + '_all_m']:.0f} m" for lab in lanes),
+        *(str(PAPER[lab + "_by_27"]) for lab in lanes),
+        "",
+        "",
+        "",
+        PAPER["fusion_speedup"],
+        PAPER["fusion_speedup"],
+        "active keeps its advantage",
+        "",
+        "",
+        "",
+        "",
+        "",
+        "",
     ]
-
-
-def beside_rows(caches: Caches | None = None) -> list[tuple[str, str, str]]:
-    """Ours beside the paper's setting (the litter rule; the sonar at T = 1): (quantity, single
-    run, median [IQR] over seeds)."""
-    caches = caches or Caches()
-    lanes = ("active", "lawnmower")
-    a = caches.experiment("scene1_active_vs_lawnmower_litter").episodes
-    f = caches.experiment("scene1_sensor_sets_sonar_t1").episodes
-    return [
-        *_all_found_rows(a, lanes, "litter rule, scene 1: {lab}, distance to find all 11"),
-        *_by_27_rows(a, lanes, "litter rule, scene 1: {lab}, objects found by 27 m"),
-        *_all_found_rows(f, ("fused", "sonar", "camera"), "sonar at T = 1, 3 m grid: {lab}, distance to find all"),
-        *_fusion_rows(f, "sonar at T = 1: speed-up of fusion over {lab} alone"),
+    ours = [
+        *_all_found_rows(a, lanes, "scene 1: {lab}, distance to find all 11"),
+        *_by_27_rows(a, lanes, "scene 1: {lab}, objects found by 27 m"),
+        *_all_found_rows(f, singles, "scene 1, 3 m grid: {lab}, distance to find all"),
+        *_fusion_rows(f, "speed-up of fusion over {lab} alone"),
+        *_all_found_rows(b, lanes, "scene 2: {lab}, distance to find all"),
+        *_false_find_rows(a, lanes, "scene 1: {lab}, false finds at the end"),
+        *_false_find_rows(f, singles, "scene 1, 3 m grid: {lab}, false finds at the end"),
     ]
+    return [(q, p, s, m) for (q, s, m), p in zip(ours, paper, strict=True)]
 
 
-def results_markdown(caches: Caches | None = None) -> str:
-    """``figures/results.md``: the paper's numbers beside ours, from the cached experiments."""
-    caches = caches or Caches()
-    rows = results_rows(caches)
-    res = caches.experiment("scene1_active_vs_lawnmower")
-    n = len(res.experiment.seeds)
+def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str:
+    """``figures/results.md``: the paper's numbers beside ours in each world, from the cached
+    experiments (``caches``: one :class:`Caches` per world, or one world's)."""
+    if caches is None:
+        caches = {w: Caches(world=w) for w in worlds.names()}
+    elif isinstance(caches, Caches):
+        caches = {caches.world: caches}
+    per_world = {w: results_rows(c) for w, c in caches.items()}
+    first = next(iter(caches.values())).experiment("scene1_active_vs_lawnmower").experiment
+    n, mode = len(first.seeds), first.measurement
+    names = list(per_world)
     lines = [
-        "| quantity | paper | ours, single run (seed 0) | ours, median [IQR] over " + f"{n} seeds |",
-        "|---|---|---|---|",
-        *(f"| {q} | {p} | {s} | {m} |" for q, p, s, m in rows),
+        "| quantity | paper | " + " | ".join(f"ours, {w} world: median [IQR] over {n} seeds" for w in names) + " |",
+        "|---|---|" + "---|" * len(names),
     ]
-    mode = res.experiment.measurement
+    for k, (q, p, _s, _m) in enumerate(next(iter(per_world.values()))):
+        lines.append(f"| {q} | {p} | " + " | ".join(per_world[w][k][3] for w in names) + " |")
     how = (
         "render, segment, keep instances whose class score is >= 0.8 (the paper's rule), masks to z_i, eq. 1 "
         "with the calibrated tables"
         if mode == "pipeline"
         else "z_i drawn from the calibrated tables of the paper's rule (t_hat inside objects, f_hat elsewhere), eq. 1"
     )
+    temps = ", ".join(f"T_{s} = {t:g}" for s, t in worlds.get(names[0]).temperature.items())
     note = (
-        f"{mode.capitalize()} mode ({how}). Scenes with their natural clutter; episodes capped at "
-        f"{MAX_DISTANCE:.0f} m; written by `litterlab figures` from `data/results/`."
+        f"{mode.capitalize()} mode ({how}); the paper's planner (eq. 6 as written, `active-paper`), {temps}. "
+        f"The paper world: no natural clutter, clear water; the seabed world: natural clutter, coastal water, "
+        f"its own detectors and tables. Episodes capped at {MAX_DISTANCE:.0f} m; written by `litterlab figures` "
+        "from `data/worlds/WORLD/results/`."
     )
-    beside = [
-        "## Beside the paper's setting (pipeline mode)",
-        "",
-        f"| quantity | ours, single run (seed {res.experiment.seeds[0]}) | ours, median [IQR] over {n} seeds |",
-        "|---|---|---|",
-        *(f"| {q} | {s} | {m} |" for q, s, m in beside_rows(caches)),
-        "",
-        "The litter rule keeps an instance when 1 - P(background) >= 0.8 at the shipped T (tables of that rule); "
-        "'sonar at T = 1' runs the sonar's network at its own, untempered confidence with the tables calibrated at "
-        "T = 1 (the shipped T = 8, chosen by the validation Brier score, lets no sonar detection reach 0.8).",
-    ]
-    return "\n".join(
-        [
-            "# Results: the paper's numbers beside ours",
-            "",
-            *lines,
-            "",
-            note,
-            "",
-            *beside,
-            "",
-            *detection_markdown(caches),
-            "",
-        ]
-    )
+    out = ["# Results: the paper's numbers beside ours, in both worlds", "", *lines, "", note, ""]
+    for w, c in caches.items():
+        out += [*detection_markdown(c, w), ""]
+    return "\n".join(out)
 
 
-def detection_markdown(caches: Caches) -> list[str]:
-    """The detectors on the cluttered test split under both rules (:func:`~.detection.rule_report`)."""
+def detection_markdown(caches: Caches, world: str) -> list[str]:
+    """``world``'s detectors on its test split under both rules (:func:`~.detection.rule_report`)."""
     lines = [
-        "## The detectors on the cluttered test split, under both detection rules",
+        f"## The {world} world's detectors on its test split, under both detection rules",
         "",
-        "| sensor | rule | AP50 cube | AP50 sphere | kept per frame | false alarms per frame on clutter "
+        "| sensor | rule | AP50 per class | kept per frame | false alarms per frame on clutter "
         "| on bare floor | on clutter, frames with clutter in view |",
-        "|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|",
     ]
     for sensor in ("camera", "sonar"):
         r = caches.rules(sensor)
@@ -194,18 +186,24 @@ def detection_markdown(caches: Caches) -> list[str]:
             for rule in ("paper", "litter"):
                 x = per_rule[rule]
                 fa, fc = x["false_alarms_per_frame"], x["false_alarms_per_frame_with_clutter"]
-                shipped = " (shipped)" if float(t) == r["temperature"] else ""
+                shipped = " (the world's)" if float(t) == r["temperature"] else ""
                 lines.append(
-                    f"| {sensor}, T = {t}{shipped} | {rule} | {x['ap50']['cube']:.3f} | {x['ap50']['sphere']:.3f} "
+                    f"| {sensor}, T = {t}{shipped} | {rule} | "
+                    + ", ".join(f"{c} {ap:.3f}" for c, ap in x["ap50"].items())
+                    + " "
                     f"| {x['kept_per_frame']:.3f} | {fa['on_clutter']:.3f} | {fa['on_floor']:.3f} "
                     f"| {fc['on_clutter']:.3f} |"
                 )
     lines += [
         "",
-        "Kept: class score (paper) or litter confidence (litter) >= 0.8 at that T (the shipped one and T = 1). "
+        "Kept: class score (paper) or litter confidence (litter) >= 0.8 at that T (the world's and T = 1). "
         "A false alarm is a kept "
         "detection matching no object at IoU >= 0.5 (of its class under the paper's rule); it is on clutter when "
         "at least half its pixels lie on a rock or shell patch. AP50 ranks detections by the rule's confidence. "
-        "Test frames carry natural clutter at 0 to 0.04 items per m² (`litterlab.sim.datasets`).",
+        + (
+            "Test frames carry natural clutter at 0 to 0.04 items per m² (`litterlab.sim.datasets`)."
+            if worlds.get(world).clutter
+            else "The paper world's test frames carry no natural clutter."
+        ),
     ]
     return lines

@@ -38,12 +38,21 @@ def alpha_curves(rows: list[dict]) -> dict[tuple, dict]:
     return out
 
 
+def active_planner(rows: list[dict]) -> str:
+    """The one active planner of a preset that compares it with the lawnmower."""
+    names = sorted({r["planner"] for r in rows} - {"lawnmower"})
+    if len(names) != 1:
+        raise ValueError(f"expected one active planner beside the lawnmower, got {names}")
+    return names[0]
+
+
 def ratio_by(rows: list[dict], key: str) -> dict[tuple, float]:
     """Median active distance over median lawnmower distance, per (scene, ``key``)."""
     g = group(rows, "scene", key, "planner")
+    active = active_planner(rows)
     out = {}
     for (scene, k, planner), d in g.items():
-        if planner == "active":
+        if planner == active:
             out[scene, k] = ratio(quartiles(d)[1], quartiles(g[scene, k, "lawnmower"])[1])
     return out
 

@@ -2,7 +2,7 @@
 
 A :class:`SweepSpec` lists values per setting — alpha, (b_lo, b_hi), grid spacing, yaws, sensor
 set, planner, scene (``scene1``, ``scene2``, a JSON path or ``random:N``), measurement mode,
-detection rule (``paper``, ``litter``),
+detection rule (``paper``, ``litter``), world (``paper``, ``seabed``),
 sonar reach (its calibrated tables cut to that range, :meth:`SensorModel.truncated`) and seeds.
 :func:`expand` takes the product (lawnmowers ignore the active planner's settings, so they are
 not repeated per alpha). :func:`sweep` runs every episode not already in the output CSV and
@@ -32,9 +32,11 @@ from ..episode.loop import MEASUREMENTS, run_episode
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.factory import make_planner, planner_kwargs
+from ..world import worlds
 from ..world.scene import PAPER_SCENES, Scene
 from ..world.sensors import SENSOR_SETS
 from ..world.specs import resolve_scene
+from ..world.worlds import DEFAULT_WORLD
 from .runner import run_jobs
 from .settings import MAX_DISTANCE
 
@@ -51,6 +53,7 @@ COLUMNS = (
     "sensors",
     "measurement",
     "rule",
+    "world",
     "sonar_reach",
     "seed",
     "n_objects",
@@ -77,6 +80,7 @@ class Job:
     sensors: str = "camera+sonar"
     measurement: str = "model"
     rule: str = DEFAULT_RULE
+    world: str = DEFAULT_WORLD
     sonar_reach: float = 30.0
     seed: int = 0
     max_distance: float = MAX_DISTANCE
@@ -103,6 +107,7 @@ class SweepSpec:
     sensors: list = field(default_factory=lambda: ["camera+sonar"])
     measurement: list = field(default_factory=lambda: ["model"])
     rule: list = field(default_factory=lambda: [DEFAULT_RULE])
+    world: list = field(default_factory=lambda: [DEFAULT_WORLD])
     sonar_reach: list = field(default_factory=lambda: [30.0])
     seeds: int | list = 3
     max_distance: float = MAX_DISTANCE
@@ -165,13 +170,14 @@ def expand(spec: SweepSpec) -> list[Job]:
         if m not in MEASUREMENTS:
             raise ValueError(f"measurement must be one of {MEASUREMENTS}, got {m!r}")
     rules = [check_rule(r) for r in _nonempty("rule", spec.rule)]
+    wlds = [worlds.get(w).name for w in _nonempty("world", spec.world)]
     reaches = [v.finite("sonar_reach", r, 0.0, 1000.0) for r in _nonempty("sonar_reach", spec.sonar_reach)]
     max_d = v.finite("max_distance", spec.max_distance, 0.0, 1e6)
     seeds = _seeds(spec.seeds)
     jobs: dict[str, Job] = {}
-    digests: dict[tuple[str, str, float], str] = {}
-    for scene, planner, sensors, meas, rule, reach in itertools.product(
-        scenes, spec.planner, spec.sensors, spec.measurement, rules, reaches
+    digests: dict[tuple[str, str, str, float], str] = {}
+    for scene, planner, sensors, meas, rule, wld, reach in itertools.product(
+        scenes, spec.planner, spec.sensors, spec.measurement, rules, wlds, reaches
     ):
         # The lawnmower has no alpha, bounds or yaws: one set of its episodes, not one per value.
         active = planner != "lawnmower"
@@ -179,25 +185,28 @@ def expand(spec: SweepSpec) -> list[Job]:
             alphas if active else [5.0], bounds if active else [PAPER_BOUNDS], spacings, yaws if active else [8]
         ):
             for seed in seeds:
-                if (scene, rule, reach) not in digests:
-                    digests[scene, rule, reach] = inputs_digest(scene, reach, rule)
-                digest = digests[scene, rule, reach]
+                if (scene, rule, wld, reach) not in digests:
+                    digests[scene, rule, wld, reach] = inputs_digest(scene, reach, rule, wld)
+                digest = digests[scene, rule, wld, reach]
                 job = Job(
-                    scene, planner, alpha, lo, hi, spacing, n_yaw, sensors, meas, rule, reach, seed, max_d, digest
+                    scene, planner, alpha, lo, hi, spacing, n_yaw, sensors, meas, rule, wld, reach, seed, max_d, digest
                 )
                 jobs.setdefault(job.id, job)
     return list(jobs.values())
 
 
-def _models(sonar_reach: float, rule: str) -> dict[str, SensorModel]:
-    """The tables a job runs with: both sensors' under ``rule``, the sonar's cut at its reach."""
-    return {"camera": SensorModel.load("camera", rule), "sonar": SensorModel.load("sonar", rule).truncated(sonar_reach)}
+def _models(sonar_reach: float, rule: str, world: str = DEFAULT_WORLD) -> dict[str, SensorModel]:
+    """The tables a job runs with: ``world``'s under ``rule``, the sonar's cut at its reach."""
+    return {
+        "camera": SensorModel.load("camera", rule, world),
+        "sonar": SensorModel.load("sonar", rule, world).truncated(sonar_reach),
+    }
 
 
-def inputs_digest(scene: str, sonar_reach: float, rule: str = DEFAULT_RULE) -> str:
+def inputs_digest(scene: str, sonar_reach: float, rule: str = DEFAULT_RULE, world: str = DEFAULT_WORLD) -> str:
     """Digest of a job's inputs: the named scene's content and the tables it runs with."""
     h = hashlib.sha1(json.dumps(_scene(scene).to_dict(), sort_keys=True).encode())
-    for m in _models(sonar_reach, rule).values():
+    for m in _models(sonar_reach, rule, world).values():
         h.update(m.flat_tp.tobytes() + m.flat_fp.tobytes())
     return h.hexdigest()[:16]
 
@@ -224,8 +233,9 @@ def run_job(job: Job) -> dict:
         measurement=job.measurement,
         seed=job.seed,
         max_distance=job.max_distance,
-        models=_models(job.sonar_reach, job.rule),
+        models=_models(job.sonar_reach, job.rule, job.world),
         rule=job.rule,
+        world=job.world,
         keep_map=False,
     )
     row = {k: val for k, val in asdict(job).items() if k in COLUMNS}

@@ -24,9 +24,10 @@ from pathlib import Path
 import numpy as np
 
 from .._util.io import atomic_savez, read_npz
-from .._util.paths import data_dir
 from ..detect.rules import DEFAULT_RULE, DETECTION_THRESHOLD, check_rule
+from ..world import worlds
 from ..world.sensors import make_sensor
+from ..world.worlds import DEFAULT_WORLD, World
 from .sensor_models import SensorModel
 
 MIN_SAMPLES = 8
@@ -113,13 +114,15 @@ class Sweep:
             raise ValueError(f"{path} is not a valid sweep record: {e}") from None
 
 
-def sweep_path(sensor: str) -> Path:
-    return data_dir() / "results" / f"sweep_{sensor}.npz"
+def sweep_path(sensor: str, world: str | World = DEFAULT_WORLD) -> Path:
+    """``data/worlds/WORLD/results/sweep_SENSOR.npz``: the sweep record behind the tables."""
+    return worlds.get(world).results / f"sweep_{sensor}.npz"
 
 
-#: Temperatures at which every sweep frame is also scored (the frames are rendered and the
-#: network run once; only eq. (3) is re-applied), for the notebook on what T does to the tables.
-SWEEP_TEMPERATURES = (1.0, 2.0, 3.0, 5.0)
+#: Temperatures at which every sweep frame is scored (the frames are rendered and the network
+#: run once; only eq. (3) is re-applied): the grid the paper's T is inferred on (README "The
+#: paper's T") and what the notebook on T shows.
+SWEEP_TEMPERATURES = (1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0)
 
 
 def tables_from_sweep(sweep: Sweep, temperature: float | None = None) -> SensorModel:
@@ -195,8 +198,12 @@ def estimate(k: np.ndarray, n: np.ndarray) -> np.ndarray:
     return (k + 0.5) / (n + 1.0)
 
 
-def tables_at(sensor: str, temperature: float, rule: str = DEFAULT_RULE) -> SensorModel:
-    """``sensor``'s tables rebuilt from its shipped sweep record as measured at another of the
-    recorded temperatures (:data:`SWEEP_TEMPERATURES` and the detector's own) under ``rule``:
-    what the sensor would report with a cooler or hotter detector, without rendering anything."""
-    return tables_from_sweep(Sweep.load(sweep_path(sensor)).at(temperature, rule), temperature)
+def tables_at(
+    sensor: str, temperature: float, rule: str | None = None, world: str | World = DEFAULT_WORLD
+) -> SensorModel:
+    """``world``'s ``sensor`` tables rebuilt from its shipped sweep record as measured at another
+    of the recorded temperatures (:data:`SWEEP_TEMPERATURES` and the world's own) under ``rule``
+    (default the world's): what the sensor would report with a cooler or hotter detector,
+    without rendering anything."""
+    w = worlds.get(world)
+    return tables_from_sweep(Sweep.load(sweep_path(sensor, w)).at(temperature, rule or w.rule), temperature)

@@ -28,8 +28,9 @@ from numpy.typing import ArrayLike
 
 from .._util import validate as v
 from .._util.io import atomic_savez, read_npz
-from .._util.paths import data_dir
-from ..detect.rules import DEFAULT_RULE, check_rule
+from ..detect.rules import check_rule
+from ..world import worlds
+from ..world.worlds import DEFAULT_WORLD, World
 
 PROB_MIN = 1e-3
 SOURCES = ("analytic", "calibrated")
@@ -240,20 +241,23 @@ class SensorModel:
         return atomic_savez(Path(path), **arrays)
 
     @classmethod
-    def load(cls, name_or_path: str | Path, rule: str = DEFAULT_RULE) -> SensorModel:
-        """Shipped tables for ``"camera"``/``"sonar"`` under detection ``rule`` (calibrated if
-        present, else analytic), or a file.
+    def load(cls, name_or_path: str | Path, rule: str | None = None, world: str | World = DEFAULT_WORLD) -> SensorModel:
+        """``world``'s shipped tables for ``"camera"``/``"sonar"`` under detection ``rule``
+        (calibrated if present, else analytic), or a file.
 
         Parameters
         ----------
         name_or_path : str or Path
             ``"camera"``, ``"sonar"``, or a tables file (``.npz``).
-        rule : {"paper", "litter"}
-            Which detection rule's shipped tables (:data:`~litterlab.detect.rules.RULES`).
+        rule : {"paper", "litter"}, optional
+            Which detection rule's shipped tables (:data:`~litterlab.detect.rules.RULES`);
+            default the world's for that sensor.
+        world : str or World
+            Whose tables (:mod:`litterlab.world.worlds`).
         """
         if name_or_path in ("camera", "sonar"):
-            path = default_path(name_or_path, rule)
-            return cls.from_file(path) if path.is_file() else cls.analytic(name_or_path)
+            path = default_path(str(name_or_path), rule, world)
+            return cls.from_file(path) if path.is_file() else cls.analytic(str(name_or_path))
         return cls.from_file(name_or_path)
 
     @classmethod
@@ -317,11 +321,10 @@ class SensorModel:
         )
 
 
-def default_path(sensor: str, rule: str = DEFAULT_RULE) -> Path:
-    """Where the calibrated tables of ``sensor`` under ``rule`` are shipped: ``SENSOR.npz`` for
-    the default rule, ``SENSOR_RULE.npz`` for another."""
-    suffix = "" if check_rule(rule) == DEFAULT_RULE else f"_{rule}"
-    return data_dir() / "sensor_models" / f"{sensor}{suffix}.npz"
+def default_path(sensor: str, rule: str | None = None, world: str | World = DEFAULT_WORLD) -> Path:
+    """Where ``world``'s calibrated tables of ``sensor`` under ``rule`` (default the world's) are
+    shipped: ``data/worlds/WORLD/sensor_models/SENSOR_RULE.npz``."""
+    return worlds.get(world).tables_path(sensor, None if rule is None else check_rule(rule))
 
 
 def _edges(name, e) -> np.ndarray:

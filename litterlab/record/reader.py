@@ -25,6 +25,7 @@ from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import VoxelMap
 from ..world.scene import Scene
 from ..world.sensors import Pose, make_sensor
+from ..world.worlds import DEFAULT_WORLD
 from . import topics as T
 
 SOURCES = ("auto", "frames", "detections", "positives")
@@ -105,6 +106,12 @@ def _rule(rec: Recording) -> str:
     return str(eps[0][1].get("rule", "litter")) if eps else DEFAULT_RULE
 
 
+def _world(rec: Recording) -> str:
+    """The world the recorded episode ran in (recordings before worlds: the paper's)."""
+    eps = rec.json.get(T.EPISODE, [])
+    return str(eps[0][1].get("world", DEFAULT_WORLD)) if eps else DEFAULT_WORLD
+
+
 def map_from_recording(
     path: str | Path,
     source: str = "auto",
@@ -123,9 +130,9 @@ def map_from_recording(
     scene : Scene, optional
         The known seafloor and area; default the recording's ``/litterlab/scene``.
     models : dict, optional
-        Sensor tables; default the recording's, else the shipped ones.
+        Sensor tables; default the recording's, else its world's shipped ones.
     detectors : dict, optional
-        ``{sensor: Detector}`` for ``"frames"``; default the shipped detectors.
+        ``{sensor: Detector}`` for ``"frames"``; default the recording's world's detectors.
     """
     if source not in SOURCES:
         raise ValueError(f"source must be one of {SOURCES}, got {source!r}")
@@ -146,7 +153,8 @@ def map_from_recording(
     for log_time, s in sorted(samples, key=lambda ts: ts[1]["seq"]):
         name = s["sensor"]
         if name not in meas:
-            meas[name] = SensorUpdate(make_sensor(name), models.get(name) or SensorModel.load(name), view, vmap)
+            table = models.get(name) or SensorModel.load(name, world=_world(rec))
+            meas[name] = SensorUpdate(make_sensor(name), table, view, vmap)
         m = meas[name]
         x, y, z, yaw = s["pose"]
         pose = Pose(x, y, z, yaw)
@@ -167,7 +175,7 @@ def _measurements(rec, source, name, log_time, s, m, pose, idx, centers, dets) -
         if name not in dets:
             from ..detect import load_detector
 
-            dets[name] = load_detector(name)
+            dets[name] = load_detector(name, world=_world(rec))
         return mask_measurements(m.sensor, pose, centers[idx], kept_mask(dets[name](frame), _rule(rec)))
     if source == "detections" or (source == "auto" and mask is not None):
         if mask is None:

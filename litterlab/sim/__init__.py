@@ -1,8 +1,9 @@
 """The project's underwater sensor simulator (the paper used MARUS): open3d ray casting renders
 camera and forward-looking sonar images with ground-truth instance masks.
 
-- :mod:`.camera`: :func:`render_camera`; :mod:`.sonar`: :func:`render_sonar` and its echo chain
-  (:mod:`.acoustics`); :mod:`.world`: the ray-casting scene (open3d);
+- :mod:`.camera`: :func:`render_camera`; :mod:`.sonar`: :func:`render_sonar`,
+  :func:`echo_vs_range` and its echo chain (:mod:`.acoustics`); :mod:`.world`: the ray-casting
+  scene (open3d); every renderer takes ``world=`` (:mod:`litterlab.world.worlds`);
 - :mod:`.datasets`: training sets of rendered frames with instance masks, :data:`~.datasets.SPLITS`.
 
 Its names load on first use: ``ll.sim.render_camera`` (or ``from litterlab.sim import ...``)
@@ -17,7 +18,7 @@ from .._util.lazy import lazy_names
 
 if TYPE_CHECKING:
     from .camera import CameraFrame, render_camera
-    from .sonar import SonarFrame, fan_image, render_sonar
+    from .sonar import SonarFrame, echo_vs_range, fan_image, render_sonar
     from .world import World, world
 
 _LAZY = {
@@ -25,12 +26,22 @@ _LAZY = {
     "render_camera": ".camera",
     "SonarFrame": ".sonar",
     "fan_image": ".sonar",
+    "echo_vs_range": ".sonar",
     "render_sonar": ".sonar",
     "World": ".world",
     "world": ".world",
 }
 
-__all__ = ["CameraFrame", "SonarFrame", "World", "fan_image", "render_camera", "render_sonar", "world"]
+__all__ = [
+    "CameraFrame",
+    "SonarFrame",
+    "World",
+    "echo_vs_range",
+    "fan_image",
+    "render_camera",
+    "render_sonar",
+    "world",
+]
 
 
 _load = lazy_names(__name__, _LAZY)

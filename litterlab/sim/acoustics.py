@@ -1,9 +1,9 @@
 """The sonar equation behind :func:`~litterlab.sim.render_sonar` (its default, :data:`DEFAULT_PHYSICS`).
 
 Each ray that returns from range ``r`` off a surface of material ``M`` at incidence ``theta``
-(from the surface normal) carries, in intensity,
+(from the surface normal) carries, relative to the source level, the intensity
 
-    I = w * sigma_M(theta) / r^2 * 10^(-2 alpha r / 10)
+    I / SL = w * sigma_M(theta) / r^2 * 10^(-2 alpha r / 10)
 
 ``w`` the ray's share of the beam's solid angle; ``r^-2`` is two-way spherical spreading
 (``r^-4``) times the patch a fixed solid angle covers (``r^2``); ``alpha`` the seawater
@@ -14,17 +14,35 @@ quasi-specular part scaled by the reflection coefficient from the impedance cont
     sigma_M(theta) = mu_M cos^2(theta) + R_M^2 cos^n(theta),   R_M = (Z_M - Z_w) / (Z_M + Z_w)
 
 Energy per (range bin, beam) cell is then spread across neighbouring beams by the beam pattern
-(a uniform line array: ``sinc^2`` side lobes, the first at -13.3 dB), multiplied by K-distributed
-reverberation (gamma texture of shape ``nu_M`` times exponential speckle; the smaller ``nu``, the
-heavier the tail: rock and shell beds are spikier than sand; Abraham & Lyons 2002), and evened
-out by the time-varied gain real sonars apply, ``r^2 10^(2 alpha r / 10)`` ("20 log r + 2 alpha r").
+(a uniform line array: ``sinc^2`` side lobes, the first at -13.3 dB) and multiplied by
+K-distributed reverberation (gamma texture of shape ``nu_M`` times exponential speckle; the
+smaller ``nu``, the heavier the tail: rock and shell beds are spikier than sand; Abraham & Lyons
+2002).
 
-The numbers and their sources are in :data:`MATERIALS`; they are physical values, not tuned to any
-scene.
+The echo chain after the water (:class:`SonarPhysics`), in decibels:
+
+    EL = SL + 10 log10(I / SL)                        echo level at the receiver (dB re 1 uPa^2)
+    NL = NL_th(f) + NF + 10 log10(B) - DI             receiver noise in one cell
+    G(r) = k log10(r) + 2 alpha r                     the time-varied gain, k = 30 (partial)
+    D = G(r) + 10 log10(10^(EL/10) + 10^(NL/10))      displayed level; 8 bits over [top - W, top]
+
+``NL_th = -15 + 20 log10(f / kHz)`` is the sea's thermal noise (Mellen 1952, JASA 24: 478), ``NF``
+the receiver's noise figure, ``B`` the bandwidth a range bin needs (``c / 2 dr``), ``DI`` the
+receive beam's directivity index. ``k = 30`` is the spreading a multibeam's operator is advised
+to start from (Teledyne Reson SeaBat 8101 operator's manual, 3.5.1; SeaBat Sonar UI user manual,
+4.3.8: "an initial value of 30 dB is recommended"): it evens out the seafloor's area
+reverberation, not a point target's ``40 log r``, so a small object's displayed echo falls by
+``10 log r`` while the amplified receiver noise rises by ``30 log r + 2 alpha r``. The display
+maps a fixed window of ``W`` dB below ``top``, ``top`` set with headroom above a plastic litter
+item's echo (:data:`DISPLAY_TOP_DB`), so that litter does not clip while hard rock can.
+
+The numbers and their sources are in :data:`MATERIALS` and on :class:`SonarPhysics`; they are
+physical values, not tuned to any scene.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -32,10 +50,13 @@ import numpy as np
 
 #: Acoustic impedance of seawater (MRayl): 1025 kg/m3 x 1500 m/s.
 Z_WATER = 1.54
-#: Display scale (not physics): puts the TVG-corrected echo of sand seen from 3 m altitude at
-#: 15 m range (about 8e-5 of the beam's solid-angle weight) at the grey level the simpler echo
-#: model gives it (about 0.15), so that both models share the 8-bit display mapping.
-DISPLAY_SCALE = 0.15 / 8e-5
+#: Speed of sound (m/s) for the receiver bandwidth a range bin needs.
+SOUND_SPEED = 1500.0
+#: The displayed level (dB, after the TVG) that maps to 255: 6 dB of headroom above a 0.5 m HDPE
+#: cube's brightest cell, measured at 158.5 dB from 4 m (155-157 dB from 8-25 m, 152 dB at
+#: 29 m; a sphere's 158 -> 142 dB) on a sand floor 3 m below; rock (Lambert -15 dB, R^2 = 0.59
+#: against plastic's 0.04) clips, plastic does not. Like an operator's gain, this is ours.
+DISPLAY_TOP_DB = 164.0
 
 
 @dataclass(frozen=True)
@@ -105,19 +126,52 @@ def beam_kernel(n_side: int = 3) -> np.ndarray:
     return np.sinc(u) ** 2
 
 
+def thermal_noise_db(f_khz: float) -> float:
+    """The sea's thermal noise spectrum level (dB re 1 uPa^2/Hz) at ``f_khz``: Mellen (1952),
+    ``-15 + 20 log10 f``; above about 100 kHz it is the floor no quieter sea goes under."""
+    return -15.0 + 20.0 * math.log10(f_khz)
+
+
 @dataclass(frozen=True)
 class SonarPhysics:
     """The sonar equation's settings (module docstring). ``SonarPhysics()`` is a 900 kHz FLS in
-    15 C, 35 ppt water (the paper's 120 x 60 deg, 30 m fan keeps its geometry)."""
+    15 C, 35 ppt water (the paper's 120 x 60 deg, 30 m fan keeps its geometry).
+
+    Parameters
+    ----------
+    frequency_khz, temperature, salinity, depth
+        The sonar's frequency and the water (absorption, :func:`francois_garrison`).
+    specular_power, side_lobes
+        ``n`` of the ``cos^n`` quasi-specular lobe; beams of side lobes each side.
+    floor, litter
+        The seafloor's material and each litter class's (:data:`MATERIALS`).
+    source_level_db
+        SL (dB re 1 uPa at 1 m). 190 dB is ours, at the low end of what compact imaging sonars
+        transmit (hydrographic multibeams reach 220 dB; Lurton 2010, *An Introduction to
+        Underwater Acoustics*, ch. 8).
+    noise_figure_db
+        The receiver's noise above the sea's thermal floor (:func:`thermal_noise_db`); 6 dB is
+        ours, a typical low-noise preamplifier's figure.
+    tvg_spreading
+        ``k`` of the time-varied gain ``k log r + 2 alpha r`` (30: the manuals' recommended start).
+    display_top_db, display_window_db
+        The displayed level that maps to 255 and the window of decibels the 8 bits span below it
+        (ours; :data:`DISPLAY_TOP_DB`).
+    """
 
     frequency_khz: float = 900.0
     temperature: float = 15.0
     salinity: float = 35.0
     depth: float = 20.0
-    specular_power: float = 8.0  # n of the cos^n quasi-specular lobe
+    specular_power: float = 8.0
     side_lobes: int = 3
     floor: str = "sand"
     litter: dict[str, str] = field(default_factory=lambda: {"cube": "plastic", "sphere": "plastic"})
+    source_level_db: float = 190.0
+    noise_figure_db: float = 6.0
+    tvg_spreading: float = 30.0
+    display_top_db: float = DISPLAY_TOP_DB
+    display_window_db: float = 50.0
 
     @property
     def absorption_db_m(self) -> float:
@@ -132,9 +186,23 @@ class SonarPhysics:
         """Two-way spreading and absorption of a patch echo: ``r^-2 10^(-2 alpha r / 10)``."""
         return r ** (-2.0) * 10.0 ** (-2.0 * self.absorption_db_m * r / 10.0)
 
-    def tvg(self, r: np.ndarray) -> np.ndarray:
-        """Time-varied gain: ``r^2 10^(2 alpha r / 10)``, the inverse of :meth:`transmission`."""
-        return r**2 * 10.0 ** (2.0 * self.absorption_db_m * r / 10.0)
+    def tvg_db(self, r: np.ndarray) -> np.ndarray:
+        """Time-varied gain (dB): ``k log10 r + 2 alpha r``; with ``k = 40`` it would undo
+        :meth:`transmission` exactly, with the default 30 it evens out area reverberation only."""
+        return self.tvg_spreading * np.log10(r) + 2.0 * self.absorption_db_m * r
+
+    def noise_db(self, range_res: float, beam_width: float, beam_height: float) -> float:
+        """Receiver noise in one (range bin, beam) cell (dB re 1 uPa^2): the thermal floor plus
+        the noise figure, over the bandwidth ``c / (2 range_res)`` a bin needs, less the receive
+        beam's directivity index ``10 log10(4 pi / (width x height))`` (rad)."""
+        bandwidth = SOUND_SPEED / (2.0 * range_res)
+        di = 10.0 * math.log10(4.0 * math.pi / (beam_width * beam_height))
+        return thermal_noise_db(self.frequency_khz) + self.noise_figure_db + 10.0 * math.log10(bandwidth) - di
+
+    def display(self, level_db: np.ndarray) -> np.ndarray:
+        """Displayed levels (dB) to 8-bit grey: linear in dB over the window below the top."""
+        lo = self.display_top_db - self.display_window_db
+        return (np.clip((level_db - lo) / self.display_window_db, 0.0, 1.0) * 255 + 0.5).astype(np.uint8)
 
     def smear(self, energy: np.ndarray) -> np.ndarray:
         """Spread each cell's energy across neighbouring beams (axis 1) by the beam pattern."""
@@ -152,5 +220,14 @@ class SonarPhysics:
         return texture * rng.exponential(1.0, nu.shape)
 
 
-#: The sonar every shipped artifact is made with: the paper's 120 x 60 deg, 30 m fan at 900 kHz.
+#: The echo chain of both worlds: the paper's 120 x 60 deg, 30 m fan at 900 kHz.
 DEFAULT_PHYSICS = SonarPhysics()
+
+
+def physics_for(world) -> SonarPhysics:
+    """:data:`DEFAULT_PHYSICS` with ``world``'s litter materials (a name or a
+    :class:`~litterlab.world.worlds.World`)."""
+    from ..world import worlds
+
+    litter = dict(worlds.get(world).litter)
+    return DEFAULT_PHYSICS if litter == DEFAULT_PHYSICS.litter else dataclasses.replace(DEFAULT_PHYSICS, litter=litter)

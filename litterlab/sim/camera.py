@@ -5,27 +5,20 @@ Image formation follows the revised underwater model of Akkaynak & Treibitz (CVP
     I_c = J_c * E_c * exp(-beta_D,c * d) + B_inf,c * (1 - exp(-beta_B,c * d))
 
 with ``J`` the surface albedo (a procedural sand texture on the seafloor, a per-object colour
-on the litter, mottled stone on rocks), ``d`` the ray length and ``E`` the irradiance. Two waters:
+on the litter, mottled stone on rocks), ``d`` the ray length and ``E`` the irradiance, in water
+of beam attenuation ``c`` (``beam_attenuation``, 1/m at 532 nm; by default the world's:
+clear ocean 0.13 in the paper's world, coastal 0.35 on the seabed):
 
-* **Water of beam attenuation** ``c`` (``beam_attenuation``, 1/m at 532 nm; the default is
-  coastal water, :data:`BEAM_ATTENUATION`, what every shipped detector, table and result is
-  made with):
+    E_c = DAYLIGHT_c * (1 + n_z) / 2 + LAMP * cos(i) / d^2 * exp(-beta_D,c * d)
+    beta_D = WATER_D + c_p,   beta_B = WATER_B + 0.85 c_p,   c_p = c - WATER_D,green
 
-      E_c = DAYLIGHT_c * (1 + n_z) / 2 + LAMP * cos(i) / d^2 * exp(-beta_D,c * d)
-      beta_D = WATER_D + c_p,   beta_B = WATER_B + 0.85 c_p,   c_p = c - WATER_D,green
-
-  downwelling daylight at the floor (an isotropic sky over the upper hemisphere lights a face of
-  normal ``n`` by ``(1 + n_z) / 2``; its hue is the veil's, red long absorbed above 18 m) plus
-  the lamp, in seawater whose particles add a spectrally flat ``c_p``; ``turbidity`` multiplies
-  ``c``. Daylight carries the image and an object's contrast against the sand falls about as
-  ``exp(-c d)`` (Duntley's law). In coastal water a red 0.5 m cube keeps 12 grey levels from
-  the sand at 3.7 m slant range, 6 at 5.7 m and 2 at 8 m, the 5-8 m the paper's camera sees;
-  at a turbid harbour's 0.58 /m it is lost by about 5 m.
-* **The earlier clear water** (``beam_attenuation=None``; the detectors and results of the
-  releases before issue 13's coastal water): ``E`` is the UUV's lamp (cosine law,
-  inverse-square fall-off, attenuated on its way out too) plus a little downwelling light, and
-  ``turbidity`` scales the clear-water coefficients :data:`WATER_D`, :data:`WATER_B` (green
-  0.07 /m at 1: clearer than the clear ocean's 0.13). Kept one argument away for comparison.
+downwelling daylight at the floor (an isotropic sky over the upper hemisphere lights a face of
+normal ``n`` by ``(1 + n_z) / 2``; its hue is the veil's, red long absorbed above 18 m) plus the
+lamp, in seawater whose particles add a spectrally flat ``c_p``; ``turbidity`` multiplies ``c``.
+Daylight carries the image and an object's contrast against the sand falls about as
+``exp(-c d)`` (Duntley's law). In coastal water a red 0.5 m cube keeps 12 grey levels from the
+sand at 3.7 m slant range, 6 at 5.7 m and 2 at 8 m; at a turbid harbour's 0.58 /m it is lost by
+about 5 m.
 
 Rays that miss everything see pure veiling light ``B_inf``. Shot and read noise follow, then a
 gamma curve and 8-bit quantisation.
@@ -38,9 +31,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._util import validate as v
+from ..world import worlds
 from ..world.scene import Scene
 from ..world.sensors import Camera, Pose
-from .world import world
+from ..world.worlds import DEFAULT_WORLD, World
+from .world import world as world_of
 
 #: Per-channel (R, G, B) attenuation and backscatter (1/m) of particle-free seawater in the
 #: beam-attenuation model, and of the earlier clear water at turbidity 1: red hardest (pure
@@ -48,15 +43,10 @@ from .world import world
 #: the backscatter are ours).
 WATER_D = np.array([0.35, 0.07, 0.10], dtype=np.float32)
 WATER_B = np.array([0.25, 0.06, 0.08], dtype=np.float32)
-#: Coastal water's measured beam attenuation c (1/m, 532 nm), the camera's default water
-#: (clear ocean 0.13, coastal 0.35, turbid harbour 0.58; the visibility of
-#: large dark targets is about 4.6 / c, after Zaneveld & Pegau 2003).
-BEAM_ATTENUATION = 0.35
 #: Backscatter of the particles per unit of their beam attenuation (ours; the clear-water ratio).
 PARTICLE_BACKSCATTER = 0.85
 B_INF = np.array([0.03, 0.15, 0.20], dtype=np.float32)
 LAMP = 12.0  # lamp strength: irradiance at 1 m, head-on
-AMBIENT = 0.05  # downwelling light at 18 m depth in the earlier clear water
 #: Downwelling daylight on a level floor at 18-21 m, in the veil's hue: it puts the sand's mean
 #: linear brightness at the veil's (0.15 in green), where a camera's auto exposure keeps the
 #: frame's mean; a face tilted by ``n_z`` gets ``(1 + n_z) / 2`` of it.
@@ -151,13 +141,6 @@ def clutter_albedo(scene: Scene, item: np.ndarray, p: np.ndarray) -> np.ndarray:
     return (base * (0.65 + 0.7 * mottle[:, None])).astype(np.float32)
 
 
-def turbidity_for(beam_attenuation: float) -> float:
-    """The earlier clear water's ``turbidity`` (``beam_attenuation=None``) whose green-channel
-    attenuation is ``c`` (1/m, 532 nm)."""
-    c = v.finite("beam_attenuation", beam_attenuation, 0.0, 20.0, lo_open=True)
-    return c / float(WATER_D[1])
-
-
 def attenuation(beam_attenuation: float) -> tuple[np.ndarray, np.ndarray]:
     """Per-channel ``(beta_D, beta_B)`` (1/m) of water of beam attenuation ``c`` at 532 nm:
     seawater's own plus the particles' ``c_p = c - WATER_D[green]`` (none below clear water)."""
@@ -171,33 +154,36 @@ def render_camera(
     seed: int = 0,
     turbidity: float = 1.0,
     camera: Camera | None = None,
-    beam_attenuation: float | None = BEAM_ATTENUATION,
+    beam_attenuation: float | None = None,
+    world: str | World = DEFAULT_WORLD,
 ) -> CameraFrame:
     """Render what the camera sees from UUV pose ``pose``.
 
     Parameters
     ----------
     scene, pose
-        The world and the UUV's pose (the camera sits at its mount on the UUV).
+        The scene and the UUV's pose (the camera sits at its mount on the UUV).
     seed : int
         Seeds the sensor noise: same seed, same image.
     turbidity : float
-        Multiplies the beam attenuation ``c`` (1: the shipped camera's water; 0.5 clearer, 2
-        murkier: the range the training frames span). With ``beam_attenuation=None``, scales
-        the earlier clear water's attenuation and backscatter.
+        Multiplies the beam attenuation ``c`` (1: the world's water; 0.5 clearer, 2 murkier).
     camera : Camera, optional
         Geometry and resolution; default ``Camera.paper()`` (160 x 120).
-    beam_attenuation : float or None
+    beam_attenuation : float, optional
         Water of this beam attenuation ``c`` (1/m, 532 nm), lit by daylight (module docstring);
-        default :data:`BEAM_ATTENUATION`, coastal water. ``None``: the earlier clear, lamp-lit
-        water.
+        default the world's (:attr:`~litterlab.world.worlds.World.beam_attenuation`: paper
+        0.13, clear ocean; seabed 0.35, coastal).
+    world : str or World
+        The world (:mod:`litterlab.world.worlds`): its water, and its clutter or none.
     """
     cam = camera or Camera.paper()
+    wld = worlds.get(world)
+    scene = wld.scene(scene)
     turbidity = v.finite("turbidity", turbidity, 0.0, 20.0)
-    if beam_attenuation is not None:
-        beam_attenuation = v.finite("beam_attenuation", beam_attenuation, 0.0, 20.0, lo_open=True)
+    c = wld.beam_attenuation if beam_attenuation is None else beam_attenuation
+    c = v.finite("beam_attenuation", c, 0.0, 20.0, lo_open=True)
     seed = v.positive_int("seed", seed, 0, 2**63 - 1)
-    w = world(scene)
+    w = world_of(scene)
     origin, rot = cam.mount(pose)
     dirs = (cam.pixel_rays() @ rot.T).astype(np.float32)
     t, obj, normals, rock = w.cast(origin.astype(np.float32), dirs)
@@ -213,12 +199,8 @@ def render_camera(
     if (rock >= 0).any():
         albedo[rock >= 0] = clutter_albedo(scene, rock[rock >= 0], p[rock >= 0])
     cos_i = np.clip(-(normals * dirs).sum(axis=-1), 0.0, 1.0)[..., None]
-    if beam_attenuation is None:  # the earlier clear water: a little downwelling light
-        bd, bb = WATER_D * turbidity, WATER_B * turbidity
-        ambient = AMBIENT
-    else:  # daylight from the upper hemisphere
-        bd, bb = attenuation(beam_attenuation * turbidity)
-        ambient = DAYLIGHT * (0.5 * (1.0 + np.clip(normals[..., 2:3], -1.0, 1.0)))
+    bd, bb = attenuation(c * turbidity)  # daylight from the upper hemisphere
+    ambient = DAYLIGHT * (0.5 * (1.0 + np.clip(normals[..., 2:3], -1.0, 1.0)))
     # E: the lamp rides on the camera, so its light is attenuated on the way out as well.
     fall = np.exp(-bd * d[..., None])
     irradiance = LAMP * cos_i / np.maximum(d, 0.3)[..., None] ** 2 * fall + ambient

@@ -18,10 +18,11 @@ import numpy as np
 
 from .._util import validate as v
 from .._util.io import atomic_savez, read_npz
-from .._util.paths import data_dir
+from ..world import worlds
 from ..world.clutter import DEFAULT_DENSITY
 from ..world.scene import Scene
 from ..world.sensors import SENSORS, Camera, Pose, Sonar
+from ..world.worlds import DEFAULT_WORLD, World
 
 if TYPE_CHECKING:
     from .camera import CameraFrame
@@ -49,6 +50,7 @@ class Dataset:
     instance: np.ndarray
     label: np.ndarray
     objects: np.ndarray
+    world: str = DEFAULT_WORLD
 
     def __len__(self) -> int:
         return len(self.images)
@@ -63,6 +65,7 @@ class Dataset:
             sensor=np.array(self.sensor),
             split=np.array(self.split),
             seed=np.array(self.seed),
+            world=np.array(self.world),
         )
 
     @classmethod
@@ -70,18 +73,28 @@ class Dataset:
         z = read_npz(path, "litterlab dataset", "make it with `litterlab dataset`")
         try:
             return cls(
-                str(z["sensor"]), str(z["split"]), int(z["seed"]), z["images"], z["instance"], z["label"], z["objects"]
+                str(z["sensor"]),
+                str(z["split"]),
+                int(z["seed"]),
+                z["images"],
+                z["instance"],
+                z["label"],
+                z["objects"],
+                str(z["world"]),
             )
         except (KeyError, ValueError) as e:
             raise ValueError(f"{path} is not a valid litterlab dataset: {e}") from None
 
 
-def default_path(sensor: str, split: str) -> Path:
-    return data_dir() / "datasets" / f"{sensor}_{split}.npz"
+def default_path(sensor: str, split: str, world: str | World = DEFAULT_WORLD) -> Path:
+    """``data/datasets/WORLD/SENSOR_SPLIT.npz``."""
+    return worlds.get(world).datasets / f"{sensor}_{split}.npz"
 
 
-def sample(sensor: str, split: str, seed: int, i: int):
-    """Scene, pose and render settings of sample ``i`` (deterministic)."""
+def sample(sensor: str, split: str, seed: int, i: int, world: str | World = DEFAULT_WORLD):
+    """Scene, pose and render settings of sample ``i`` in ``world`` (deterministic; the draws
+    are the same in every world, which then drops the clutter or fixes the water as it has them)."""
+    w = worlds.get(world)
     rng = np.random.default_rng([seed, SPLITS[split], i])
     yaw = float(rng.uniform(-math.pi, math.pi))
     pose = Pose(0.0, 0.0, -18.0, yaw)
@@ -124,8 +137,8 @@ def sample(sensor: str, split: str, seed: int, i: int):
             "objects": objects,
         }
     )
-    settings = {"seed": int(rng.integers(2**31)), "turbidity": float(rng.uniform(0.5, 2.0))}
-    return scene, pose, settings
+    settings = {"seed": int(rng.integers(2**31)), "turbidity": float(rng.uniform(*w.turbidity_range))}
+    return w.scene(scene), pose, settings
 
 
 def make_dataset(
@@ -136,8 +149,9 @@ def make_dataset(
     progress: bool = True,
     camera: Camera | None = None,
     sonar: Sonar | None = None,
+    world: str | World = DEFAULT_WORLD,
 ) -> Dataset:
-    """Render ``n`` frames of ``sensor`` for ``split``."""
+    """Render ``n`` frames of ``sensor`` for ``split`` in ``world``."""
     from .camera import render_camera
     from .sonar import render_sonar
 
@@ -154,14 +168,14 @@ def make_dataset(
         it = tqdm(it, desc=f"{sensor} {split}", unit="frame", file=sys.stderr)
     images, instances, labels, rows = [], [], [], []
     for i in it:
-        scene, pose, st = sample(sensor, split, seed, i)
+        scene, pose, st = sample(sensor, split, seed, i, world)
         f: CameraFrame | SonarFrame
         s: Camera | Sonar
         if sensor == "camera":
-            f = render_camera(scene, pose, seed=st["seed"], turbidity=st["turbidity"], camera=camera)
+            f = render_camera(scene, pose, seed=st["seed"], turbidity=st["turbidity"], camera=camera, world=world)
             s = camera or Camera.paper()
         else:
-            f = render_sonar(scene, pose, seed=st["seed"], sonar=sonar)
+            f = render_sonar(scene, pose, seed=st["seed"], sonar=sonar, world=world)
             s = sonar or Sonar.paper()
         images.append(f.image)
         instances.append(f.instance.astype(np.int16))
@@ -171,4 +185,5 @@ def make_dataset(
             for j, o in enumerate(scene.objects):
                 rows.append((i, 1 if o.cls == "cube" else 2, r[j], th[j], o.size))
     objects = np.array(rows, dtype=np.float32).reshape(-1, 5)
-    return Dataset(sensor, split, seed, np.stack(images), np.stack(instances), np.stack(labels), objects)
+    name = worlds.get(world).name
+    return Dataset(sensor, split, seed, np.stack(images), np.stack(instances), np.stack(labels), objects, name)

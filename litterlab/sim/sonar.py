@@ -1,20 +1,12 @@
 """Forward-looking sonar images by ray casting, with ground-truth instance masks.
 
-By default the echoes follow the sonar equation (:mod:`.acoustics`, ``physics=DEFAULT_PHYSICS``).
-The simpler model below (``physics=None``) came first and is kept for comparison:
-
 Each of the sonar's beams (across the 120 deg fan) is sampled by a few hundred rays across the
-60 deg vertical aperture (see ``_ray_dirs``); the first hit of every ray returns an echo
-
-    e = reflectivity * (cos^2(incidence) + roughness) * exp(-2 alpha r)
-
-(MARUS's cos^2 incidence term, a small diffuse term for rough sand, two-way absorption),
-weighted so that the sum over the rays returning into a (range bin, beam) cell estimates the
-echo integrated over the beam's elevation. A time-varied gain ``(r / r0)^2`` then evens out the
-seafloor's fall-off with range, as real FLS apply. Because only the first hit per ray returns,
-the seafloor behind an object receives no rays: acoustic shadows fall out. Then multiplicative
-speckle (gamma-distributed intensity), an additive noise floor, gain and log compression to 8
-bits, as real FLS images look.
+60 deg vertical aperture (see ``_ray_dirs``); the first hit of every ray returns an echo, weighted
+so that the sum over the rays returning into a (range bin, beam) cell estimates the echo
+integrated over the beam's elevation. The echo follows the sonar equation and the echo chain of
+:mod:`.acoustics` (spreading, absorption, per-material backscatter, side lobes, K-distributed
+reverberation, receiver noise, the partial TVG and a dB display window). Because only the first
+hit per ray returns, the seafloor behind an object receives no rays: acoustic shadows fall out.
 
 Instance masks come from the hit ids: a cell belongs to object ``j`` if rays that hit ``j``
 return into it; small gaps between sampled rays are closed per object (the paper used the
@@ -31,31 +23,22 @@ from scipy import ndimage
 
 from .._util import validate as v
 from .._util.arrays import argmax_rows
+from ..world import worlds
 from ..world.scene import Scene
 from ..world.sensors import Pose, Sonar
-from .acoustics import DEFAULT_PHYSICS, DISPLAY_SCALE, MATERIALS, SonarPhysics
-from .world import world
+from ..world.worlds import DEFAULT_WORLD, World
+from .acoustics import MATERIALS, SonarPhysics, physics_for
+from .world import world as world_of
 
 N_UNIFORM = 40  # rays per beam stratified over the vertical aperture (plus one per range bin)
-ALPHA = 0.02  # absorption (1/m), a few hundred kHz
-R0 = 5.0
-REFLECTIVITY_FLOOR = 0.25
-REFLECTIVITY_OBJECT = 1.0
-#: Natural clutter by material: rock echoes between sand and litter; shell and gravel patches
-#: more strongly than sand (rougher, harder).
-REFLECTIVITY_CLUTTER = {"rock": 0.6, "shell": 0.45}
-ROUGHNESS = 0.08  # diffuse backscatter of a rough seabed, beside the cos^2 specular-like term
-TVG_POWER = 2.0
-SPECKLE_SHAPE = 1.6  # gamma shape of the intensity speckle (1 = fully developed Rayleigh)
-NOISE_FLOOR = 1.5e-4
-GAIN = 2000.0
 
 
 @dataclass
 class SonarFrame:
     """One FLS frame in polar form: ``image`` (range bins x beams) uint8, near range first, port
     beam first; ``instance``/``label`` in the same shape; ``ranges`` (m) and ``bearings`` (rad,
-    + port) of the bin centres; ``echo`` the linear intensity before noise; the pose."""
+    + port) of the bin centres; ``echo`` the echo intensity at the receiver before noise and
+    gain (uPa^2); the pose."""
 
     image: np.ndarray
     instance: np.ndarray
@@ -110,33 +93,33 @@ def render_sonar(
     pose: Pose,
     seed: int = 0,
     sonar: Sonar | None = None,
-    gain: float = GAIN,
-    physics: SonarPhysics | None = DEFAULT_PHYSICS,
+    physics: SonarPhysics | None = None,
+    world: str | World = DEFAULT_WORLD,
 ) -> SonarFrame:
     """Render a forward-looking sonar frame from UUV pose ``pose``.
 
     Parameters
     ----------
     scene, pose
-        The world and the UUV's pose (the sonar sits at its mount on the UUV).
+        The scene and the UUV's pose (the sonar sits at its mount on the UUV).
     seed : int
         Seeds the ray jitter, speckle and noise: same seed, same frame.
     sonar : Sonar, optional
         Geometry and bins; default ``Sonar.paper()`` (200 range bins x 96 beams).
-    gain : float
-        Display gain before log compression.
-    physics : SonarPhysics or None
-        Echoes from the sonar equation (:mod:`.acoustics`: spreading, absorption at the sonar's
-        frequency, per-material backscatter, beam-pattern side lobes, K-distributed reverberation,
-        TVG). The default, :data:`~.acoustics.DEFAULT_PHYSICS` (900 kHz), is what the shipped
-        detectors and tables were made with. ``None``: the simpler echo model of the module
-        docstring (0.02 /m absorption, gamma speckle), kept for comparison.
+    physics : SonarPhysics, optional
+        The sonar equation and echo chain (:mod:`.acoustics`); default the world's
+        (:func:`~.acoustics.physics_for`: :data:`~.acoustics.DEFAULT_PHYSICS` with the world's
+        litter materials).
+    world : str or World
+        The world (:mod:`litterlab.world.worlds`): its clutter or none, its litter materials.
     """
     son = sonar or Sonar.paper()
+    wld = worlds.get(world)
+    scene = wld.scene(scene)
+    physics = physics_for(wld) if physics is None else physics
     seed = v.positive_int("seed", seed, 0, 2**63 - 1)
-    gain = v.finite("gain", gain, 0.0, 1e6, lo_open=True)
     rng = np.random.default_rng(seed)
-    w = world(scene)
+    w = world_of(scene)
     origin, rot = son.mount(pose)
     height = max(0.5, float(origin[2] - scene.height(origin[0], origin[1])))
     local, beam, weight = _ray_dirs(son, height, rng)
@@ -145,28 +128,27 @@ def render_sonar(
     ok = np.isfinite(t) & (t >= son.min_range) & (t < son.max_range)
     t, obj, beam, normals, dirs, weight, rock = t[ok], obj[ok], beam[ok], normals[ok], dirs[ok], weight[ok], rock[ok]
     cos_i = np.abs((normals * dirs).sum(axis=-1))
+    # float32 ranges just under max_range can round up to the last edge: rbin keeps them in the last bin
     rbin = np.minimum(((t - son.min_range) / son.range_res).astype(np.int64), son.n_ranges - 1)
     cell = rbin * son.n_beams + beam
     shape = (son.n_ranges, son.n_beams)
-    if physics is not None:
-        reverb = _physics_energy(physics, scene, son, t, obj, rock, cos_i, weight, cell, shape, rng)
-        return _frame(w, son, pose, gain, reverb + rng.exponential(NOISE_FLOOR, shape), reverb, cell, obj, rock, shape)
-    refl = np.where(obj >= 0, REFLECTIVITY_OBJECT, REFLECTIVITY_FLOOR)
-    if scene.clutter:
-        per_item = np.array([REFLECTIVITY_CLUTTER[c.material] for c in scene.clutter])
-        refl = np.where(rock >= 0, per_item[np.maximum(rock, 0)], refl)
-    echo = refl * (cos_i**2 + ROUGHNESS) * np.exp(-2 * ALPHA * t) * weight
-    # float32 ranges just under max_range can round up to the last edge: rbin keeps them in the last bin
-    energy: np.ndarray = np.bincount(cell, weights=echo, minlength=shape[0] * shape[1]).reshape(shape)
-    energy *= (son.ranges[:, None] / R0) ** TVG_POWER  # time-varied gain
-    speckle = rng.gamma(SPECKLE_SHAPE, 1.0 / SPECKLE_SHAPE, shape)
-    noisy = energy * speckle + rng.exponential(NOISE_FLOOR, shape)
-    return _frame(w, son, pose, gain, noisy, energy, cell, obj, rock, shape)
+    return _physics_frame(physics, w, scene, son, pose, t, obj, rock, cos_i, weight, cell, shape, rng)
+
+
+def _physics_frame(physics, w, scene, son, pose, t, obj, rock, cos_i, weight, cell, shape, rng) -> SonarFrame:
+    """The echo chain of :mod:`.acoustics`: echo level (dB re 1 uPa^2) per cell with
+    reverberation, receiver noise, the partial TVG and the dB display window."""
+    rel = _physics_energy(physics, scene, son, t, obj, rock, cos_i, weight, cell, shape, rng)
+    echo = 10.0 ** (physics.source_level_db / 10.0) * rel
+    noise = 10.0 ** (physics.noise_db(son.range_res, son.bearing_res, son.vfov) / 10.0)
+    received = echo + rng.exponential(noise, shape)
+    level = 10.0 * np.log10(received) + physics.tvg_db(son.ranges)[:, None]
+    return _pack(w, son, pose, physics.display(level), echo, cell, obj, rock, shape)
 
 
 def _physics_energy(physics, scene, son, t, obj, rock, cos_i, weight, cell, shape, rng) -> np.ndarray:
-    """Per cell, the sonar equation's TVG-corrected energy with reverberation (:mod:`.acoustics`),
-    scaled for display by :data:`~.acoustics.DISPLAY_SCALE`."""
+    """Per cell, the echo intensity relative to the source level, ``I / SL``, with the beam
+    pattern and reverberation (:mod:`.acoustics`)."""
     names = [physics.floor, *sorted(set(physics.litter.values()) | {c.material for c in scene.clutter})]
     code = np.zeros(t.size, dtype=np.int64)  # material of each ray: index into names (0: floor)
     if scene.objects:
@@ -179,10 +161,10 @@ def _physics_energy(physics, scene, son, t, obj, rock, cos_i, weight, cell, shap
     for k, name in enumerate(names):
         sel = code == k
         sigma[sel] = physics.backscatter(name, cos_i[sel])
-    echo = weight * sigma * physics.transmission(t.astype(float))
+    # the ray's weight integrates over elevation; the beam's width in bearing makes it a solid angle
+    echo = weight * son.bearing_res * sigma * physics.transmission(t.astype(float))
     n = shape[0] * shape[1]
-    energy = np.bincount(cell, weights=echo, minlength=n).reshape(shape)
-    energy = physics.smear(energy) * physics.tvg(son.ranges)[:, None] * DISPLAY_SCALE
+    energy = physics.smear(np.bincount(cell, weights=echo, minlength=n).reshape(shape))
     # reverberation: the K shape of the material returning most into each cell (sand where none)
     nus = np.array([MATERIALS[nm].nu for nm in names])
     counts = np.bincount(code * n + cell, minlength=len(names) * n).reshape(len(names), n)
@@ -191,12 +173,11 @@ def _physics_energy(physics, scene, son, t, obj, rock, cos_i, weight, cell, shap
     return energy * physics.reverberation(nu, rng)
 
 
-def _frame(w, son, pose, gain, noisy, energy, cell, obj, rock, shape) -> SonarFrame:
-    img = np.log1p(gain * noisy) / math.log1p(gain * 0.1)
+def _pack(w, son, pose, image, energy, cell, obj, rock, shape) -> SonarFrame:
     instance = _instance_mask(cell, obj, shape)
     label = w.label_of_object[np.where(instance >= 0, instance, -1)].astype(np.uint8)
     return SonarFrame(
-        image=(np.clip(img, 0, 1) * 255 + 0.5).astype(np.uint8),
+        image=image,
         instance=instance,
         label=label,
         ranges=son.ranges,
@@ -240,3 +221,44 @@ def fan_image(
     """The frame (or ``values`` of its shape, e.g. ``frame.instance``) as a Cartesian fan; see
     :meth:`Sonar.to_fan`."""
     return (sonar or Sonar.paper()).to_fan(frame.image if values is None else values, width)
+
+
+def echo_vs_range(
+    ranges, klass: str = "cube", size: float = 0.5, seeds: int = 3, world: str | World = DEFAULT_WORLD
+) -> dict[str, np.ndarray]:
+    """A ``size`` m litter object of ``klass`` straight ahead of the sonar at each horizontal
+    distance of ``ranges`` (m), on a flat sand floor 3 m below: per distance, the mean over
+    ``seeds`` frames of its brightest cell's echo level (``level_db``, dB re 1 uPa^2, before the
+    gain), the receiver's noise in a cell (``noise_db``), their difference (``snr_db``), the
+    displayed level after the TVG (``shown_db``) and the 8-bit grey it is drawn at (``grey``).
+    What notebook 02 plots; the echo chain is :mod:`.acoustics`'."""
+    son = Sonar.paper()
+    wld = worlds.get(world)
+    physics = physics_for(wld)
+    noise = physics.noise_db(son.range_res, son.bearing_res, son.vfov)
+    out: dict[str, list] = {"level_db": [], "shown_db": [], "grey": []}
+    for d in np.asarray(ranges, dtype=float):
+        scene = Scene.from_dict(
+            {
+                "bounds": [[-5.0, d + 10.0], [-10.0, 10.0]],
+                "depth": -18.0,
+                "seafloor": {"z": -21.0, "relief": 0.0, "seed": 1},
+                "objects": [{"class": klass, "center": [float(d), 0.0], "size": size}],
+            }
+        )
+        lv, shown, grey = [], [], []
+        for seed in range(seeds):
+            f = render_sonar(scene, Pose(0.0, 0.0, -18.0, 0.0), seed=seed, world=wld)
+            on = f.instance >= 0
+            k = np.argmax(np.where(on, f.echo, -np.inf))
+            row = np.unravel_index(k, on.shape)[0]
+            lv.append(10 * math.log10(float(f.echo.flat[k])))
+            shown.append(lv[-1] + float(physics.tvg_db(f.ranges[row])))
+            grey.append(int(f.image[on].max()))
+        out["level_db"].append(np.mean(lv))
+        out["shown_db"].append(np.mean(shown))
+        out["grey"].append(np.mean(grey))
+    res = {k: np.asarray(x) for k, x in out.items()}
+    res["noise_db"] = np.full(len(res["level_db"]), noise)
+    res["snr_db"] = res["level_db"] - noise
+    return res

@@ -36,8 +36,10 @@ from ..mapping.calibrate import SWEEP_TEMPERATURES, tables_at
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import VoxelMap
 from ..planning.factory import make_planner
+from ..world import worlds
 from ..world.scene import Scene
 from ..world.sensors import SENSOR_SETS
+from ..world.worlds import DEFAULT_WORLD
 from . import plots
 
 #: Alphas on the explorer's slider: roughly logarithmic, with the paper's 5 and with 0.
@@ -66,15 +68,17 @@ class Settings:
     horizon: int = 1
     seed: int = 0
     max_distance: float = MAX_DISTANCE
+    #: The world (:mod:`litterlab.world.worlds`): its tables, its clutter or none, its planner.
+    world: str = DEFAULT_WORLD
 
 
 @functools.lru_cache(maxsize=8)
-def sonar_tables(temperature: float = 0.0) -> SensorModel:
-    """The sonar's tables as shipped (``temperature`` 0) or rebuilt from its sweep record at
-    another recorded temperature (the shipped sonar, at T = 8, passes 0.8 nowhere)."""
+def sonar_tables(temperature: float = 0.0, world: str = DEFAULT_WORLD) -> SensorModel:
+    """``world``'s sonar tables as shipped (``temperature`` 0: at the world's T) or rebuilt from
+    its sweep record at another recorded temperature."""
     if temperature == 0.0:
-        return SensorModel.load("sonar")
-    return tables_at("sonar", temperature)
+        return SensorModel.load("sonar", world=world)
+    return tables_at("sonar", temperature, world=world)
 
 
 def explore_episode(scene: Scene, s: Settings) -> EpisodeResult:
@@ -84,9 +88,15 @@ def explore_episode(scene: Scene, s: Settings) -> EpisodeResult:
     if not s.b_lo < s.b_hi:
         raise ValueError(f"need b_lo < b_hi, got b_lo={s.b_lo:g}, b_hi={s.b_hi:g}")
     planner = make_planner(
-        "active", alpha=s.alpha, bounds=(s.b_lo, s.b_hi), spacing=s.spacing, travel=s.travel, horizon=s.horizon
+        worlds.get(s.world).planner,
+        alpha=s.alpha,
+        bounds=(s.b_lo, s.b_hi),
+        spacing=s.spacing,
+        travel=s.travel,
+        horizon=s.horizon,
     )
-    models = {"camera": SensorModel.load("camera"), "sonar": sonar_tables(s.sonar_temperature).truncated(s.sonar_reach)}
+    sonar = sonar_tables(s.sonar_temperature, s.world).truncated(s.sonar_reach)
+    models = {"camera": SensorModel.load("camera", world=s.world), "sonar": sonar}
     res = run_episode(
         scene,
         planner,
@@ -96,6 +106,7 @@ def explore_episode(scene: Scene, s: Settings) -> EpisodeResult:
         max_distance=s.max_distance,
         models=models,
         snapshot_every=1,
+        world=s.world,
     )
     m = res.final_map
     if m is not None:

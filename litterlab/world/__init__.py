@@ -8,8 +8,10 @@ geometry (pose, mounts, fields of view, projection).
 - :mod:`.clutter`: :class:`Clutter`, natural boulders, slabs, cobbles and shell patches.
 - :mod:`.sensors`: :class:`Pose`, :class:`Camera`, :class:`Sonar`, :func:`make_sensor`,
   :data:`SENSOR_SETS`.
+- :mod:`.worlds`: the two worlds, ``worlds.get("paper" | "seabed")`` -> :class:`World`.
 """
 
+from . import worlds
 from .clutter import KINDS as CLUTTER_KINDS
 from .clutter import Clutter, ClutterItem
 from .scene import (
@@ -24,6 +26,7 @@ from .scene import (
 from .seafloor import Seafloor, load_points
 from .sensors import SENSOR_SETS, SENSORS, Camera, Pose, Sensor, Sonar, make_sensor, sensor_names
 from .specs import resolve_scene, survey
+from .worlds import World
 
 __all__ = [
     "BAND_LAYERS",
@@ -42,10 +45,12 @@ __all__ = [
     "Seafloor",
     "Sensor",
     "Sonar",
+    "World",
     "band_cells_inside",
     "load_points",
     "make_sensor",
     "resolve_scene",
     "sensor_names",
     "survey",
+    "worlds",
 ]

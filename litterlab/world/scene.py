@@ -12,6 +12,8 @@ decides it, for the scene's validation and for :meth:`VoxelMap.from_scene` alike
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import json
 import math
 from dataclasses import dataclass, field
@@ -130,11 +132,15 @@ class Scene:
         if name not in PAPER_SCENES:
             raise ValueError(f"paper scene must be one of {PAPER_SCENES}, got {name!r}")
         scene = cls.from_json(data_dir() / "scenes" / f"{name}.json")
-        if not clutter and scene.seafloor.clutter is not None:
-            d = scene.to_dict()
-            del d["seafloor"]["clutter"]
-            scene = cls.from_dict(d)
-        return scene
+        return scene if clutter else scene.without_clutter()
+
+    def without_clutter(self) -> Scene:
+        """The same scene on a floor without natural clutter (itself where it has none)."""
+        if not self.clutter and self.seafloor.clutter is None:
+            return self
+        floor = copy.copy(self.seafloor)
+        floor.clutter = None
+        return dataclasses.replace(self, clutter=[], seafloor=floor)
 
     @classmethod
     def from_json(cls, path: str | Path) -> Scene:

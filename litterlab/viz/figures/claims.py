@@ -1,9 +1,9 @@
-"""``claims_map``: where the paper's two findings hold, over clutter density and temperature.
+"""``claims_map``: where the paper's two findings hold, over the worlds and temperature.
 
 Drawn from :func:`litterlab.experiments.claims.load_claims` (model mode, one set of tables per
-cell): each panel is a ratio of medians on the (clutter density, T) grid, the paper's value and
-the issue's target named in its title, one row of panels per detection rule (the paper's first),
-the shipped setting ringed.
+cell): each panel is a ratio of medians on the ((world, clutter density), T) grid, the paper's
+value and the issue's target named in its title, one row of panels per detection rule (the
+paper's first), the paper's world at its T ringed.
 """
 
 from __future__ import annotations
@@ -41,15 +41,15 @@ PANELS = (
 )
 
 
-@register("claims_map", "Where the findings hold: ratios of medians over clutter density x temperature (model mode)")
+@register("claims_map", "Where the findings hold: ratios of medians over the worlds x temperature (model mode)")
 def fig_claims_map(caches: Caches) -> Figure:
     d = caches.claims()
-    dens, temps = d["densities"], d["temperatures"]
+    dens, temps = [tuple(st) for st in d["settings"]], d["temperatures"]
     rules = d.get("rules", [DEFAULT_RULE])
     fig, axes = new_figure(len(PANELS), height=2.7 * len(rules), nrows=len(rules))
     shipped = d["default"]
     ts = shipped["temperature"]
-    ship = f"own\n({ts['camera']:g}, {ts['sonar']:g})"
+    ship = f"paper's\n({ts['camera']:g}, {ts['sonar']:g})"
     n_panels = len(PANELS)
     for k, rule in enumerate(rules):
         grid = claims_grid(d, rule)
@@ -66,20 +66,20 @@ def fig_claims_map(caches: Caches) -> Figure:
                     ok = bool(np.isfinite(x) and 0 < x <= target)
                     ax.text(j, i, txt, ha="center", va="center", fontsize=7, fontweight="bold" if ok else "normal")
             if rule == shipped.get("rule", DEFAULT_RULE):
-                # The shipped setting: default density, each detector at its own T (the last column).
+                # The paper's setting: its world, each detector at the paper's T (the last column).
                 j0 = temps.index("shipped")
-                i0 = int(np.argmin([abs(x - shipped["density"]) for x in dens]))
+                i0 = [w for w, _ in dens].index(shipped["world"])
                 ax.add_patch(Rectangle((j0 - 0.48, i0 - 0.48), 0.96, 0.96, fill=False, lw=2.0, ec="k"))
             ax.set_xticks(range(len(temps)), [ship if t == "shipped" else f"{t:g}" for t in temps])
-            ax.set_yticks(range(len(dens)), [f"{x:g}" for x in dens])
-            ax.set_xlabel("T of both detectors (own: as shipped)")
-            ax.set_ylabel("clutter (items / m²)")
+            ax.set_yticks(range(len(dens)), [f"{w}\n{x:g} / m²" if x else f"{w}\nbare" for w, x in dens])
+            ax.set_xlabel("T of both detectors (paper's: inferred)")
+            ax.set_ylabel("world, clutter")
             ax.set_title(f"{rule} rule: {title}")
             fig.colorbar(im, ax=ax, shrink=0.85, label="ratio of medians")
     n = len({r["seed"] for r in d["rows"]})
     fig.suptitle(
         f"Where the paper's findings hold, scene 1 (model mode, {n} seeds a cell)\n"
         "top: the paper's rule (class score >= 0.8); bottom: the litter rule (litter confidence >= 0.8)\n"
-        "bold: meets the target; grey: neither median finds all within the cap; ringed: the shipped setting"
+        "bold: meets the target; grey: neither median finds all within the cap; ringed: the paper's world at its T"
     )
     return fig

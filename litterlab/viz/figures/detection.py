@@ -75,13 +75,14 @@ def fig_detection_outputs(caches: Caches) -> Figure:
     fig, axes = new_figure(2, height=3.0)
     colours = CLASS_COLORS
     for ax, sensor in zip(axes, ("camera", "sonar"), strict=True):
-        det = load_detector(sensor)
+        det = load_detector(sensor, world=caches.world)
         test = get_dataset(
             sensor,
             "test",
             DEFAULT_SIZES["test"],
             seed=det.card.get("dataset", {}).get("seed", 0),
             progress=caches.progress,
+            world=caches.world,
         )
         # the test frame with the most objects in view (first such), so the figure shows several
         counts = [len(np.unique(test.instance[i][test.instance[i] >= 0])) for i in range(len(test))]

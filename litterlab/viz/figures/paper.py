@@ -32,7 +32,7 @@ def _source_note(res: Results) -> str:
     exp = res.experiment
     setting = "".join(f", {n} at T = {t:g}" for n, t in exp.temperatures)
     rule = "" if exp.rule == "paper" else f", {exp.rule} rule"
-    return f"{exp.measurement} mode, {tables}{setting}{rule}, {len(exp.seeds)} seeds"
+    return f"{exp.world} world, {exp.measurement} mode, {tables}{setting}{rule}, {len(exp.seeds)} seeds"
 
 
 def _fusion_note(st: dict[str, dict]) -> str:
@@ -135,18 +135,6 @@ _register_found(
     "Active mapping: fused vs sonar-only vs camera-only, 3 m grid",
 )
 _register_found(
-    "active_comparison_sonar_t1",
-    "Fused vs single-sensor active mapping, 3 m grid, scene 1, the sonar's network at T = 1 (ours, beside Fig. 9)",
-    "scene1_sensor_sets_sonar_t1",
-    "Fused vs sonar-only vs camera-only, 3 m grid, with a sonar that passes 0.8",
-)
-_register_found(
-    "active_vs_lawnmower_litter",
-    "Active mapping vs lawnmower, scene 1, under the litter rule (ours, beside Fig. 7)",
-    "scene1_active_vs_lawnmower_litter",
-    "Active mapping vs lawnmower, camera + sonar, scene 1, litter rule (1 - P_background >= 0.8)",
-)
-_register_found(
     "scene2_active_vs_lawnmower",
     "Active mapping vs lawnmower on the second scenario (paper Fig. 10)",
     "scene2_active_vs_lawnmower",
@@ -154,8 +142,8 @@ _register_found(
 )
 
 
-def _table_figure(sensor: str) -> Figure:
-    m = SensorModel.load(sensor)
+def _table_figure(sensor: str, world: str) -> Figure:
+    m = SensorModel.load(sensor, world=world)
     counts = m.counts_tp
     fig, axes = new_figure(3 if counts is not None else 2, height=2.4)
     plot_sensor_table(axes[0], m, "tp")
@@ -170,15 +158,15 @@ def _table_figure(sensor: str) -> Figure:
         axes[2].set(xlabel="range (m)", ylabel="bearing (deg, + port)", title="samples behind each bin")
         axes[2].grid(False)
     note = f", T = {m.meta.get('temperature')}, {m.meta.get('n_frames')} frames" if m.source == "calibrated" else ""
-    fig.suptitle(f"{sensor} sensor model ({m.source} tables{note}); grey: no information")
+    fig.suptitle(f"{sensor} sensor model, {world} world ({m.source} tables{note}); grey: no information")
     return fig
 
 
 @register("cam_heatmap", "Camera sensor model over range and bearing (paper Fig. 5)")
 def fig_cam_heatmap(caches: Caches) -> Figure:
-    return _table_figure("camera")
+    return _table_figure("camera", caches.world)
 
 
 @register("sonar_heatmap", "Sonar sensor model over range and bearing (paper Fig. 6)")
 def fig_sonar_heatmap(caches: Caches) -> Figure:
-    return _table_figure("sonar")
+    return _table_figure("sonar", caches.world)

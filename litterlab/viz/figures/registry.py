@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from matplotlib.figure import Figure
 
 from ...experiments.caches import Caches
+from ...world.worlds import DEFAULT_WORLD
 
 FigureFn = Callable[[Caches], Figure]
 
@@ -23,9 +24,12 @@ class FigureSpec:
     caption: str
     fn: FigureFn
 
-    def draw(self, recompute: bool = False, progress: bool = True, workers: int = 1) -> Figure:
-        """The figure, from the caches (or recomputed, with ``recompute``, in ``workers`` processes)."""
-        return self.fn(Caches(recompute=recompute, progress=progress, workers=workers))
+    def draw(
+        self, recompute: bool = False, progress: bool = True, workers: int = 1, world: str = DEFAULT_WORLD
+    ) -> Figure:
+        """The figure of ``world`` (:mod:`litterlab.world.worlds`), from its caches (or
+        recomputed, with ``recompute``, in ``workers`` processes)."""
+        return self.fn(Caches(recompute=recompute, progress=progress, workers=workers, world=world))
 
 
 REGISTRY: dict[str, FigureSpec] = {}
@@ -43,12 +47,13 @@ def register(name: str, caption: str) -> Callable[[FigureFn], FigureFn]:
     return deco
 
 
-def show(name: str) -> None:
-    """Draw registered figure ``name`` in a notebook, from the caches, without progress bars.
+def show(name: str, world: str = DEFAULT_WORLD) -> None:
+    """Draw registered figure ``name`` of ``world`` in a notebook, from the caches, without
+    progress bars.
 
     Returns nothing, so the inline backend shows the figure once (returning it as well would
     embed the same image twice).
     """
     if name not in REGISTRY:
         raise ValueError(f"unknown figure {name!r}; registered: {list(REGISTRY)}")
-    REGISTRY[name].draw(recompute=False, progress=False)
+    REGISTRY[name].draw(recompute=False, progress=False, world=world)

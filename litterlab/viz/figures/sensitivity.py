@@ -15,7 +15,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ...experiments.caches import Caches
-from ...experiments.sensitivity import alpha_curves, found_curves, group, planner_table, ratio_by
+from ...experiments.sensitivity import active_planner, alpha_curves, found_curves, group, planner_table, ratio_by
 from ...experiments.settings import MAX_DISTANCE
 from ...experiments.stats import quartiles
 from ..plots import COLORS, new_figure
@@ -93,13 +93,14 @@ def fig_bounds(caches: Caches) -> Figure:
 def fig_layouts(caches: Caches) -> Figure:
     rows = caches.preset("layouts")
     g = group(rows, "scene", "planner", "sonar_reach")
+    active = active_planner(rows)
     scenes = sorted({k[0] for k in g}, key=lambda s: int(s.split(":")[1]))
     reaches = sorted({k[2] for k in g}, reverse=True)
     fig, (ax,) = new_figure(1, span="column", height=3.6)
     top = 0.0
     notes = []
     for reach, color in zip(reaches, plt_colors(len(reaches)), strict=True):
-        act = _show(np.array([quartiles(g[s, "active", reach])[1] for s in scenes]))
+        act = _show(np.array([quartiles(g[s, active, reach])[1] for s in scenes]))
         lawn = _show(np.array([quartiles(g[s, "lawnmower", reach])[1] for s in scenes]))
         top = max(top, act.max(), lawn.max())
         ax.scatter(lawn, act, s=26, color=color, edgecolors="k", linewidths=0.4, label=f"sonar reach {reach:g} m")

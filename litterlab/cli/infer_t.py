@@ -1,0 +1,32 @@
+"""``litterlab infer-t``: infer the paper's T once, on scene 1, in the paper's world."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def add(sub) -> None:
+    p = sub.add_parser(
+        "infer-t", help="infer the paper's (T_camera, T_sonar) on scene 1 (model-persistent mode, resumable)"
+    )
+    p.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..experiments.temperature import fit_path, infer_temperature
+
+    if not 1 <= args.workers <= 256:
+        raise ValueError(f"--workers must be in [1, 256], got {args.workers}")
+    fit = infer_temperature(progress=not args.quiet, workers=args.workers)
+    best = fit["best"]
+    print(
+        f"wrote {fit_path()}: T_camera = {best['T_camera']:g}, T_sonar = {best['T_sonar']:g} "
+        f"(loss {best['loss']:.3f} over a {len(fit['grid'])} x {len(fit['grid'])} grid)"
+    )
+    for name, r in best["residuals"].items():
+        print(f"  residual {name}: {r:+.3f}")
+    for label, m in best["medians"].items():
+        print(f"  {label}: median distance to find all {m['distance']:.1f} m, found by 27 m {m['by_27']:g}")
+    return 0

@@ -1,0 +1,157 @@
+"""The two worlds: what the sensors meet, so that the same scene and planner run in either.
+
+``paper`` (the default) is the world the paper's experiment ran in: its scenes on a floor without
+natural clutter, clear water, detectors trained on that world's frames (near-ideal at T = 1, as
+the paper's were) and degraded by the paper's temperature. ``seabed`` puts the same method on a
+real seabed: natural clutter (boulders, cobbles, shell patches), coastal water, its own detectors
+and tables, at the same T.
+
+Both share the method (detection rule, found rule, planner settings) and the sonar's echo chain
+(:class:`~litterlab.sim.acoustics.SonarPhysics`); a :class:`World` says only what differs, and
+where each world's shipped artefacts live: ``data/worlds/NAME/models/SENSOR.pt`` (detector
+weights and card), ``data/worlds/NAME/sensor_models/SENSOR[_RULE].npz`` (the t̂/f̂ tables),
+``data/worlds/NAME/results/`` (sweep records and cached experiments) and ``figures/`` (paper) or
+``figures/NAME/``.
+
+>>> import litterlab as ll
+>>> w = ll.worlds.get("paper")
+>>> w.clutter, w.beam_attenuation
+(False, 0.13)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+
+from .._util.paths import data_dir, figures_dir, weights_path, world_dir
+from .scene import Scene
+
+#: The temperature of eq. (3) per sensor: the paper's T, which the paper does not publish,
+#: inferred once on scene 1 against the paper's scene-1 numbers (README "The paper's T"). The
+#: same in both worlds.
+PAPER_TEMPERATURE: Mapping[str, float] = MappingProxyType({"camera": 1.0, "sonar": 1.0})
+#: The litter classes each sensor's detector resolves: the camera tells cubes from spheres; the
+#: sonar, whose 1.25 deg beams put a 0.5 m object a few cells across, reports litter alone (its
+#: network's litter confidence passes 0.8 on 96-99 % of target frames out to 25 m at T = 1 in the
+#: paper's world, its class score on 40-86 %: README "The sonar resolves litter, not its class").
+CLASSES: Mapping[str, tuple[str, ...]] = MappingProxyType({"camera": ("cube", "sphere"), "sonar": ("litter",)})
+#: Litter materials (:data:`~litterlab.sim.acoustics.MATERIALS`): HDPE, what plastic crates and
+#: buoys are made of (impedance 0.95 g/cm3 x 2.4 km/s).
+LITTER_MATERIALS: Mapping[str, str] = MappingProxyType({"cube": "plastic", "sphere": "plastic"})
+
+
+@dataclass(frozen=True)
+class World:
+    """What the sensors meet; a frozen record (module docstring).
+
+    Parameters
+    ----------
+    name : str
+        ``"paper"`` or ``"seabed"``.
+    summary : str
+        One line saying what the world is.
+    clutter : bool
+        Whether the floor carries natural clutter (a scene's own clutter spec is dropped where not).
+    beam_attenuation : float
+        The water's beam attenuation ``c`` (1/m at 532 nm) the camera sees through: clear ocean
+        0.13, coastal 0.35 (measured values collected by Zaneveld & Pegau 2003; visibility of a
+        large target about 4.6 / c).
+    turbidity_range : (float, float)
+        Range of the multiplier on ``c`` the training frames are drawn from.
+    litter : mapping
+        Litter class -> acoustic material.
+    temperature : mapping
+        Sensor -> T of eq. (3).
+    classes : mapping
+        Sensor -> the litter classes its detector resolves (:data:`CLASSES`).
+    rule : str
+        The detection rule (:data:`~litterlab.detect.rules.RULES`) detections and the shipped
+        tables use: the paper's, "the target class detected above a fixed confidence threshold,
+        chosen as 0.8".
+    planner : str
+        The planner a search runs when none is named (:data:`~litterlab.planning.PLANNERS`).
+    """
+
+    name: str
+    summary: str
+    clutter: bool
+    beam_attenuation: float
+    turbidity_range: tuple[float, float]
+    litter: Mapping[str, str] = field(default_factory=lambda: LITTER_MATERIALS)
+    temperature: Mapping[str, float] = field(default_factory=lambda: PAPER_TEMPERATURE)
+    classes: Mapping[str, tuple[str, ...]] = field(default_factory=lambda: CLASSES)
+    rule: str = "paper"
+    planner: str = "active-paper"
+
+    def scene(self, scene: Scene) -> Scene:
+        """``scene`` as this world has it: without its natural clutter where the world has none."""
+        return scene if self.clutter else scene.without_clutter()
+
+    @property
+    def root(self) -> Path:
+        """``data/worlds/NAME``: this world's shipped artefacts."""
+        return world_dir(self.name)
+
+    def weights_path(self, sensor: str) -> Path:
+        """Where this world's ``sensor`` detector weights are shipped (their card beside them)."""
+        return weights_path(sensor, self.name)
+
+    def tables_path(self, sensor: str, rule: str | None = None) -> Path:
+        """Where this world's ``sensor`` tables under ``rule`` (default the world's) are shipped:
+        ``sensor_models/SENSOR_RULE.npz``."""
+        return self.root / "sensor_models" / f"{sensor}_{self.rule if rule is None else rule}.npz"
+
+    @property
+    def results(self) -> Path:
+        """``data/worlds/NAME/results``: sweep records and cached experiments."""
+        return self.root / "results"
+
+    @property
+    def figures(self) -> Path:
+        """Where this world's figures are drawn: ``figures/`` for the paper's, ``figures/NAME/``."""
+        return figures_dir() if self.name == DEFAULT_WORLD else figures_dir() / self.name
+
+    @property
+    def datasets(self) -> Path:
+        """``data/datasets/NAME``: rendered training frames (not shipped; ``litterlab dataset``)."""
+        return data_dir() / "datasets" / self.name
+
+
+WORLDS: Mapping[str, World] = MappingProxyType(
+    {
+        "paper": World(
+            "paper",
+            "the paper's experiment: no natural clutter, clear water, near-ideal detectors degraded by the paper's T",
+            clutter=False,
+            beam_attenuation=0.13,
+            turbidity_range=(1.0, 1.0),
+        ),
+        "seabed": World(
+            "seabed",
+            "a real seabed: natural clutter, coastal water, its own detectors at the paper's T",
+            clutter=True,
+            beam_attenuation=0.35,
+            turbidity_range=(0.5, 2.0),
+        ),
+    }
+)
+#: The world every call runs in unless told another.
+DEFAULT_WORLD = "paper"
+
+
+def names() -> tuple[str, ...]:
+    """The worlds' names: ``("paper", "seabed")``."""
+    return tuple(WORLDS)
+
+
+def get(name: str | World = DEFAULT_WORLD) -> World:
+    """The :class:`World` called ``name`` (a :class:`World` passes through); an unknown name
+    raises one ``ValueError`` naming the worlds there are."""
+    if isinstance(name, World):
+        return name
+    if name not in WORLDS:
+        raise ValueError(f"unknown world {name!r}; the worlds are {', '.join(WORLDS)}")
+    return WORLDS[name]

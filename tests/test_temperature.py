@@ -1,0 +1,54 @@
+"""The paper's T, inferred once on scene 1: the fit's loss, its record, and the shipped choice."""
+
+import json
+import math
+
+import pytest
+
+import litterlab as ll
+from litterlab.experiments import temperature as fit
+
+
+def test_residuals_are_zero_at_the_papers_numbers():
+    m = {
+        "active": {"distance": 27.0, "by_27": 11},
+        "lawnmower": {"distance": 110.0, "by_27": 4},
+        "fused": {"distance": 20.0, "by_27": 11},
+        "sonar": {"distance": 40.0, "by_27": 8},
+        "camera": {"distance": 40.0, "by_27": 6},
+    }
+    assert all(abs(r) < 1e-12 for r in fit.residuals(m).values())
+    m["camera"]["distance"] = 80.0  # a 2x gap between the singles costs ln 2 / 2
+    r = fit.residuals(m)
+    assert r["singles_tie"] == pytest.approx(-math.log(2) / 2)
+    assert r["fusion"] == 0.0  # fused against the better single, still half
+
+
+def test_the_fit_runs_on_a_tiny_grid_and_picks_its_least_loss(tmp_path, monkeypatch):
+    monkeypatch.setattr(fit, "GRID", (1.0, 3.0))
+    monkeypatch.setattr(fit, "SEEDS", (0,))
+    monkeypatch.setattr(fit, "CAP", 8.0)
+    monkeypatch.setattr(fit, "fit_path", lambda: tmp_path / "fit.json")
+    analytic = {s: ll.SensorModel.analytic(s) for s in ("camera", "sonar")}
+    monkeypatch.setattr(fit, "tables_at", lambda s, t, world=None: analytic[s].truncated(30.0 / t))
+    out = fit.infer_temperature(progress=False)
+    assert len(out["table"]) == 4
+    best = min(out["table"], key=lambda r: r["loss"])
+    assert out["chosen"] == {"camera": best["T_camera"], "sonar": best["T_sonar"]}
+    assert set(best["residuals"]) == {"active", "lawnmower", "active_by_27", "lawnmower_by_27", "fusion", "singles_tie"}
+    assert json.loads((tmp_path / "fit.json").read_text())["chosen"] == out["chosen"]
+    assert not (tmp_path / "fit.partial.jsonl").exists()
+    # the single-sensor curves depend on one T each: camera alone once per T_camera
+    jobs = fit.jobs()
+    assert sum(label == "camera" for label, *_ in jobs) == 2
+    assert sum(label == "active" for label, *_ in jobs) == 4
+
+
+def test_the_shipped_temperature_is_the_committed_fits_choice():
+    d = fit.load_fit()
+    assert d["world"] == "paper"
+    assert d["scene"] == "scene1"
+    assert d["chosen"] == dict(ll.worlds.get("paper").temperature)
+    assert dict(ll.worlds.get("seabed").temperature) == d["chosen"]  # the same T in both worlds
+    assert len(d["table"]) == len(d["grid"]) ** 2
+    assert d["best"]["loss"] == min(r["loss"] for r in d["table"])
