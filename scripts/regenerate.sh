@@ -1,23 +1,26 @@
 #!/usr/bin/env bash
-# Regenerate every shipped artifact from scratch, in dependency order, on this machine's cores:
-#   detector weights + cards (litterlab train), sensor tables (litterlab calibrate), the paper's
-#   experiments (litterlab figures --recompute), the preset sweeps (litterlab sweep --preset),
-#   the notebooks and the figures. Measured on 2 cores (issue 13's seabed, coastal water): training
-#   about 27 min (the two detectors side by side; the camera 16 epochs, the sonar 8), calibration
-#   4-5 min, `figures --recompute` (the paper's experiments in pipeline mode, claims_map, the
-#   detectors' rule reports and the preset sweeps) about 1 h 15 min (README, "Figures"; the five
-#   pipeline-mode experiments are 64 min).
+# Regenerate every shipped artifact of both worlds from scratch, in dependency order, on this
+# machine's cores:
+#   detector weights + cards (litterlab train, per world), the sweep records and sensor tables
+#   (litterlab calibrate, per world), the paper's T (litterlab infer-t, once, on scene 1 in the
+#   paper's world; write its choice into litterlab/world/worlds.py PAPER_TEMPERATURE and rerun
+#   from `retable`), the tables rebinned at that T (calibrate --from-sweep), the detectors' cards
+#   at that T (train --skip-training), the paper's experiments in pipeline mode for each world
+#   (litterlab figures --recompute), the preset sweeps (paper world), the notebooks and the
+#   figures. Measured on 2 cores (README, "Figures"): training about 12 min (sonar, 8 epochs) and
+#   20-45 min (camera, 16) per world, calibration 5-8 min per sensor and world, infer-t about
+#   20 min, the experiments about an hour per world.
 #   Each step logs to logs/regenerate/STEP.log. After a kill, rerun with --from the step that was
 #   running: finished steps are skipped, an experiment resumes its unfinished episodes from its
-#   partial log, and the sweeps step resumes its CSV tables (figures --recompute reruns the
-#   experiments' preset sweeps from scratch).
-#   Usage: bash scripts/regenerate.sh [--from STEP]   (steps: train calibrate experiments sweeps notebooks figures)
+#   partial log, the sweeps resume their CSV tables and infer-t its partial log.
+#   Usage: bash scripts/regenerate.sh [--from STEP]
+#   (steps: train calibrate infer-t retable experiments sweeps notebooks figures)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=.venv/bin
 LOG=logs/regenerate
 mkdir -p "$LOG"
-steps=(train calibrate experiments sweeps notebooks figures)
+steps=(train calibrate infer-t retable experiments sweeps notebooks figures)
 from=${2:-train}
 [ "${1:-}" = "--from" ] || from=train
 run=false
@@ -26,19 +29,34 @@ for step in "${steps[@]}"; do
   $run || continue
   echo "== $step ($(date +%H:%M))"
   case $step in
-    train)  # the two detectors side by side, one core each
-      LITTERLAB_TORCH_THREADS=1 $BIN/litterlab train --sensor camera --quiet > "$LOG/train_camera.log" 2>&1 &
-      LITTERLAB_TORCH_THREADS=1 $BIN/litterlab train --sensor sonar --quiet > "$LOG/train_sonar.log" 2>&1 &
-      wait ;;
+    train)
+      for w in paper seabed; do
+        for s in sonar camera; do
+          $BIN/litterlab train --sensor "$s" --world "$w" --quiet > "$LOG/train_${s}_${w}.log" 2>&1
+        done
+      done ;;
     calibrate)
-      $BIN/litterlab calibrate --sensor camera --quiet > "$LOG/calibrate_camera.log" 2>&1 &
-      $BIN/litterlab calibrate --sensor sonar --quiet > "$LOG/calibrate_sonar.log" 2>&1 &
-      wait ;;
+      for w in paper seabed; do
+        $BIN/litterlab calibrate --sensor camera --world "$w" --quiet > "$LOG/calibrate_camera_$w.log" 2>&1 &
+        $BIN/litterlab calibrate --sensor sonar --world "$w" --quiet > "$LOG/calibrate_sonar_$w.log" 2>&1 &
+        wait
+      done ;;
+    infer-t)
+      $BIN/litterlab infer-t --workers "$(nproc)" > "$LOG/infer_t.log" 2>&1 ;;
+    retable)
+      for w in paper seabed; do
+        for s in sonar camera; do
+          $BIN/litterlab calibrate --sensor "$s" --world "$w" --from-sweep --quiet >> "$LOG/retable.log" 2>&1
+          $BIN/litterlab train --sensor "$s" --world "$w" --skip-training --quiet >> "$LOG/retable.log" 2>&1
+        done
+      done ;;
     experiments)
-      $BIN/litterlab figures --recompute --workers "$(nproc)" > "$LOG/experiments.log" 2>&1 ;;
+      for w in paper seabed; do
+        $BIN/litterlab figures --world "$w" --recompute --workers "$(nproc)" > "$LOG/experiments_$w.log" 2>&1
+      done ;;
     sweeps)
       for p in alpha bounds layouts planners reach; do
-        $BIN/litterlab sweep --preset "$p" --workers "$(nproc)" --quiet >> "$LOG/sweeps.log" 2>&1
+        $BIN/litterlab sweep --preset "$p" --world paper --workers "$(nproc)" --quiet >> "$LOG/sweeps.log" 2>&1
       done ;;
     notebooks)
       make notebooks > "$LOG/notebooks.log" 2>&1 ;;

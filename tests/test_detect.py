@@ -121,7 +121,9 @@ def test_shipped_detectors(sensor, world):
     cam = ll.Camera.paper()
     ahead = cam.mount(POSE)[0][0] + (3.0 if sensor == "camera" else 9.0)
     hits = [det(render(scene_with(("cube", ahead, 15.0)), POSE, seed=k).image) for k in range(3)]
-    assert sum(any(i.label == "cube" for i in h) for h in hits) >= 2
+    want = "cube" if "cube" in det.classes else "litter"  # the sonar resolves litter alone
+    assert det.classes == tuple(ll.worlds.get(world).classes[sensor])
+    assert sum(any(i.label == want for i in h) for h in hits) >= 2
     empty = [det(render(scene_with(), POSE, seed=k).image) for k in range(3)]
     assert sum(len(e) for e in empty) <= 1
     for h in hits:

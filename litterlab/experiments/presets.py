@@ -15,7 +15,8 @@ from ..world.worlds import DEFAULT_WORLD
 from .sweep import SweepSpec, sweep
 
 #: The sweeps behind the sensitivity figures (model mode; the paper's planner, eq. 6 as written,
-#: except where a preset compares planners), written per world to
+#: except where a preset compares planners; the sonar's own reach, which the paper's T sets,
+#: except in ``reach``), written per world to
 #: ``data/worlds/WORLD/results/sensitivity_NAME.csv`` by ``litterlab sweep --preset NAME --world WORLD``.
 PRESETS: dict[str, SweepSpec] = {
     "alpha": SweepSpec(
@@ -23,7 +24,7 @@ PRESETS: dict[str, SweepSpec] = {
         planner=["active-paper"],
         alpha=[0.0, 2.0, 5.0, 20.0, 50.0, 200.0, 500.0, 2000.0, 10000.0],
         sensors=["camera+sonar", "sonar"],
-        sonar_reach=[30.0, 12.0],
+        sonar_reach=[30.0],
         seeds=3,
     ),
     "bounds": SweepSpec(
@@ -31,15 +32,15 @@ PRESETS: dict[str, SweepSpec] = {
         planner=["active-paper"],
         alpha=[5.0, 500.0],
         bounds=[(lo, hi) for lo in (0.55, 0.6, 0.7, 0.8, 0.9) for hi in (0.9, 0.95, 0.99) if lo < hi],
-        sonar_reach=[12.0],
+        sonar_reach=[30.0],
         seeds=3,
     ),
-    "layouts": SweepSpec(scene=["random:20"], planner=["active-paper", "lawnmower"], sonar_reach=[30.0, 12.0], seeds=3),
+    "layouts": SweepSpec(scene=["random:20"], planner=["active-paper", "lawnmower"], sonar_reach=[30.0], seeds=3),
     "planners": SweepSpec(
         scene=["scene1", "scene2", "random:10"],
         planner=list(PLANNERS),
-        sonar_reach=[12.0, 20.0, 30.0],
-        seeds=3,  # 10 until issue 13: with the camera alone every episode runs to the cap
+        sonar_reach=[30.0],
+        seeds=3,
     ),
     "reach": SweepSpec(
         scene=["scene1", "scene2", "random:5"],

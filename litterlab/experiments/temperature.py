@@ -59,7 +59,7 @@ from .settings import MAX_DISTANCE
 from .stats import count_quartiles, found_by, never_as_inf
 
 #: The temperatures each sensor's T is searched over.
-GRID = (1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0)
+GRID = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0)
 SEEDS = (0, 1, 2)
 MEASUREMENT = "model-persistent"
 #: Each episode's distance cap (m), and what a search that never finds everything within it
@@ -78,6 +78,9 @@ CURVES = {
 }
 WORLD = "paper"
 SCENE = "scene1"
+#: ``Scene.random`` seeds of the held-out layouts the fitted T is checked on: chosen on
+#: 2026-12-17 before the fit first ran, never looked at during it.
+HELD_OUT_LAYOUTS = (101, 102, 103, 104, 105)
 
 
 def fit_path() -> Path:

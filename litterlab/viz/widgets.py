@@ -1,6 +1,7 @@
 """Live exploration of the planner's settings: sliders for alpha, the exploitation bounds, the
-grid spacing, the sensor set and the sonar's reach; every change reruns a model-mode episode
-and redraws.
+grid spacing, the sensor set, the sonar's reach and temperature, and the world (the paper's or
+the seabed); every change reruns a model-mode episode of the world's planner (eq. 6 as the
+paper writes it) and redraws.
 
 Alpha moves on a roughly logarithmic scale: on this map (0.2 m voxels) a waypoint's field of view holds
 thousands of voxels of entropy up to ln 2 each, against a few dozen candidate voxels in
@@ -61,8 +62,8 @@ class Settings:
     spacing: float = 6.0
     sensors: tuple[str, ...] = ("camera", "sonar")
     sonar_reach: float = 30.0
-    #: The sonar detector's temperature: 0 for the shipped tables (its calibrated T), else one of
-    #: the temperatures its sweep frames were also scored at (tables rebuilt from the sweep).
+    #: The sonar detector's temperature: 0 for the shipped tables (at the paper's T, inferred),
+    #: else one of the temperatures its sweep frames were scored at (tables rebuilt from the sweep).
     sonar_temperature: float = 0.0
     travel: str = "none"
     horizon: int = 1
@@ -222,8 +223,9 @@ class Explorer:
                 value=s.sonar_reach, min=4.0, max=30.0, step=2.0, description="sonar reach (m)", style=style, layout=lay
             ),
             "sonar_temperature": menu(
-                [("shipped", 0.0), *((f"T = {t:g}", t) for t in SWEEP_TEMPERATURES)], s.sonar_temperature, "sonar T"
+                [("the paper's", 0.0), *((f"T = {t:g}", t) for t in SWEEP_TEMPERATURES)], s.sonar_temperature, "sonar T"
             ),
+            "world": menu([(name, name) for name in worlds.names()], s.world, "world"),
         }
         self.status = w.HTML()
         for name, c in self.controls.items():

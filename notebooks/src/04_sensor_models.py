@@ -8,9 +8,14 @@
 # motion replayed with the object removed. Every frame is segmented; the measurement is "litter
 # detected with confidence ≥ 0.8" (the instances' litter confidence, notebook 03). Binned over
 # range × bearing, the detection frequency is `t̂` (object present) and `f̂` (empty scene).
+# A target frame counts as a hit when a kept detection overlaps the target's ground truth (a
+# sphere's sonar echo comes from its front surface, ahead of its centre); in the empty frames
+# `z` is read where the pipeline reads it, at voxel-like points inside a kept mask.
 #
-# `litterlab calibrate --sensor sonar` does all of this and writes `data/sensor_models/sonar.npz`
-# (and the raw sweep record to `data/results/sweep_sonar.npz`). This notebook reads them.
+# `litterlab calibrate --sensor sonar --world paper` does all of this and writes
+# `data/worlds/paper/sensor_models/sonar_paper.npz` (and the raw sweep record to
+# `data/worlds/paper/results/sweep_sonar.npz`); each world has its own. This notebook reads
+# them, and ends with the one number the project fits: the paper's temperature `T`.
 
 # %%
 import matplotlib.pyplot as plt
@@ -53,10 +58,11 @@ for sensor, ax in (("sonar", axes[1]), ("camera", axes[2])):
         ax.axhline(b, color="k", lw=0.8, ls="--")
 
 # %% [markdown]
-# ## The learned tables (paper Figs. 5 and 6)
+# ## The learned tables (paper Figs. 5 and 6), in the paper's world
 #
 # Bins with fewer than 8 samples, and bins outside the sensor's field of view, carry no
-# information (`t̂ = f̂`). Frequencies are Jeffreys-smoothed, `(k + ½)/(n + 1)`.
+# information (`t̂ = f̂`). Frequencies are Jeffreys-smoothed, `(k + ½)/(n + 1)`. The tables
+# are at the paper's `T` (below).
 
 # %%
 from litterlab import figures
@@ -67,33 +73,32 @@ figures.show("sonar_heatmap")
 figures.show("cam_heatmap")
 
 # %% [markdown]
-# **Here our sensors differ from the paper's.** The camera's *calibrated reach* — the farthest
-# range with `t̂ ≥ 0.5` straight ahead — is 5 m in coastal water (`t̂` 0.99 to 3.5 m, 0.6 at
-# 4.5 m), with `f̂` about 0.002; the paper's camera saw 5–8 m. The shipped sonar, at its
-# calibrated `T = 8` (notebook 03), passes the paper's 0.8 nowhere: its table is `t̂ = f̂`, no
-# information, and its heat map is flat. A bin carries information only where the target is
-# detected significantly more often than the background (a one-sided Fisher test at 1 %):
-# smoothing alone would otherwise turn "never detected in 30 target frames" against "never in
-# 1400 background samples" into a 40-fold likelihood ratio. Below, the same sweep frames at
-# lower `T`: at `T = 1` the sonar speaks again, out-reaching the camera as in the paper, but
-# noisily (`t̂` 0.1–0.65).
+# Each sensor's reach straight ahead (`t̂ ≥ 0.5`), how far it is informative at all
+# (`t̂ − f̂ > 0.05`), and its false-alarm rate, in both worlds — the seabed's own detectors and
+# tables, at the same `T`:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for sensor in ("sonar", "camera"):
-    m = ll.SensorModel.load(sensor)
-    print(
-        f"{sensor}: {m.source}, reach (t >= 0.5 ahead) {m.reach_ahead():.1f} m, "
-        f"informative (t - f > 0.05) out to {m.reach():.1f} m, "
-        f"mean f_hat {m.fp_table.mean():.3f}, frames {m.meta.get('n_frames')}"
-    )
+for world in ll.worlds.names():
+    for sensor in ("sonar", "camera"):
+        m = ll.SensorModel.load(sensor, world=world)
+        print(
+            f"{world:>6} {sensor}: {m.source}, T = {m.meta.get('temperature')}, reach (t >= 0.5 ahead) "
+            f"{m.reach_ahead():.1f} m, informative out to {m.reach():.1f} m, mean f_hat {m.fp_table.mean():.3f}"
+        )
+
+# %% [markdown]
+# A bin carries information only where the target is detected significantly more often than
+# the background (a one-sided Fisher test at 1 %): smoothing alone would otherwise turn "never
+# detected in 30 target frames" against "never in 1400 background samples" into a 40-fold
+# likelihood ratio.
 
 # %% [markdown]
 # ## The tables by hand
 #
 # What `litterlab calibrate` does with a sweep record, step by step, for the camera: every
 # recorded frame gives the target's range and bearing and whether it was detected (`detected`,
-# under the paper's rule at the shipped `T`). Count detections `k` and frames `n` per
+# under the paper's rule at the paper's `T`). Count detections `k` and frames `n` per
 # range × bearing bin, for target-present frames and for empty ones; smooth as
 # `(k + ½)/(n + 1)`; a bin carries information only with at least 8 frames of each kind, inside
 # the sensor's field of view, and where the target is detected significantly more often than the
@@ -103,7 +108,7 @@ for sensor in ("sonar", "camera"):
 # NBVAL_CHECK_OUTPUT
 from litterlab.mapping.calibrate import MIN_SAMPLES, distinguishable
 
-cam_sweep = Sweep.load(sweep_path("camera"))
+cam_sweep = Sweep.load(sweep_path("camera"))  # the paper world's
 r_edges, b_edges = BINS["camera"][0], np.radians(BINS["camera"][1])
 
 
@@ -139,39 +144,44 @@ print("the shipped table's               :", np.round(shipped.tp_table[:12, 4], 
 # %% [markdown]
 # ## What temperature does to the tables
 #
-# Every sweep frame was also scored at several temperatures (the network runs once per frame;
-# only eq. 3 is re-applied). A hotter `T` lowers confidences, so fewer detections pass 0.8:
-# `t̂` shrinks, most at long range where detections were marginal, and `f̂` falls too.
+# Every sweep frame was also scored at ten temperatures (the network runs once per frame; only
+# eq. 3 is re-applied). A hotter `T` lowers confidences, so fewer detections pass 0.8: `t̂`
+# shrinks, first at long range where the objects are small and the network least sure — the
+# graded loss of reach the paper's degradation relies on.
 
 # %%
-sweep = Sweep.load(sweep_path("sonar"))
-temps = sweep.temperatures()
-fig, axes = plt.subplots(1, len(temps), figsize=(3.0 * len(temps), 2.8), layout="constrained", dpi=72, sharey=True)
-for ax, t in zip(axes, temps, strict=True):
-    m = tables_from_sweep(sweep.at(t), t)
-    ll.plots.plot_sensor_table(ax, m, "tp", colorbar=False)
-    ax.set_title(f"sonar t_hat, T = {t:g}\nreach {m.reach_ahead():.0f} m")
+# NBVAL_CHECK_OUTPUT
+temps = (1.0, 2.0, 2.5, 3.0, 4.0)
+fig, axes = plt.subplots(2, len(temps), figsize=(2.6 * len(temps), 4.8), layout="constrained", dpi=72)
+for row, sensor in enumerate(("sonar", "camera")):
+    sweep = Sweep.load(sweep_path(sensor))
+    reach = []
+    for ax, t in zip(axes[row], temps, strict=True):
+        m = tables_from_sweep(sweep.at(t), t)
+        ll.plots.plot_sensor_table(ax, m, "tp", colorbar=False)
+        ax.set_title(f"{sensor} t_hat, T = {t:g}\nreach {m.reach_ahead():.1f} m")
+        reach.append(m.reach_ahead())
+    print(f"{sensor}: reach (t >= 0.5 ahead) at T = {list(temps)}: {reach} m")
 
 # %% [markdown]
 # ## Model mode and pipeline mode on the same episode
 #
 # *Model mode* draws each voxel's measurement from these tables; *pipeline mode* is the paper's
 # loop: render the frame, segment it, and set `z_i = 1` for voxels whose centres project inside
-# a kept mask. Both update the map with the same tables. The lawnmower's first 36 m on scene 1
-# in each mode. With the shipped sonar silent the camera searches alone; it passes one object
-# close enough that model mode, drawing every look afresh from `t̂`, confirms it; pipeline mode
-# does not — the segmenter's looks at one object along one pass are correlated (what it misses
-# from here it keeps missing), where model mode's draws are independent:
+# a kept mask. Both update the map with the same tables. *Persistent model mode* draws from the
+# same tables once per object (or seafloor voxel) and table cell, so a look from the same spot
+# repeats its outcome, as a segmenter's does. The lawnmower's first 24 m on scene 1 in each
+# mode, in the paper's world:
 
 # %%
 # NBVAL_CHECK_OUTPUT
 scene = ll.Scene.paper("scene1")
 runs = {}
-for mode in ("model", "pipeline"):
-    runs[mode] = ll.run_episode(scene, ll.Lawnmower(), measurement=mode, seed=0, max_distance=36.0)
+for mode in ("model", "model-persistent", "pipeline"):
+    runs[mode] = ll.run_episode(scene, ll.Lawnmower(), measurement=mode, seed=0, max_distance=24.0)
     r = runs[mode]
     print(
-        f"{mode:>8}: found {r.n_found}/11 by 36 m; first finds at",
+        f"{mode:>16}: found {r.n_found}/11 by 24 m; first finds at",
         np.round(np.sort(r.found_at[np.isfinite(r.found_at)])[:3], 1),
         "m",
     )
@@ -183,8 +193,39 @@ for mode in ("model", "pipeline"):
 print("pipeline time split:", {k: f"{v:.1f} s" for k, v in runs["pipeline"].timing.items()})
 
 # %%
-fig, axes = plt.subplots(1, 2, figsize=(10, 3.4), layout="constrained", dpi=72)
+fig, axes = plt.subplots(1, 3, figsize=(12, 3.2), layout="constrained", dpi=72)
 for ax, (mode, r) in zip(axes, runs.items(), strict=True):
     ll.plots.plot_occupancy(ax, r.final_map, colorbar=mode == "pipeline")
     ll.plots.plot_scene(ax, scene, legend=False, filled=False)
-    ax.set_title(f"{mode} mode after 36 m")
+    ax.set_title(f"{mode} mode after 24 m")
+
+# %% [markdown]
+# ## The paper's T, inferred once
+#
+# The paper degrades its near-ideal detectors by raising `T` and does not say by how much. The
+# project infers `(T_camera, T_sonar)` once, on scene 1 only, against the paper's scene-1
+# numbers: active search finds all 11 by 27 m, the lawnmower 4 by 27 m and all 11 by 110 m, and
+# on the 3 m grid fusion is about twice as fast as either sensor alone with no clear winner
+# between them (`litterlab.experiments.temperature`, `litterlab infer-t`). Each pair of the
+# grid runs the five curves for 3 seeds in persistent model mode with the tables rebuilt at
+# that pair from the sweep records above; the loss is the sum of squared residuals (log ratios
+# of the median distances to 27 m, 110 m and to half the better single sensor, the found-by-27 m
+# counts' gaps over 11, and half the log ratio of the two singles). Nothing else is fitted:
+# scene 2, random layouts and the seabed world are predictions.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from litterlab.experiments.temperature import load_fit
+
+fit = load_fit()
+best = fit["best"]
+print("grid:", fit["grid"], "for both sensors;", len(fit["seeds"]), "seeds a pair, scene 1,", fit["measurement"])
+print(f"chosen: T_camera = {best['T_camera']:g}, T_sonar = {best['T_sonar']:g}, loss {best['loss']:.3f}")
+print("the worlds' T:", dict(ll.worlds.get("paper").temperature), dict(ll.worlds.get("seabed").temperature))
+for name, r in best["residuals"].items():
+    print(f"  residual {name:>16}: {r:+.3f}")
+for label, m in best["medians"].items():
+    print(f"  {label:>9}: median distance to find all {m['distance']:6.1f} m, found by 27 m {m['by_27']:g}")
+
+# %%
+figures.show("temperature_fit")

@@ -60,7 +60,7 @@ print(f"alpha at which the two terms weigh the same there: {entropy[best] / max(
 
 # %%
 alphas = [0.0, 5.0, 50.0, 300.0, 1000.0, 3000.0]
-sonars = {"shipped sonar": Settings(), "sonar T = 1, 12 m": Settings(sonar_temperature=1.0, sonar_reach=12.0)}
+sonars = {"paper world": Settings(), "seabed world": Settings(world="seabed")}
 curves = {}
 for name, base in sonars.items():
     curves[name] = [
@@ -101,11 +101,11 @@ _ = ax.legend()
 # (`ll.view3d.render_map`), so it works on a server without a display.
 
 # %%
-res = explore_episode(scene, Settings(sonar_temperature=1.0, sonar_reach=12.0))
+res = explore_episode(scene, Settings())
 fig, ax = plt.subplots(figsize=(7, 4.4), layout="constrained", dpi=72)
 ax.imshow(ll.view3d.render_map(res.final_map, scene))
 ax.set_axis_off()
-_ = ax.set_title(f"scene 1 from the south, after {res.distance:.0f} m (sonar at T = 1, reach 12 m)")
+_ = ax.set_title(f"scene 1 from the south, after {res.distance:.0f} m (the paper's world)")
 
 # %% [markdown]
 # ## Your turn: the live explorer
@@ -124,7 +124,7 @@ _ = ax.set_title(f"scene 1 from the south, after {res.distance:.0f} m (sonar at 
 
 # %%
 # %matplotlib widget
-explorer = ll.widgets.Explorer(scene, Settings(sonar_temperature=1.0, sonar_reach=12.0))
+explorer = ll.widgets.Explorer(scene)
 
 # %%
 # NBVAL_IGNORE_OUTPUT

@@ -12,14 +12,14 @@
 #   rise as the sonar and camera sweep the seafloor, and the planner turns to what is still
 #   uncertain. Drag **leg** to step through it by hand.
 #
-# On the cluttered seabed the shipped sonar, at its calibrated `T = 8`, passes the paper's 0.8
-# nowhere and reports nothing ("sonar T: shipped" leaves the camera alone). The demo starts
-# with the same sonar at `T = 1`, where it speaks (noisily), cut to 12 m. The notebooks in this
-# folder rebuild every piece of the method; this page only plays with it.
+# The demo runs in the paper's world (no natural clutter, clear water) with the shipped sensors
+# at the paper's temperature; pick **world: seabed** to put the same search on a cluttered
+# seabed in coastal water. The notebooks in this folder rebuild every piece of the method; this
+# page only plays with it.
 
 # %%
 # %matplotlib widget
 import litterlab as ll
 
-explorer = ll.widgets.Explorer("scene1", ll.widgets.Settings(sonar_reach=12.0, sonar_temperature=1.0))
+explorer = ll.widgets.Explorer("scene1")
 explorer.widget

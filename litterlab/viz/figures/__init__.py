@@ -5,7 +5,8 @@ function from the cached results.
 - :mod:`.paper`: the experiment figures and sensor tables (paper Figs. 5-10).
 - :mod:`.detection`: the segmenters' figures (paper Figs. 2-4).
 - :mod:`.sensitivity`: the sweeps' figures.
-- :mod:`.claims`: ``claims_map``, where the paper's findings hold over clutter density and T.
+- :mod:`.claims`: ``claims_map``, where the paper's findings hold over the worlds and T.
+- :mod:`.temperature`: ``temperature_fit``, the paper's T inferred on scene 1.
 - :mod:`.make`: :func:`make_figures`, behind ``litterlab figures``.
 
 ``ll.figures.REGISTRY[name].draw()`` returns a matplotlib figure; ``litterlab figures``
@@ -16,7 +17,7 @@ writes ``figures/NAME.png`` and ``.pdf`` for each and ``figures/results.md``.
 from . import paper  # noqa: F401
 
 # isort: split
-from . import claims, detection, sensitivity  # noqa: F401
+from . import claims, detection, sensitivity, temperature  # noqa: F401
 from .make import make_figures
 from .registry import REGISTRY, FigureSpec, register, show
 

@@ -19,6 +19,9 @@ from ...experiments.claims import claims_grid
 from ..plots import new_figure
 from .registry import register
 
+#: Beyond the paper's figures: drawn for the paper's world only.
+PAPER_ONLY = ("paper",)
+
 #: Per panel: (grid key, title with the paper's value and the target, target, colour-scale top,
 #: what a ratio of 0 and of inf mean there: only the baseline, or only the candidate, never finds all).
 PANELS = (
@@ -41,7 +44,11 @@ PANELS = (
 )
 
 
-@register("claims_map", "Where the findings hold: ratios of medians over the worlds x temperature (model mode)")
+@register(
+    "claims_map",
+    "Where the findings hold: ratios of medians over the worlds x temperature (model mode)",
+    worlds=PAPER_ONLY,
+)
 def fig_claims_map(caches: Caches) -> Figure:
     d = caches.claims()
     dens, temps = [tuple(st) for st in d["settings"]], d["temperatures"]

@@ -20,10 +20,6 @@ def _save(fig: Figure, ext: str, path: Path) -> None:
     fig.savefig(path, format=ext, metadata={"CreationDate": None} if ext == "pdf" else None)
 
 
-#: Figures drawn once, for both worlds together, into the paper world's folder.
-ACROSS_WORLDS = ("claims_map",)
-
-
 def make_figures(
     only: list[str] | None = None,
     recompute: bool = False,
@@ -55,7 +51,7 @@ def make_figures(
     for w, cache in caches.items():
         folder = _folder(w, out)
         for name in names:
-            if name in ACROSS_WORLDS and w != DEFAULT_WORLD:
+            if w not in REGISTRY[name].worlds:
                 continue
             fig = REGISTRY[name].fn(cache)
             for ext in ("png", "pdf"):

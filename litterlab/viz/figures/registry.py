@@ -20,9 +20,14 @@ FigureFn = Callable[[Caches], Figure]
 
 @dataclass(frozen=True)
 class FigureSpec:
+    """A registered figure: its name, caption, drawing function and the worlds it is drawn for
+    (the paper's figures in both; the sweeps beyond the paper, and ``claims_map``, which spans
+    both worlds itself, in the paper's)."""
+
     name: str
     caption: str
     fn: FigureFn
+    worlds: tuple[str, ...] = ("paper", "seabed")
 
     def draw(
         self, recompute: bool = False, progress: bool = True, workers: int = 1, world: str = DEFAULT_WORLD
@@ -35,13 +40,13 @@ class FigureSpec:
 REGISTRY: dict[str, FigureSpec] = {}
 
 
-def register(name: str, caption: str) -> Callable[[FigureFn], FigureFn]:
-    """Decorator: register ``fn`` as figure ``name``."""
+def register(name: str, caption: str, worlds: tuple[str, ...] = ("paper", "seabed")) -> Callable[[FigureFn], FigureFn]:
+    """Decorator: register ``fn`` as figure ``name``, drawn for ``worlds``."""
 
     def deco(fn: FigureFn) -> FigureFn:
         if name in REGISTRY:
             raise ValueError(f"figure {name!r} is registered twice")
-        REGISTRY[name] = FigureSpec(name, caption, fn)
+        REGISTRY[name] = FigureSpec(name, caption, fn, tuple(worlds))
         return fn
 
     return deco

@@ -21,13 +21,20 @@ from ...experiments.stats import quartiles
 from ..plots import COLORS, new_figure
 from .registry import register
 
+#: Beyond the paper's figures: drawn for the paper's world only.
+PAPER_ONLY = ("paper",)
+
 
 def _show(d: np.ndarray) -> np.ndarray:
     """Distances for plotting: never-found drawn at the cap."""
     return np.where(np.isfinite(d), d, MAX_DISTANCE)
 
 
-@register("sensitivity_alpha", "Distance to find all against alpha, per sonar reach and sensor set (model mode)")
+@register(
+    "sensitivity_alpha",
+    "Distance to find all against alpha, per sonar reach and sensor set (model mode)",
+    worlds=PAPER_ONLY,
+)
 def fig_alpha(caches: Caches) -> Figure:
     curves = alpha_curves(caches.preset("alpha"))
     reaches = sorted({k[0] for k in curves}, reverse=True)
@@ -60,7 +67,11 @@ def fig_alpha(caches: Caches) -> Figure:
     return fig
 
 
-@register("sensitivity_bounds", "Distance to find all over the exploitation interval (b_lo, b_hi) (model mode)")
+@register(
+    "sensitivity_bounds",
+    "Distance to find all over the exploitation interval (b_lo, b_hi) (model mode)",
+    worlds=PAPER_ONLY,
+)
 def fig_bounds(caches: Caches) -> Figure:
     rows = caches.preset("bounds")
     g = group(rows, "alpha", "b_lo", "b_hi")
@@ -89,7 +100,7 @@ def fig_bounds(caches: Caches) -> Figure:
     return fig
 
 
-@register("random_layouts", "Active vs lawnmower on 20 random layouts at two sonar reaches (model mode)")
+@register("random_layouts", "Active vs lawnmower on 20 random layouts (model mode)", worlds=PAPER_ONLY)
 def fig_layouts(caches: Caches) -> Figure:
     rows = caches.preset("layouts")
     g = group(rows, "scene", "planner", "sonar_reach")
@@ -121,7 +132,9 @@ def fig_layouts(caches: Caches) -> Figure:
     return fig
 
 
-@register("reach_advantage", "Active's advantage over the lawnmower against sonar reach (model mode)")
+@register(
+    "reach_advantage", "Active's advantage over the lawnmower against sonar reach (model mode)", worlds=PAPER_ONLY
+)
 def fig_reach(caches: Caches) -> Figure:
     rows = caches.preset("reach")
     ratios = ratio_by(rows, "sonar_reach")
@@ -144,7 +157,9 @@ def fig_reach(caches: Caches) -> Figure:
 
 
 @register(
-    "planner_comparison", "eq. (6), informative eq. (6) and distance-aware planners vs the lawnmower (model mode)"
+    "planner_comparison",
+    "eq. (6), informative eq. (6) and distance-aware planners vs the lawnmower (model mode)",
+    worlds=PAPER_ONLY,
 )
 def fig_planners(caches: Caches) -> Figure:
     rows = caches.preset("planners")
@@ -180,7 +195,11 @@ def fig_planners(caches: Caches) -> Figure:
     return fig
 
 
-@register("planner_found_curves", "Objects found against distance on scene 1 for every planner, per sonar reach")
+@register(
+    "planner_found_curves",
+    "Objects found against distance on scene 1 for every planner, per sonar reach",
+    worlds=PAPER_ONLY,
+)
 def fig_planner_curves(caches: Caches) -> Figure:
     rows = caches.preset("planners")
     grid = np.linspace(0.0, MAX_DISTANCE, 301)
