@@ -52,3 +52,19 @@ def test_the_shipped_temperature_is_the_committed_fits_choice():
     assert dict(ll.worlds.get("seabed").temperature) == d["chosen"]  # the same T in both worlds
     assert len(d["table"]) == len(d["grid"]) ** 2
     assert d["best"]["loss"] == min(r["loss"] for r in d["table"])
+
+
+def test_the_fit_figure_names_the_chosen_pair():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    d = fit.load_fit()
+    figure = ll.figures.REGISTRY["temperature_fit"]
+    assert figure.worlds == ("paper",)
+    fig = figure.draw(progress=False)
+    title = fig.axes[0].get_title()
+    assert f"T_camera {d['chosen']['camera']:g}" in title
+    assert f"T_sonar {d['chosen']['sonar']:g}" in title
+    plt.close(fig)

@@ -168,3 +168,39 @@ def coco_ap(
 def _mean_valid(a: np.ndarray) -> float:
     a = a[a > -1]
     return float(a.mean()) if a.size else 0.0
+
+
+def resolution_by_range(logits: np.ndarray, ds, edges, temperature: float = 1.0) -> dict[str, np.ndarray]:
+    """Can a detector tell the litter classes apart? Per range bin (``edges``, m) of a dataset's
+    objects (``ds``: a :class:`~litterlab.sim.datasets.Dataset`, ``logits`` its frames' logits):
+    the share of objects (of at least :data:`MIN_PIXELS` pixels) that some instance of either
+    class overlaps (``seen``), that the best-overlapping one labels with the right class
+    (``right_class``), that it labels so with class score >= 0.8 (``class_kept``), and that it
+    holds with litter confidence >= 0.8 (``litter_kept``); ``n`` objects per bin. Instances are
+    taken with both classes (:data:`BOTH_CLASSES`) whatever the detector reports."""
+    from .instances import instances_from_logits
+
+    rows = []
+    for i in range(len(ds)):
+        inst = instances_from_logits(logits[i], temperature)
+        objs = ds.objects[ds.objects[:, 0] == i]
+        for j, o in enumerate(objs):
+            gt = ds.instance[i] == j
+            if gt.sum() < MIN_PIXELS:
+                continue
+            best, hit = 0.0, None
+            for x in inst:
+                o_iou = iou(x.mask, gt) if (x.mask & gt).any() else 0.0
+                if o_iou > best:
+                    best, hit = o_iou, x
+            right = hit is not None and hit.class_id == int(o[1])
+            rows.append(
+                (o[2], hit is not None, right, right and hit.score >= 0.8, hit is not None and hit.litter >= 0.8)
+            )
+    r = np.array(rows, dtype=float).reshape(-1, 5)
+    e = np.asarray(edges, dtype=float)
+    k = np.digitize(r[:, 0], e) - 1
+    out: dict[str, np.ndarray] = {"edges": e, "n": np.bincount(k[(k >= 0) & (k < len(e) - 1)], minlength=len(e) - 1)}
+    for c, name in enumerate(("seen", "right_class", "class_kept", "litter_kept"), start=1):
+        out[name] = np.array([r[k == b, c].mean() if (k == b).any() else np.nan for b in range(len(e) - 1)])
+    return out

@@ -155,7 +155,7 @@ def run_sweeps(
             inst = {t: det.instances(logits, t) for t in temps}
             if is_present:  # a hit: a kept instance overlaps the target's ground truth
                 points, truth = target, frame.instance == 0
-                z = [[_overlaps(kept_mask(inst[t], rule, klass), truth)] for rule, t in keys]
+                z = [np.array([_overlaps(kept_mask(inst[t], rule, klass), truth)]) for rule, t in keys]
             else:  # z where the pipeline reads it: the removed target's spot and background points
                 points = np.vstack([target, background_points(s, empty, pose, frame_seed)])
                 z = [mask_measurements(s, pose, points, kept_mask(inst[t], rule, klass)) for rule, t in keys]

@@ -67,7 +67,7 @@ RUNS = (
     ("camera", "active", ("camera",), 3.0),
 )
 #: The grid's swept temperature columns (both detectors at that T).
-TEMPERATURES = (1.0, 1.5, 2.0, 3.0, 5.0)
+TEMPERATURES = (1.0, 2.0, 3.0, 4.0)
 #: The temperature column where each detector runs at the world's T (the paper's, inferred).
 SHIPPED = "shipped"
 

@@ -45,12 +45,14 @@ import json
 import math
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from .._util.io import atomic_write_text
 from .._version import __version__
 from ..mapping.calibrate import sweep_path, tables_at
+from ..mapping.sensor_models import SensorModel
 from ..world import worlds
 from ..world.scene import Scene
 from .episodes import EpisodeJob
@@ -104,7 +106,9 @@ def jobs() -> list[tuple[str, tuple[float | None, float | None], int, EpisodeJob
     """Every episode of the fit: ``(curve, (T_camera, T_sonar), seed, job)``."""
     wld = worlds.get(WORLD)
     scene = wld.scene(Scene.paper(SCENE))
-    tables = {(s, t): tables_at(s, t, world=WORLD) for s in ("camera", "sonar") for t in GRID}
+    tables: dict[tuple[str, float | None], SensorModel] = {
+        (s, t): tables_at(s, t, world=WORLD) for s in ("camera", "sonar") for t in GRID
+    }
     out = []
     for label, (planner, sensors, spacing) in CURVES.items():
         name = wld.planner if planner == "active" else planner
@@ -175,7 +179,7 @@ def infer_temperature(progress: bool = True, workers: int = 1, save: bool = True
     for (label, (tc, ts), _seed, _job), rec in zip(items, recs, strict=True):
         by.setdefault((label, tc, ts), []).append(rec)
     medians = {k: {"distance": _median_distance(v), "by_27": _median_count(v)} for k, v in by.items()}
-    table = []
+    table: list[dict[str, Any]] = []
     for tc in GRID:
         for ts in GRID:
             m = {lab: medians[(lab, *_pair(lab, tc, ts))] for lab in CURVES}

@@ -88,7 +88,13 @@ class World:
     planner: str = "active-paper"
 
     def scene(self, scene: Scene) -> Scene:
-        """``scene`` as this world has it: without its natural clutter where the world has none."""
+        """``scene`` as this world has it: without its natural clutter where the world has none.
+
+        Parameters
+        ----------
+        scene : Scene
+            Any scene.
+        """
         return scene if self.clutter else scene.without_clutter()
 
     @property
@@ -97,12 +103,26 @@ class World:
         return world_dir(self.name)
 
     def weights_path(self, sensor: str) -> Path:
-        """Where this world's ``sensor`` detector weights are shipped (their card beside them)."""
+        """Where this world's ``sensor`` detector weights are shipped (their card beside them).
+
+        Parameters
+        ----------
+        sensor : {"camera", "sonar"}
+            Whose weights.
+        """
         return weights_path(sensor, self.name)
 
     def tables_path(self, sensor: str, rule: str | None = None) -> Path:
         """Where this world's ``sensor`` tables under ``rule`` (default the world's) are shipped:
-        ``sensor_models/SENSOR_RULE.npz``."""
+        ``sensor_models/SENSOR_RULE.npz``.
+
+        Parameters
+        ----------
+        sensor : {"camera", "sonar"}
+            Whose tables.
+        rule : {"paper", "litter"}, optional
+            Under which detection rule.
+        """
         return self.root / "sensor_models" / f"{sensor}_{self.rule if rule is None else rule}.npz"
 
     @property
@@ -150,7 +170,13 @@ def names() -> tuple[str, ...]:
 
 def get(name: str | World = DEFAULT_WORLD) -> World:
     """The :class:`World` called ``name`` (a :class:`World` passes through); an unknown name
-    raises one ``ValueError`` naming the worlds there are."""
+    raises one ``ValueError`` naming the worlds there are.
+
+    Parameters
+    ----------
+    name : str or World
+        ``"paper"`` or ``"seabed"``.
+    """
     if isinstance(name, World):
         return name
     if name not in WORLDS:

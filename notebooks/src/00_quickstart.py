@@ -9,7 +9,10 @@
 # with the **lawnmower** coverage pattern the paper uses as baseline.
 #
 # Everything here runs in *model mode*: each voxel in view gets a measurement drawn from the
-# sensor's true/false-positive tables. Later notebooks build each piece by hand.
+# sensor's true/false-positive tables. It runs in the **paper's world** (`ll.worlds`: the
+# scene without natural clutter, clear water, near-ideal detectors at the paper's temperature);
+# `world="seabed"` puts the same search on a real seabed. Later notebooks build each piece by
+# hand.
 
 # %%
 import matplotlib.pyplot as plt
@@ -23,8 +26,9 @@ scene
 # Run one episode per strategy. Same seed, same episode: every random draw is seeded.
 
 # %%
-active = ll.run_episode(scene, ll.ActivePlanner(alpha=5.0, bounds=(0.7, 0.95), spacing=6.0), seed=0)
-lawn = ll.run_episode(scene, ll.Lawnmower(spacing=12.0), seed=0)
+paper_planner = ll.ActivePlanner(alpha=5.0, bounds=(0.7, 0.95), spacing=6.0, utility="paper")  # eq. (6) as written
+active = ll.run_episode(scene, paper_planner, seed=0, world="paper")
+lawn = ll.run_episode(scene, ll.Lawnmower(spacing=12.0), seed=0, world="paper")
 
 # %% [markdown]
 # `found_at[j]` is the distance travelled when object `j` was first found (some voxel inside it
@@ -69,6 +73,6 @@ ll.plots.plot_occupancy(ax, active.final_map)
 _ = ll.plots.plot_scene(ax, scene, legend=False, filled=False)
 
 # %% [markdown]
-# **From the shell**, the same episode is `litterlab episode --scene scene1 --planner active --json`,
+# **From the shell**, the same episode is `litterlab episode --scene scene1 --world paper --json`,
 # `litterlab compare` runs both strategies over scenes and seeds, and `litterlab figures` redraws
 # the paper's figures. The numbered notebooks that follow this one rebuild each piece by hand.

@@ -16,9 +16,10 @@
 # * `litter = 1 − P_background` — how sure it is that the blob is litter at all, what the
 #   `rule="litter"` setting thresholds instead (the map only asks "is there litter here").
 #
-# (A first version averaged per-pixel probabilities instead. Sonar litter is a few cells across,
-# mostly boundary pixels near ½, so the edge drowned a sure interior: only a fifth of sonar
-# detections passed 0.8, and the sonar's calibrated tables never reached `t̂ = 0.5`.)
+# Each world has its own detectors, trained on its own frames (`litterlab train --world W`);
+# this notebook uses the paper world's. Its sonar reports one class, `litter` (the blobs of
+# foreground pixels, scored `1 − P_background`): a 0.5 m object is a few 1.25° beams across, and
+# the sonar network, sure that it sees litter, is much less sure which kind (below).
 
 # %%
 import matplotlib.pyplot as plt
@@ -39,7 +40,7 @@ ll.plots.use_style()
 # then read from `data/datasets/`).
 
 # %%
-test = {s: get_dataset(s, "test", DEFAULT_SIZES["test"], seed=0, progress=False) for s in ("camera", "sonar")}
+test = {s: get_dataset(s, "test", DEFAULT_SIZES["test"], seed=0, progress=False, world="paper") for s in ("camera", "sonar")}
 fig, axes = plt.subplots(2, 4, figsize=(11, 4.6), layout="constrained", dpi=72)
 for k in range(4):
     ll.plots.plot_camera_frame(
@@ -53,11 +54,11 @@ for k in range(4):
 # %% [markdown]
 # ## Training
 #
-# `litterlab train --sensor camera` (the camera 16 epochs, about 20 minutes on 2 CPU cores; the
-# sonar 8) trains with
-# class-weighted cross-entropy, keeps the epoch with the lowest validation loss, picks `T`, and
-# writes `data/models/camera.pt` with a JSON card. This notebook loads the shipped weights; set
-# `RETRAIN = True` to train again (it overwrites them).
+# `litterlab train --sensor camera --world paper` (the camera 16 epochs, about 22 minutes on 2
+# CPU cores; the sonar 8, 12 minutes) trains with class-weighted cross-entropy, keeps the epoch
+# with the lowest validation loss, evaluates at `T = 1` and at the paper's `T`, and writes
+# `data/worlds/paper/models/camera.pt` with a JSON card. This notebook loads the shipped
+# weights; set `RETRAIN = True` to train again (it overwrites them).
 
 # %%
 RETRAIN = False
@@ -65,13 +66,13 @@ if RETRAIN:
     from litterlab.detect.train import train_detector
 
     for sensor in ("camera", "sonar"):
-        train_detector(sensor)
-dets = {s: ll.detect.load_detector(s) for s in ("camera", "sonar")}
+        train_detector(sensor, world="paper")
+dets = {s: ll.detect.load_detector(s, world="paper") for s in ("camera", "sonar")}
 dets
 
 # %% [markdown]
 # The model cards record the data, the training and the test metrics (COCO mask AP via
-# pycocotools, at `T = 1` and at the chosen `T`):
+# pycocotools, at `T = 1` and at the paper's `T`; AP25 is the same at IoU ≥ 0.25):
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -79,12 +80,12 @@ for s, d in dets.items():
     c = d.card
     print(f"{s}: {c['parameters']} parameters, {c['training']['epochs']} epochs, {c['train_minutes']:.1f} min")
     for t, m in c["metrics"].items():
-        per = ", ".join(f"{k} {v['AP50']:.2f}" for k, v in m["per_class"].items())
+        per = ", ".join(f"{k} {v['AP50']:.2f} (AP25 {v['AP25']:.2f})" for k, v in m["per_class"].items())
         print(
             f"  T={float(t):g}: AP50 {m['AP50']:.3f} ({per}), AP {m['AP']:.3f}, "
-            f"class score >= 0.8: {100 * m['share_above_0.8']:.0f} %, "
-            f"litter >= 0.8: {100 * m['litter_share_above_0.8']:.0f} % (of those right: "
-            f"{100 * m['litter_precision_kept']:.0f} %)"
+            f"score >= 0.8: {100 * m['share_above_0.8']:.0f} %, true ones >= 0.9: "
+            f"{100 * m['share_tp_above_0.9']:.0f} %, litter >= 0.8: {100 * m['litter_share_above_0.8']:.0f} % "
+            f"(of those right: {100 * m['litter_precision_kept']:.0f} %)"
         )
 
 # %% [markdown]
@@ -105,26 +106,61 @@ figures.show("pr_curves")
 figures.show("detection_outputs")
 
 # %% [markdown]
+# ## Can the sonar tell a cube from a sphere?
+#
+# Per range of the test split's objects, at `T = 1`, with the network's two litter classes kept
+# apart: the share that some detection overlaps, that the best one names the right class, that
+# it names it with class score ≥ 0.8 (the paper's rule, class by class), and that it holds with
+# litter confidence ≥ 0.8:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from litterlab.detect.evaluate import resolution_by_range
+
+for s, edges in (("sonar", [0, 4, 8, 12, 16, 20, 25, 30]), ("camera", [0, 3, 5, 8])):
+    lg = np.concatenate([dets[s].logits(test[s].images[k : k + 32]) for k in range(0, len(test[s]), 32)])
+    r = resolution_by_range(lg, test[s], edges)
+    print(f"{s}: range bin (m), objects, seen, right class, right class >= 0.8, litter >= 0.8")
+    for b in range(len(edges) - 1):
+        print(
+            f"  {edges[b]:>2}-{edges[b + 1]:<2} {r['n'][b]:4d}  {r['seen'][b]:.2f}  {r['right_class'][b]:.2f}"
+            f"  {r['class_kept'][b]:.2f}  {r['litter_kept'][b]:.2f}"
+        )
+
+# %% [markdown]
+# The sonar sees nearly every object and is sure it is litter at every range, but names the
+# class right on only 86–91 % and passes 0.8 on the class score on only 53–81 % (4–8 m, where a
+# near object often splits into blobs of both classes, is the worst). So, as the paper's rule
+# allows, the sonar reports the one class it can resolve, `litter`, and "the target class at
+# ≥ 0.8" reads that class (`ll.worlds.get("paper").classes`). The camera keeps both.
+
+# %% [markdown]
+# At `T = 1` both are near-ideal, as the paper's were: the camera's AP@0.5 is 0.95 for cubes and
+# 0.98 for spheres, and every one of its true detections scores at least 0.9; the sonar puts a
+# detection on 98–100 % of the objects at every range, 96 % of its true ones at 0.9 or more. Its
+# AP@0.5, 0.33, is the mask overlap of objects 5–12 cells across, where the ground truth (the
+# cells the rays that hit the object return into) and the network's blob differ by a cell or two
+# (median IoU 0.5); at IoU ≥ 0.25, the overlap the calibration counts, it is 0.91.
+#
 # ## Why a temperature?
 #
-# At `T = 1` the network is sure of almost everything it finds — too good to be true for real
+# At `T = 1` the networks are sure of almost everything they find — too good to be true for real
 # underwater sensing, the paper's point. Dividing the logits by `T > 1` flattens the softmax:
 # the masks do not change (the argmax does not), but confidences spread out and fewer
-# detections pass the 0.8 threshold. litterlab picks the `T` whose class scores are best
-# calibrated on the validation split (lowest Brier score against "this detection is of that
-# class, on that object", IoU ≥ 0.25), so that the confidence the paper's rule thresholds reads
-# as a probability of being right. On cluttered floors the sonar's detections are right about
-# 40 % of the time, so its Brier score keeps falling to the top of the grid and it gets `T = 8`
-# — where none of its class scores reaches 0.8. The camera in coastal water is right less often
-# than it was in clear water (AP@0.5 0.63 against 0.90) and gets `T = 2`, where 31 % of its
-# detections pass 0.8 on their class score. Under the paper's rule the shipped sonar reports
-# nothing; notebook 04 shows its tables at lower `T`, notebook 06 what that does to fusion:
+# detections pass the 0.8 threshold. The paper raised `T` on purpose and does not say by how
+# much; the project infers the paper's `T` once, on scene 1 (notebook 04): `T_camera = 4`,
+# `T_sonar = 2.5`. Beside it the card records the `T` a calibration criterion would pick (the
+# lowest validation Brier score of the class scores against being right), which is a different
+# question — how much to trust a score — from the paper's:
 
 # %%
 # NBVAL_CHECK_OUTPUT
 for s, d in dets.items():
     brier = d.card["temperature_brier_val"]
-    print(s, "chosen T =", d.temperature, "| Brier by T:", {k: round(v, 4) for k, v in brier.items()})
+    print(
+        s, "paper's T =", d.temperature, "| Brier would pick", d.card["temperature_brier"], "| Brier by T:",
+        {k: round(v, 4) for k, v in brier.items()},
+    )
 
 # %% [markdown]
 # ## Eq. (3) by hand
@@ -171,8 +207,8 @@ test_logits = dets["sonar"].logits(test["sonar"].images[:120])
 
 
 def show(T=1.0):
-    inst = ll.detect.instances_from_logits(logits, T)
-    scores = [i.litter for d in test_logits for i in ll.detect.instances_from_logits(d, T)]
+    inst = dets["sonar"].instances(logits, T)
+    scores = [i.litter for d in test_logits for i in dets["sonar"].instances(d, T)]
     _fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3), layout="constrained", dpi=72)
     a.imshow(sonar_frame, cmap="copper", aspect="auto", origin="lower", vmax=230)
     for i in inst:

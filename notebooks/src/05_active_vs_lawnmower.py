@@ -4,9 +4,9 @@
 # The paper's first experiment (§IV, Figs. 7 and 8): both sensors, active search on a 6 m
 # waypoint grid with 8 yaws, against a lawnmower with 12 m lanes. Here we build one planning
 # step by hand, run both strategies live, and then read the full experiment — 10 seeds — from
-# the cache that `litterlab figures` keeps under `data/results/`, computed in the paper's
-# measurement loop (*pipeline mode*: render → segment → the 0.8 rule → masks → `z_i` → eq. 1)
-# on the cluttered seabed of issue 13.
+# the cache that `litterlab figures` keeps under `data/worlds/paper/results/`, computed in the
+# paper's measurement loop (*pipeline mode*: render → segment → the 0.8 rule → masks → `z_i` →
+# eq. 1) in the paper's world, at the paper's T; and, beside it, the same on a real seabed.
 
 # %%
 import matplotlib.pyplot as plt
@@ -27,7 +27,7 @@ scene = ll.Scene.paper("scene1")
 # After the first leg the map has seen the area around the start; eq. (6) now prefers:
 
 # %%
-planner = ll.ActivePlanner(alpha=5.0, spacing=6.0)
+planner = ll.make_planner("active-paper")  # the paper's planner: eq. (6) as written, 6 m grid
 first = ll.run_episode(scene, planner, seed=0, max_legs=1, measurement="model")
 scores = planner.scores(first.final_map)
 fig, ax = plt.subplots(figsize=(7.5, 4.8), layout="constrained", dpi=72)
@@ -83,7 +83,7 @@ assert best == int(np.argmax(package))
 
 # %%
 # NBVAL_CHECK_OUTPUT
-active = ll.run_episode(scene, ll.ActivePlanner(), measurement="pipeline", seed=0, keep_map=False)
+active = ll.run_episode(scene, ll.make_planner("active-paper"), measurement="pipeline", seed=0, keep_map=False)
 print(f"active: {active.n_found}/{active.n_objects} found, all by {active.distance_all_found:.1f} m")
 
 # %%
@@ -139,7 +139,7 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
 # NBVAL_CHECK_OUTPUT
 rows = ll.experiments.compare(
     [scene],
-    ["active", "lawnmower"],
+    ["active-paper", "lawnmower"],
     seeds=range(10),
     progress=False,
 )
