@@ -46,6 +46,8 @@ suppress_warnings = ["myst.header"]  # the README's and notebooks' own heading l
 
 autosummary_generate = True
 autosummary_imported_members = True
+# A module's page lists its __all__ (ll.worlds would otherwise document what it imports).
+autosummary_ignore_module_all = False
 autodoc_default_options = {"members": True, "inherited-members": False, "show-inheritance": True}
 autodoc_typehints = "none"  # numpydoc renders the documented types
 numpydoc_show_class_members = False

@@ -125,9 +125,16 @@ PAPER_EXPERIMENTS = {
     "scene1_sensor_sets": ("scene1", SENSOR_SET_RUNS),
     "scene2_active_vs_lawnmower": ("scene2", ACTIVE_VS_LAWNMOWER),
 }
+#: The measurement mode each world's experiments are cached in: the paper's loop in the paper's
+#: world; on the seabed, for now, persistent model mode (the seabed's tables, with a detector's
+#: persistence; the pipeline runs there are the next step of issue 27, README "Results").
+MEASUREMENT = {"paper": "pipeline", "seabed": "model-persistent"}
 #: Every experiment in every world: ``EXPERIMENTS[world][name]``.
 EXPERIMENTS: dict[str, dict[str, Experiment]] = {
-    w: {name: Experiment(name, scene, runs, world=w) for name, (scene, runs) in PAPER_EXPERIMENTS.items()}
+    w: {
+        name: Experiment(name, scene, runs, world=w, measurement=MEASUREMENT[w], rule=worlds.get(w).rule)
+        for name, (scene, runs) in PAPER_EXPERIMENTS.items()
+    }
     for w in worlds.names()
 }
 

@@ -143,11 +143,12 @@ def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str
     elif isinstance(caches, Caches):
         caches = {caches.world: caches}
     per_world = {w: results_rows(c) for w, c in caches.items()}
-    first = next(iter(caches.values())).experiment("scene1_active_vs_lawnmower").experiment
-    n, mode = len(first.seeds), first.measurement
+    exps = {w: c.experiment("scene1_active_vs_lawnmower").experiment for w, c in caches.items()}
+    mode = next(iter(exps.values())).measurement
     names = list(per_world)
+    head = [f"ours, {w} world ({exps[w].measurement}): median [IQR] over {len(exps[w].seeds)} seeds" for w in names]
     lines = [
-        "| quantity | paper | " + " | ".join(f"ours, {w} world: median [IQR] over {n} seeds" for w in names) + " |",
+        "| quantity | paper | " + " | ".join(head) + " |",
         "|---|---|" + "---|" * len(names),
     ]
     for k, (q, p, _s, _m) in enumerate(next(iter(per_world.values()))):
@@ -159,8 +160,11 @@ def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str
         else "z_i drawn from the calibrated tables of the paper's rule (t_hat inside objects, f_hat elsewhere), eq. 1"
     )
     temps = ", ".join(f"T_{s} = {t:g}" for s, t in worlds.get(names[0]).temperature.items())
+    modes = {w: e.measurement for w, e in exps.items()}
+    other = ", ".join(f"the {w} world's in {m} mode" for w, m in modes.items() if m != mode)
     note = (
-        f"{mode.capitalize()} mode ({how}); the paper's planner (eq. 6 as written, `active-paper`), {temps}. "
+        f"{mode.capitalize()} mode ({how}){'; ' + other if other else ''}; the paper's planner (eq. 6 as "
+        f"written, `active-paper`), {temps}. "
         f"The paper world: no natural clutter, clear water; the seabed world: natural clutter, coastal water, "
         f"its own detectors and tables. Episodes capped at {MAX_DISTANCE:.0f} m; written by `litterlab figures` "
         "from `data/worlds/WORLD/results/`."

@@ -51,7 +51,7 @@ import numpy as np
 
 from .._util.io import atomic_write_text
 from .._version import __version__
-from ..mapping.calibrate import sweep_path, tables_at
+from ..mapping.calibrate import Sweep, sweep_path, tables_at
 from ..mapping.sensor_models import SensorModel
 from ..world import worlds
 from ..world.scene import Scene
@@ -165,7 +165,12 @@ def fit_key() -> str:
     h = hashlib.sha1(repr((GRID, SEEDS, MEASUREMENT, CAP, NEVER, TARGETS, CURVES, SCENE, __version__)).encode())
     for sensor in ("camera", "sonar"):
         path = sweep_path(sensor, WORLD)
-        h.update(path.read_bytes() if path.is_file() else b"missing")
+        if not path.is_file():
+            h.update(b"missing")
+            continue
+        sw = Sweep.load(path)  # what it recorded, not which T it was last rebinned at
+        for a in (sw.ranges, sw.bearings, sw.present, *(sw.detected_at[k] for k in sorted(sw.detected_at))):
+            h.update(np.ascontiguousarray(a).tobytes())
     return h.hexdigest()
 
 

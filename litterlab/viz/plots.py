@@ -33,8 +33,9 @@ COLORS = {
     "active-paper": "#0072B2",
     "active-informative": "#CC79A7",
 }
-#: One colour per litter class (cubes brown, spheres pink), used wherever objects are drawn.
-CLASS_COLORS = {"cube": "#8c564b", "sphere": "#e377c2"}
+#: One colour per litter class (cubes brown, spheres pink; a litter-only detector's "litter"
+#: teal), used wherever objects are drawn.
+CLASS_COLORS = {"cube": "#8c564b", "sphere": "#e377c2", "litter": "#17becf"}
 #: One line style per strategy or sensor set, so the curves stay apart in greyscale too.
 LINESTYLES = {"active": "-", "lawnmower": "--", "fused": "-", "sonar": "--", "camera": ":"}
 #: The paper's reported results, drawn as markers labelled "paper".

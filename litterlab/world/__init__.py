@@ -8,10 +8,11 @@ geometry (pose, mounts, fields of view, projection).
 - :mod:`.clutter`: :class:`Clutter`, natural boulders, slabs, cobbles and shell patches.
 - :mod:`.sensors`: :class:`Pose`, :class:`Camera`, :class:`Sonar`, :func:`make_sensor`,
   :data:`SENSOR_SETS`.
-- :mod:`.worlds`: the two worlds, ``worlds.get("paper" | "seabed")`` -> :class:`World`.
+- :mod:`.worlds`: the two worlds, ``worlds.get("paper" | "seabed")`` -> ``World`` (``ll.worlds``;
+  documented there).
 """
 
-from . import worlds
+from . import worlds  # noqa: F401  (ll.worlds; documented there)
 from .clutter import KINDS as CLUTTER_KINDS
 from .clutter import Clutter, ClutterItem
 from .scene import (
@@ -26,7 +27,7 @@ from .scene import (
 from .seafloor import Seafloor, load_points
 from .sensors import SENSOR_SETS, SENSORS, Camera, Pose, Sensor, Sonar, make_sensor, sensor_names
 from .specs import resolve_scene, survey
-from .worlds import World
+from .worlds import World  # noqa: F401  (documented under ll.worlds)
 
 __all__ = [
     "BAND_LAYERS",
@@ -45,12 +46,10 @@ __all__ = [
     "Seafloor",
     "Sensor",
     "Sonar",
-    "World",
     "band_cells_inside",
     "load_points",
     "make_sensor",
     "resolve_scene",
     "sensor_names",
     "survey",
-    "worlds",
 ]

@@ -29,6 +29,17 @@ from types import MappingProxyType
 from .._util.paths import data_dir, figures_dir, weights_path, world_dir
 from .scene import Scene
 
+__all__ = [
+    "CLASSES",
+    "DEFAULT_WORLD",
+    "LITTER_MATERIALS",
+    "PAPER_TEMPERATURE",
+    "WORLDS",
+    "World",
+    "get",
+    "names",
+]
+
 #: The temperature of eq. (3) per sensor: the paper's T, which the paper does not publish,
 #: inferred once on scene 1 against the paper's scene-1 numbers (``litterlab infer-t``,
 #: ``data/worlds/paper/results/temperature_fit.json``; README "The paper's T"): the least loss
@@ -156,6 +167,12 @@ WORLDS: Mapping[str, World] = MappingProxyType(
             clutter=True,
             beam_attenuation=0.35,
             turbidity_range=(0.5, 2.0),
+            # At the paper's T the seabed camera's class scores pass 0.8 on 1 % of its test
+            # detections and its table under the paper's rule carries no information (t_hat =
+            # f_hat everywhere): the seabed world keeps the paper's 0.8 on the litter confidence
+            # (for the litter-only sonar the two rules coincide); the paper rule's tables are
+            # shipped beside them (README "Results").
+            rule="litter",
         ),
     }
 )

@@ -115,24 +115,29 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
     print(f"{q:<45} paper {paper:>5} | ours: {single:>8}, median [IQR] {spread}")
 
 # %% [markdown]
-# **On the cluttered seabed the findings change shape.** The shipped sonar is silent (notebook 04),
-# so both strategies search with the camera alone, and in coastal water the camera confirms
-# litter only from about 4 m (`t̂ ≥ 0.5` to 5 m straight ahead). The lawnmower's 12 m lanes are
-# far wider than that footprint: it passes between objects and confirms 3 of 11 by the end of
-# its plan (123 m), none before 80 m. Active search goes where the camera has not looked and
-# confirms all 11 in every seed, at 142.6–143.8 m in nine (median 142.7 m), its first find at
-# 33 m. So active search still wins — the lawnmower never finishes — but both are far slower
-# than the paper's 27 m and 110 m: the paper's sonar found litter, and ours, on rocks and shell,
-# at its calibrated temperature, does not. `figures/claims_map.png` shows the ratio where the
-# sonar speaks: 0.38 at the default clutter density under the paper's rule at `T = 1`, inside
-# the issue's target of 0.4, and 0.10 at `T = 1`, 0.30 at `T = 2` under the litter rule, which
-# asks the sonar only "litter or not".
+# **In the paper's world the finding holds, and far more strongly than the paper's.** Active
+# search finds all 11 in every seed by a median 5.6 m (paper: 27 m), the lawnmower by 45.5 m
+# (paper: 110 m); the first object is found at 0 m, while the UUV turns at the start. The sonar,
+# near-ideal and free of false alarms on the bare floor, sees the whole area from the start pose
+# and confirms most objects with one look each; the lawnmower has to fly its first lane and
+# half its second before every object has been in the sonar's fan at a range it confirms. No
+# temperature makes this sonar slow enough to give the paper's numbers (notebook 04; README,
+# "The paper's T"). The same experiment on a real seabed, with that world's own detectors:
+
+# %%
+figures.show("active_vs_lawnmower", world="seabed")
+
+# %% [markdown]
+# On the seabed (persistent model mode so far; its own detectors at the paper's T) the finding
+# turns over: the lawnmower finds all 11 in every seed by a median 65.5 m, eq. (6) as written
+# in 7 of 10 by 107.5 m. The seabed sonar confirms only to about 12 m while eq. (6) scores its
+# whole 30 m frustum, and the planner shuttles between waypoints whose views it cannot resolve.
 #
 # ## Model mode: the cheaper approximation
 #
 # Model mode draws each voxel's measurement from the tables instead of rendering; it is about
 # 50× faster but treats every sample as independent, so it is optimistic where a detector's
-# errors repeat from one frame to the next (a rock that fools it once fools it again). The
+# errors repeat from one frame to the next (what it misses from here it keeps missing). The
 # same 10 seeds in model mode, beside the pipeline's median above:
 
 # %%
@@ -173,16 +178,12 @@ deep.next_waypoint(res.final_map, pose)
 print(f"horizon-3 decision: {1e3 * (time.perf_counter() - t):.0f} ms")
 
 # %% [markdown]
-# All of them against the lawnmower on scene 1, scene 2 and 10 random layouts, with the sonar
-# at three reaches (model mode, 3 seeds; `litterlab sweep --preset planners`). A bar below 1
-# means shorter searches than the lawnmower; "n!" marks the layouts where a planner did worse.
-# With the shipped sonar silent every reach is the same camera search, and the lawnmower's lanes
-# are wider than the camera's footprint: it finds everything on 1 layout of 12, so most ratios
-# are 0 (only the lawnmower never finishes). On scene 1 the distance-aware planners are the
-# shortest (73.9–79.4 m against the default's 113.7 m): with a camera that confirms only from a
-# few metres, eq. (6)'s long exploratory legs cost distance. `active-gain` scores each sensor by
-# the entropy one of its looks is expected to remove, over its own informative view; with the
-# sonar silent it is the camera's informative search reweighted (113.6 m on scene 1).
+# All of them against the lawnmower on scene 1, scene 2 and 10 random layouts (the paper's
+# world, model mode, 3 seeds; `litterlab sweep --preset planners`). A bar below 1 means shorter
+# searches than the lawnmower; "n!" marks the layouts where a planner did worse. With this
+# sonar every planner finishes everywhere, in about a tenth of the lawnmower's distance (the
+# horizon-2 planner excepted): the sonar decides from the start pose, before any planner's
+# choices matter.
 
 # %%
 figures.show("planner_comparison")

@@ -90,7 +90,11 @@ for q, paper, single, spread in ll.experiments.results_rows()[4:9]:
     print(f"{q:<45} paper {paper or '-':>10} | ours: {single:>8}, median [IQR] {spread}")
 
 # %% [markdown]
-# RESULTS_06_A
+# **Here our result differs from the paper's.** Fused and the sonar alone find all 11 in every
+# seed by a median 5.6 m — a ratio of 1.00, not the paper's half — and the camera alone never
+# within 150 m (7–8 of 11): in the paper's world the sonar sees the whole area from the start
+# pose and confirms each object with one look, so there is nothing left for the camera to do,
+# and eq. (6) as written flies the camera alone on long legs between far-apart waypoints.
 #
 # ## Why fusion helps, or does not: who lifted each object
 #
@@ -107,4 +111,29 @@ for level in ("b_lo", "b_hi"):
     print(f"past {level}: " + ", ".join(f"{k} {v}" for k, v in sorted(who.items())) + f" (of {11 * len(fused)})")
 
 # %% [markdown]
-# RESULTS_06_B
+# Every object of every fused run was lifted past both levels by a sonar sample: the camera never
+# got there first. Fusion is about twice as fast where each sensor finds everything on its own
+# and helps the other on the way — a sonar that flags candidates from afar but confirms them
+# slowly, a camera that confirms up close. The mechanism missing here is the first half: a
+# sonar present but weak at range. The sensors' reach straight ahead side by side, at the
+# paper's T: the sonar's `t̂ ≥ 0.5` to 26 m, the camera's to 5 m (above); the same question on a
+# real seabed, with that world's detectors:
+
+# %%
+figures.show("active_comparison", world="seabed")
+
+# %%
+# NBVAL_CHECK_OUTPUT
+sb = ll.experiments.Caches(progress=False, world="seabed").experiment("scene1_sensor_sets").episodes
+for level in ("b_lo", "b_hi"):
+    who = Counter(s or "never" for e in sb["fused"] for s in e.lifted_by.get(level, []))
+    print(f"seabed, past {level}: " + ", ".join(f"{k} {v}" for k, v in sorted(who.items())))
+
+# %% [markdown]
+# On the seabed (persistent model mode so far) fusion is the worst of the three: fused never
+# finds all 11 within 150 m, the sonar alone does in 4 seeds of 10, the camera alone in 5 — eq.
+# (6) as written over the union of the two frustums keeps the UUV on views neither sensor can
+# resolve. Where the paper's finding holds over the worlds and T, under both rules:
+
+# %%
+figures.show("claims_map")

@@ -73,4 +73,8 @@ ax.set(ylabel="active / lawnmower\n(distance to find all)", title="below 1: acti
 _ = ax.legend(fontsize=8)
 
 # %% [markdown]
-# RESULTS_07
+# The printed ratios are the medians of 3 seeds per layout (0: only the lawnmower never finds all
+# within 150 m; inf: only active search never does). The held-out layouts the paper's T is to be
+# checked on in pipeline mode (`Scene.random` seeds 101–105, chosen before the fit,
+# `experiments.temperature.HELD_OUT_LAYOUTS`) are not run yet. Notebook 09 repeats the
+# comparison over 20 layouts in the paper's world.

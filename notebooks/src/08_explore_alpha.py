@@ -33,7 +33,7 @@ scene = ll.Scene.paper("scene1")
 
 # %%
 # NBVAL_CHECK_OUTPUT
-planner = ll.ActivePlanner(alpha=5.0)
+planner = ll.ActivePlanner(alpha=5.0, utility="paper")  # eq. (6) as written
 res = ll.run_episode(scene, planner, seed=0, max_legs=1)
 b = res.final_map.b
 h = -(b * np.log(b) + (1 - b) * np.log1p(-b))
@@ -46,17 +46,16 @@ print(f"alpha at which the two terms weigh the same there: {entropy[best] / max(
 
 # %% [markdown]
 # With 0.2 m voxels a field of view holds thousands of uncertain voxels but only the handful of
-# candidates that a few detections leave between 0.7 and 0.95. A close look (camera `t̂ ≈ 0.99`
-# to 3.5 m, `f̂ ≈ 0.002`) takes a voxel from 0.5 past 0.95 at once; in coastal water the camera's
-# looks from 4–5 m are weaker (`t̂` 0.6–0.85), and those leave voxels in the interval. At
-# `α = 5` the exploitation term is still a rounding error beside the entropy; it starts to
-# steer the search at a few tens to hundreds.
+# candidates that a few detections leave between 0.7 and 0.95. In the paper's world a look with
+# `t̂` 0.4–0.99 against `f̂ = 0.001` takes a voxel from 0.5 past 0.99 at once and leaves almost
+# nothing in the interval; on the seabed, where rocks fool the detectors and `f̂` is larger,
+# single looks are weaker. At `α = 5` the exploitation term is a rounding error beside the
+# entropy; it could steer the search only at a few tens to hundreds.
 #
 # ## Distance to find all objects against alpha
 #
-# Median over 3 seeds, with the shipped sonar (silent at its `T = 8`: the camera searches alone)
-# and with the sonar at `T = 1` cut to 12 m (`SensorModel.truncated`: no information beyond),
-# whose weaker detections (`t̂` 0.1–0.65) can leave candidates in the interval.
+# Median over 3 seeds, in the paper's world and on the seabed (each world's own tables, the
+# paper's planner):
 
 # %%
 alphas = [0.0, 5.0, 50.0, 300.0, 1000.0, 3000.0]
@@ -83,16 +82,9 @@ ax.text(6.5, ax.get_ylim()[1] * 0.92, "paper: alpha = 5", fontsize=8, color="0.4
 _ = ax.legend()
 
 # %% [markdown]
-# With the shipped sonar the camera searches alone. Up to `α = 5` nothing changes (113.7 m, the
-# same path); at 50 the search is longer (121.6 m), at 300 shorter (84.2 m): the exploitation
-# term sends the UUV back to objects that a weak look from 4–5 m left half-confirmed, and a
-# second, closer look finishes them sooner than more exploring would. At 1000 and 3000 it clings
-# to candidates, and one seed of three runs out of its 150 m with 9 and 7 of 11 found (the
-# median is then "never", the missing points). With the noisier sonar at `T = 1` cut to 12 m,
-# up to `α = 50` the UUV finds all eleven in about 39 m; at 300 it takes twice as far (77 m),
-# at 1000–3000 56–64 m. So `α` matters where looks are weak and its best value depends on the
-# sensors; the paper's 5 is as good as 0 here, never better. Notebook 09's `sensitivity_alpha`
-# sweeps this over scenes and sensor sets.
+# In the paper's world alpha changes nothing: the sonar confirms every object in one look within
+# a few metres of the start and leaves nothing in `[b_lo, b_hi]` for the exploitation term to
+# weigh. On the seabed, where looks are weaker, the printed medians say whether it does.
 #
 # ## The final map in 3D
 #
@@ -111,11 +103,10 @@ _ = ax.set_title(f"scene 1 from the south, after {res.distance:.0f} m (the paper
 # ## Your turn: the live explorer
 #
 # Move a slider and the episode reruns and redraws in place (ipympl); settings seen before
-# redraw at once. Alpha is on a log scale. The explorer starts with the sonar at `T = 1` cut to
-# 12 m, a short search to watch (the shipped sonar, "sonar T: shipped", is silent; with it the
-# camera searches alone, and alpha matters from about 50). Things to try:
-# push alpha past 300 and watch the trajectory change; give the sonar its full 30 m and see who
-# finds the upper-left cluster; narrow
+# redraw at once. Alpha is on a log scale. The explorer starts in the paper's world, where the
+# sonar finds everything within a few metres; things to try: cut the sonar's reach to 8–12 m and
+# watch eq. (6) as written shuttle; raise the sonar's T to 3 and 4; switch the world to the
+# seabed; push alpha past 300 and watch the trajectory change; narrow
 # `[b_lo, b_hi]` until nothing is ever a candidate; use the camera alone on the 6 m grid and then
 # on the 3 m grid (the paper's reason for the finer grid); add a travel cost (notebook 05's
 # distance-aware planners) and see the trajectory tighten. The status line shows what each change

@@ -45,9 +45,9 @@ def fig_temperature_fit(caches: Caches) -> Figure:
     b.set(xlabel="residual at the chosen pair")
     m = best["medians"]
     b.set_title(
-        f"active {m['active']['distance']:.0f} m, lawnmower {m['lawnmower']['distance']:.0f} m; "
-        f"fused {m['fused']['distance']:.0f}, sonar {m['sonar']['distance']:.0f}, "
-        f"camera {m['camera']['distance']:.0f} m",
+        f"medians: active {m['active']['distance']:.0f} m, lawnmower {m['lawnmower']['distance']:.0f} m;\n"
+        f"3 m grid: fused {m['fused']['distance']:.0f}, sonar {m['sonar']['distance']:.0f}, "
+        f"camera {m['camera']['distance']:.0f} m (never counts {d['never_counts_as_m']:.0f})",
         fontsize=7,
     )
     fig.suptitle(f"The paper's T, inferred once on scene 1 ({d['measurement']} mode, {len(d['seeds'])} seeds a pair)")
