@@ -149,7 +149,8 @@ fig, axes = plt.subplots(2, 3, figsize=(11, 6.2), layout="constrained", dpi=72)
 for k, (name, pose) in enumerate(sonar_poses.items()):
     f = ll.sim.render_sonar(scene, pose, seed=0)
     ll.plots.plot_sonar_fan(axes[0, k], f, title=name)
-    ll.plots.plot_sonar_fan(axes[1, k], ll.sim.render_sonar(scene, pose, seed=0, world="seabed"), title=f"{name}, seabed")
+    seabed = ll.sim.render_sonar(scene, pose, seed=0, world="seabed")
+    ll.plots.plot_sonar_fan(axes[1, k], seabed, title=f"{name}, seabed")
 
 # %% [markdown]
 # The ground truth agrees with the geometry: the cells labelled with an object sit at its range and

@@ -40,7 +40,9 @@ ll.plots.use_style()
 # then read from `data/datasets/`).
 
 # %%
-test = {s: get_dataset(s, "test", DEFAULT_SIZES["test"], seed=0, progress=False, world="paper") for s in ("camera", "sonar")}
+test = {
+    s: get_dataset(s, "test", DEFAULT_SIZES["test"], seed=0, progress=False, world="paper") for s in ("camera", "sonar")
+}
 fig, axes = plt.subplots(2, 4, figsize=(11, 4.6), layout="constrained", dpi=72)
 for k in range(4):
     ll.plots.plot_camera_frame(
@@ -158,7 +160,12 @@ for s, edges in (("sonar", [0, 4, 8, 12, 16, 20, 25, 30]), ("camera", [0, 3, 5, 
 for s, d in dets.items():
     brier = d.card["temperature_brier_val"]
     print(
-        s, "paper's T =", d.temperature, "| Brier would pick", d.card["temperature_brier"], "| Brier by T:",
+        s,
+        "paper's T =",
+        d.temperature,
+        "| Brier would pick",
+        d.card["temperature_brier"],
+        "| Brier by T:",
         {k: round(v, 4) for k, v in brier.items()},
     )
 

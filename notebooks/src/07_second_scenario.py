@@ -66,10 +66,11 @@ fig, ax = plt.subplots(figsize=(6, 3), layout="constrained", dpi=72)
 width = 0.38
 for k, (key, table) in enumerate(ratios.items()):
     x = np.arange(len(table)) + (k - 0.5) * width
-    ax.bar(x, [r["ratio"] for r in table], width, label=f"{key} world")
+    shown = np.minimum([r["ratio"] for r in table], 2.0)  # inf (only active never finishes) drawn at 2
+    ax.bar(x, shown, width, label=f"{key} world")
 ax.axhline(1.0, color="k", lw=0.8, ls="--")
 ax.set_xticks(np.arange(len(layouts)), [f"random {k}" for k in range(len(layouts))])
-ax.set(ylabel="active / lawnmower\n(distance to find all)", title="below 1: active search wins")
+ax.set(ylabel="active / lawnmower\n(distance to find all)", title="below 1: active search wins; 2: never")
 _ = ax.legend(fontsize=8)
 
 # %% [markdown]
