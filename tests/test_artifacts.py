@@ -200,7 +200,7 @@ def test_rule_report_regenerates_on_small_data(tmp_data):
         fa = r[rule]["false_alarms_per_frame"]
         assert fa["on_clutter"] >= 0
         assert fa["on_floor"] >= 0
-        assert set(r[rule]["ap50"]) == {"cube", "sphere"}
+        assert set(r[rule]["ap50"]) == {"litter"}  # the sonar resolves litter alone
     assert r["litter"]["kept_per_frame"] >= r["paper"]["kept_per_frame"]
     assert set(r["by_temperature"]) == {"1", f"{r['temperature']:g}"}
     assert rule_report("sonar", progress=False, world="seabed") == r  # read back from the cache

@@ -93,25 +93,26 @@ def workdir(tmp_path):
     return tmp_path
 
 
-def _move_alpha_and_check(page) -> tuple[str, str]:
-    """Move alpha from the paper's 5 to 1000 with the keyboard, as a user would, and wait until
-    the summary and the figure both differ from before."""
+def _move_alpha_and_check(page, control: str = "sonar-reach", stop: int = 4, stops: int = 14, shows: str = "12.00"):
+    """Drag a slider (by default the sonar's reach, from 30 m to 12 m: in the paper's world alpha
+    changes nothing, the reach everything) with the mouse, as a user would, and wait until the
+    summary and the figure both differ from before."""
     status = page.locator(".litterlab-status")
     sync_api.expect(status).to_contain_text("found", timeout=240_000)
     figure = page.locator(".litterlab-figure").first
     sync_api.expect(figure.locator("canvas").first).to_be_visible(timeout=60_000)
     page.wait_for_timeout(1500)  # let the first image arrive
     before_text, before_png = status.inner_text(), figure.screenshot()
-    # drag the handle to the 11th of the 14 stops: alpha = 1000
-    page.locator(".litterlab-alpha").first.scroll_into_view_if_needed()
-    track = page.locator(".litterlab-alpha .noUi-target").first.bounding_box()
-    hb = page.locator(".litterlab-alpha .noUi-handle").first.bounding_box()
+    # drag the handle to the given stop of the slider's stops
+    page.locator(f".litterlab-{control}").first.scroll_into_view_if_needed()
+    track = page.locator(f".litterlab-{control} .noUi-target").first.bounding_box()
+    hb = page.locator(f".litterlab-{control} .noUi-handle").first.bounding_box()
     y = hb["y"] + hb["height"] / 2
     page.mouse.move(hb["x"] + hb["width"] / 2, y)
     page.mouse.down()
-    page.mouse.move(track["x"] + track["width"] * 10 / 13, y, steps=8)
+    page.mouse.move(track["x"] + track["width"] * stop / (stops - 1), y, steps=8)
     page.mouse.up()
-    sync_api.expect(page.locator(".litterlab-alpha .widget-readout")).to_have_text("1000", timeout=30_000)
+    sync_api.expect(page.locator(f".litterlab-{control} .widget-readout")).to_have_text(shows, timeout=30_000)
     t0 = time.time()
     while time.time() - t0 < 120:
         page.wait_for_timeout(1000)
@@ -121,7 +122,7 @@ def _move_alpha_and_check(page) -> tuple[str, str]:
     page.wait_for_timeout(2000)  # the last redraw reaches the canvas
     after_text, after_png = status.inner_text(), figure.screenshot()
     assert after_text.split("\n")[0] != before_text.split("\n")[0], f"summary unchanged: {after_text!r}"
-    assert after_png != before_png, "the plot did not change when alpha moved"
+    assert after_png != before_png, f"the plot did not change when {control} moved"
     return before_text, after_text
 
 
@@ -211,6 +212,9 @@ def test_voila_demo_is_live_within_15_s_and_plays_the_search(browser, tmp_path):
         print(f"Voila demo: sliders live {live:.1f} s after the page was requested")
         assert live <= 15.0, f"the demo took {live:.1f} s to become interactive"
         assert page.locator(".jp-InputArea-editor, .CodeMirror, .cm-editor").count() == 0  # no code shown
+        # a longer search to replay: the sonar cut to 12 m
+        before, after = _move_alpha_and_check(page)
+        assert before != after
         figure = page.locator(".litterlab-figure").first
         sync_api.expect(figure.locator("canvas").first).to_be_visible(timeout=30_000)
         page.wait_for_timeout(1500)
@@ -220,5 +224,3 @@ def test_voila_demo_is_live_within_15_s_and_plays_the_search(browser, tmp_path):
         page.wait_for_timeout(1500)
         frame_b = figure.screenshot()
         assert frame_a != frame_b, "the map did not change between two frames of the replay"
-        before, after = _move_alpha_and_check(page)
-        assert before != after

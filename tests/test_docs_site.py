@@ -11,6 +11,7 @@ import shutil
 import subprocess
 import sys
 import time
+import types
 from pathlib import Path
 
 import pytest
@@ -40,7 +41,8 @@ def test_the_site_builds_with_no_warning_and_a_page_for_every_public_name(site):
         page = site / "generated" / f"litterlab.{name}.html"
         assert page.is_file(), name
         html = page.read_text()
-        assert f'id="litterlab.{name}"' in html, f"{name}: no signature"
+        anchor = "module-litterlab" if isinstance(getattr(ll, name), types.ModuleType) else "litterlab"
+        assert f'id="{anchor}.{name}"' in html, f"{name}: no signature"
         first = (getattr(ll, name).__doc__ or "").strip().splitlines()[0].split("``")[0][:25]
         text = htmllib.unescape(re.sub(r"<[^>]+>", "", html)).replace("\u2019", "'")
         assert first.split(":")[0] in text, f"{name}: no docstring"
@@ -64,7 +66,8 @@ def test_every_registered_figure_is_on_the_figures_page(site):
     for name, spec in ll.figures.REGISTRY.items():
         assert f"{name}.png" in html, name
         assert spec.caption.split(",")[0] in html, name
-    assert "ours, median [IQR]" in html  # the paper's numbers beside ours
+    assert "ours, paper world" in html  # the paper's numbers beside both worlds'
+    assert "ours, seabed world" in html
 
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")

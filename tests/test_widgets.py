@@ -19,16 +19,16 @@ def explorer():
 def test_explorer_reruns_and_redraws_in_place(explorer):
     first = explorer.result
     image, path = explorer.view.image, explorer.view.path
-    res = explorer.set(spacing=3.0)
+    res = explorer.set(sonar_reach=12.0)
     assert res is not first
-    assert explorer.settings.spacing == 3.0
+    assert explorer.settings.sonar_reach == 12.0
     # the same artists carry the new episode: nothing is re-created
     assert explorer.view.image is image
     assert explorer.view.path is path
     assert np.array_equal(path.get_xdata(), res.path[:, 0])
-    assert not np.array_equal(res.path, first.path)  # a finer grid changes the search
+    assert not np.array_equal(res.path, first.path)  # a shorter sonar changes the search
     assert summary(res) in explorer.status.value
-    explorer.set(spacing=6.0)
+    explorer.set(sonar_reach=30.0)
 
 
 def test_explorer_sonar_temperature_changes_what_the_sonar_reports(explorer):
@@ -133,7 +133,7 @@ def test_readme_and_results_md_carry_the_table_the_caches_give():
     from litterlab.experiments import Caches, results_markdown
 
     root = Path(__file__).resolve().parent.parent
-    md = results_markdown(Caches(progress=False)).split("## ")[0]
+    md = results_markdown({w: Caches(progress=False, world=w) for w in ll.worlds.names()}).split("## ")[0]
     table = [line for line in md.splitlines() if line.startswith("|")]
     readme = (root / "README.md").read_text()
     a = readme.index("<!-- results-table")

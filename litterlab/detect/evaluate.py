@@ -193,10 +193,11 @@ def resolution_by_range(logits: np.ndarray, ds, edges, temperature: float = 1.0)
                 o_iou = iou(x.mask, gt) if (x.mask & gt).any() else 0.0
                 if o_iou > best:
                     best, hit = o_iou, x
-            right = hit is not None and hit.class_id == int(o[1])
-            rows.append(
-                (o[2], hit is not None, right, right and hit.score >= 0.8, hit is not None and hit.litter >= 0.8)
-            )
+            if hit is None:
+                rows.append((o[2], False, False, False, False))
+                continue
+            right = hit.class_id == int(o[1])
+            rows.append((o[2], True, right, right and hit.score >= 0.8, hit.litter >= 0.8))
     r = np.array(rows, dtype=float).reshape(-1, 5)
     e = np.asarray(edges, dtype=float)
     k = np.digitize(r[:, 0], e) - 1

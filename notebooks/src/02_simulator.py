@@ -116,7 +116,7 @@ a.plot(ranges, budget["cube"]["noise_db"], "k:", label="receiver noise")
 a.set(xlabel="distance ahead (m)", ylabel="dB re 1 µPa²", title="brightest cell of the object")
 b.set(xlabel="distance ahead (m)", ylabel="SNR (dB)", title="signal over receiver noise")
 a.legend(fontsize=7)
-b.legend()
+_ = b.legend()
 
 # %%
 # NBVAL_CHECK_OUTPUT

@@ -28,11 +28,11 @@ from .registry import register
 def _source_note(res: Results) -> str:
     t = res.tables
     sonar, camera = t.get("sonar", "?"), t.get("camera", "?")
-    tables = f"{sonar} tables" if sonar == camera else f"sonar {sonar}, camera {camera} tables"
+    tables = "" if sonar == camera == "calibrated" else f", sonar {sonar}, camera {camera} tables"
     exp = res.experiment
     setting = "".join(f", {n} at T = {t:g}" for n, t in exp.temperatures)
     rule = "" if exp.rule == "paper" else f", {exp.rule} rule"
-    return f"{exp.world} world, {exp.measurement} mode, {tables}{setting}{rule}, {len(exp.seeds)} seeds"
+    return f"{exp.world} world, {exp.measurement} mode{tables}{setting}{rule}, {len(exp.seeds)} seeds"
 
 
 def _fusion_note(st: dict[str, dict]) -> str:

@@ -37,7 +37,7 @@ def fig_temperature_fit(caches: Caches) -> Figure:
     a.set_xticks(range(len(grid)), ticks)
     a.set_yticks(range(len(grid)), ticks)
     a.set(xlabel="T_camera", ylabel="T_sonar")
-    a.set_title(f"chosen: T_camera {best['T_camera']:g}, T_sonar {best['T_sonar']:g} (loss {best['loss']:.3f})")
+    a.set_title(f"chosen: T_camera {best['T_camera']:g}, T_sonar {best['T_sonar']:g}\n(loss {best['loss']:.3f})")
     names = list(best["residuals"])
     b.barh(range(len(names)), [best["residuals"][n] for n in names], color="0.4")
     b.axvline(0.0, color="k", lw=0.8)
@@ -45,10 +45,10 @@ def fig_temperature_fit(caches: Caches) -> Figure:
     b.set(xlabel="residual at the chosen pair")
     m = best["medians"]
     b.set_title(
-        f"medians: active {m['active']['distance']:.0f} m, lawnmower {m['lawnmower']['distance']:.0f} m;\n"
-        f"3 m grid: fused {m['fused']['distance']:.0f}, sonar {m['sonar']['distance']:.0f}, "
-        f"camera {m['camera']['distance']:.0f} m (never counts {d['never_counts_as_m']:.0f})",
-        fontsize=7,
+        f"active {m['active']['distance']:.0f} m, lawnmower {m['lawnmower']['distance']:.0f} m;\n"
+        f"3 m grid: fused {m['fused']['distance']:.0f}, sonar {m['sonar']['distance']:.0f},\n"
+        f"camera {m['camera']['distance']:.0f} m (never: {d['never_counts_as_m']:.0f})",
+        fontsize=6,
     )
     fig.suptitle(f"The paper's T, inferred once on scene 1 ({d['measurement']} mode, {len(d['seeds'])} seeds a pair)")
     return fig
