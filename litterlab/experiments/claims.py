@@ -161,7 +161,7 @@ def run_claims(progress: bool = True, workers: int = 1, dask: str | None = None)
                         jobs.append(
                             EpisodeJob.make(
                                 scene,
-                                wld.planner if planner == "active" else planner,
+                                wld.planner_for(planner),
                                 models,
                                 planner_kw=kw,
                                 sensors=sensors,

@@ -49,7 +49,7 @@ class Run:
 
     def planner_name(self, world: str = DEFAULT_WORLD) -> str:
         """The planner this curve runs in ``world``."""
-        return worlds.get(world).planner if self.planner == "active" else self.planner
+        return worlds.get(world).planner_for(self.planner)
 
     def make_planner(self, world: str = DEFAULT_WORLD) -> Planner:
         """The curve's planner (spacing ``None``: the planner's default, 6 m grid or 12 m lanes)."""

@@ -111,7 +111,7 @@ def jobs() -> list[tuple[str, tuple[float | None, float | None], int, EpisodeJob
     }
     out = []
     for label, (planner, sensors, spacing) in CURVES.items():
-        name = wld.planner if planner == "active" else planner
+        name = wld.planner_for(planner)
         for tc, ts in _pairs(label):
             models = {s: tables[s, tc if s == "camera" else ts] for s in sensors}
             for seed in SEEDS:

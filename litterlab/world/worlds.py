@@ -108,6 +108,17 @@ class World:
         """
         return scene if self.clutter else scene.without_clutter()
 
+    def planner_for(self, name: str) -> str:
+        """A planner name as this world runs it: ``"active"`` is the world's active planner
+        (:attr:`planner`, eq. 6 as written), any other name itself.
+
+        Parameters
+        ----------
+        name : str
+            A :func:`~litterlab.planning.make_planner` name, or ``"active"``.
+        """
+        return self.planner if name == "active" else name
+
     @property
     def root(self) -> Path:
         """``data/worlds/NAME``: this world's shipped artefacts."""
