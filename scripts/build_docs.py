@@ -76,7 +76,8 @@ def figures_page() -> str:
         "",
     ]
     for spec in REGISTRY.values():
-        out += [f"## `{spec.name}`", "", spec.caption + ".", "", f"![{spec.caption}](figures/{spec.name}.png)", ""]
+        folder = "figures" if "paper" in spec.worlds else "figures/seabed"  # the seabed's own in its folder
+        out += [f"## `{spec.name}`", "", spec.caption + ".", "", f"![{spec.caption}]({folder}/{spec.name}.png)", ""]
     return "\n".join(out)
 
 

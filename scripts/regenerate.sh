@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Regenerate every shipped artifact of both worlds from scratch, in dependency order, on this
 # machine's cores:
-#   detector weights + cards (litterlab train, per world), the sweep records and sensor tables
-#   (litterlab calibrate, per world), the paper's T (litterlab infer-t, once, on scene 1 in the
+#   detector weights + cards (litterlab train, per world), the validated rule's thresholds, sweep
+#   records and sensor tables of every rule (litterlab calibrate, per world), the paper's T (litterlab infer-t, once, on scene 1 in the
 #   paper's world; write its choice into litterlab/world/worlds.py PAPER_TEMPERATURE and rerun
 #   from `retable`), the tables rebinned at that T (calibrate --from-sweep), the detectors' cards
 #   at that T (train --skip-training), the paper's experiments in pipeline mode for each world

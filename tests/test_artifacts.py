@@ -61,8 +61,12 @@ def test_calibrate_writes_tables(tmp_data):
     from litterlab.mapping.calibrate import Sweep, sweep_path
 
     _copy_weights(tmp_data, "sonar")
-    models = calibrate("sonar", seeds=(0,), progress=False, stride=9)
-    assert set(models) == {"paper", "litter"}
+    models = calibrate("sonar", seeds=(0,), progress=False, stride=9, val_frames=8)
+    assert set(models) == {"paper", "litter", "validated"}
+    tau = ll.detect.load_threshold("sonar")
+    assert tau in ll.detect.thresholds.THRESHOLD_GRID
+    assert models["validated"].meta["threshold"] == tau
+    assert models["litter"].meta["threshold"] == 0.8
     for rule, m in models.items():
         back = ll.SensorModel.load("sonar", rule)
         assert back.source == "calibrated"
@@ -76,6 +80,10 @@ def test_calibrate_writes_tables(tmp_data):
     assert (~sw.present).sum() > sw.present.sum()  # background points besides the target spot
     assert {1.0, 1.5, 2.0} <= set(sw.temperatures("paper")) == set(sw.temperatures("litter"))
     assert (sw.at(rule="litter").detected >= sw.at(rule="paper").detected).all()
+    # The recorded confidences reproduce the litter rule's detections at its own threshold.
+    assert set(sw.temperatures("validated")) == set(sw.temperatures("litter"))
+    assert np.array_equal(sw.at(rule="validated", threshold=0.8).detected, sw.at(rule="litter").detected)
+    assert np.array_equal(sw.at(rule="validated", threshold=tau).detected, sw.confidence_at[sw.temperature] >= tau)
     # Conditioned on the target in view: every kept frame has it inside the sonar's aperture.
     s = ll.make_sensor("sonar")
     assert (sw.ranges <= s.max_range).all()

@@ -16,7 +16,8 @@ TOL = 0.01  # in
 @pytest.mark.slow
 @pytest.mark.parametrize("name", list(ll.figures.REGISTRY))
 def test_every_figure_fits_its_canvas_at_a_paper_width(name):
-    fig = ll.figures.REGISTRY[name].draw(progress=False)
+    spec = ll.figures.REGISTRY[name]
+    fig = spec.draw(progress=False, world=spec.worlds[0])  # the seabed's own figures in the seabed
     try:
         fig.canvas.draw()  # runs the layout engine
         bb = fig.get_tightbbox(fig.canvas.get_renderer())

@@ -122,9 +122,20 @@ def test_results_table_is_computed_from_the_cached_experiments():
     assert "ours, seabed world" in main
     seabed = results_rows(caches["seabed"])
     assert all(f"| {s[3]} |" in main for s in seabed if s[3])  # the seabed's column is its own
+    parts = {part.splitlines()[0]: part for part in md.split("## ")[1:]}
     # the detectors under both rules: per world and sensor, the world's T and T = 1, two rules each
-    for part in md.split("## ")[1:]:
+    detectors = [p for title, p in parts.items() if "detectors on its test split" in title]
+    assert len(detectors) == 2
+    for part in detectors:
         assert part.count("\n|") == 2 + 2 * 2 * 2
+    # the seabed's scene 1 under its rule and the validated one: the rows of scene 1, two columns
+    (validated,) = (p for title, p in parts.items() if "validated threshold" in title)
+    assert validated.count("\n|") == 2 + 14
+    assert all(line.count(" | ") == 2 for line in validated.splitlines() if line.startswith("| scene"))
+    # the held-out layouts: one row each and the pooled row
+    (held,) = (p for title, p in parts.items() if "held-out random layouts" in title)
+    assert held.count("\n| random-") == 5
+    assert "| all 5 layouts x 3 seeds" in held
 
 
 def test_readme_and_results_md_carry_the_table_the_caches_give():

@@ -18,6 +18,12 @@ def add(sub) -> None:
         action="store_true",
         help="render nothing: rebin the tables from the shipped sweep record at the world's T",
     )
+    p.add_argument(
+        "--val-frames",
+        type=int,
+        default=None,
+        help="validation frames the validated rule's threshold is chosen on (default: the whole split)",
+    )
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=run)
 
@@ -30,7 +36,16 @@ def run(args: argparse.Namespace) -> int:
         seeds = tuple(int(x) for x in args.seeds.split(","))
     except ValueError:
         raise ValueError(f"--seeds must be comma-separated integers, got {args.seeds!r}") from None
-    models = calibrate(args.sensor, seeds, progress=not args.quiet, world=args.world, from_sweep=args.from_sweep)
+    if args.val_frames is not None and args.val_frames < 1:
+        raise ValueError(f"--val-frames must be a positive integer, got {args.val_frames}")
+    models = calibrate(
+        args.sensor,
+        seeds,
+        progress=not args.quiet,
+        world=args.world,
+        from_sweep=args.from_sweep,
+        val_frames=args.val_frames,
+    )
     for rule, m in models.items():
         n_tp = 0 if m.counts_tp is None else int(m.counts_tp.sum())
         n_fp = 0 if m.counts_fp is None else int(m.counts_fp.sum())

@@ -55,7 +55,8 @@ def add(sub) -> None:
         "--rule",
         choices=RULES,
         default=None,
-        help="what counts as a detection: class score >= 0.8 (paper; the worlds' default) or litter confidence >= 0.8",
+        help="what counts as a detection: class score >= 0.8 (paper), litter confidence >= 0.8 (litter), or "
+        "litter confidence >= the threshold chosen on validation (validated); default the world's",
     )
     add_world(p)
     p.add_argument(

@@ -3,6 +3,7 @@ same interface — instances, each with a mask, a class and a score — and temp
 (eq. 3).
 
 - :mod:`.rules`: the detection rule (:data:`RULES`, class score >= 0.8), torch-free;
+- :mod:`.thresholds`: the ``"validated"`` rule's threshold, chosen on the validation split;
 - :mod:`.instances`: instances from per-pixel logits, eq. (3)'s :func:`softmax`;
 - :mod:`.model`, :mod:`.detector`: the U-Net, :func:`load_detector`, ONNX Runtime inference;
 - :mod:`.train`, :mod:`.evaluate`: training on CPU, temperature choice, AP and PR curves.
@@ -17,12 +18,23 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from .._util.lazy import lazy_names
-from .rules import DEFAULT_RULE, DETECTION_THRESHOLD, RULES, check_rule, confidence, is_detection, kept_mask
+from .rules import (
+    DEFAULT_RULE,
+    DETECTION_THRESHOLD,
+    FIXED_RULES,
+    RULES,
+    check_rule,
+    confidence,
+    is_detection,
+    kept_mask,
+    rule_threshold,
+)
 
 if TYPE_CHECKING:
     from .detector import Detector, load_detector, save_detector
     from .instances import Instance, instances_from_logits, softmax
     from .model import UNet
+    from .thresholds import choose_threshold, load_threshold, look_information, threshold_path
 
 _LAZY = {
     "Detector": ".detector",
@@ -32,23 +44,33 @@ _LAZY = {
     "Instance": ".instances",
     "instances_from_logits": ".instances",
     "softmax": ".instances",
+    "choose_threshold": ".thresholds",
+    "load_threshold": ".thresholds",
+    "look_information": ".thresholds",
+    "threshold_path": ".thresholds",
 }
 
 __all__ = [
     "DEFAULT_RULE",
     "DETECTION_THRESHOLD",
+    "FIXED_RULES",
     "RULES",
     "Detector",
     "Instance",
     "UNet",
     "check_rule",
+    "choose_threshold",
     "confidence",
     "instances_from_logits",
     "is_detection",
     "kept_mask",
     "load_detector",
+    "load_threshold",
+    "look_information",
+    "rule_threshold",
     "save_detector",
     "softmax",
+    "threshold_path",
 ]
 
 

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from ..detect.rules import DEFAULT_RULE, check_rule, kept_mask
+from ..detect.rules import DEFAULT_RULE, FIXED_RULES, check_rule, kept_mask, rule_threshold
 from ..mapping.lattice import LatticeView
 from ..mapping.observe import SensorUpdate, mask_measurements
 from ..mapping.sensor_models import SensorModel
@@ -154,8 +154,8 @@ class PipelineMeasurement(Measurement):
         The sensor's segmenter.
     timing : dict
         Where each stage's seconds are added (render, segment, project, update).
-    rule : {"paper", "litter"}
-        What counts as a detection.
+    rule : {"paper", "litter", "validated"}
+        What counts as a detection (``"validated"``: at ``model.meta["threshold"]``).
     world : str or World
         The world frames are rendered in (:mod:`litterlab.world.worlds`).
     """
@@ -177,6 +177,9 @@ class PipelineMeasurement(Measurement):
         super().__init__(sensor, model, view, vmap)
         self.scene, self.detector, self.timing = scene, detector, timing
         self.rule = check_rule(rule)
+        # The validated rule's threshold travels with the tables calibrated under it.
+        self.threshold = None if rule in FIXED_RULES else model.meta.get("threshold")
+        rule_threshold(self.rule, self.threshold)  # one clear error now, not at the first frame
         self.world = worlds.get(world)
         self.sim = sim
         self.centers = vmap.centers
@@ -206,7 +209,7 @@ class PipelineMeasurement(Measurement):
             raise ValueError(f"no simulator for a {type(self.sensor).__name__}")
         t1 = tick()
         instances = self.detector(frame.image)
-        mask = kept_mask(instances, self.rule)
+        mask = kept_mask(instances, self.rule, threshold=self.threshold)
         t2 = tick()
         z = mask_measurements(self.sensor, pose, self.centers[idx], mask)
         t3 = tick()

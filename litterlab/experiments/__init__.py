@@ -12,11 +12,13 @@ caches, all through one runner. Computation only; :mod:`litterlab.viz` draws.
 - :mod:`.sweep` and :mod:`.presets`: grids of settings as resumable CSV tables (``litterlab sweep``).
 - :mod:`.sensitivity`: summaries of the preset sweeps.
 - :mod:`.claims`: where the paper's findings hold, over clutter density x temperature.
+- :mod:`.held_out`: the paper world on held-out random layouts (predictions of the fitted T).
+- :mod:`.temperature`: the paper's T, inferred once on scene 1.
 - :mod:`.calibration`: the §III-B sweeps that record what the tables are estimated from
   (``litterlab calibrate``).
 - :mod:`.detection`: the detectors' cached test-split evaluation.
 - :mod:`.stats`: the one convention for "never", quartiles and ratios.
-- :mod:`.settings`: :data:`MAX_DISTANCE`, :data:`N_SEEDS`.
+- :mod:`.settings`: :data:`MAX_DISTANCE`, :data:`N_SEEDS`, the held-out layouts and their seeds.
 
 Where a new experiment goes: a module here that builds its jobs (an :class:`EpisodeJob` per
 episode, or a frozen dataclass of its own whose fields are every setting that changes its
@@ -39,11 +41,12 @@ if TYPE_CHECKING:
     from .caches import Caches
     from .compare import STRATEGIES, Row, compare, ratio_table, summarise
     from .episodes import EpisodeJob
+    from .held_out import LayoutRatios, held_out_ratios
     from .our_runs import EXPERIMENTS, Experiment, Results, Run, load_results, run_experiment
     from .paper_numbers import PAPER, results_markdown, results_rows
     from .presets import PRESETS, preset_path, preset_rows
     from .runner import JsonLines, job_key, run_jobs
-    from .settings import MAX_DISTANCE, N_SEEDS
+    from .settings import HELD_OUT_LAYOUTS, HELD_OUT_SEEDS, MAX_DISTANCE, N_SEEDS
     from .stats import found_by, found_quantiles, found_stats, quartiles, ratio
     from .sweep import Job, SweepSpec, expand, read_rows, run_job
 
@@ -51,11 +54,12 @@ _LAZY = {
     ".caches": ("Caches",),
     ".compare": ("STRATEGIES", "Row", "compare", "ratio_table", "summarise"),
     ".episodes": ("EpisodeJob",),
+    ".held_out": ("LayoutRatios", "held_out_ratios"),
     ".our_runs": ("EXPERIMENTS", "Experiment", "Results", "Run", "load_results", "run_experiment"),
     ".paper_numbers": ("PAPER", "results_markdown", "results_rows"),
     ".presets": ("PRESETS", "preset_path", "preset_rows"),
     ".runner": ("JsonLines", "job_key", "run_jobs"),
-    ".settings": ("MAX_DISTANCE", "N_SEEDS"),
+    ".settings": ("HELD_OUT_LAYOUTS", "HELD_OUT_SEEDS", "MAX_DISTANCE", "N_SEEDS"),
     ".stats": ("found_by", "found_quantiles", "found_stats", "quartiles", "ratio"),
     ".sweep": ("Job", "SweepSpec", "expand", "read_rows", "run_job"),
 }
@@ -63,6 +67,8 @@ _WHERE = {name: module for module, names in _LAZY.items() for name in names}
 
 __all__ = [
     "EXPERIMENTS",
+    "HELD_OUT_LAYOUTS",
+    "HELD_OUT_SEEDS",
     "MAX_DISTANCE",
     "N_SEEDS",
     "PAPER",
@@ -73,6 +79,7 @@ __all__ = [
     "Experiment",
     "Job",
     "JsonLines",
+    "LayoutRatios",
     "Results",
     "Row",
     "Run",
@@ -82,6 +89,7 @@ __all__ = [
     "found_by",
     "found_quantiles",
     "found_stats",
+    "held_out_ratios",
     "job_key",
     "load_results",
     "preset_path",

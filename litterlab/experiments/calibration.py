@@ -36,15 +36,17 @@ The frames become tables in :mod:`litterlab.mapping.calibrate` (:func:`tables_fr
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 import sys
 
 import numpy as np
 
 from .._util import validate as v
-from ..detect.rules import RULES, kept_mask
+from ..detect.rules import FIXED_RULES, kept_mask
+from ..detect.thresholds import choose_threshold, confidence_image, threshold_path
 from ..mapping.calibrate import SWEEP_TEMPERATURES, Sweep, sweep_path, table_extent, tables_from_sweep
-from ..mapping.observe import mask_measurements
+from ..mapping.observe import mask_lookup, mask_measurements
 from ..mapping.sensor_models import SensorModel, default_path
 from ..world import worlds
 from ..world.clutter import DEFAULT_DENSITY
@@ -142,8 +144,8 @@ def run_sweeps(
         it = tqdm(jobs, desc=f"sweeps {sensor}", unit="pose", file=sys.stderr)
     r_max, b_max = table_extent(sensor)
     temps = tuple(sorted({*SWEEP_TEMPERATURES, det.temperature}))
-    keys = [(rule, t) for rule in RULES for t in temps]
-    rows, hits = [], []
+    keys = [(rule, t) for rule in FIXED_RULES for t in temps]
+    rows, hits, confs = [], [], []
     for present, empty, klass, pose, frame_seed in it:
         target = present.object_centers()
         r, th = s.range_bearing(pose, target)
@@ -153,20 +155,27 @@ def run_sweeps(
             frame = render(scene, pose, seed=frame_seed, world=wld)
             logits = det.logits(frame.image)[0]
             inst = {t: det.instances(logits, t) for t in temps}
+            # The validated rule's reading, at every T: the largest litter confidence covering a cell.
+            cimg = {t: confidence_image(inst[t], frame.instance.shape) for t in temps}
             if is_present:  # a hit: a kept instance overlaps the target's ground truth
                 points, truth = target, frame.instance == 0
                 z = [np.array([_overlaps(kept_mask(inst[t], rule, klass), truth)]) for rule, t in keys]
+                c = [np.array([cimg[t][truth].max() if truth.any() else 0.0]) for t in temps]
             else:  # z where the pipeline reads it: the removed target's spot and background points
                 points = np.vstack([target, background_points(s, empty, pose, frame_seed)])
                 z = [mask_measurements(s, pose, points, kept_mask(inst[t], rule, klass)) for rule, t in keys]
+                c = [mask_lookup(s, pose, points, cimg[t]) for t in temps]
             pr, pth = s.range_bearing(pose, points)
             hits.append(np.column_stack(z))
+            confs.append(np.column_stack(c).astype(np.float32))
             rows.append(np.column_stack([pr, pth, np.full(len(points), is_present)]))
     a = np.concatenate(rows).astype(float).reshape(-1, 3) if rows else np.zeros((0, 3))
     h = np.concatenate(hits).reshape(-1, len(keys)) if hits else np.zeros((0, len(keys)), bool)
+    cc = np.concatenate(confs).reshape(-1, len(temps)) if confs else np.zeros((0, len(temps)), np.float32)
     at = {key: h[:, k] for k, key in enumerate(keys)}
+    conf = {t: cc[:, k] for k, t in enumerate(temps)}
     t0 = det.temperature
-    return Sweep(sensor, a[:, 0], a[:, 1], a[:, 2].astype(bool), at[wld.rule, t0], list(seeds), t0, at, wld.rule)
+    return Sweep(sensor, a[:, 0], a[:, 1], a[:, 2].astype(bool), at[wld.rule, t0], list(seeds), t0, at, wld.rule, conf)
 
 
 def _overlaps(mask: np.ndarray | None, truth: np.ndarray) -> bool:
@@ -192,6 +201,15 @@ def background_points(sensor, scene: Scene, pose: Pose, seed: int, n: int = N_BA
     return pts[sensor.in_view(pose, pts)]
 
 
+def _shipped_threshold(sensor: str, world: World, temperature: float) -> float | None:
+    """The shipped validated threshold if it was chosen at ``temperature``, else None."""
+    path = threshold_path(sensor, world)
+    if not path.is_file():
+        return None
+    rec = json.loads(path.read_text())
+    return float(rec["threshold"]) if math.isclose(float(rec["temperature"]), temperature) else None
+
+
 def calibrate(
     sensor: str,
     seeds=(0, 1, 2, 3),
@@ -200,21 +218,40 @@ def calibrate(
     stride: int = 1,
     world: str | World = DEFAULT_WORLD,
     from_sweep: bool = False,
+    val_frames: int | None = None,
 ) -> dict[str, SensorModel]:
     """``world``'s sweeps and the tables under every detection rule, ``{rule: SensorModel}``;
     with ``save``, the sweep record and ``data/worlds/WORLD/sensor_models/SENSOR_RULE.npz``
-    (:func:`~litterlab.mapping.sensor_models.default_path`). ``from_sweep`` renders nothing:
-    the tables are rebinned from the shipped sweep record at the world's T (after the T fit)."""
+    (:func:`~litterlab.mapping.sensor_models.default_path`). Before the sweeps, the
+    ``"validated"`` rule's threshold is chosen on the first ``val_frames`` frames of the
+    validation split (default all; :func:`~litterlab.detect.thresholds.choose_threshold`), and
+    its tables are built beside the fixed rules' from the sweeps' recorded confidences.
+    ``from_sweep`` renders no sweep: the tables are rebinned from the shipped sweep record at the
+    world's T (after the T fit), the validated ones at the shipped threshold if it was chosen at
+    that T (else it is chosen again, on the validation split)."""
     wld = worlds.get(world)
     t = float(wld.temperature[sensor])
     if from_sweep:
         sweep = Sweep.load(sweep_path(sensor, wld))
         sweep = dataclasses.replace(sweep.at(t, wld.rule), seeds=list(sweep.seeds))
+        tau = _shipped_threshold(sensor, wld, t)
+        if tau is None and sweep.confidence_at:  # none yet, or chosen at another T: choose it again
+            tau = choose_threshold(sensor, wld, n=val_frames, save=save, progress=progress)["threshold"]
     else:
         from ..detect import load_detector
 
+        tau = choose_threshold(sensor, wld, n=val_frames, save=save, progress=progress)["threshold"]
         sweep = run_sweeps(sensor, seeds, load_detector(sensor, world=wld), progress, stride=stride, world=wld)
-    models = {rule: tables_from_sweep(sweep.at(t, rule), t) for rule in RULES}
+    models = {rule: tables_from_sweep(sweep.at(t, rule), t) for rule in FIXED_RULES}
+    if tau is not None and sweep.confidence_at:
+        models["validated"] = tables_from_sweep(sweep.at(t, "validated", tau), t)
+    elif progress:
+        print(
+            f"litterlab: no validated tables for the {sensor} in the {wld.name} world (its sweep record "
+            "predates the recorded confidences, or no threshold was chosen); run `litterlab calibrate` without "
+            "--from-sweep",
+            file=sys.stderr,
+        )
     if save:
         sweep.save(sweep_path(sensor, wld))
         for rule, model in models.items():

@@ -10,8 +10,8 @@ The findings are ratios of medians over seeds (:mod:`.stats` conventions):
 
 Each cell of the grid has its own sensor tables, learned by the §III-B sweeps
 (:func:`~litterlab.experiments.calibration.run_sweeps`) in that world (its detectors, water and
-echo chain) on floors with that clutter density, and read
-under that detection rule (:data:`RULES`; one sweep scores both) at that temperature (every sweep
+echo chain) on floors with that clutter density, and read under that detection rule
+(:data:`~litterlab.detect.rules.FIXED_RULES`; one sweep scores both) at that temperature (every sweep
 frame is scored at each of :data:`~litterlab.mapping.calibrate.SWEEP_TEMPERATURES` and at the
 world's T, so T costs no rendering); the last column, ``"shipped"``, runs each detector at the
 world's T (the paper's, inferred: :mod:`.temperature`). The episodes run in model mode
@@ -38,7 +38,7 @@ import numpy as np
 
 from .._util.io import atomic_write_text
 from .._util.paths import weights_path
-from ..detect.rules import DEFAULT_RULE, RULES
+from ..detect.rules import DEFAULT_RULE, FIXED_RULES
 from ..mapping.calibrate import SWEEP_TEMPERATURES, Sweep, tables_from_sweep
 from ..world import worlds
 from ..world.clutter import DEFAULT_DENSITY
@@ -89,7 +89,7 @@ def partial_path() -> Path:
 
 
 def _key(temperatures: tuple) -> str:
-    settings = (SETTINGS, SWEEP_SEEDS, SWEEP_STRIDE, SEEDS, RUNS, temperatures, MAX_DISTANCE, RULES)
+    settings = (SETTINGS, SWEEP_SEEDS, SWEEP_STRIDE, SEEDS, RUNS, temperatures, MAX_DISTANCE, FIXED_RULES)
     h = hashlib.sha1(repr(settings).encode())
     for w in dict.fromkeys(w for w, _ in SETTINGS):
         h.update(repr(sorted(worlds.get(w).temperature.items())).encode() + worlds.get(w).planner.encode())
@@ -146,7 +146,7 @@ def run_claims(progress: bool = True, workers: int = 1, dask: str | None = None)
     )
     sweeps = {(j.world, j.density, j.sensor): sw for j, sw in zip(sweep_jobs, done, strict=True)}
     labels, jobs = [], []
-    for rule in RULES:
+    for rule in FIXED_RULES:
         for w, density in SETTINGS:
             wld = worlds.get(w)
             scene = _scene(w, density)
@@ -185,14 +185,14 @@ def run_claims(progress: bool = True, workers: int = 1, dask: str | None = None)
         "temperatures": list(temps),
         "default": {"world": DEFAULT_WORLD, "temperature": dict(worlds.get(DEFAULT_WORLD).temperature)}
         | {"rule": DEFAULT_RULE},
-        "rules": list(RULES),
+        "rules": list(FIXED_RULES),
         "rows": rows,
     }
 
 
 def _order(r: dict, at: dict, order: dict) -> tuple:
     """Sort key of a grid row: rule, setting, temperature, curve, seed."""
-    return (RULES.index(r["rule"]), at[r["world"], r["density"]], order[r["temperature"]], r["label"], r["seed"])
+    return (FIXED_RULES.index(r["rule"]), at[r["world"], r["density"]], order[r["temperature"]], r["label"], r["seed"])
 
 
 def _scene(world: str, density: float) -> Scene:

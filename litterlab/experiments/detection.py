@@ -83,7 +83,7 @@ def rule_report(
         return cached
     from ..detect import load_detector
     from ..detect.evaluate import ground_truth
-    from ..detect.rules import RULES
+    from ..detect.rules import FIXED_RULES
     from ..detect.train import DEFAULT_SIZES
     from ..sim import render_camera, render_sonar
     from ..sim.datasets import sample
@@ -121,7 +121,7 @@ def rule_report(
         "by_temperature": {},
     }
     for t in temps:
-        per_rule = {rule: _rule_stats(gts, dets[t], clutter, with_clutter, rule, det.classes) for rule in RULES}
+        per_rule = {rule: _rule_stats(gts, dets[t], clutter, with_clutter, rule, det.classes) for rule in FIXED_RULES}
         out["by_temperature"][f"{t:g}"] = per_rule
         if t == det.temperature:
             out.update(per_rule)

@@ -33,7 +33,7 @@ from ..world.scene import Scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import EpisodeJob, episode_record, sensor_models
 from .runner import JsonLines, job_key, run_jobs
-from .settings import MAX_DISTANCE, N_SEEDS
+from .settings import HELD_OUT_LAYOUTS, HELD_OUT_SEEDS, MAX_DISTANCE, N_SEEDS
 
 
 @dataclass(frozen=True)
@@ -58,9 +58,10 @@ class Run:
 
 @dataclass(frozen=True)
 class Experiment:
-    """One experiment: curves on a paper scene, over seeds, in a measurement mode and rule."""
+    """One experiment: curves on a scene, over seeds, in a measurement mode and rule."""
 
     name: str
+    #: ``"scene1"``, ``"scene2"`` (the paper's) or ``"random-SEED"`` (:meth:`~litterlab.world.scene.Scene.random`).
     scene: str
     runs: tuple[Run, ...]
     seeds: tuple[int, ...] = tuple(range(N_SEEDS))
@@ -78,6 +79,12 @@ class Experiment:
     #: shipped one, with the tables calibrated at that T (:func:`~litterlab.mapping.calibrate.tables_at`).
     temperatures: tuple[tuple[str, float], ...] = ()
 
+    def make_scene(self) -> Scene:
+        """The scene :attr:`scene` names."""
+        if self.scene.startswith("random-"):
+            return Scene.random(seed=int(self.scene.removeprefix("random-")))
+        return Scene.paper(self.scene)
+
     def models(self) -> dict[str, SensorModel]:
         """The tables every curve uses: shipped under :attr:`rule`, or at :attr:`temperatures`."""
         return sensor_models(self.rule, self.temperatures, world=self.world)
@@ -85,7 +92,7 @@ class Experiment:
     def jobs(self) -> list[tuple[Run, int, EpisodeJob]]:
         """Every episode: ``(curve, seed, job)``, the path kept for the first seed. The tables are
         loaded once for all of them (the same ones each episode would load)."""
-        scene, models = Scene.paper(self.scene), self.models()
+        scene, models = self.make_scene(), self.models()
         return [
             (
                 run,
@@ -125,15 +132,68 @@ PAPER_EXPERIMENTS = {
     "scene1_sensor_sets": ("scene1", SENSOR_SET_RUNS),
     "scene2_active_vs_lawnmower": ("scene2", ACTIVE_VS_LAWNMOWER),
 }
-#: The measurement mode each world's experiments are cached in: the paper's loop in the paper's
-#: world; on the seabed, for now, persistent model mode (the seabed's tables, with a detector's
-#: persistence; the pipeline runs there are the next step of issue 27, README "Results").
-MEASUREMENT = {"paper": "pipeline", "seabed": "model-persistent"}
-#: Every experiment in every world: ``EXPERIMENTS[world][name]``.
+#: The measurement mode each world's experiments are cached in: the paper's loop (render, detect,
+#: update the map from the detections) in both worlds.
+MEASUREMENT = {"paper": "pipeline", "seabed": "pipeline"}
+#: The curves run on each held-out random layout: both of the paper's experiments at once.
+HELD_OUT_RUNS = ACTIVE_VS_LAWNMOWER + SENSOR_SET_RUNS
+
+
+def held_out_name(layout: int) -> str:
+    """The experiment of held-out layout ``layout`` (a ``Scene.random`` seed): ``held_out_SEED``."""
+    return f"held_out_{layout}"
+
+
+def _held_out(world: str) -> dict[str, Experiment]:
+    """The paper world's held-out layouts (:data:`~.settings.HELD_OUT_LAYOUTS`), every curve of
+    both experiments, :data:`~.settings.HELD_OUT_SEEDS` seeds each; predictions of the fitted T."""
+    if world != DEFAULT_WORLD:
+        return {}
+    w = worlds.get(world)
+    return {
+        held_out_name(k): Experiment(
+            held_out_name(k), f"random-{k}", HELD_OUT_RUNS, HELD_OUT_SEEDS, MEASUREMENT[world], rule=w.rule, world=world
+        )
+        for k in HELD_OUT_LAYOUTS
+    }
+
+
+#: Beyond the paper, on the seabed: its scene-1 experiments again under the ``"validated"`` rule
+#: (a threshold per sensor chosen on validation, :mod:`litterlab.detect.thresholds`), named
+#: ``NAME_validated``, beside the world's own rule.
+VALIDATED_EXPERIMENTS = ("scene1_active_vs_lawnmower", "scene1_sensor_sets")
+
+
+def validated_name(name: str) -> str:
+    """The validated-rule twin of experiment ``name``."""
+    return f"{name}_validated"
+
+
+def _validated(world: str) -> dict[str, Experiment]:
+    if world != "seabed":
+        return {}
+    return {
+        validated_name(name): Experiment(
+            validated_name(name),
+            *PAPER_EXPERIMENTS[name],
+            measurement=MEASUREMENT[world],
+            rule="validated",
+            world=world,
+        )
+        for name in VALIDATED_EXPERIMENTS
+    }
+
+
+#: Every experiment in every world: ``EXPERIMENTS[world][name]`` (the paper's three in both, the
+#: held-out random layouts in the paper's, the validated rule's twins on the seabed).
 EXPERIMENTS: dict[str, dict[str, Experiment]] = {
     w: {
-        name: Experiment(name, scene, runs, world=w, measurement=MEASUREMENT[w], rule=worlds.get(w).rule)
-        for name, (scene, runs) in PAPER_EXPERIMENTS.items()
+        **{
+            name: Experiment(name, scene, runs, world=w, measurement=MEASUREMENT[w], rule=worlds.get(w).rule)
+            for name, (scene, runs) in PAPER_EXPERIMENTS.items()
+        },
+        **_held_out(w),
+        **_validated(w),
     }
     for w in worlds.names()
 }

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from ..world import worlds
+from ..world.worlds import DEFAULT_WORLD
 from .caches import Caches
 from .settings import MAX_DISTANCE
 from .stats import count_quartiles, found_by, found_stats, never_as_inf, ratio
@@ -172,9 +173,118 @@ def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str
         "from `data/worlds/WORLD/results/`."
     )
     out = ["# Results: the paper's numbers beside ours, in both worlds", "", *lines, "", note, ""]
+    if "seabed" in caches:
+        out += [*validated_markdown(caches["seabed"]), ""]
+    if DEFAULT_WORLD in caches:
+        out += [*held_out_markdown(caches[DEFAULT_WORLD]), ""]
     for w, c in caches.items():
         out += [*detection_markdown(c, w), ""]
     return "\n".join(out)
+
+
+def validated_markdown(caches: Caches) -> list[str]:
+    """The seabed world's scene-1 experiments under its own rule and under the validated one."""
+    import json
+
+    from ..detect.thresholds import threshold_path
+    from .our_runs import validated_name
+
+    lanes, singles = ("active", "lawnmower"), ("fused", "sonar", "camera")
+    own = ("scene1_active_vs_lawnmower", "scene1_sensor_sets")
+    cols = []
+    for pair in (own, tuple(validated_name(n) for n in own)):
+        a, f = (caches.experiment(n).episodes for n in pair)
+        cols.append(
+            [
+                *_all_found_rows(a, lanes, "scene 1: {lab}, distance to find all 11"),
+                *_by_27_rows(a, lanes, "scene 1: {lab}, objects found by 27 m"),
+                *_all_found_rows(f, singles, "scene 1, 3 m grid: {lab}, distance to find all"),
+                *_fusion_rows(f, "speed-up of fusion over {lab} alone"),
+                *_false_find_rows(a, lanes, "scene 1: {lab}, false finds at the end"),
+                *_false_find_rows(f, singles, "scene 1, 3 m grid: {lab}, false finds at the end"),
+            ]
+        )
+    w = worlds.get(caches.world)
+    taus = {s: json.loads(threshold_path(s, w).read_text()) for s in ("camera", "sonar")}
+    rule = caches.experiment("scene1_active_vs_lawnmower").experiment.rule
+    lines = [
+        f"## The {w.name} world under two rules: its own ({rule}, 0.8) and the validated threshold",
+        "",
+        f"| quantity | {rule} rule (>= 0.8) | validated rule ("
+        + ", ".join(f"{s} >= {d['threshold']:.2f}" for s, d in taus.items())
+        + ") |",
+        "|---|---|---|",
+    ]
+    for (q, _s, m0), (_q, _s1, m1) in zip(*cols, strict=True):
+        lines.append(f"| {q} | {m0} | {m1} |")
+    lines += [
+        "",
+        "Median [IQR] over 10 seeds, pipeline mode. The validated threshold maximises J(t, f) = (t - f) "
+        "ln[t (1 - f) / (f (1 - t))] on the validation split at the world's T (`litterlab.detect.thresholds`): "
+        + "; ".join(
+            f"{s}: t {d['t'][d['grid'].index(d['threshold'])]:.2f}, f {d['f'][d['grid'].index(d['threshold'])]:.5f} "
+            f"(at 0.8: t {d['at_0.8']['t']:.2f}, f {d['at_0.8']['f']:.5f})"
+            for s, d in taus.items()
+        )
+        + ".",
+    ]
+    return lines
+
+
+def _ratio_text(x: float) -> str:
+    return f"{x:.2f}" if np.isfinite(x) else "never"
+
+
+def _per_seed(ratios: np.ndarray, num: np.ndarray, den: np.ndarray) -> str:
+    """Per-seed ratios, "neither" where neither run found everything (the stats' tie of 1)."""
+    return ", ".join(
+        "neither" if not (np.isfinite(a) or np.isfinite(b)) else _ratio_text(x)
+        for x, a, b in zip(ratios, num, den, strict=True)
+    )
+
+
+def _quartile_text(q: tuple[float, float, float]) -> str:
+    q1, med, q3 = (_ratio_text(x) for x in q)
+    return f"{med} [{q1}, {q3}]"
+
+
+def held_out_markdown(caches: Caches) -> list[str]:
+    """The paper world's held-out random layouts (:mod:`.held_out`): per layout and pooled."""
+    from .held_out import held_out_ratios, pooled
+    from .settings import HELD_OUT_SEEDS
+
+    rows = held_out_ratios(caches)
+    n = len(HELD_OUT_SEEDS)
+    lines = [
+        "## The paper world on held-out random layouts (predictions of the fitted T)",
+        "",
+        "| layout | objects | active / lawnmower, per seed | fused / best single, per seed "
+        "| seeds finding all: active, lawnmower, fused, sonar, camera |",
+        "|---|---|---|---|---|",
+    ]
+    for r in rows:
+        f, d = r.all_found, r.distances
+        lines.append(
+            f"| random-{r.layout} | {r.n_objects} | "
+            + _per_seed(r.active_over_lawnmower, d["active"], d["lawnmower"])
+            + " | "
+            + _per_seed(r.fused_over_best_single, d["fused"], r.best_single)
+            + f" | {f['active']}, {f['lawnmower']}, {f['fused']}, {f['sonar']}, {f['camera']} (of {n}) |"
+        )
+    lines += [
+        f"| all {len(rows)} layouts x {n} seeds: median [IQR] | | "
+        f"{_quartile_text(pooled(rows, 'active_over_lawnmower'))} "
+        f"| {_quartile_text(pooled(rows, 'fused_over_best_single'))} | |",
+        "",
+        "Distance to find every object, the paper world's pipeline mode, the planner and curves of "
+        "scene 1 (active: 6 m grid; fused and the singles: 3 m grid); best single: the better of sonar alone and "
+        "camera alone on the same seed. The paper's scene-1 values: 27 / 110 = 0.25, and about 0.5. "
+        "never: only the numerator never found everything within "
+        f"{MAX_DISTANCE:.0f} m; 0.00: only the denominator never did; neither: both never did (a tie, 1, "
+        "in the pooled quartiles). Layouts: `Scene.random` seeds "
+        "declared before the T fit (`experiments.settings.HELD_OUT_LAYOUTS`).",
+    ]
+    return lines
 
 
 def detection_markdown(caches: Caches, world: str) -> list[str]:

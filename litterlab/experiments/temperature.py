@@ -80,9 +80,6 @@ CURVES = {
 }
 WORLD = "paper"
 SCENE = "scene1"
-#: ``Scene.random`` seeds of the held-out layouts the fitted T is checked on: chosen on
-#: 2026-12-17 before the fit first ran, never looked at during it.
-HELD_OUT_LAYOUTS = (101, 102, 103, 104, 105)
 
 
 def fit_path() -> Path:

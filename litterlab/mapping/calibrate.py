@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from .._util.io import atomic_savez, read_npz
-from ..detect.rules import DEFAULT_RULE, DETECTION_THRESHOLD, check_rule
+from ..detect.rules import DEFAULT_RULE, DETECTION_THRESHOLD, FIXED_RULES, check_rule, rule_threshold
 from ..world import worlds
 from ..world.sensors import make_sensor
 from ..world.worlds import DEFAULT_WORLD, World
@@ -47,7 +47,10 @@ def table_extent(sensor: str) -> tuple[float, float]:
 class Sweep:
     """Recorded sweep samples: per frame the target's range and bearing from the sensor, whether
     a target was present, and whether it was detected under ``rule`` at ``temperature``
-    (``detected``); ``detected_at[(rule, T)]`` holds every recorded rule and temperature."""
+    (``detected``); ``detected_at[(rule, T)]`` holds every recorded fixed-threshold rule and
+    temperature, ``confidence_at[T]`` (where recorded) the largest litter confidence of an
+    instance on the target (present frames) or on the point (empty ones), from which the
+    ``"validated"`` rule's detections follow at any threshold."""
 
     sensor: str
     ranges: np.ndarray
@@ -58,20 +61,28 @@ class Sweep:
     temperature: float | None = None
     detected_at: dict = field(default_factory=dict)
     rule: str = DEFAULT_RULE
+    confidence_at: dict = field(default_factory=dict)
+    #: The threshold ``detected`` was taken at (:func:`~litterlab.detect.rules.rule_threshold`).
+    threshold: float = DETECTION_THRESHOLD
 
-    def at(self, temperature: float | None = None, rule: str | None = None) -> Sweep:
-        """The same sweep as measured at another temperature and/or rule (recorded ones only)."""
+    def at(self, temperature: float | None = None, rule: str | None = None, threshold: float | None = None) -> Sweep:
+        """The same sweep as measured at another temperature and/or rule (recorded ones only;
+        ``"validated"`` at ``threshold``)."""
         rule = check_rule(self.rule if rule is None else rule)
+        tau = rule_threshold(rule, threshold)
         t = self.temperature if temperature is None else temperature
         temps = self.temperatures(rule)
         key = min(temps, key=lambda tt: abs(tt - t)) if temps and t is not None else None
         if key is None or t is None or abs(key - t) > 1e-9:
             raise ValueError(f"temperature {t} under rule {rule!r} was not recorded; have {temps}")
-        return dataclasses.replace(self, detected=self.detected_at[rule, key], temperature=key, rule=rule)
+        hit = self.detected_at[rule, key] if rule in FIXED_RULES else self.confidence_at[key] >= np.float32(tau)
+        return dataclasses.replace(self, detected=hit, temperature=key, rule=rule, threshold=tau)
 
     def temperatures(self, rule: str | None = None) -> list[float]:
         """The temperatures recorded under ``rule`` (default: the sweep's own)."""
         rule = check_rule(self.rule if rule is None else rule)
+        if rule not in FIXED_RULES:
+            return sorted(self.confidence_at)
         return sorted(t for r, t in self.detected_at if r == rule)
 
     def save(self, path) -> Path:
@@ -87,6 +98,8 @@ class Sweep:
         }
         for rule, t in sorted(self.detected_at):
             arrays[f"detected_{rule}_T{t:g}"] = self.detected_at[rule, t]
+        for t in sorted(self.confidence_at):
+            arrays[f"confidence_litter_T{t:g}"] = self.confidence_at[t].astype(np.float32)
         return atomic_savez(Path(path), **arrays)
 
     @classmethod
@@ -94,11 +107,13 @@ class Sweep:
         z = read_npz(path, "sweep record", "run `litterlab calibrate`")
         try:
             t = float(z["temperature"])
-            at = {}
+            at, conf = {}, {}
             for k in z:
                 if k.startswith("detected_") and "_T" in k:
                     rule, temp = k[len("detected_") :].rsplit("_T", 1)
                     at[check_rule(rule), float(temp)] = z[k]
+                elif k.startswith("confidence_litter_T"):
+                    conf[float(k.removeprefix("confidence_litter_T"))] = z[k]
             return cls(
                 str(z["sensor"]),
                 z["ranges"],
@@ -109,6 +124,7 @@ class Sweep:
                 None if np.isnan(t) else t,
                 at,
                 check_rule(str(z["rule"])),
+                conf,
             )
         except (KeyError, ValueError) as e:
             raise ValueError(f"{path} is not a valid sweep record: {e}") from None
@@ -146,7 +162,7 @@ def tables_from_sweep(sweep: Sweep, temperature: float | None = None) -> SensorM
     tp = np.where(thin | ~distinguishable(k_tp, n_tp, k_fp, n_fp), fp, tp)
     meta = {
         "seeds": sweep.seeds,
-        "threshold": DETECTION_THRESHOLD,
+        "threshold": sweep.threshold,
         "rule": sweep.rule,
         "conditioned_on": "target inside the sensor's view",
         "min_samples": MIN_SAMPLES,
@@ -204,6 +220,10 @@ def tables_at(
     """``world``'s ``sensor`` tables rebuilt from its shipped sweep record as measured at another
     of the recorded temperatures (:data:`SWEEP_TEMPERATURES` and the world's own) under ``rule``
     (default the world's): what the sensor would report with a cooler or hotter detector,
-    without rendering anything."""
+    without rendering anything (the ``"validated"`` rule at the threshold chosen at the world's T)."""
+    from ..detect.thresholds import load_threshold
+
     w = worlds.get(world)
-    return tables_from_sweep(Sweep.load(sweep_path(sensor, w)).at(temperature, rule or w.rule), temperature)
+    rule = check_rule(rule or w.rule)
+    tau = load_threshold(sensor, w) if rule not in FIXED_RULES else None
+    return tables_from_sweep(Sweep.load(sweep_path(sensor, w)).at(temperature, rule, tau), temperature)

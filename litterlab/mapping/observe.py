@@ -90,7 +90,8 @@ def mask_measurements(sensor: Sensor, pose: Pose, points: np.ndarray, mask: np.n
 
 
 def mask_lookup(sensor: Sensor, pose: Pose, points: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """Does each point project inside ``mask`` (camera pixel or sonar range/bearing cell)?
+    """Does each point project inside ``mask`` (camera pixel or sonar range/bearing cell)? With a
+    non-boolean image (a confidence image, say), the value each point projects onto (0 outside).
 
     Parameters
     ----------
@@ -100,7 +101,7 @@ def mask_lookup(sensor: Sensor, pose: Pose, points: np.ndarray, mask: np.ndarray
         The UUV's pose at the frame.
     points : (N, 3) float
         World points (m), the voxels' centres.
-    mask : (H, W) bool
+    mask : (H, W) bool or float
         Camera pixels or sonar (range, bearing) cells.
     """
     if isinstance(sensor, Camera):
@@ -113,6 +114,6 @@ def mask_lookup(sensor: Sensor, pose: Pose, points: np.ndarray, mask: np.ndarray
         raise ValueError(f"no mask lookup for a {type(sensor).__name__}")
     h, w = mask.shape
     ok = (i >= 0) & (i < h) & (j >= 0) & (j < w)
-    out = np.zeros(points.shape[0], dtype=bool)
+    out = np.zeros(points.shape[0], dtype=mask.dtype)
     out[ok] = mask[i[ok], j[ok]]
     return out

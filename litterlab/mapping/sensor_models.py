@@ -28,7 +28,7 @@ from numpy.typing import ArrayLike
 
 from .._util import validate as v
 from .._util.io import atomic_savez, read_npz
-from ..detect.rules import check_rule
+from ..detect.rules import FIXED_RULES, check_rule
 from ..world import worlds
 from ..world.worlds import DEFAULT_WORLD, World
 
@@ -249,14 +249,20 @@ class SensorModel:
         ----------
         name_or_path : str or Path
             ``"camera"``, ``"sonar"``, or a tables file (``.npz``).
-        rule : {"paper", "litter"}, optional
+        rule : {"paper", "litter", "validated"}, optional
             Which detection rule's shipped tables (:data:`~litterlab.detect.rules.RULES`);
-            default the world's for that sensor.
+            default the world's for that sensor. Hand-set tables stand in for missing ones of the
+            fixed rules; missing ``"validated"`` ones are an error.
         world : str or World
             Whose tables (:mod:`litterlab.world.worlds`).
         """
         if name_or_path in ("camera", "sonar"):
             path = default_path(str(name_or_path), rule, world)
+            if not path.is_file() and rule is not None and rule not in FIXED_RULES:
+                raise FileNotFoundError(
+                    f"no {rule} tables for the {name_or_path} ({path}); run `litterlab calibrate "
+                    f"--sensor {name_or_path} --world {worlds.get(world).name}`"
+                )
             return cls.from_file(path) if path.is_file() else cls.analytic(str(name_or_path))
         return cls.from_file(name_or_path)
 

@@ -176,7 +176,8 @@ def _measurements(rec, source, name, log_time, s, m, pose, idx, centers, dets) -
             from ..detect import load_detector
 
             dets[name] = load_detector(name, world=_world(rec))
-        return mask_measurements(m.sensor, pose, centers[idx], kept_mask(dets[name](frame), _rule(rec)))
+        kept = kept_mask(dets[name](frame), _rule(rec), threshold=m.model.meta.get("threshold"))
+        return mask_measurements(m.sensor, pose, centers[idx], kept)
     if source == "detections" or (source == "auto" and mask is not None):
         if mask is None:
             raise ValueError(f"sample {s['seq']} ({name}) has no kept-detection mask on {T.mask(name)}")

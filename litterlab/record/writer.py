@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ..detect.rules import DEFAULT_RULE, check_rule, is_detection
+from ..detect.rules import DEFAULT_RULE, check_rule
 from ..episode.loop import run_episode
 from ..episode.motion import CLOCK_HZ
 from ..episode.result import EpisodeResult
@@ -213,7 +213,8 @@ class Recorder:
         points, texts = [], []
         for inst in instances:
             c0, r0, c1, r1 = (float(v) for v in inst.box)
-            kept = is_detection(inst, self.rule)
+            # Instances are disjoint: one is kept exactly when it lies in the kept mask (under any rule).
+            kept = mask is not None and bool(mask[inst.mask].any())
             color = M.Color(r=0.1, g=0.9, b=0.2, a=1.0) if kept else M.Color(r=0.9, g=0.2, b=0.1, a=1.0)
             corners = [M.Point2(x=c0, y=r0), M.Point2(x=c1, y=r0), M.Point2(x=c1, y=r1), M.Point2(x=c0, y=r1)]
             points.append(

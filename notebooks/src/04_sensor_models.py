@@ -74,7 +74,8 @@ figures.show("cam_heatmap")
 
 # %% [markdown]
 # Each sensor's reach straight ahead (`t̂ ≥ 0.5`), how far it is informative at all
-# (`t̂ − f̂ > 0.05`), and its false-alarm rate, in both worlds — the seabed's own detectors and
+# (`t̂ − f̂ > 0.05`), and its false-alarm rate where it is informative (the other bins hold `t̂ = f̂`,
+# whatever `f̂` is), in both worlds — the seabed's own detectors and
 # tables, at the same `T`:
 
 # %%
@@ -84,7 +85,8 @@ for world in ll.worlds.names():
         m = ll.SensorModel.load(sensor, world=world)
         print(
             f"{world:>6} {sensor}: {m.source}, T = {m.meta.get('temperature')}, reach (t >= 0.5 ahead) "
-            f"{m.reach_ahead():.1f} m, informative out to {m.reach():.1f} m, mean f_hat {m.fp_table.mean():.3f}"
+            f"{m.reach_ahead():.1f} m, informative out to {m.reach():.1f} m, "
+            f"median f_hat where informative {np.median(m.fp_table[m.tp_table - m.fp_table > 0.05]):.4f}"
         )
 
 # %% [markdown]

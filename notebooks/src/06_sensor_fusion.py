@@ -35,7 +35,8 @@ for w, per in tables.items():
     for name, m in per.items():
         print(
             f"{w:>6} {name:<6} T = {m.meta['temperature']:g}: t_hat >= 0.5 ahead to {m.reach_ahead():4.1f} m, "
-            f"t_hat at 4 m {m.tp(4.0, 0.0):.2f}, at 12 m {m.tp(12.0, 0.0):.2f}, mean f_hat {m.fp_table.mean():.3f}"
+            f"t_hat at 4 m {m.tp(4.0, 0.0):.2f}, at 12 m {m.tp(12.0, 0.0):.2f}, "
+            f"median f_hat where informative {np.median(m.fp_table[m.tp_table - m.fp_table > 0.05]):.4f}"
         )
 cam, son = tables["paper"]["camera"], tables["paper"]["sonar"]
 

@@ -7,6 +7,7 @@ function from the cached results.
 - :mod:`.sensitivity`: the sweeps' figures.
 - :mod:`.claims`: ``claims_map``, where the paper's findings hold over the worlds and T.
 - :mod:`.temperature`: ``temperature_fit``, the paper's T inferred on scene 1.
+- :mod:`.held_out`: ``held_out_layouts``, the paper world on random layouts the T fit never saw.
 - :mod:`.make`: :func:`make_figures`, behind ``litterlab figures``.
 
 ``ll.figures.REGISTRY[name].draw()`` returns a matplotlib figure; ``litterlab figures``
@@ -17,7 +18,7 @@ writes ``figures/NAME.png`` and ``.pdf`` for each and ``figures/results.md``.
 from . import paper  # noqa: F401
 
 # isort: split
-from . import claims, detection, sensitivity, temperature  # noqa: F401
+from . import claims, detection, held_out, sensitivity, temperature  # noqa: F401
 from .make import make_figures
 from .registry import REGISTRY, FigureSpec, register, show
 

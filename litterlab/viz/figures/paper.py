@@ -6,7 +6,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ...experiments.caches import Caches
-from ...experiments.our_runs import Results
+from ...experiments.our_runs import Results, validated_name
 from ...experiments.paper_numbers import PAPER_FUSION_SPEEDUP, PAPER_POINTS, speedup_text
 from ...experiments.stats import found_stats, never_as_inf
 from ...mapping.sensor_models import SensorModel
@@ -71,7 +71,7 @@ def _found_figure(res: Results, title: str) -> Figure:
         for ax in (a, b):
             dist, count = (list(k) for k in zip(*pts, strict=True))
             plot_paper_points(ax, dist, count, label=f"paper: {label}", mec=COLORS[label])
-    n = len(Scene.paper(res.experiment.scene).objects)
+    n = len(res.experiment.make_scene().objects)
     sub_b = _fusion_note(stats) if "fused" in stats else "median and IQR over seeds"
     for ax, sub in ((a, f"single run (seed {res.experiment.seeds[0]})"), (b, sub_b)):
         ax.set_xlabel("distance travelled (m)")
@@ -88,13 +88,15 @@ def _found_figure(res: Results, title: str) -> Figure:
     return fig
 
 
-def _register_found(name: str, caption: str, experiment: str, title: str) -> None:
-    """Register a found-vs-distance figure of one experiment."""
+def _register_found(
+    name: str, caption: str, experiment: str, title: str, worlds: tuple[str, ...] = ("paper", "seabed")
+) -> None:
+    """Register a found-vs-distance figure of one experiment, drawn for ``worlds``."""
 
     def draw(caches: Caches) -> Figure:
         return _found_figure(caches.experiment(experiment), title)
 
-    register(name, caption)(draw)
+    register(name, caption, worlds)(draw)
 
 
 _register_found(
@@ -142,8 +144,8 @@ _register_found(
 )
 
 
-def _table_figure(sensor: str, world: str) -> Figure:
-    m = SensorModel.load(sensor, world=world)
+def _table_figure(sensor: str, world: str, rule: str | None = None) -> Figure:
+    m = SensorModel.load(sensor, rule, world=world)
     counts = m.counts_tp
     fig, axes = new_figure(3 if counts is not None else 2, height=2.4)
     plot_sensor_table(axes[0], m, "tp")
@@ -158,6 +160,8 @@ def _table_figure(sensor: str, world: str) -> Figure:
         axes[2].set(xlabel="range (m)", ylabel="bearing (deg, + port)", title="samples behind each bin")
         axes[2].grid(False)
     note = f", T = {m.meta.get('temperature')}, {m.meta.get('n_frames')} frames" if m.source == "calibrated" else ""
+    if rule is not None:
+        note += f", {rule} rule at {m.meta.get('threshold')}"
     fig.suptitle(f"{sensor} sensor model, {world} world ({m.source} tables{note}); grey: no information")
     return fig
 
@@ -170,3 +174,39 @@ def fig_cam_heatmap(caches: Caches) -> Figure:
 @register("sonar_heatmap", "Sonar sensor model over range and bearing (paper Fig. 6)")
 def fig_sonar_heatmap(caches: Caches) -> Figure:
     return _table_figure("sonar", caches.world)
+
+
+# Beyond the paper, on the seabed: scene 1 again under the validated rule (a threshold per
+# sensor chosen on validation, litterlab.detect.thresholds) beside the world's own 0.8.
+_register_found(
+    "active_vs_lawnmower_validated",
+    "Seabed: active mapping vs lawnmower, scene 1, the validated rule (beyond the paper)",
+    validated_name("scene1_active_vs_lawnmower"),
+    "Active mapping vs lawnmower, scene 1, validated detection thresholds",
+    worlds=("seabed",),
+)
+_register_found(
+    "active_comparison_validated",
+    "Seabed: fused vs single-sensor active mapping, 3 m grid, the validated rule (beyond the paper)",
+    validated_name("scene1_sensor_sets"),
+    "Active mapping: fused vs sonar-only vs camera-only, 3 m grid, validated thresholds",
+    worlds=("seabed",),
+)
+
+
+@register(
+    "sonar_heatmap_validated",
+    "Seabed: the sonar's tables under the validated rule (beyond the paper)",
+    worlds=("seabed",),
+)
+def fig_sonar_heatmap_validated(caches: Caches) -> Figure:
+    return _table_figure("sonar", caches.world, "validated")
+
+
+@register(
+    "cam_heatmap_validated",
+    "Seabed: the camera's tables under the validated rule (beyond the paper)",
+    worlds=("seabed",),
+)
+def fig_cam_heatmap_validated(caches: Caches) -> Figure:
+    return _table_figure("camera", caches.world, "validated")
