@@ -160,8 +160,9 @@ def _held_out(world: str) -> dict[str, Experiment]:
 
 #: Beyond the paper, on the seabed: its scene-1 experiments again under the ``"validated"`` rule
 #: (a threshold per sensor chosen on validation, :mod:`litterlab.detect.thresholds`), named
-#: ``NAME_validated``, beside the world's own rule.
-VALIDATED_EXPERIMENTS = ("scene1_active_vs_lawnmower", "scene1_sensor_sets")
+#: ``NAME_validated``, beside the world's own rule: name -> seeds (the 3 m grid on 5, its camera
+#: alone running the full 150 m in most seeds: the time box of the session that added it).
+VALIDATED_EXPERIMENTS = {"scene1_active_vs_lawnmower": tuple(range(N_SEEDS)), "scene1_sensor_sets": tuple(range(5))}
 
 
 def validated_name(name: str) -> str:
@@ -176,11 +177,12 @@ def _validated(world: str) -> dict[str, Experiment]:
         validated_name(name): Experiment(
             validated_name(name),
             *PAPER_EXPERIMENTS[name],
+            seeds,
             measurement=MEASUREMENT[world],
             rule="validated",
             world=world,
         )
-        for name in VALIDATED_EXPERIMENTS
+        for name, seeds in VALIDATED_EXPERIMENTS.items()
     }
 
 

@@ -191,8 +191,9 @@ def validated_markdown(caches: Caches) -> list[str]:
 
     lanes, singles = ("active", "lawnmower"), ("fused", "sonar", "camera")
     own = ("scene1_active_vs_lawnmower", "scene1_sensor_sets")
+    valid = tuple(validated_name(n) for n in own)
     cols = []
-    for pair in (own, tuple(validated_name(n) for n in own)):
+    for pair in (own, valid):
         a, f = (caches.experiment(n).episodes for n in pair)
         cols.append(
             [
@@ -219,7 +220,10 @@ def validated_markdown(caches: Caches) -> list[str]:
         lines.append(f"| {q} | {m0} | {m1} |")
     lines += [
         "",
-        "Median [IQR] over 10 seeds, pipeline mode. The validated threshold maximises J(t, f) = (t - f) "
+        "Median [IQR] over seeds ("
+        + ", ".join(f"`{n}` {len(caches.experiment(n).experiment.seeds)}" for n in (*own, *valid))
+        + f"), {caches.experiment(own[0]).experiment.measurement} mode. "
+        "The validated threshold maximises J(t, f) = (t - f) "
         "ln[t (1 - f) / (f (1 - t))] on the validation split at the world's T (`litterlab.detect.thresholds`): "
         + "; ".join(
             f"{s}: t {d['t'][d['grid'].index(d['threshold'])]:.2f}, f {d['f'][d['grid'].index(d['threshold'])]:.5f} "

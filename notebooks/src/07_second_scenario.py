@@ -75,7 +75,33 @@ _ = ax.legend(fontsize=8)
 
 # %% [markdown]
 # The printed ratios are the medians of 3 seeds per layout (0: only the lawnmower never finds all
-# within 150 m; inf: only active search never does). The held-out layouts the paper's T is to be
-# checked on in pipeline mode (`Scene.random` seeds 101–105, chosen before the fit,
-# `experiments.temperature.HELD_OUT_LAYOUTS`) are not run yet. Notebook 09 repeats the
-# comparison over 20 layouts in the paper's world.
+# within 150 m; inf: only active search never does). Notebook 09 repeats the comparison over 20
+# layouts in the paper's world.
+#
+# ## Held-out layouts, pipeline mode
+#
+# Five more layouts, `Scene.random` seeds 101–105 (`experiments.settings.HELD_OUT_LAYOUTS`),
+# were set aside before the paper's `T` was fitted on scene 1 and never looked at during the
+# fit. Each gets every curve of scene 1 — active and lawnmower, and fused, sonar alone and
+# camera alone on the 3 m grid — in the paper world's pipeline mode, 3 seeds a curve (cached;
+# `litterlab figures --world paper --only held_out_layouts --recompute` reruns them). Per layout
+# and seed, active / lawnmower and fused / the better single sensor, of the distance to find
+# everything:
+
+# %%
+figures.show("held_out_layouts")
+
+# %%
+# NBVAL_CHECK_OUTPUT
+for r in ll.experiments.held_out_ratios():
+    d = {k: ", ".join(f"{x:.1f}" for x in v) for k, v in r.distances.items()}
+    print(f"random-{r.layout} ({r.n_objects} objects): active {d['active']} m, lawnmower {d['lawnmower']} m")
+    print(f"    fused {d['fused']} m, sonar {d['sonar']} m, camera {d['camera']} m")
+
+# %% [markdown]
+# Pooled over the 15 layout-seeds, active / lawnmower is a median 0.08 and fused / best single
+# 1.00, but both are the start pose's numbers: the paper world's sonar sees most of the area from
+# (5, 0) and confirms what it sees in one look, so the sonar alone finds everything within 17 m
+# (at 0 m, during the start turn, on two layouts), the lawnmower too finishes within 8 m on three
+# layouts, and the camera alone never does within 150 m. The paper's findings need a sonar that
+# is present but weak at range; the fitted `T` gives none, here as on scene 1.

@@ -42,6 +42,10 @@ def fig_held_out_layouts(caches: Caches) -> Figure:
         ax.set_xticks(range(len(rows)), [f"random-{r.layout}" for r in rows], rotation=30, fontsize=6)
         ax.set(ylabel=label)
         ax.legend(fontsize=6, loc="lower right")
-    axes[0].set_title(f"each dot a seed; top edge ({NEVER_AT:g}): the numerator never found all", fontsize=7)
+    axes[0].set_title(
+        f"each dot a seed; top edge: {NEVER_AT:g} or more, or the numerator never found all;\n"
+        f"bottom edge: {FLOOR:g} or less (0: the numerator found all at 0 m)",
+        fontsize=7,
+    )
     fig.suptitle("The paper world on held-out layouts (pipeline mode; predictions, not fitted)")
     return fig
