@@ -128,10 +128,29 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
 figures.show("active_vs_lawnmower", world="seabed")
 
 # %% [markdown]
-# On the seabed (persistent model mode so far; its own detectors at the paper's T) the finding
-# turns over: the lawnmower finds all 11 in every seed by a median 65.5 m, eq. (6) as written
-# in 7 of 10 by 107.5 m. The seabed sonar confirms only to about 12 m while eq. (6) scores its
-# whole 30 m frustum, and the planner shuttles between waypoints whose views it cannot resolve.
+# On the seabed (pipeline mode; its own detectors at the paper's `T`, 0.8 on the litter
+# confidence) the finding turns over: the lawnmower finds all 11 in every seed by a median
+# 65.2 m, eq. (6) as written in 1 seed of 10 (144 m). Active search is ahead early — 4 by 27 m
+# against the lawnmower's 3 — and has 10 of 11 by about 107 m, but one cube, at (32.3, 5.2), it
+# never confirms in 9 seeds of 10. At 0.8 the seabed sonar confirms only to about 12 m while
+# eq. (6) scores its whole 30 m frustum, so the planner goes on choosing views that hold voxels
+# no look of it resolves.
+#
+# The paper's threshold is not the seabed's best: at the paper's `T` the seabed detectors' litter
+# confidences are squashed, and 0.8 throws away most of what they find. A threshold chosen on the
+# validation split to maximise what one look tells the map (`validated` rule, 0.55 for both
+# sensors; notebook 06, README "Detection") gives the seabed sonar `t̂ ≥ 0.5` to 28 m — and the
+# same experiment then reads:
+
+# %%
+figures.show("active_vs_lawnmower_validated", world="seabed")
+
+# %% [markdown]
+# Active search finds all 11 in every seed by a median 38.4 m, the lawnmower by 48.0 m (0.80×),
+# 9 objects against 7 by 27 m: the paper's first finding survives on a real seabed once the
+# threshold is chosen for the seabed's detectors, though by far less than the paper's 27 against
+# 110 m. The price is false finds: 2–5 a search for active search (0–1 for the lawnmower), places
+# past `b_hi` where no litter lies.
 #
 # ## Model mode: the cheaper approximation
 #

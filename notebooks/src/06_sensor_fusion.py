@@ -131,10 +131,32 @@ for level in ("b_lo", "b_hi"):
     print(f"seabed, past {level}: " + ", ".join(f"{k} {v}" for k, v in sorted(who.items())))
 
 # %% [markdown]
-# On the seabed (persistent model mode so far) fusion is the worst of the three: fused never
-# finds all 11 within 150 m, the sonar alone does in 4 seeds of 10, the camera alone in 5 — eq.
-# (6) as written over the union of the two frustums keeps the UUV on views neither sensor can
-# resolve. Where the paper's finding holds over the worlds and T, under both rules:
+# SEABED_PROSE
+#
+# ## The seabed under a threshold chosen on validation
+#
+# The paper fixes 0.8. On the seabed, at the paper's `T`, that threshold throws away most of
+# what the detectors find: on the validation split the sonar's kept instances cover 30 % of the
+# objects at 0.8 and 86 % at 0.55, the threshold that maximises what one look tells the map
+# (`ll.detect.thresholds`; README "Detection"). The same experiment under that `validated` rule:
+
+# %%
+figures.show("active_comparison_validated", world="seabed")
+
+# %%
+# NBVAL_CHECK_OUTPUT
+sv = ll.experiments.Caches(progress=False, world="seabed").experiment("scene1_sensor_sets_validated").episodes
+for label, eps in sv.items():
+    d = ", ".join("never" if np.isnan(e.distance_all_found) else f"{e.distance_all_found:.1f}" for e in eps)
+    print(f"seabed, validated rule, {label:<6}: distance to find all (m) {d}")
+for level in ("b_lo", "b_hi"):
+    who = Counter(s or "never" for e in sv["fused"] for s in e.lifted_by.get(level, []))
+    print(f"past {level}: " + ", ".join(f"{k} {v}" for k, v in sorted(who.items())))
+
+# %% [markdown]
+# VALIDATED_PROSE
+#
+# Where the paper's finding holds over the worlds and T, under both fixed rules:
 
 # %%
 figures.show("claims_map")

@@ -94,7 +94,7 @@ figures.show("held_out_layouts")
 # %%
 # NBVAL_CHECK_OUTPUT
 for r in ll.experiments.held_out_ratios():
-    d = {k: ", ".join(f"{x:.1f}" for x in v) for k, v in r.distances.items()}
+    d = {k: ", ".join(f"{x:.1f}" if np.isfinite(x) else "never" for x in v) for k, v in r.distances.items()}
     print(f"random-{r.layout} ({r.n_objects} objects): active {d['active']} m, lawnmower {d['lawnmower']} m")
     print(f"    fused {d['fused']} m, sonar {d['sonar']} m, camera {d['camera']} m")
 

@@ -54,7 +54,7 @@ def _found_figure(res: Results, title: str) -> Figure:
     fig, (a, b, c) = new_figure(3, height=2.7)
     # Show up to where the slowest curve's upper quartile has found everything, and the paper's points.
     stats = found_stats(res.episodes)
-    points = PAPER_POINTS.get(res.experiment.name, {})
+    points = PAPER_POINTS.get(res.experiment.name.removesuffix(validated_name("")), {})  # a twin: the same scene
     longest = max(r.distance for eps in res.episodes.values() for r in eps)
     top = min(longest, 1.1 * max(s["q3"] for s in stats.values()))
     top = max([top, *(1.05 * d for pts in points.values() for d, _ in pts)])
