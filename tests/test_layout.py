@@ -223,7 +223,7 @@ def test_lazy_packages_load_names_and_submodules_on_first_use():
         "import sys, litterlab as ll\n"
         "assert 'open3d' not in sys.modules and 'torch' not in sys.modules\n"
         "assert callable(ll.experiments.run_jobs) and callable(ll.experiments.sweep.sweep)\n"
-        "assert ll.detect.rules.RULES == ('paper', 'litter') and 'torch' not in sys.modules\n"
+        "assert ll.detect.rules.RULES == ('paper', 'litter', 'validated') and 'torch' not in sys.modules\n"
         "try:\n    ll.experiments.nope\nexcept AttributeError:\n    pass\n"
         "else:\n    raise SystemExit('nope resolved')\n"
     )

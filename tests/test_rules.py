@@ -7,7 +7,7 @@ import pytest
 
 import litterlab as ll
 from litterlab.detect.instances import Instance
-from litterlab.detect.rules import RULES, check_rule, is_detection, kept_mask
+from litterlab.detect.rules import FIXED_RULES, RULES, check_rule, is_detection, kept_mask
 from litterlab.detect.rules import is_detection as is_kept
 from litterlab.experiments.claims import claims_grid
 from litterlab.experiments.sweep import SweepSpec, expand
@@ -57,10 +57,15 @@ def test_each_rule_has_its_own_tables_and_job_ids():
     assert default_path("sonar", "paper").name == "sonar_paper.npz"
     assert default_path("sonar", "litter").name == "sonar_litter.npz"
     assert default_path("sonar", "litter", "seabed").parent.parent.name == "seabed"
-    for rule in RULES:
+    for rule in FIXED_RULES:
         m = ll.SensorModel.load("sonar", rule)
         assert m.source == "calibrated"
         assert m.meta["rule"] == rule
+    # the validated rule's tables are the seabed's (the paper world's sweeps predate its confidences)
+    assert (*FIXED_RULES, "validated") == RULES
+    m = ll.SensorModel.load("sonar", "validated", "seabed")
+    assert m.meta["rule"] == "validated"
+    assert m.meta["threshold"] < 0.8
     jobs = expand(SweepSpec(rule=["paper", "litter"], seeds=1))
     assert sorted(j.rule for j in jobs) == ["litter", "paper"]
     assert jobs[0].id != jobs[1].id
@@ -70,7 +75,7 @@ def test_each_rule_has_its_own_tables_and_job_ids():
 def test_sweep_record_keeps_both_rules_and_round_trips(tmp_path):
     rng = np.random.default_rng(0)
     n = 50
-    at = {(rule, t): rng.uniform(size=n) < 0.5 for rule in RULES for t in (1.0, 3.0)}
+    at = {(rule, t): rng.uniform(size=n) < 0.5 for rule in FIXED_RULES for t in (1.0, 3.0)}
     sw = Sweep(
         "sonar", rng.uniform(0, 30, n), rng.uniform(-1, 1, n), rng.uniform(size=n) < 0.5, at["paper", 3.0], [0], 3.0, at
     )

@@ -131,7 +131,10 @@ for level in ("b_lo", "b_hi"):
     print(f"seabed, past {level}: " + ", ".join(f"{k} {v}" for k, v in sorted(who.items())))
 
 # %% [markdown]
-# SEABED_PROSE
+# On the seabed (pipeline mode, 0.8 on the litter confidence) fused finds all 11 in 5 seeds of
+# 10 by a median 81.1 m, the sonar alone in 4, the camera alone in none (10 of 11 in every
+# seed): fused is the best of the three, but not twice as fast, and again the sonar's samples
+# lifted the objects (105 of the 110 fused object-runs past `b_hi`; 5 never got there).
 #
 # ## The seabed under a threshold chosen on validation
 #
@@ -154,7 +157,11 @@ for level in ("b_lo", "b_hi"):
     print(f"past {level}: " + ", ".join(f"{k} {v}" for k, v in sorted(who.items())))
 
 # %% [markdown]
-# VALIDATED_PROSE
+# Under the validated threshold every curve but the camera's finds all 11 in every seed: fused
+# by 38.4 m, the sonar alone by the same 38.4 m (59.6 m in one seed), the camera alone never
+# (9–10 of 11). The sonar lifted all 55 fused object-runs past both levels. A seabed sonar that
+# confirms far gives the paper world's result, not the paper's: fusion is about twice as fast
+# only where the sonar flags from afar but confirms slowly and the camera confirms up close.
 #
 # Where the paper's finding holds over the worlds and T, under both fixed rules:
 

@@ -160,9 +160,10 @@ def _table_figure(sensor: str, world: str, rule: str | None = None) -> Figure:
         axes[2].set(xlabel="range (m)", ylabel="bearing (deg, + port)", title="samples behind each bin")
         axes[2].grid(False)
     note = f", T = {m.meta.get('temperature')}, {m.meta.get('n_frames')} frames" if m.source == "calibrated" else ""
-    if rule is not None:
-        note += f", {rule} rule at {m.meta.get('threshold')}"
-    fig.suptitle(f"{sensor} sensor model, {world} world ({m.source} tables{note}); grey: no information")
+    head = f"{sensor} sensor model, {world} world"
+    if rule is not None:  # a second line: the one-line title would not fit the width
+        head += f", {rule} rule (threshold {m.meta.get('threshold')})\n"
+    fig.suptitle(f"{head} ({m.source} tables{note}); grey: no information")
     return fig
 
 
