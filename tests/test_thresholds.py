@@ -56,9 +56,9 @@ def test_rules_ask_the_validated_threshold_and_keep_the_fixed_ones_at_0_8():
 
 def test_missing_validated_tables_are_an_error_not_hand_set_ones(tmp_path, monkeypatch):
     monkeypatch.setenv("LITTERLAB_DATA", str(tmp_path))
-    with pytest.raises(FileNotFoundError, match="litterlab calibrate --sensor sonar"):
+    with pytest.raises(ValueError, match="litterlab calibrate --sensor sonar"):
         ll.SensorModel.load("sonar", "validated")
-    with pytest.raises(FileNotFoundError, match="no validated threshold"):
+    with pytest.raises(ValueError, match="no validated threshold"):
         ll.detect.load_threshold("sonar", "seabed")
     assert ll.SensorModel.load("sonar", "litter").source in ("analytic", "calibrated")
 

@@ -139,7 +139,7 @@ def load_threshold(sensor: str, world: str | World = DEFAULT_WORLD) -> float:
     """The validated threshold chosen for ``sensor`` in ``world`` (:func:`choose_threshold`)."""
     path = threshold_path(sensor, world)
     if not path.is_file():
-        raise FileNotFoundError(
+        raise ValueError(
             f"no validated threshold for the {sensor} in the {worlds.get(world).name} world ({path}); "
             f"run `litterlab calibrate --sensor {sensor} --world {worlds.get(world).name}`"
         )

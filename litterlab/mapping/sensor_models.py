@@ -252,14 +252,14 @@ class SensorModel:
         rule : {"paper", "litter", "validated"}, optional
             Which detection rule's shipped tables (:data:`~litterlab.detect.rules.RULES`);
             default the world's for that sensor. Hand-set tables stand in for missing ones of the
-            fixed rules; missing ``"validated"`` ones are an error.
+            fixed rules; missing ``"validated"`` ones are a ``ValueError``.
         world : str or World
             Whose tables (:mod:`litterlab.world.worlds`).
         """
         if name_or_path in ("camera", "sonar"):
             path = default_path(str(name_or_path), rule, world)
             if not path.is_file() and rule is not None and rule not in FIXED_RULES:
-                raise FileNotFoundError(
+                raise ValueError(
                     f"no {rule} tables for the {name_or_path} ({path}); run `litterlab calibrate "
                     f"--sensor {name_or_path} --world {worlds.get(world).name}`"
                 )
