@@ -135,12 +135,19 @@ def choose_threshold(
     return rec
 
 
-def load_threshold(sensor: str, world: str | World = DEFAULT_WORLD) -> float:
-    """The validated threshold chosen for ``sensor`` in ``world`` (:func:`choose_threshold`)."""
+def threshold_record(sensor: str, world: str | World = DEFAULT_WORLD) -> dict:
+    """The record :func:`choose_threshold` wrote for ``sensor`` in ``world`` (grid, ``t``, ``f``,
+    ``J``, the choice and the T it was chosen at); one ``ValueError`` naming the command when
+    there is none."""
     path = threshold_path(sensor, world)
     if not path.is_file():
         raise ValueError(
             f"no validated threshold for the {sensor} in the {worlds.get(world).name} world ({path}); "
             f"run `litterlab calibrate --sensor {sensor} --world {worlds.get(world).name}`"
         )
-    return float(json.loads(path.read_text())["threshold"])
+    return json.loads(path.read_text())
+
+
+def load_threshold(sensor: str, world: str | World = DEFAULT_WORLD) -> float:
+    """The validated threshold chosen for ``sensor`` in ``world`` (:func:`choose_threshold`)."""
+    return float(threshold_record(sensor, world)["threshold"])

@@ -36,7 +36,6 @@ The frames become tables in :mod:`litterlab.mapping.calibrate` (:func:`tables_fr
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import sys
 
@@ -44,7 +43,7 @@ import numpy as np
 
 from .._util import validate as v
 from ..detect.rules import FIXED_RULES, kept_mask
-from ..detect.thresholds import choose_threshold, confidence_image, threshold_path
+from ..detect.thresholds import choose_threshold, confidence_image, threshold_path, threshold_record
 from ..mapping.calibrate import SWEEP_TEMPERATURES, Sweep, sweep_path, table_extent, tables_from_sweep
 from ..mapping.observe import mask_lookup, mask_measurements
 from ..mapping.sensor_models import SensorModel, default_path
@@ -203,10 +202,9 @@ def background_points(sensor, scene: Scene, pose: Pose, seed: int, n: int = N_BA
 
 def _shipped_threshold(sensor: str, world: World, temperature: float) -> float | None:
     """The shipped validated threshold if it was chosen at ``temperature``, else None."""
-    path = threshold_path(sensor, world)
-    if not path.is_file():
+    if not threshold_path(sensor, world).is_file():
         return None
-    rec = json.loads(path.read_text())
+    rec = threshold_record(sensor, world)
     return float(rec["threshold"]) if math.isclose(float(rec["temperature"]), temperature) else None
 
 

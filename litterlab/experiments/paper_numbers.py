@@ -184,9 +184,7 @@ def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str
 
 def validated_markdown(caches: Caches) -> list[str]:
     """The seabed world's scene-1 experiments under its own rule and under the validated one."""
-    import json
-
-    from ..detect.thresholds import threshold_path
+    from ..detect.thresholds import threshold_record
     from .our_runs import validated_name
 
     lanes, singles = ("active", "lawnmower"), ("fused", "sonar", "camera")
@@ -206,7 +204,7 @@ def validated_markdown(caches: Caches) -> list[str]:
             ]
         )
     w = worlds.get(caches.world)
-    taus = {s: json.loads(threshold_path(s, w).read_text()) for s in ("camera", "sonar")}
+    taus = {s: threshold_record(s, w) for s in ("camera", "sonar")}
     rule = caches.experiment("scene1_active_vs_lawnmower").experiment.rule
     lines = [
         f"## The {w.name} world under two rules: its own ({rule}, 0.8) and the validated threshold",
