@@ -6,7 +6,7 @@
 #   paper's world; write its choice into litterlab/world/worlds.py PAPER_TEMPERATURE and rerun
 #   from `retable`), the tables rebinned at that T (calibrate --from-sweep), the detectors' cards
 #   at that T (train --skip-training), the paper's experiments in pipeline mode for each world
-#   (litterlab figures --recompute), the preset sweeps (paper world), the notebooks and the
+#   (litterlab figures --recompute), the preset sweeps (both worlds), the notebooks and the
 #   figures. Measured on 2 cores (README, "Figures"): training about 12 min (sonar, 8 epochs) and
 #   20-45 min (camera, 16) per world, calibration 5-8 min per sensor and world, infer-t about
 #   20 min, the experiments about an hour per world.
@@ -55,8 +55,10 @@ for step in "${steps[@]}"; do
         $BIN/litterlab figures --world "$w" --recompute --workers "$(nproc)" > "$LOG/experiments_$w.log" 2>&1
       done ;;
     sweeps)
-      for p in alpha bounds layouts planners reach; do
-        $BIN/litterlab sweep --preset "$p" --world paper --workers "$(nproc)" --quiet >> "$LOG/sweeps.log" 2>&1
+      for w in paper seabed; do
+        for p in $($BIN/python -c "from litterlab.experiments.presets import PRESETS; print(*PRESETS)"); do
+          $BIN/litterlab sweep --preset "$p" --world "$w" --workers "$(nproc)" --quiet >> "$LOG/sweeps.log" 2>&1
+        done
       done ;;
     notebooks)
       make notebooks > "$LOG/notebooks.log" 2>&1 ;;

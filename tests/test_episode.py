@@ -26,6 +26,8 @@ def test_result_contract(small):
     d = res.to_dict()
     for k in ("found_at", "n_found", "n_objects", "distance_all_found", "distance"):
         assert k in d
+    assert (d["world"], d["rule"]) == ("paper", "paper")  # the world's own rule, named in the JSON
+    assert ll.EpisodeResult.from_record(res.to_record()).rule == "paper"
     assert np.isfinite(res.final_map.logodds).all()
     b = res.final_map.b
     assert ((b > 0) & (b < 1)).all()

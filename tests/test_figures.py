@@ -51,3 +51,17 @@ def test_pdfs_embed_truetype_fonts(tmp_path):
     pdf = (tmp_path / "cam_heatmap.pdf").read_bytes()
     assert b"/FontFile2" in pdf  # TrueType (Type 42) embedded
     assert b"/Type3" not in pdf
+
+
+def test_the_fusion_note_says_in_words_which_curve_never_finishes():
+    from litterlab.viz.figures.paper import _fusion_note
+
+    def st(fused, sonar, camera):
+        return {lab: {"median": m} for lab, m in (("fused", fused), ("sonar", sonar), ("camera", camera))}
+
+    inf = float("inf")
+    assert _fusion_note(st(10.0, inf, inf)).endswith("here: neither sensor alone finds all")
+    assert _fusion_note(st(inf, inf, inf)).endswith("here: no median finds all")
+    one = _fusion_note(st(10.0, 20.0, inf))
+    assert "fused vs sonar 2.00x" in one
+    assert "camera alone never finds all" in one

@@ -215,7 +215,8 @@ def test_a_changed_scene_or_table_gives_new_job_ids(tmp_path):
     assert not set(first) & {j.id for j in expand(spec)}  # resume will not reuse stale rows
 
 
-def test_the_readme_planners_table_is_the_committed_preset():
+@pytest.mark.parametrize(("marker", "world"), [("planners-table", "paper"), ("planners-table-seabed", "seabed")])
+def test_the_readme_planners_table_is_the_committed_preset(marker, world):
     from pathlib import Path
 
     from litterlab.experiments.presets import preset_path
@@ -223,7 +224,46 @@ def test_the_readme_planners_table_is_the_committed_preset():
     from litterlab.experiments.sweep import read_rows
 
     readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
-    a = readme.index("<!-- planners-table")
-    block = readme[a : readme.index("<!-- /planners-table -->")]
-    table = planner_table_markdown(read_rows(preset_path("planners")))
+    a = readme.index(f"<!-- {marker}:")
+    block = readme[a : readme.index(f"<!-- /{marker} -->")]
+    table = planner_table_markdown(read_rows(preset_path("planners", world)))
     assert [line for line in block.splitlines() if line.startswith("|")] == table.splitlines()
+
+
+@pytest.mark.parametrize("world", ["paper", "seabed"])
+def test_the_readme_fusion_tables_are_the_committed_preset(world):
+    from pathlib import Path
+
+    from litterlab.experiments.presets import preset_path
+    from litterlab.experiments.sensitivity import fusion_table_markdown
+    from litterlab.experiments.sweep import read_rows
+
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    a = readme.index(f"<!-- fusion-table {world}")
+    block = readme[a : readme.index(f"<!-- /fusion-table {world} -->")]
+    table = fusion_table_markdown(read_rows(preset_path("fusion", world)))
+    assert [line for line in block.splitlines() if line.startswith("|")] == table.splitlines()
+
+
+def test_the_fusion_table_reads_each_sensor_set_and_the_ratio():
+    from litterlab.experiments.sensitivity import fusion_table
+
+    def row(planner, sensors, seed, d):
+        return {"scene": "scene1", "planner": planner, "sensors": sensors, "seed": seed, "distance_all_found": d}
+
+    rows = [row("active-gain", s, k, d) for k in range(3) for s, d in (("camera+sonar", 10.0), ("sonar", 20.0))]
+    rows += [row("active-gain", "camera", k, [40.0, float("nan"), 30.0][k]) for k in range(3)]
+    t = fusion_table(rows)["active-gain"]
+    assert t["finished"] == {"fused": 3, "sonar": 3, "camera": 2}
+    assert t["quartiles"]["camera"][1] == 40.0  # the median of 30, 40 and never
+    assert t["fused_over_best"] == 0.5  # 10 over the sonar's 20 (the better single)
+    assert t["sonar_over_camera"] == 0.5
+
+
+def test_a_sweep_runs_each_world_under_its_own_rule_unless_told():
+    jobs = expand(SweepSpec(world=["paper", "seabed"], seeds=1))
+    assert sorted((j.world, j.rule) for j in jobs) == [("paper", "paper"), ("seabed", "litter")]
+    told = expand(SweepSpec(world=["seabed"], rule=["paper"], seeds=1))
+    assert [(j.world, j.rule) for j in told] == [("seabed", "paper")]
+    # the paper world's jobs keep the keys they had when the rule was spelled out
+    assert {j.id for j in expand(SweepSpec(seeds=2))} == {j.id for j in expand(SweepSpec(rule=["paper"], seeds=2))}

@@ -136,6 +136,13 @@ def test_results_table_is_computed_from_the_cached_experiments():
     (held,) = (p for title, p in parts.items() if "held-out random layouts" in title)
     assert held.count("\n| random-") == 5
     assert "| all 5 layouts x 3 seeds" in held
+    # beyond eq. (6): per world, scene 1 under eq. (6) and active-gain (pipeline, 14 rows, two
+    # columns), then the fusion preset under the three utilities (model mode, 3 rows)
+    (gain,) = (p for title, p in parts.items() if "expected entropy reduction" in title)
+    assert gain.count("| quantity | `active-paper` (`scene1_active_vs_lawnmower`") == 2
+    assert gain.count("\n| scene 1, 3 m grid: fused, distance to find all |") == 2
+    assert gain.count("\n| `active-gain` (expected entropy drop) |") == 2
+    assert all(line.count(" | ") == 2 for line in gain.splitlines() if line.startswith("| scene"))
 
 
 def test_readme_and_results_md_carry_the_table_the_caches_give():

@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 import json
 
-from ..detect.rules import DEFAULT_RULE
 from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
 from ..experiments.presets import PRESETS
+from ..experiments.sweep import WORLD_RULE
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..world.sensors import SENSOR_SETS
 from ._common import csv_list
@@ -21,7 +21,7 @@ def add(sub) -> None:
     p.add_argument(
         "--planner",
         default="active",
-        help="comma-separated: lawnmower, active[-paper][-exp|-relative][-hN], e.g. active-h3-relative",
+        help="comma-separated: lawnmower, active[-paper|-informative|-gain][-exp|-relative][-hN], e.g. active-gain",
     )
     p.add_argument("--alpha", default="5", help="comma-separated alphas (default 5)")
     lo, hi = PAPER_BOUNDS
@@ -31,7 +31,11 @@ def add(sub) -> None:
     sets = list(SENSOR_SETS)
     p.add_argument("--sensors", default=sets[0], help="comma-separated: " + ", ".join(sets))
     p.add_argument("--measurement", default=MEASUREMENTS[0], help="comma-separated: " + ", ".join(MEASUREMENTS))
-    p.add_argument("--rule", default=DEFAULT_RULE, help="comma-separated detection rules: paper, litter")
+    p.add_argument(
+        "--rule",
+        default=WORLD_RULE,
+        help="comma-separated detection rules: paper, litter, validated, or world (each world's own: the default)",
+    )
     p.add_argument(
         "--world", default="paper", help="comma-separated worlds: paper, seabed (a preset runs in the first)"
     )

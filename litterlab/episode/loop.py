@@ -155,7 +155,7 @@ def run_episode(
         observer.close(ep.tick, ep.vmap)
         ep.timing["record"] = observer.seconds
     res = ep.result(end, measurement, keep_map, time.perf_counter() - t_wall)
-    res.world = wld.name
+    res.world, res.rule = wld.name, rule
     return res
 
 

@@ -62,6 +62,9 @@ class EpisodeResult:
     world : str, optional
         The world the episode ran in (:mod:`litterlab.world.worlds`); None for records written
         before worlds existed.
+    rule : str, optional
+        The detection rule its measurements followed (:data:`~litterlab.detect.rules.RULES`);
+        None for records written before the episode named it.
     """
 
     found_at: np.ndarray
@@ -91,6 +94,7 @@ class EpisodeResult:
     #: object past it (None: never); empty for records written before it was kept.
     lifted_by: dict[str, list[str | None]] = field(default_factory=dict)
     world: str | None = None
+    rule: str | None = None
 
     def __post_init__(self) -> None:
         if self.found_at_time.size != self.found_at.size:
@@ -154,6 +158,7 @@ class EpisodeResult:
             "sensors": list(self.sensors),
             "measurement": self.measurement,
             **({"world": self.world} if self.world is not None else {}),
+            **({"rule": self.rule} if self.rule is not None else {}),
             "seed": self.seed,
             "n_waypoints": len(self.waypoints),
             "n_samples": self.n_samples,
@@ -214,4 +219,5 @@ class EpisodeResult:
             false_finds=None if rec.get("false_finds") is None else int(rec["false_finds"]),
             lifted_by={k: list(v) for k, v in rec.get("lifted_by", {}).items()},
             world=rec.get("world"),
+            rule=rec.get("rule"),
         )

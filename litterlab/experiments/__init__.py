@@ -23,10 +23,10 @@ caches, all through one runner. Computation only; :mod:`litterlab.viz` draws.
 Where a new experiment goes: a module here that builds its jobs (an :class:`EpisodeJob` per
 episode, or a frozen dataclass of its own whose fields are every setting that changes its
 result), hands them to :func:`run_jobs` with a store (a :class:`JsonLines` log under
-``data/results/`` makes it resumable) and writes its cache atomically under a key made from the
-jobs' keys, as :func:`~.our_runs.load_results` does; a method on :class:`Caches` so figures load
-it once; a figure in :mod:`litterlab.viz.figures` that draws from it. ``workers`` and ``dask``
-then work for it as for every other.
+``data/worlds/WORLD/results/`` makes it resumable) and writes its cache atomically under a key
+made from the jobs' keys, as :func:`~.our_runs.load_results` does; a method on :class:`Caches`
+so figures load it once; a figure in :mod:`litterlab.viz.figures` that draws from it.
+``workers`` and ``dask`` then work for it as for every other.
 
 The names below load on first use, so ``litterlab --help`` does not pay for all of them.
 """

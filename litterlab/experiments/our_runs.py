@@ -186,8 +186,45 @@ def _validated(world: str) -> dict[str, Experiment]:
     }
 
 
+#: Beyond the paper (issue 27 item 9), in both worlds: scene 1's two experiments (active against
+#: the lawnmower, and the fusion experiment on the 3 m grid) again with another utility of eq. (6)
+#: in place of the world's own, named ``NAME_UTILITY``: utility -> seeds (3: about 12 min in the
+#: paper world and 60 in the seabed's on one core).
+UTILITY_EXPERIMENTS = {"gain": (0, 1, 2)}
+#: The experiments that get a twin per utility.
+UTILITY_TWINS = ("scene1_active_vs_lawnmower", "scene1_sensor_sets")
+
+
+def utility_name(name: str, utility: str) -> str:
+    """The twin of experiment ``name`` run with eq. (6)'s ``utility``."""
+    return f"{name}_{utility}"
+
+
+def twin_of(name: str) -> str:
+    """The paper experiment that experiment ``name`` is a twin of (``NAME_validated``,
+    ``NAME_UTILITY``: the same scene and curves), or ``name`` itself."""
+    for base in PAPER_EXPERIMENTS:
+        if name.startswith(base + "_") and name[len(base) + 1 :] in ("validated", *UTILITY_EXPERIMENTS):
+            return base
+    return name
+
+
+def _utility(world: str) -> dict[str, Experiment]:
+    w = worlds.get(world)
+    out = {}
+    for utility, seeds in UTILITY_EXPERIMENTS.items():
+        for twin in UTILITY_TWINS:
+            name, (scene, runs) = utility_name(twin, utility), PAPER_EXPERIMENTS[twin]
+            runs = tuple(
+                Run(r.label, f"active-{utility}", r.sensors, r.spacing) if r.planner == "active" else r for r in runs
+            )
+            out[name] = Experiment(name, scene, runs, seeds, MEASUREMENT[world], rule=w.rule, world=world)
+    return out
+
+
 #: Every experiment in every world: ``EXPERIMENTS[world][name]`` (the paper's three in both, the
-#: held-out random layouts in the paper's, the validated rule's twins on the seabed).
+#: held-out random layouts in the paper's, the validated rule's twins on the seabed, the fusion
+#: experiment's utility twins in both).
 EXPERIMENTS: dict[str, dict[str, Experiment]] = {
     w: {
         **{
@@ -196,6 +233,7 @@ EXPERIMENTS: dict[str, dict[str, Experiment]] = {
         },
         **_held_out(w),
         **_validated(w),
+        **_utility(w),
     }
     for w in worlds.names()
 }

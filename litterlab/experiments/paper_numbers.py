@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -11,7 +11,7 @@ from ..world import worlds
 from ..world.worlds import DEFAULT_WORLD
 from .caches import Caches
 from .settings import MAX_DISTANCE
-from .stats import count_quartiles, found_by, found_stats, never_as_inf, ratio
+from .stats import count_quartiles, distance_text, found_by, found_stats, never_as_inf, ratio
 
 #: The paper's numbers (§IV), for the table beside ours.
 PAPER: dict[str, Any] = {
@@ -36,8 +36,7 @@ PAPER_POINTS: dict[str, dict[str, list[tuple[float, int]]]] = {
 PAPER_FUSION_SPEEDUP = 2.0
 
 
-def _m(x: float) -> str:
-    return f"{x:.1f} m" if np.isfinite(x) else "never"
+_m = distance_text
 
 
 def speedup_text(single: float, fused: float, lab: str) -> str:
@@ -177,9 +176,25 @@ def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str
         out += [*validated_markdown(caches["seabed"]), ""]
     if DEFAULT_WORLD in caches:
         out += [*held_out_markdown(caches[DEFAULT_WORLD]), ""]
+    out += [*fusion_markdown(caches), ""]
     for w, c in caches.items():
         out += [*detection_markdown(c, w), ""]
     return "\n".join(out)
+
+
+def _scene1_column(caches: Caches, pair: Sequence[str]) -> list[tuple[str, str, str]]:
+    """Scene 1's rows, (quantity, single run, median [IQR]), from a pair of experiments: active
+    against the lawnmower, and the fusion experiment on the 3 m grid."""
+    lanes, singles = ("active", "lawnmower"), ("fused", "sonar", "camera")
+    a, f = (caches.experiment(n).episodes for n in pair)
+    return [
+        *_all_found_rows(a, lanes, "scene 1: {lab}, distance to find all 11"),
+        *_by_27_rows(a, lanes, "scene 1: {lab}, objects found by 27 m"),
+        *_all_found_rows(f, singles, "scene 1, 3 m grid: {lab}, distance to find all"),
+        *_fusion_rows(f, "speed-up of fusion over {lab} alone"),
+        *_false_find_rows(a, lanes, "scene 1: {lab}, false finds at the end"),
+        *_false_find_rows(f, singles, "scene 1, 3 m grid: {lab}, false finds at the end"),
+    ]
 
 
 def validated_markdown(caches: Caches) -> list[str]:
@@ -187,22 +202,9 @@ def validated_markdown(caches: Caches) -> list[str]:
     from ..detect.thresholds import threshold_record
     from .our_runs import validated_name
 
-    lanes, singles = ("active", "lawnmower"), ("fused", "sonar", "camera")
     own = ("scene1_active_vs_lawnmower", "scene1_sensor_sets")
     valid = tuple(validated_name(n) for n in own)
-    cols = []
-    for pair in (own, valid):
-        a, f = (caches.experiment(n).episodes for n in pair)
-        cols.append(
-            [
-                *_all_found_rows(a, lanes, "scene 1: {lab}, distance to find all 11"),
-                *_by_27_rows(a, lanes, "scene 1: {lab}, objects found by 27 m"),
-                *_all_found_rows(f, singles, "scene 1, 3 m grid: {lab}, distance to find all"),
-                *_fusion_rows(f, "speed-up of fusion over {lab} alone"),
-                *_false_find_rows(a, lanes, "scene 1: {lab}, false finds at the end"),
-                *_false_find_rows(f, singles, "scene 1, 3 m grid: {lab}, false finds at the end"),
-            ]
-        )
+    cols = [_scene1_column(caches, pair) for pair in (own, valid)]
     w = worlds.get(caches.world)
     taus = {s: threshold_record(s, w) for s in ("camera", "sonar")}
     rule = caches.experiment("scene1_active_vs_lawnmower").experiment.rule
@@ -231,6 +233,62 @@ def validated_markdown(caches: Caches) -> list[str]:
         + ".",
     ]
     return lines
+
+
+def fusion_markdown(caches: Mapping[str, Caches]) -> list[str]:
+    """Beyond eq. (6) as written, per world: scene 1 in pipeline mode under the expected-gain
+    utility (:func:`utility_pipeline_markdown`), then fusion under each utility in model mode
+    (the ``fusion`` preset, :func:`~.sensitivity.fusion_table_markdown`)."""
+    from .sensitivity import fusion_table_markdown
+
+    lines = [
+        "## Beyond eq. (6) as written: each sensor's expected entropy reduction (`active-gain`)",
+        "",
+        *utility_pipeline_markdown(caches),
+        "",
+        "Median [IQR] over seeds, the world's own rule; the lawnmower's episodes do not depend on the utility "
+        "(its seeds 0-2 are the same episodes in both columns). `active-gain` sums, per voxel, each sensor's "
+        "expected entropy reduction from one look (`litterlab.planning.active`), so a voxel no look can resolve "
+        "counts for nothing; eq. (6) as written scores the entropy of every voxel in the frustum.",
+        "",
+        "Fusion under each utility, model mode (`litterlab sweep --preset fusion --world WORLD`; z_i drawn from "
+        "the world's tables under its own rule, every frame afresh):",
+        "",
+    ]
+    for w, c in caches.items():
+        rows = c.preset("fusion")
+        lines += [f"The {w} world ({len({r['seed'] for r in rows})} seeds):", "", fusion_table_markdown(rows), ""]
+    lines.append(
+        "`active-paper` is eq. (6) as written (the paper's), `active` counts only voxels where a sensor's tables "
+        "inform, `active-gain` each sensor's expected entropy reduction. Ratios of medians; never: only the "
+        f"numerator never found everything within {MAX_DISTANCE:.0f} m; 0: only the denominator never did."
+    )
+    return lines
+
+
+def utility_pipeline_markdown(caches: Mapping[str, Caches]) -> list[str]:
+    """Scene 1's two experiments in pipeline mode under each world's planner (eq. 6 as written)
+    and under each utility twin (:data:`~.our_runs.UTILITY_EXPERIMENTS`), per world."""
+    from .our_runs import UTILITY_EXPERIMENTS, UTILITY_TWINS, utility_name
+
+    own = UTILITY_TWINS
+    pairs = [own, *(tuple(utility_name(n, u) for n in own) for u in UTILITY_EXPERIMENTS)]
+    lines = []
+    for w, c in caches.items():
+        cols = [_scene1_column(c, pair) for pair in pairs]
+        heads = []
+        for pair in pairs:
+            exp = c.experiment(pair[0]).experiment
+            heads.append(f"`{exp.runs[0].planner_name(w)}` (`{pair[0]}`, `{pair[1]}`), {len(exp.seeds)} seeds")
+        lines += [
+            f"The {w} world, pipeline mode:",
+            "",
+            "| quantity | " + " | ".join(heads) + " |",
+            "|---|" + "---|" * len(pairs),
+            *(f"| {col[0][0]} | " + " | ".join(r[2] for r in col) + " |" for col in zip(*cols, strict=True)),
+            "",
+        ]
+    return lines[:-1]
 
 
 def _ratio_text(x: float) -> str:

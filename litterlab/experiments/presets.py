@@ -42,6 +42,16 @@ PRESETS: dict[str, SweepSpec] = {
         sonar_reach=[30.0],
         seeds=3,
     ),
+    # Issue 27 item 9: does fusion beat the better single sensor under each utility? Scene 1 on
+    # the paper's 3 m grid (its Fig. 9), every sensor set, the three utilities of eq. (6).
+    "fusion": SweepSpec(
+        scene=["scene1"],
+        planner=["active-paper", "active", "active-gain"],
+        spacing=[3.0],
+        sensors=["camera+sonar", "sonar", "camera"],
+        sonar_reach=[30.0],
+        seeds=10,
+    ),
     "reach": SweepSpec(
         scene=["scene1", "scene2", "random:5"],
         planner=["active-paper", "lawnmower"],

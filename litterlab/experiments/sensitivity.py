@@ -7,7 +7,7 @@ from collections import defaultdict
 
 import numpy as np
 
-from .stats import found_quantiles, never_as_inf, quartiles, ratio
+from .stats import distance_text, found_quantiles, never_as_inf, quartiles, ratio
 
 
 def _dist(r: dict) -> float:
@@ -86,16 +86,76 @@ def planner_table(rows: list[dict]) -> dict[tuple[str, float], dict]:
     return out
 
 
-def found_curves(rows: list[dict], grid: np.ndarray) -> dict[tuple, np.ndarray]:
-    """Per (planner, sonar reach, scene): quartiles over seeds of objects found at each distance
-    of ``grid``, shape (3, len(grid))."""
+def found_curves(
+    rows: list[dict], grid: np.ndarray, keys: tuple[str, ...] = ("planner", "sonar_reach", "scene")
+) -> dict[tuple, np.ndarray]:
+    """Per value of ``keys`` (by default (planner, sonar reach, scene)): quartiles over seeds of
+    objects found at each distance of ``grid``, shape (3, len(grid))."""
     from types import SimpleNamespace
 
     by: defaultdict[tuple, list[SimpleNamespace]] = defaultdict(list)
     for r in rows:
         found = np.array([np.nan if x is None else x for x in r["found_at"]], float)
-        by[r["planner"], r["sonar_reach"], r["scene"]].append(SimpleNamespace(found_at=found))
+        by[tuple(r[k] for k in keys)].append(SimpleNamespace(found_at=found))
     return {k: found_quantiles(episodes, grid) for k, episodes in by.items()}
+
+
+#: The ``fusion`` preset's sensor sets, as the fusion figure names them.
+FUSION_SETS = {"camera+sonar": "fused", "sonar": "sonar", "camera": "camera"}
+#: The three utilities of eq. (6) the ``fusion`` preset compares (issue 27 item 9), in words.
+UTILITY_NAMES = {
+    "active-paper": "eq. 6 as written",
+    "active": "informative voxels only",
+    "active-gain": "expected entropy drop",
+}
+
+
+def fusion_table(rows: list[dict], scene: str = "scene1") -> dict[str, dict]:
+    """Per planner of the ``fusion`` preset on ``scene``: for each sensor set (``fused``,
+    ``sonar``, ``camera``) the quartiles of the distance to find all and on how many seeds it
+    found everything; ``fused_over_best``, the fused median over the better single sensor's
+    median, and ``sonar_over_camera``, the singles' medians against each other (:func:`.stats.ratio`:
+    1 where both never, 0 where only the denominator never, ``inf`` where only the numerator)."""
+    g = group([r for r in rows if r["scene"] == scene], "planner", "sensors")
+    out: dict[str, dict] = {}
+    for planner in sorted({p for p, _ in g}, key=lambda p: list(UTILITY_NAMES).index(p) if p in UTILITY_NAMES else 99):
+        q = {lab: quartiles(g[planner, s]) for s, lab in FUSION_SETS.items()}
+        n = {lab: int(np.isfinite(g[planner, s]).sum()) for s, lab in FUSION_SETS.items()}
+        best = min(q["sonar"][1], q["camera"][1])
+        out[planner] = {
+            "quartiles": q,
+            "finished": n,
+            "seeds": len(g[planner, "camera+sonar"]),
+            "fused_over_best": ratio(q["fused"][1], best),
+            "sonar_over_camera": ratio(q["sonar"][1], q["camera"][1]),
+        }
+    return out
+
+
+def _dist_text(q: tuple[float, float, float]) -> str:
+    return f"{distance_text(q[1])} [{distance_text(q[0])}, {distance_text(q[2])}]"
+
+
+def fusion_table_markdown(rows: list[dict], scene: str = "scene1") -> str:
+    """The README's and ``results.md``'s fusion-by-utility table from the ``fusion`` preset's
+    rows (:func:`fusion_table`): per planner, each sensor set's median [IQR] distance to find all
+    with how many seeds found everything, fused over the better single and sonar over camera."""
+    lines = [
+        "| planner | fused: median [IQR]; seeds finding all | sonar alone | camera alone "
+        "| fused / better single | sonar / camera |",
+        "|---|---|---|---|---|---|",
+    ]
+    for planner, t in fusion_table(rows, scene).items():
+        cells = [
+            f"{_dist_text(t['quartiles'][lab])}; {t['finished'][lab]} of {t['seeds']}" for lab in FUSION_SETS.values()
+        ]
+        name = f"`{planner}` ({UTILITY_NAMES[planner]})" if planner in UTILITY_NAMES else f"`{planner}`"
+        lines.append(
+            f"| {name} | "
+            + " | ".join(cells)
+            + f" | {_fmt_ratio(t['fused_over_best'])} | {_fmt_ratio(t['sonar_over_camera'])} |"
+        )
+    return "\n".join(lines)
 
 
 def _fmt_ratio(x: float) -> str:

@@ -51,6 +51,11 @@ def ratio(x: float, base: float) -> float:
     return x / base if base > 0 else np.inf
 
 
+def distance_text(x: float) -> str:
+    """A distance for a table: ``12.3 m``, or ``never`` where it never happened (NaN or ``inf``)."""
+    return f"{x:.1f} m" if np.isfinite(x) else "never"
+
+
 def found_by(episodes: Sequence[HasFoundAt], distance: float) -> np.ndarray:
     """Objects found by ``distance`` (m) in each episode."""
     return np.array([int((e.found_at <= distance).sum()) for e in episodes])

@@ -2,7 +2,8 @@
 
 A :class:`SweepSpec` lists values per setting — alpha, (b_lo, b_hi), grid spacing, yaws, sensor
 set, planner, scene (``scene1``, ``scene2``, a JSON path or ``random:N``), measurement mode,
-detection rule (``paper``, ``litter``), world (``paper``, ``seabed``),
+detection rule (``paper``, ``litter``, ``validated``, or ``world``: each world's own), world
+(``paper``, ``seabed``),
 sonar reach (its calibrated tables cut to that range, :meth:`SensorModel.truncated`) and seeds.
 :func:`expand` takes the product (lawnmowers ignore the active planner's settings, so they are
 not repeated per alpha). :func:`sweep` runs every episode not already in the output CSV and
@@ -66,6 +67,10 @@ COLUMNS = (
 )
 
 
+#: The sweep's rule token for "each world's own detection rule".
+WORLD_RULE = "world"
+
+
 @dataclass(frozen=True)
 class Job:
     """One episode of a sweep."""
@@ -106,7 +111,9 @@ class SweepSpec:
     n_yaw: list = field(default_factory=lambda: [8])
     sensors: list = field(default_factory=lambda: ["camera+sonar"])
     measurement: list = field(default_factory=lambda: ["model"])
-    rule: list = field(default_factory=lambda: [DEFAULT_RULE])
+    #: Detection rules; :data:`WORLD_RULE` (the default) is each world's own
+    #: (:attr:`~litterlab.world.worlds.World.rule`: ``paper`` there, ``litter`` on the seabed).
+    rule: list = field(default_factory=lambda: [WORLD_RULE])
     world: list = field(default_factory=lambda: [DEFAULT_WORLD])
     sonar_reach: list = field(default_factory=lambda: [30.0])
     seeds: int | list = 3
@@ -169,16 +176,17 @@ def expand(spec: SweepSpec) -> list[Job]:
     for m in _nonempty("measurement", spec.measurement):
         if m not in MEASUREMENTS:
             raise ValueError(f"measurement must be one of {MEASUREMENTS}, got {m!r}")
-    rules = [check_rule(r) for r in _nonempty("rule", spec.rule)]
+    rules = [r if r == WORLD_RULE else check_rule(r) for r in _nonempty("rule", spec.rule)]
     wlds = [worlds.get(w).name for w in _nonempty("world", spec.world)]
     reaches = [v.finite("sonar_reach", r, 0.0, 1000.0) for r in _nonempty("sonar_reach", spec.sonar_reach)]
     max_d = v.finite("max_distance", spec.max_distance, 0.0, 1e6)
     seeds = _seeds(spec.seeds)
     jobs: dict[str, Job] = {}
     digests: dict[tuple[str, str, str, float], str] = {}
-    for scene, planner, sensors, meas, rule, wld, reach in itertools.product(
+    for scene, planner, sensors, meas, rule_, wld, reach in itertools.product(
         scenes, spec.planner, spec.sensors, spec.measurement, rules, wlds, reaches
     ):
+        rule = worlds.get(wld).rule if rule_ == WORLD_RULE else rule_
         # The lawnmower has no alpha, bounds or yaws: one set of its episodes, not one per value.
         active = planner != "lawnmower"
         for alpha, (lo, hi), spacing, n_yaw in itertools.product(

@@ -132,9 +132,10 @@ figures.show("active_vs_lawnmower", world="seabed")
 # confidence) the finding turns over: the lawnmower finds all 11 in every seed by a median
 # 65.2 m, eq. (6) as written in 1 seed of 10 (144 m). Active search is ahead early — 4 by 27 m
 # against the lawnmower's 3 — and has 10 of 11 by about 107 m, but one cube, at (32.3, 5.2), it
-# never confirms in 9 seeds of 10. At 0.8 the seabed sonar confirms only to about 12 m while
-# eq. (6) scores its whole 30 m frustum, so the planner goes on choosing views that hold voxels
-# no look of it resolves.
+# never confirms in 9 seeds of 10 (seed 0 shuttles between (35, 24), (5, 24) and (11, 0) and
+# passes no closer than 11.4 m to it; the lawnmower's lanes pass within 5.2 m). At 0.8 the
+# seabed sonar confirms only to about 12 m while eq. (6) scores its whole 30 m frustum, so the
+# planner goes on choosing views that hold voxels no look of it resolves.
 #
 # The paper's threshold is not the seabed's best: at the paper's `T` the seabed detectors' litter
 # confidences are squashed, and 0.8 throws away most of what they find. A threshold chosen on the
@@ -152,6 +153,17 @@ figures.show("active_vs_lawnmower_validated", world="seabed")
 # 110 m. The price is false finds: 2–5 a search for active search (0–1 for the lawnmower), places
 # past `b_hi` where no litter lies.
 #
+# A second remedy, beyond the paper and under the seabed's own 0.8: a utility that counts, per
+# voxel, each sensor's *expected* entropy reduction from one look (`active-gain`), so that
+# voxels no look can resolve count for nothing. On the 6 m grid it is ahead early (7 against the
+# lawnmower's 3 by 27 m) but still never finds all 11 within 150 m (9–10 of 11, 3 seeds): it
+# misses a cube or two of the cluster at (8.5–11.3, 18.6–21.2); on the 3 m grid it finishes
+# every seed (notebook 06):
+
+# %%
+figures.show("active_vs_lawnmower_gain", world="seabed")
+
+# %% [markdown]
 # ## Model mode: the cheaper approximation
 #
 # Model mode draws each voxel's measurement from the tables instead of rendering; it is about

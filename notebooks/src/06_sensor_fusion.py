@@ -163,6 +163,55 @@ for level in ("b_lo", "b_hi"):
 # confirms far gives the paper world's result, not the paper's: fusion is about twice as fast
 # only where the sonar flags from afar but confirms slowly and the camera confirms up close.
 #
+# ## Another utility: what each look would teach
+#
+# Eq. (6) as written scores the entropy of every voxel in a view's frustum, whether or not a
+# look from there can lower it. Beyond the paper, `active-gain` sums, per voxel, each sensor's
+# *expected* entropy reduction from one look (from its tables and the map's current belief), so
+# a voxel no look can resolve counts for nothing and each sensor counts by what it would teach.
+# The fusion experiment again under it, pipeline mode, 3 seeds per world (cached:
+# `scene1_sensor_sets_gain`):
+
+# %%
+figures.show("active_comparison_gain", world="seabed")
+
+# %%
+# NBVAL_CHECK_OUTPUT
+for world in ll.worlds.names():
+    caches = ll.experiments.Caches(progress=False, world=world)
+    for name in ("scene1_sensor_sets", "scene1_sensor_sets_gain"):
+        eps = caches.experiment(name).episodes
+        for label in ("fused", "sonar", "camera"):
+            d = [e.distance_all_found for e in eps[label]][:3]  # seeds 0-2 in both
+            shown = ", ".join("never" if np.isnan(x) else f"{x:.1f}" for x in d)
+            found = ", ".join(str(e.n_found) for e in eps[label][:3])
+            print(f"{world:<7} {name:<24} {label:<6}: all found at {shown} m (found {found} of 11)")
+
+# %% [markdown]
+# On the seabed the expected-gain utility cures the stall: fused and the sonar alone find all 11
+# in every seed, by 55–57 m and 53–57 m, where eq. (6) as written took fused 79–81 m on the
+# same seeds and left the sonar alone short of one object in one of them (58.1 m, never,
+# 78.3 m). Fused is still not faster than the sonar alone (55.9 against 53.7 m, medians): once
+# the planner looks where the sonar can confirm, the camera adds nothing the sonar would not.
+# The camera alone does worse under it (8–9 of 11 on the seabed against 10 under eq. 6; 3–4 in
+# the paper world against 7–8): with no travel cost every unseen patch offers the camera's
+# 5 m view the same expected gain, and it zigzags across the area on long legs (seed 0, paper
+# world: median leg 25.6 m, 6 waypoints, against 16.2 m and 10 under eq. 6; seabed 17.5 against
+# 15.0 m), seeing little on the way. In the paper's world fused and the sonar
+# alone take exactly the distances they took under eq. (6) (5.2–7.6 m): its sonar confirms
+# from the start pose under any utility. The same comparison in model mode, 10 seeds
+# and all three utilities (`litterlab sweep --preset fusion`):
+
+# %%
+figures.show("fusion_planners")
+
+# %%
+figures.show("fusion_planners", world="seabed")
+
+# %% [markdown]
+# Model mode says the same for fusion (fused / better single 0.99–1.51, never below 0.99) but
+# flatters the seabed: there every frame's independent draw lets the sonar alone finish in 7–18 m.
+#
 # Where the paper's finding holds over the worlds and T, under both fixed rules:
 
 # %%

@@ -37,17 +37,18 @@ for q, _paper, single, spread in ll.experiments.results_rows()[9:11]:
 # ## Random layouts
 #
 # `Scene.random(seed)` scatters clusters of cubes and spheres over the paper's area. In
-# persistent model mode (notebook 04: the tables, with a detector's persistence; fast), 5
-# layouts × 3 seeds, the paper's planner against the lawnmower, in both worlds:
+# persistent model mode (notebook 04: the tables, with a detector's persistence; fast), 3
+# layouts × 2 seeds, the paper's planner against the lawnmower, in both worlds (about a minute;
+# notebook 09 reads 20 layouts × 3 seeds per world from the committed `layouts` preset):
 
 # %%
-layouts = [ll.Scene.random(seed=k) for k in range(5)]
+layouts = [ll.Scene.random(seed=k) for k in range(3)]
 ratios = {}
 for world in ll.worlds.names():
     rows = ll.experiments.compare(
         layouts,
         ["active-paper", "lawnmower"],
-        seeds=range(3),
+        seeds=range(2),
         progress=False,
         measurement="model-persistent",
         world=world,
@@ -74,9 +75,9 @@ ax.set(ylabel="active / lawnmower\n(distance to find all)", title="below 1: acti
 _ = ax.legend(fontsize=8)
 
 # %% [markdown]
-# The printed ratios are the medians of 3 seeds per layout (0: only the lawnmower never finds all
+# The printed ratios are the medians of 2 seeds per layout (0: only the lawnmower never finds all
 # within 150 m; inf: only active search never does). Notebook 09 repeats the comparison over 20
-# layouts in the paper's world.
+# layouts in each world.
 #
 # ## Held-out layouts, pipeline mode
 #

@@ -2,9 +2,9 @@
 # # 09 · Sensitivity: alpha, the bounds, layouts and sensor reach
 #
 # The paper calls alpha "the key tuning parameter" and shows one value. This notebook reads
-# four committed sweeps (the paper's world, model mode, `data/worlds/paper/results/sensitivity_*.csv`)
-# and draws what the paper could not show: the response to alpha, to the exploitation interval,
-# to layouts nobody chose, and to how far the sonar sees.
+# four committed sweeps (model mode, `data/worlds/WORLD/results/sensitivity_*.csv`: the paper's
+# world first, the seabed's at the end) and draws what the paper could not show: the response to
+# alpha, to the exploitation interval, to layouts nobody chose, and to how far the sonar sees.
 #
 # **In the paper's world most of these curves are flat**, and that is the finding: its sonar,
 # near-ideal and free of false alarms, confirms every object within a few metres of the start
@@ -128,3 +128,39 @@ for reach in sorted({k[1] for k in ratios}):
 # no longer informs and shuttles between two waypoints), while the lawnmower does: 112.3 m at
 # 8 m, 65.5 m at 12 m. A sonar informative to about 8 m is what gives the paper's 110 m
 # lawnmower; no temperature gives ours such a table (notebook 04).
+
+# %% [markdown]
+# ## The same sweeps on the seabed
+#
+# `litterlab sweep --preset NAME --world seabed` runs each preset in the seabed world: natural
+# clutter, coastal water, its own detectors and tables under its own rule (the litter
+# confidence at 0.8). Model mode again, so each frame draws `z` afresh from the tables:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+seabed = {name: preset_rows(name, progress=False, world="seabed") for name in ("alpha", "bounds", "layouts", "reach")}
+for name, r in seabed.items():
+    print(f"{name:>8}: {len(r)} episodes, {sum(x['n_found'] == x['n_objects'] for x in r)} found every object")
+ratios = sensitivity.ratio_by(seabed["reach"], "sonar_reach")
+for reach in sorted({k[1] for k in ratios}):
+    r = np.array([ratios[s, reach] for s, rr in ratios if rr == reach])
+    one = ratios["scene1", reach]
+    print(f"seabed, sonar reach {reach:4.0f} m: active/lawnmower median {np.median(r):.2f}, scene 1 {one:.2f}")
+
+# %%
+figures.show("random_layouts", world="seabed")
+
+# %%
+figures.show("reach_advantage", world="seabed")
+
+# %% [markdown]
+# Alpha and the bounds change nothing on the seabed either (scene 1 in 6.9–7.0 m at every alpha;
+# 41.7–48.0 m only where `b_hi = 0.99` at alpha 500), and active search wins on 19 of 20 random
+# layouts. Against reach, eq. (6) as written never finishes scene 1 with the sonar cut to 8 or
+# 12 m, the same stall as in the paper's world (at 6 m neither strategy finishes), and needs
+# 0.13× the lawnmower's distance at the full 30 m. **Model mode flatters the seabed**: the
+# seabed's pipeline — real frames through its detectors — never confirms all of scene 1 under
+# eq. (6) in 9 of 10 seeds, against the lawnmower's 65.2 m (README "Results"), because a real
+# detector that misses an object from one range and bearing keeps missing it, where a fresh
+# draw per frame confirms within a metre. Read these sweeps as where the planner's settings
+# could matter, and the pipeline as the verdict.

@@ -6,10 +6,11 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ...experiments.caches import Caches
-from ...experiments.our_runs import Results, validated_name
+from ...experiments.our_runs import Results, twin_of, utility_name, validated_name
 from ...experiments.paper_numbers import PAPER_FUSION_SPEEDUP, PAPER_POINTS, speedup_text
 from ...experiments.stats import found_stats, never_as_inf
 from ...mapping.sensor_models import SensorModel
+from ...world import worlds
 from ...world.scene import Scene
 from ..plots import (
     COLORS,
@@ -32,7 +33,10 @@ def _source_note(res: Results) -> str:
     exp = res.experiment
     setting = "".join(f", {n} at T = {t:g}" for n, t in exp.temperatures)
     rule = "" if exp.rule == "paper" else f", {exp.rule} rule"
-    return f"{exp.world} world, {exp.measurement} mode{tables}{setting}{rule}, {len(exp.seeds)} seeds"
+    own = worlds.get(exp.world).planner
+    planners = dict.fromkeys(r.planner_name(exp.world) for r in exp.runs if r.planner != "lawnmower")
+    planner = "".join(f", {p}" for p in planners if p != own)
+    return f"{exp.world} world, {exp.measurement} mode{tables}{setting}{rule}{planner}, {len(exp.seeds)} seeds"
 
 
 def _fusion_note(st: dict[str, dict]) -> str:
@@ -41,8 +45,10 @@ def _fusion_note(st: dict[str, dict]) -> str:
     paper = f"paper: fused about {PAPER_FUSION_SPEEDUP:g}x faster than either alone\nhere: "
     if not any(np.isfinite(st[lab]["median"]) for lab in ("fused", "sonar", "camera")):
         return paper + "no median finds all"  # ties by the stats convention (1.00x), not speed-ups
-    parts = []
     fused = st["fused"]["median"]
+    if not any(np.isfinite(st[lab]["median"]) for lab in ("sonar", "camera")):
+        return paper + "neither sensor alone finds all"  # one phrase: the two would crowd the titles beside it
+    parts = []
     for lab in ("sonar", "camera"):
         single = st[lab]["median"]
         t = speedup_text(single, fused, lab)
@@ -54,7 +60,7 @@ def _found_figure(res: Results, title: str) -> Figure:
     fig, (a, b, c) = new_figure(3, height=2.7)
     # Show up to where the slowest curve's upper quartile has found everything, and the paper's points.
     stats = found_stats(res.episodes)
-    points = PAPER_POINTS.get(res.experiment.name.removesuffix(validated_name("")), {})  # a twin: the same scene
+    points = PAPER_POINTS.get(twin_of(res.experiment.name), {})  # a twin: the same scene
     longest = max(r.distance for eps in res.episodes.values() for r in eps)
     top = min(longest, 1.1 * max(s["q3"] for s in stats.values()))
     top = max([top, *(1.05 * d for pts in points.values() for d, _ in pts)])
@@ -192,6 +198,19 @@ _register_found(
     validated_name("scene1_sensor_sets"),
     "Active mapping: fused vs sonar-only vs camera-only, 3 m grid, validated thresholds",
     worlds=("seabed",),
+)
+
+_register_found(
+    "active_vs_lawnmower_gain",
+    "Active mapping (expected-gain utility, beyond the paper) vs lawnmower, scene 1",
+    utility_name("scene1_active_vs_lawnmower", "gain"),
+    "Active mapping (active-gain) vs lawnmower, camera + sonar, scene 1",
+)
+_register_found(
+    "active_comparison_gain",
+    "Fused vs single-sensor active mapping, 3 m grid, the expected-gain utility (beyond the paper)",
+    utility_name("scene1_sensor_sets", "gain"),
+    "Active mapping (active-gain): fused vs sonar-only vs camera-only, 3 m grid",
 )
 
 

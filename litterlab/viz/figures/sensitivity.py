@@ -3,8 +3,9 @@
 ``sensitivity_alpha``: distance to find all against alpha; ``sensitivity_bounds``: the same over
 ``(b_lo, b_hi)``; ``random_layouts``: active against lawnmower on 20 random layouts;
 ``reach_advantage``: active's advantage as the sonar's reach grows; ``planner_comparison`` and
-``planner_found_curves``: the planners beyond the paper. All in model mode, from the committed
-tables ``data/results/sensitivity_*.csv`` (rerun or completed when missing); the summaries are
+``planner_found_curves``: the planners beyond the paper; ``fusion_planners``: the fusion figure
+(3 m grid, scene 1) under each of eq. (6)'s three utilities, in both worlds. All in model mode, from the committed
+tables ``data/worlds/WORLD/results/sensitivity_*.csv`` (rerun or completed when missing); the summaries are
 :mod:`litterlab.experiments.sensitivity`'s.
 """
 
@@ -15,14 +16,21 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ...experiments.caches import Caches
-from ...experiments.sensitivity import active_planner, alpha_curves, found_curves, group, planner_table, ratio_by
+from ...experiments.sensitivity import (
+    FUSION_SETS,
+    UTILITY_NAMES,
+    active_planner,
+    alpha_curves,
+    found_curves,
+    fusion_table,
+    group,
+    planner_table,
+    ratio_by,
+)
 from ...experiments.settings import MAX_DISTANCE
 from ...experiments.stats import quartiles
-from ..plots import COLORS, new_figure
+from ..plots import COLORS, LINESTYLES, new_figure
 from .registry import register
-
-#: Beyond the paper's figures: drawn for the paper's world only.
-PAPER_ONLY = ("paper",)
 
 
 def _show(d: np.ndarray) -> np.ndarray:
@@ -30,11 +38,7 @@ def _show(d: np.ndarray) -> np.ndarray:
     return np.where(np.isfinite(d), d, MAX_DISTANCE)
 
 
-@register(
-    "sensitivity_alpha",
-    "Distance to find all against alpha, per sonar reach and sensor set (model mode)",
-    worlds=PAPER_ONLY,
-)
+@register("sensitivity_alpha", "Distance to find all against alpha, per sonar reach and sensor set (model mode)")
 def fig_alpha(caches: Caches) -> Figure:
     curves = alpha_curves(caches.preset("alpha"))
     reaches = sorted({k[0] for k in curves}, reverse=True)
@@ -60,18 +64,15 @@ def fig_alpha(caches: Caches) -> Figure:
         xytext=(3, -10),
         textcoords="offset points",
     )
-    axes[-1].legend(fontsize=7, loc="upper left")
+    axes[-1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # clear of the data and the note
     fig.suptitle(
-        "Sensitivity to alpha (eq. 6), model mode, 3 seeds per layout; solid: camera + sonar, dashed: sonar alone"
+        f"Sensitivity to alpha (eq. 6), {caches.world} world, model mode, 3 seeds per layout; "
+        "solid: camera + sonar, dashed: sonar alone"
     )
     return fig
 
 
-@register(
-    "sensitivity_bounds",
-    "Distance to find all over the exploitation interval (b_lo, b_hi) (model mode)",
-    worlds=PAPER_ONLY,
-)
+@register("sensitivity_bounds", "Distance to find all over the exploitation interval (b_lo, b_hi) (model mode)")
 def fig_bounds(caches: Caches) -> Figure:
     rows = caches.preset("bounds")
     g = group(rows, "alpha", "b_lo", "b_hi")
@@ -96,11 +97,15 @@ def fig_bounds(caches: Caches) -> Figure:
         ax.set(xlabel="b_hi", ylabel="b_lo", title=f"alpha = {a:g}")
         ax.grid(False)
     fig.colorbar(im, ax=axes, label="median distance to find all (m)", shrink=0.85)
-    fig.suptitle("Scene 1, sonar reach 12 m, model mode, 3 seeds (paper: [0.7, 0.95])")
+    reach = ", ".join(f"{r:g}" for r in sorted({r["sonar_reach"] for r in rows}))
+    n_seeds = len({r["seed"] for r in rows})
+    fig.suptitle(
+        f"Scene 1, {caches.world} world, sonar reach {reach} m, model mode, {n_seeds} seeds (paper: [0.7, 0.95])"
+    )
     return fig
 
 
-@register("random_layouts", "Active vs lawnmower on 20 random layouts (model mode)", worlds=PAPER_ONLY)
+@register("random_layouts", "Active vs lawnmower on 20 random layouts (model mode)")
 def fig_layouts(caches: Caches) -> Figure:
     rows = caches.preset("layouts")
     g = group(rows, "scene", "planner", "sonar_reach")
@@ -127,14 +132,14 @@ def fig_layouts(caches: Caches) -> Figure:
         ylabel="active: distance to find all (m)",
         aspect="equal",
     )
-    ax.set_title("one point per layout, median of 3 seeds\nactive " + ";\n".join(notes), fontsize=7)
+    ax.set_title(
+        f"{caches.world} world, one point per layout, median of 3 seeds\nactive " + ";\n".join(notes), fontsize=7
+    )
     ax.legend(loc="upper left")
     return fig
 
 
-@register(
-    "reach_advantage", "Active's advantage over the lawnmower against sonar reach (model mode)", worlds=PAPER_ONLY
-)
+@register("reach_advantage", "Active's advantage over the lawnmower against sonar reach (model mode)")
 def fig_reach(caches: Caches) -> Figure:
     rows = caches.preset("reach")
     ratios = ratio_by(rows, "sonar_reach")
@@ -152,14 +157,14 @@ def fig_reach(caches: Caches) -> Figure:
     )
     ax.set_ylim(bottom=0)
     ax.legend(ncol=2, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=6.5)
-    ax.set_title("Below 1: active search wins (0: the lawnmower never found all in 150 m); 3 seeds")
+    ax.set_title(
+        f"{caches.world} world. Below 1: active search wins (0: the lawnmower never found all in 150 m); 3 seeds"
+    )
     return fig
 
 
 @register(
-    "planner_comparison",
-    "eq. (6), informative eq. (6) and distance-aware planners vs the lawnmower (model mode)",
-    worlds=PAPER_ONLY,
+    "planner_comparison", "eq. (6), informative eq. (6) and distance-aware planners vs the lawnmower (model mode)"
 )
 def fig_planners(caches: Caches) -> Figure:
     rows = caches.preset("planners")
@@ -187,7 +192,7 @@ def fig_planners(caches: Caches) -> Figure:
     n = next(iter(table.values()))["layouts"]
     ax.set(xlabel="sonar reach", ylabel="distance to find all,\nrelative to the lawnmower")
     ax.set_title(
-        f"Median over {n} layouts (scene 1, scene 2, 10 random), {n_seeds} seeds each\n"
+        f"{caches.world} world: median over {n} layouts (scene 1, scene 2, 10 random), {n_seeds} seeds each\n"
         "'n!': worse than the lawnmower on n layouts; hatched: never found all within 150 m",
         fontsize=8,
     )
@@ -195,11 +200,7 @@ def fig_planners(caches: Caches) -> Figure:
     return fig
 
 
-@register(
-    "planner_found_curves",
-    "Objects found against distance on scene 1 for every planner, per sonar reach",
-    worlds=PAPER_ONLY,
-)
+@register("planner_found_curves", "Objects found against distance on scene 1 for every planner, per sonar reach")
 def fig_planner_curves(caches: Caches) -> Figure:
     rows = caches.preset("planners")
     grid = np.linspace(0.0, MAX_DISTANCE, 301)
@@ -218,7 +219,37 @@ def fig_planner_curves(caches: Caches) -> Figure:
     axes[0].set_ylabel("objects found (median, IQR)")
     axes[-1].legend(fontsize=6.5, loc="lower right")
     n_seeds = len({r["seed"] for r in rows})
-    fig.suptitle(f"Scene 1, model mode, {n_seeds} seeds per planner and reach")
+    fig.suptitle(f"Scene 1, {caches.world} world, model mode, {n_seeds} seeds per planner and reach")
+    return fig
+
+
+@register(
+    "fusion_planners",
+    "Fused vs each sensor alone under eq. (6) as written, informative and gain, 3 m grid, scene 1 (model mode)",
+)
+def fig_fusion_planners(caches: Caches) -> Figure:
+    rows = [r for r in caches.preset("fusion") if r["scene"] == "scene1"]
+    grid = np.linspace(0.0, MAX_DISTANCE, 301)
+    curves = found_curves(rows, grid, keys=("planner", "sensors"))
+    table = fusion_table(rows)
+    fig, axes = new_figure(len(table), height=2.8, sharey=True)
+    n = max(int(r["n_objects"]) for r in rows)
+    for ax, (planner, t) in zip(axes, table.items(), strict=True):
+        for sensors, lab in FUSION_SETS.items():
+            q = curves[planner, sensors]
+            done = f"{t['finished'][lab]}/{t['seeds']}"
+            ax.step(grid, q[1], where="post", color=COLORS[lab], ls=LINESTYLES[lab], lw=1.5, label=f"{lab} ({done})")
+            ax.fill_between(grid, q[0], q[2], step="post", color=COLORS[lab], alpha=0.12, lw=0)
+        ratio = t["fused_over_best"]
+        verdict = f"fused / better single {ratio:.2f}" if np.isfinite(ratio) else "fused never finds all"
+        ax.set(xlabel="distance travelled (m)", xlim=(0, MAX_DISTANCE), ylim=(-0.3, n + 0.5))
+        ax.set_title(f"{planner}: {UTILITY_NAMES.get(planner, planner)}\n{verdict}", fontsize=8)
+        ax.legend(fontsize=6.5, loc="lower right", title="seeds finding all", title_fontsize=6.5)
+    axes[0].set_ylabel("objects found (median, IQR)")
+    fig.suptitle(
+        f"Fusion under each utility: scene 1, 3 m grid, {caches.world} world, model mode, "
+        f"{len({r['seed'] for r in rows})} seeds (paper: fused about 2x faster)"
+    )
     return fig
 
 
