@@ -172,7 +172,7 @@ for row, sensor in enumerate(("sonar", "camera")):
 # loop: render the frame, segment it, and set `z_i = 1` for voxels whose centres project inside
 # a kept mask. Both update the map with the same tables. *Persistent model mode* draws from the
 # same tables once per object (or seafloor voxel) and table cell, so a look from the same spot
-# repeats its outcome, as a segmenter's does. The lawnmower's first 24 m on scene 1 in each
+# repeats its outcome, as a segmenter's does. The lawnmower's first 12 m on scene 1 in each
 # mode, in the paper's world:
 
 # %%
@@ -180,10 +180,10 @@ for row, sensor in enumerate(("sonar", "camera")):
 scene = ll.Scene.paper("scene1")
 runs = {}
 for mode in ("model", "model-persistent", "pipeline"):
-    runs[mode] = ll.run_episode(scene, ll.Lawnmower(), measurement=mode, seed=0, max_distance=24.0)
+    runs[mode] = ll.run_episode(scene, ll.Lawnmower(), measurement=mode, seed=0, max_distance=12.0)
     r = runs[mode]
     print(
-        f"{mode:>16}: found {r.n_found}/11 by 24 m; first finds at",
+        f"{mode:>16}: found {r.n_found}/11 by 12 m; first finds at",
         np.round(np.sort(r.found_at[np.isfinite(r.found_at)])[:3], 1),
         "m",
     )
@@ -199,7 +199,7 @@ fig, axes = plt.subplots(1, 3, figsize=(12, 3.2), layout="constrained", dpi=72)
 for ax, (mode, r) in zip(axes, runs.items(), strict=True):
     ll.plots.plot_occupancy(ax, r.final_map, colorbar=mode == "pipeline")
     ll.plots.plot_scene(ax, scene, legend=False, filled=False)
-    ax.set_title(f"{mode} mode after 24 m")
+    ax.set_title(f"{mode} mode after 12 m")
 
 # %% [markdown]
 # ## The paper's T, inferred once

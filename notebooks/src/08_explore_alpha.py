@@ -54,7 +54,7 @@ print(f"alpha at which the two terms weigh the same there: {entropy[best] / max(
 #
 # ## Distance to find all objects against alpha
 #
-# Median over 3 seeds, in the paper's world and on the seabed (each world's own tables, the
+# Median over 2 seeds, in the paper's world and on the seabed (each world's own tables, the
 # paper's planner):
 
 # %%
@@ -63,7 +63,7 @@ sonars = {"paper world": Settings(), "seabed world": Settings(world="seabed")}
 curves = {}
 for name, base in sonars.items():
     curves[name] = [
-        np.median([explore_episode(scene, replace(base, alpha=a, seed=s)).distance_all_found for s in range(3)])
+        np.median([explore_episode(scene, replace(base, alpha=a, seed=s)).distance_all_found for s in range(2)])
         for a in alphas
     ]
 
@@ -76,7 +76,7 @@ for name, d in curves.items():
 fig, ax = plt.subplots(figsize=(5.5, 3.2), layout="constrained", dpi=72)
 for name, d in curves.items():
     ax.plot(np.array(alphas) + 1, d, "o-", label=name)
-ax.set(xscale="log", xlabel="alpha + 1", ylabel="distance to find all (m)", title="scene 1, model mode, median of 3")
+ax.set(xscale="log", xlabel="alpha + 1", ylabel="distance to find all (m)", title="scene 1, model mode, median of 2")
 ax.axvline(6, color="0.5", ls=":", lw=1)
 ax.text(6.5, ax.get_ylim()[1] * 0.92, "paper: alpha = 5", fontsize=8, color="0.4")
 _ = ax.legend()
@@ -84,7 +84,9 @@ _ = ax.legend()
 # %% [markdown]
 # In the paper's world alpha changes nothing: the sonar confirms every object in one look within
 # a few metres of the start and leaves nothing in `[b_lo, b_hi]` for the exploitation term to
-# weigh. On the seabed, where looks are weaker, the printed medians say whether it does.
+# weigh. On the seabed it changes nothing either in model mode (6.9 m at every alpha): there too
+# a fresh draw per frame confirms within a metre once the sonar looks (notebook 09 says why the
+# seabed's pipeline is another matter).
 #
 # ## The final map in 3D
 #
