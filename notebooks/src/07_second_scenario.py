@@ -37,12 +37,12 @@ for q, _paper, single, spread in ll.experiments.results_rows()[9:11]:
 # ## Random layouts
 #
 # `Scene.random(seed)` scatters clusters of cubes and spheres over the paper's area. In
-# persistent model mode (notebook 04: the tables, with a detector's persistence; fast), 3
-# layouts × 2 seeds, the paper's planner against the lawnmower, in both worlds (about a minute;
+# persistent model mode (notebook 04: the tables, with a detector's persistence; fast), 2
+# layouts × 2 seeds, the paper's planner against the lawnmower, in both worlds (about 30 s;
 # notebook 09 reads 20 layouts × 3 seeds per world from the committed `layouts` preset):
 
 # %%
-layouts = [ll.Scene.random(seed=k) for k in range(3)]
+layouts = [ll.Scene.random(seed=k) for k in range(2)]
 ratios = {}
 for world in ll.worlds.names():
     rows = ll.experiments.compare(
