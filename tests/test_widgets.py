@@ -106,7 +106,7 @@ def test_candidate_scores_plot_marks_the_best_waypoint():
 
 def test_results_table_is_computed_from_the_cached_experiments():
     from litterlab.experiments import Caches, found_stats, results_markdown, results_rows
-    from litterlab.experiments.paper_numbers import _m
+    from litterlab.experiments.stats import distance_text
 
     caches = {w: Caches(progress=False, world=w) for w in ll.worlds.names()}
     rows = results_rows(caches["paper"])
@@ -114,7 +114,7 @@ def test_results_table_is_computed_from_the_cached_experiments():
     assert all(len(r) == 4 for r in rows)
     st = found_stats(caches["paper"].experiment("scene1_active_vs_lawnmower").episodes)
     assert rows[0][2] == f"{st['active']['single']:.1f} m"
-    assert rows[0][3].startswith(_m(st["active"]["median"]))
+    assert rows[0][3].startswith(distance_text(st["active"]["median"]))
     md = results_markdown(caches)
     main = md.split("## ")[0]
     assert main.count("\n|") == 18  # header, rule and the 16 rows

@@ -204,7 +204,7 @@ def twin_of(name: str) -> str:
     """The paper experiment that experiment ``name`` is a twin of (``NAME_validated``,
     ``NAME_UTILITY``: the same scene and curves), or ``name`` itself."""
     for base in PAPER_EXPERIMENTS:
-        if name.startswith(base + "_") and name[len(base) + 1 :] in ("validated", *UTILITY_EXPERIMENTS):
+        if name in (validated_name(base), *(utility_name(base, u) for u in UTILITY_EXPERIMENTS)):
             return base
     return name
 

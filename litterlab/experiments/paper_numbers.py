@@ -11,7 +11,7 @@ from ..world import worlds
 from ..world.worlds import DEFAULT_WORLD
 from .caches import Caches
 from .settings import MAX_DISTANCE
-from .stats import count_quartiles, distance_text, found_by, found_stats, never_as_inf, ratio
+from .stats import count_quartiles, distance_text, found_by, found_stats, never_as_inf, quartiles_text, ratio
 
 #: The paper's numbers (§IV), for the table beside ours.
 PAPER: dict[str, Any] = {
@@ -36,9 +36,6 @@ PAPER_POINTS: dict[str, dict[str, list[tuple[float, int]]]] = {
 PAPER_FUSION_SPEEDUP = 2.0
 
 
-_m = distance_text
-
-
 def speedup_text(single: float, fused: float, lab: str) -> str:
     """A single sensor's distance to find all over the fused one's, said in words where either
     never finds all (the stats convention's 1.00x for two that never finish is a tie, not a
@@ -55,13 +52,13 @@ def speedup_text(single: float, fused: float, lab: str) -> str:
 def _spread(st: dict) -> str:
     never = st["n"] - st["all_found"]
     tail = f"; {never} of {st['n']} never within {MAX_DISTANCE:.0f} m" if never else ""
-    return f"{_m(st['median'])} [{_m(st['q1'])}, {_m(st['q3'])}]{tail}"
+    return quartiles_text((st["q1"], st["median"], st["q3"])) + tail
 
 
 def _all_found_rows(episodes: dict, labels, what: str) -> list[tuple[str, str, str]]:
     """(quantity, single run, median [IQR]) of the distance to find all, per curve."""
     st = found_stats(episodes)
-    return [(what.format(lab=lab), _m(st[lab]["single"]), _spread(st[lab])) for lab in labels]
+    return [(what.format(lab=lab), distance_text(st[lab]["single"]), _spread(st[lab])) for lab in labels]
 
 
 def _by_27_rows(episodes: dict, labels, what: str) -> list[tuple[str, str, str]]:

@@ -7,7 +7,7 @@ from collections import defaultdict
 
 import numpy as np
 
-from .stats import distance_text, found_quantiles, never_as_inf, quartiles, ratio
+from .stats import found_quantiles, never_as_inf, quartiles, quartiles_text, ratio
 
 
 def _dist(r: dict) -> float:
@@ -132,10 +132,6 @@ def fusion_table(rows: list[dict], scene: str = "scene1") -> dict[str, dict]:
     return out
 
 
-def _dist_text(q: tuple[float, float, float]) -> str:
-    return f"{distance_text(q[1])} [{distance_text(q[0])}, {distance_text(q[2])}]"
-
-
 def fusion_table_markdown(rows: list[dict], scene: str = "scene1") -> str:
     """The README's and ``results.md``'s fusion-by-utility table from the ``fusion`` preset's
     rows (:func:`fusion_table`): per planner, each sensor set's median [IQR] distance to find all
@@ -147,7 +143,8 @@ def fusion_table_markdown(rows: list[dict], scene: str = "scene1") -> str:
     ]
     for planner, t in fusion_table(rows, scene).items():
         cells = [
-            f"{_dist_text(t['quartiles'][lab])}; {t['finished'][lab]} of {t['seeds']}" for lab in FUSION_SETS.values()
+            f"{quartiles_text(t['quartiles'][lab])}; {t['finished'][lab]} of {t['seeds']}"
+            for lab in FUSION_SETS.values()
         ]
         name = f"`{planner}` ({UTILITY_NAMES[planner]})" if planner in UTILITY_NAMES else f"`{planner}`"
         lines.append(

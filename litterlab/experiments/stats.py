@@ -56,6 +56,11 @@ def distance_text(x: float) -> str:
     return f"{x:.1f} m" if np.isfinite(x) else "never"
 
 
+def quartiles_text(q: tuple[float, float, float]) -> str:
+    """Distance quartiles ``(q1, median, q3)`` for a table: ``median [q1, q3]``."""
+    return f"{distance_text(q[1])} [{distance_text(q[0])}, {distance_text(q[2])}]"
+
+
 def found_by(episodes: Sequence[HasFoundAt], distance: float) -> np.ndarray:
     """Objects found by ``distance`` (m) in each episode."""
     return np.array([int((e.found_at <= distance).sum()) for e in episodes])
