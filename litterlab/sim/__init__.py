@@ -2,8 +2,8 @@
 camera and forward-looking sonar images with ground-truth instance masks.
 
 - :mod:`.camera`: :func:`render_camera`; :mod:`.sonar`: :func:`render_sonar`,
-  :func:`echo_vs_range` and its echo chain (:mod:`.acoustics`); :mod:`.world`: the ray-casting
-  scene (open3d); every renderer takes ``world=`` (:mod:`litterlab.world.worlds`);
+  :func:`echo_vs_range` and its echo chain (:mod:`.acoustics`); :mod:`.raycast`: the ray-casting
+  scene (open3d, :class:`RaycastScene`); every renderer takes ``world=`` (:mod:`litterlab.world.worlds`);
 - :mod:`.datasets`: training sets of rendered frames with instance masks, :data:`~.datasets.SPLITS`.
 
 Its names load on first use: ``ll.sim.render_camera`` (or ``from litterlab.sim import ...``)
@@ -18,8 +18,8 @@ from .._util.lazy import lazy_names
 
 if TYPE_CHECKING:
     from .camera import CameraFrame, render_camera
+    from .raycast import RaycastScene, raycast_scene
     from .sonar import SonarFrame, echo_vs_range, fan_image, render_sonar
-    from .world import World, world
 
 _LAZY = {
     "CameraFrame": ".camera",
@@ -28,19 +28,19 @@ _LAZY = {
     "fan_image": ".sonar",
     "echo_vs_range": ".sonar",
     "render_sonar": ".sonar",
-    "World": ".world",
-    "world": ".world",
+    "RaycastScene": ".raycast",
+    "raycast_scene": ".raycast",
 }
 
 __all__ = [
     "CameraFrame",
+    "RaycastScene",
     "SonarFrame",
-    "World",
     "echo_vs_range",
     "fan_image",
+    "raycast_scene",
     "render_camera",
     "render_sonar",
-    "world",
 ]
 
 

@@ -35,7 +35,7 @@ from ..world import worlds
 from ..world.scene import Scene
 from ..world.sensors import Camera, Pose
 from ..world.worlds import DEFAULT_WORLD, World
-from .world import world as world_of
+from .raycast import raycast_scene
 
 #: Per-channel (R, G, B) attenuation and backscatter (1/m) of particle-free seawater in the
 #: beam-attenuation model, and of the earlier clear water at turbidity 1: red hardest (pure
@@ -183,7 +183,7 @@ def render_camera(
     c = wld.beam_attenuation if beam_attenuation is None else beam_attenuation
     c = v.finite("beam_attenuation", c, 0.0, 20.0, lo_open=True)
     seed = v.positive_int("seed", seed, 0, 2**63 - 1)
-    w = world_of(scene)
+    w = raycast_scene(scene)
     origin, rot = cam.mount(pose)
     dirs = (cam.pixel_rays() @ rot.T).astype(np.float32)
     t, obj, normals, rock = w.cast(origin.astype(np.float32), dirs)

@@ -28,7 +28,7 @@ from ..world.scene import Scene
 from ..world.sensors import Pose, Sonar
 from ..world.worlds import DEFAULT_WORLD, World
 from .acoustics import MATERIALS, SonarPhysics, physics_for
-from .world import world as world_of
+from .raycast import raycast_scene
 
 N_UNIFORM = 40  # rays per beam stratified over the vertical aperture (plus one per range bin)
 
@@ -119,7 +119,7 @@ def render_sonar(
     physics = physics_for(wld) if physics is None else physics
     seed = v.positive_int("seed", seed, 0, 2**63 - 1)
     rng = np.random.default_rng(seed)
-    w = world_of(scene)
+    w = raycast_scene(scene)
     origin, rot = son.mount(pose)
     height = max(0.5, float(origin[2] - scene.height(origin[0], origin[1])))
     local, beam, weight = _ray_dirs(son, height, rng)

@@ -42,7 +42,7 @@ def render_map(
     centre of the area on the floor)."""
     from matplotlib import colormaps
 
-    from ..sim.world import _floor_mesh
+    from ..sim.raycast import _floor_mesh
 
     b = vmap.b
     keep = np.flatnonzero(b > threshold)

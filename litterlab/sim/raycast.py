@@ -1,4 +1,5 @@
-"""A scene as an open3d ray-casting scene: the seafloor mesh from the known height field and one
+"""A scene as an open3d ray-casting scene (:class:`RaycastScene`; not a :class:`litterlab.worlds.World`,
+which says what the sensors meet): the seafloor mesh from the known height field and one
 mesh per litter object, built once per scene and cached.
 """
 
@@ -20,7 +21,7 @@ FLOOR_MARGIN = 32.0
 #: Seafloor mesh spacing inside the area and in the margin (m).
 FLOOR_STEP = (0.5, 1.5)
 SPHERE_RESOLUTION = 16
-_CACHE: OrderedDict[str, World] = OrderedDict()
+_CACHE: OrderedDict[str, RaycastScene] = OrderedDict()
 _CACHE_SIZE = 4
 
 
@@ -34,7 +35,7 @@ class Hits(NamedTuple):
 
 
 @dataclass
-class World:
+class RaycastScene:
     """Ray-casting scene of one :class:`Scene` and the geometry-id lookups the renderers need."""
 
     scene: Scene
@@ -57,8 +58,8 @@ class World:
         return Hits(t, self.object_of_geometry[gid], normals, self.clutter_of_geometry[gid])
 
 
-def world(scene: Scene) -> World:
-    """The cached :class:`World` of ``scene`` (keyed by the scene's content, not its identity)."""
+def raycast_scene(scene: Scene) -> RaycastScene:
+    """The cached :class:`RaycastScene` of ``scene`` (keyed by the scene's content, not its identity)."""
     # The placed clutter too: a scene copied with its objects removed keeps the clutter that was
     # placed around them, which its spec alone would not reproduce.
     items = [(c.kind, list(c.center), c.size, c.yaw, c.shape_seed) for c in scene.clutter]
@@ -68,14 +69,14 @@ def world(scene: Scene) -> World:
     if key in _CACHE:
         _CACHE.move_to_end(key)
         return _CACHE[key]
-    w = build_world(scene)
+    w = build_raycast_scene(scene)
     _CACHE[key] = w
     while len(_CACHE) > _CACHE_SIZE:
         _CACHE.popitem(last=False)
     return w
 
 
-def build_world(scene: Scene) -> World:
+def build_raycast_scene(scene: Scene) -> RaycastScene:
     rc = o3d.t.geometry.RaycastingScene()
     ids = [rc.add_triangles(*_floor_mesh(scene))]
     owner = {ids[0]: -1}
@@ -99,7 +100,7 @@ def build_world(scene: Scene) -> World:
     for gid, k in clutter_owner.items():
         clutter_lut[gid] = k
     labels = np.array([1 if o.cls == "cube" else 2 for o in scene.objects] + [0], dtype=np.int64)
-    return World(scene, rc, lut, labels, clutter_lut)
+    return RaycastScene(scene, rc, lut, labels, clutter_lut)
 
 
 def _floor_mesh(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
