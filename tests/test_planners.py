@@ -390,6 +390,24 @@ def test_compiled_union_of_runs_equals_the_numpy_reference(rng):
         assert np.array_equal(got[1], want[1])
 
 
+def test_compiled_run_sums_equal_the_numpy_reference_bit_for_bit(scene1, rng):
+    vmap, sensors, models = _setup(scene1)
+    p = ll.ActivePlanner(spacing=3.0)
+    p.reset(scene1, vmap, sensors, models)
+    fov = p.fov
+    layers, ny, nx = fov.shape
+    prefix = np.zeros((layers, ny, nx + 1))
+    np.cumsum(rng.normal(0, 1, vmap.size).reshape(fov.shape), axis=-1, out=prefix[..., 1:])
+    flat = prefix.ravel()
+    every = np.arange(fov.n_candidates)
+    # the same additions in the same order: equal, not close (the planner's ties stay ties)
+    assert np.array_equal(fov.sums(flat, every), fov.sums_numpy(flat, every))
+    some = np.sort(rng.choice(fov.n_candidates, 40, replace=False))
+    assert np.array_equal(fov.sums(flat, some), fov.sums_numpy(flat, some))
+    assert fov.sums(flat, some[:0]).size == 0
+    assert np.array_equal(fov.sums(flat, some), fov.sums(flat, every)[some])
+
+
 def test_lattice_runs_are_the_runs_of_the_query(scene1):
     """``LatticeView.query_runs`` encodes exactly ``query``'s voxels, compiled or not."""
     from litterlab.mapping import LatticeView

@@ -1,8 +1,14 @@
-"""The planner's precompute compiled with numba: the union of the sensors' fields of view, each
-given as runs along x (:meth:`~litterlab.mapping.LatticeView.query_runs`), merged into maximal
-runs (:func:`.fov.candidate_fov`); the same runs as :func:`~litterlab.mapping.lattice.runs_of` of
-:func:`.fov._sorted_union` of the voxels, its readable numpy reference (``tests/test_planners.py``
-compares them)."""
+"""The planner's two loops compiled with numba, each beside a readable numpy reference that
+``tests/test_planners.py`` compares it with:
+
+- :func:`union_of_runs`, the precompute: the union of the sensors' fields of view, each given as
+  runs along x (:meth:`~litterlab.mapping.LatticeView.query_runs`), merged into maximal runs
+  (:func:`.fov.candidate_fov`); the same runs as :func:`~litterlab.mapping.lattice.runs_of` of
+  :func:`.fov._sorted_union` of the voxels;
+- :func:`run_sums`, every step: each candidate's eq. (6) score as the sum over its runs of
+  prefix-sum differences (:meth:`.fov.RunLengthFOV.sums`; its reference
+  :meth:`~.fov.RunLengthFOV.sums_numpy`), the same additions in the same order.
+"""
 
 from __future__ import annotations
 
@@ -29,3 +35,18 @@ def union_of_runs(s1, e1, s2, e2):
             start[m], end[m] = s, e
             m += 1
     return start[:m], end[:m]
+
+
+@njit(cache=True, nogil=True)
+def run_sums(flat_prefix, start, length, ptr, cands):
+    """For each candidate ``c`` of ``cands``, ``sum_k P[start[k] + length[k]] - P[start[k]]`` over
+    its runs ``k`` in ``[ptr[c], ptr[c + 1])``, added in run order."""
+    out = np.zeros(cands.size)
+    for i in range(cands.size):
+        c = cands[i]
+        acc = 0.0
+        for k in range(ptr[c], ptr[c + 1]):
+            s = start[k]
+            acc += flat_prefix[s + length[k]] - flat_prefix[s]
+        out[i] = acc
+    return out

@@ -114,8 +114,25 @@ class RunLengthFOV:
         return self.sums(prefix.ravel(), np.arange(self.n_candidates))
 
     def sums(self, flat_prefix: np.ndarray, cands: np.ndarray) -> np.ndarray:
-        """For each of ``cands`` (sorted), the sum over its runs, in order, of
-        ``P[end] - P[start]`` on the flat prefix sums ``P``: a chunk of whole candidates at a time.
+        """For each of ``cands``, the sum over its runs, in order, of ``P[end] - P[start]`` on the
+        flat prefix sums ``P`` (compiled: :func:`._kernels.run_sums`; :meth:`sums_numpy` is the
+        same sums in numpy).
+
+        Parameters
+        ----------
+        flat_prefix : (layers * ny * (nx + 1),) float
+            Row-wise prefix sums of the values, flattened.
+        cands : (C,) int
+            Candidate indices.
+        """
+        from ._kernels import run_sums
+
+        cands = np.asarray(cands, dtype=np.int64)
+        return run_sums(np.ascontiguousarray(flat_prefix, dtype=float), self.start, self.length, self.ptr, cands)
+
+    def sums_numpy(self, flat_prefix: np.ndarray, cands: np.ndarray) -> np.ndarray:
+        """:meth:`sums` in numpy, a chunk of whole candidates at a time (the reference the tests
+        compare the compiled loop with).
 
         Parameters
         ----------
