@@ -1,4 +1,5 @@
 import functools
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -25,6 +26,7 @@ def scene_with(*objects):
 
 
 POSE = ll.Pose(5.0, 15.0, -18.0, 0.0)
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def test_eq3_temperature():
@@ -200,3 +202,21 @@ def test_onnx_session_follows_the_weights():
     assert np.allclose(clone.logits(img), after, atol=1e-6)
     with pytest.raises(ValueError, match="runtime"):
         Detector("sonar", UNet(1, (4, 8, 8)), runtime="tflite")
+
+
+def test_the_sonar_mask_extent_diagnosis_measures_the_shipped_masks():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("sonar_mask_extent", ROOT / "scripts" / "sonar_mask_extent.py")
+    diag = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(diag)
+    det = load_detector("sonar", world="paper")
+    ds = make_dataset("sonar", "test", 6, seed=0, progress=False, world="paper")
+    rows = diag.extents(det, ds, 6)
+    assert len(rows) >= 3  # frames with objects the detector overlaps
+    iou, pred, truth = rows[:, 0], rows[:, 1], rows[:, 2]
+    assert ((iou > 0) & (iou <= 1)).all()
+    assert (truth >= 4).all()
+    assert (pred >= 1).all()
+    # the diagnosis the README reports: the shipped masks are wider than the ray-hit ground truth
+    assert np.median(pred / truth) > 1.2

@@ -1,0 +1,104 @@
+"""Why the sonar's AP at IoU 0.5 is low while nearly every object gets a detection: its masks'
+extent against the ground truth, and what undoing the training's class weights does to it.
+
+    .venv/bin/python scripts/sonar_mask_extent.py [--world paper|seabed] [--frames N]
+
+Reads ``world``'s shipped sonar detector and its test split (rendered if missing), and prints:
+
+- per object (ground truth of at least 4 cells), the best-overlapping detection's IoU, its area
+  over the ground truth's and the difference of their extents in range bins and beams, by range;
+- AP50, AP@[.5:.95], AP25 (our matching), detections and the share of true ones scoring >= 0.9,
+  at T = 1, for the shipped masks and for three variants that undo the class weights of training
+  (``detect.train.class_weights``: weighted cross-entropy learns logits shifted by ln w_c, so
+  the argmax favours the rare litter classes at a blob's edge):
+
+  * ``prior``: the logits minus ln w_c (blobs, masks and scores all from them);
+  * ``half prior``: minus ln(w_c) / 2;
+  * ``mask only``: the shipped blobs and scores, each mask cut to the cells where the
+    prior-corrected foreground wins (the whole blob where none does).
+
+A diagnosis, not a setting: the shipped detectors, tables and results use the shipped masks.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+
+import numpy as np
+
+from litterlab.detect import load_detector
+from litterlab.detect.train import DEFAULT_SIZES, class_weights, evaluate, get_dataset
+
+
+def extents(det, test, n: int) -> np.ndarray:
+    """Rows (IoU, predicted area, ground-truth area, range extent difference, beam extent
+    difference, ground truth's mean range bin), one per object of the first ``n`` frames that a
+    detection overlaps."""
+    rows = []
+    for k in range(min(n, len(test))):
+        dets = det(test.images[k])
+        for g in np.unique(test.instance[k]):
+            gm = test.instance[k] == g
+            if g < 0 or gm.sum() < 4:
+                continue
+            ious = [(x.mask & gm).sum() / (x.mask | gm).sum() for x in dets]
+            if not ious or max(ious) == 0:
+                continue
+            pm = dets[int(np.argmax(ious))].mask
+            (rg, bg), (rp, bp) = np.nonzero(gm), np.nonzero(pm)
+            rows.append((max(ious), pm.sum(), gm.sum(), np.ptp(rp) - np.ptp(rg), np.ptp(bp) - np.ptp(bg), rg.mean()))
+    return np.array(rows)
+
+
+def summary(ev: dict) -> str:
+    e = ev[next(iter(ev))]
+    c = e["coco"]["litter"]
+    own = e["classes"]["litter"]
+    return (
+        f"AP50 {c['AP50']:.3f}, AP {c['AP']:.3f}, AP25 {own['ap25_own']:.3f}, {own['n_det']} detections "
+        f"of {own['n_gt']} objects, true ones >= 0.9: {e['share_tp_above_0.9']:.0%}"
+    )
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--world", default="paper", choices=("paper", "seabed"))
+    ap.add_argument("--frames", type=int, default=150, help="frames for the extent table (default 150)")
+    args = ap.parse_args()
+    det = load_detector("sonar", world=args.world)
+    test = get_dataset("sonar", "test", DEFAULT_SIZES["test"], progress=True, world=args.world)
+    a = extents(det, test, args.frames)
+    print(f"{args.world} world, sonar, {len(a)} objects in the first {args.frames} test frames")
+    for lo, hi in ((0, 50), (50, 100), (100, 200), (0, 200)):
+        m = (a[:, 5] >= lo) & (a[:, 5] < hi)
+        print(
+            f"  range bins {lo:>3}-{hi:<3} ({lo * 0.145:4.1f}-{hi * 0.145:4.1f} m): {m.sum():>3} objects, "
+            f"median IoU {np.median(a[m, 0]):.2f}, area / ground truth {np.median(a[m, 1] / a[m, 2]):.2f}, "
+            f"ground truth {np.median(a[m, 2]):.0f} cells, extent +{np.median(a[m, 3]):.0f} bins "
+            f"+{np.median(a[m, 4]):.0f} beams"
+        )
+    w = class_weights(test.label).numpy().astype(np.float64)
+    shift = np.log(w).astype(np.float32)[None, :, None, None]
+    print(f"class weights (background, classes): {w.round(2).tolist()}; ln w = {np.log(w).round(2).tolist()}")
+    logits, instances = det.logits, det.instances
+    print(f"  shipped masks:  {summary(evaluate(det, test, (1.0,)))}")
+    for name, frac in (("prior", 1.0), ("half prior", 0.5)):
+        det.logits = lambda images, f=frac: logits(images) - f * shift
+        print(f"  {name + ':':<15} {summary(evaluate(det, test, (1.0,)))}")
+    det.logits = logits
+
+    def mask_only(lg, temperature=None):
+        fg = (lg - shift[0]).argmax(axis=0) > 0
+        out = []
+        for x in instances(lg, temperature):
+            core = x.mask & fg
+            out.append(dataclasses.replace(x, mask=core) if core.any() else x)
+        return out
+
+    det.instances = mask_only
+    print(f"  {'mask only:':<15} {summary(evaluate(det, test, (1.0,)))}")
+
+
+if __name__ == "__main__":
+    main()
