@@ -1,4 +1,5 @@
-"""Pipeline-mode episodes side by side with model mode (calibrated tables), scene 1, both sensors.
+"""Pipeline-mode episodes side by side with model mode (calibrated tables), scene 1, both sensors,
+in the paper's world (its detectors, tables and rule).
 
     .venv/bin/python benchmarks/pipeline_episodes.py [n_seeds]
 
@@ -17,7 +18,12 @@ import litterlab as ll
 
 def main(n_seeds: int = 3) -> None:
     scene = ll.Scene.paper("scene1")
-    out = {"tables": {s: ll.SensorModel.load(s).source for s in ("camera", "sonar")}, "runs": []}
+    world = "paper"
+    out = {
+        "world": world,
+        "tables": {s: ll.SensorModel.load(s, world=world).source for s in ("camera", "sonar")},
+        "runs": [],
+    }
     for seed in range(n_seeds):
         strategies = (
             ("active-informative", lambda: ll.ActivePlanner(utility="informative")),
@@ -27,7 +33,9 @@ def main(n_seeds: int = 3) -> None:
         for name, make in strategies:
             for mode in ("model", "pipeline"):
                 t = time.perf_counter()
-                r = ll.run_episode(scene, make(), measurement=mode, seed=seed, keep_map=False, max_distance=200.0)
+                r = ll.run_episode(
+                    scene, make(), measurement=mode, seed=seed, keep_map=False, max_distance=200.0, world=world
+                )
                 row = {
                     "strategy": name,
                     "mode": mode,
