@@ -201,6 +201,9 @@ def test_rule_report_regenerates_on_small_data(tmp_data):
     from litterlab.experiments.detection import rule_report, rules_path
 
     _copy_weights(tmp_data, "sonar", "seabed")
+    results = tmp_data / "worlds" / "seabed" / "results"
+    results.mkdir(parents=True, exist_ok=True)
+    shutil.copy(REPO_DATA / "worlds" / "seabed" / "results" / "threshold_sonar.json", results)
     r = rule_report("sonar", progress=False, n=6, world="seabed")
     assert rules_path("sonar", "seabed").is_file()
     assert r["n_frames"] == 6
@@ -211,6 +214,10 @@ def test_rule_report_regenerates_on_small_data(tmp_data):
         assert set(r[rule]["ap50"]) == {"litter"}  # the sonar resolves litter alone
     assert r["litter"]["kept_per_frame"] >= r["paper"]["kept_per_frame"]
     assert set(r["by_temperature"]) == {"1", f"{r['temperature']:g}"}
+    # the validated rule at the world's T only: its threshold was chosen at that T
+    assert r["validated_threshold"] == ll.detect.load_threshold("sonar", "seabed")
+    assert "validated" in r["by_temperature"][f"{r['temperature']:g}"]
+    assert "validated" not in r["by_temperature"]["1"]
     assert rule_report("sonar", progress=False, world="seabed") == r  # read back from the cache
 
 

@@ -9,6 +9,7 @@ import litterlab as ll
 from litterlab.detect.instances import Instance
 from litterlab.detect.rules import FIXED_RULES, RULES, check_rule, is_detection, kept_mask
 from litterlab.detect.rules import is_detection as is_kept
+from litterlab.detect.thresholds import load_threshold
 from litterlab.experiments.claims import claims_grid
 from litterlab.experiments.sweep import SweepSpec, expand
 from litterlab.mapping.calibrate import Sweep
@@ -146,6 +147,12 @@ def test_shipped_claims_map_and_rule_reports_are_consistent():
             for per_rule in r["by_temperature"].values():
                 assert per_rule["litter"]["kept_per_frame"] >= per_rule["paper"]["kept_per_frame"]
             assert r["paper"] == r["by_temperature"][f"{r['temperature']:g}"]["paper"]
+            # the validated rule at the world's T, at the threshold the world chose at that T
+            own = r["by_temperature"][f"{r['temperature']:g}"]
+            assert own["validated"] == r["validated"]
+            assert r["validated_threshold"] == load_threshold(sensor, world)
+            if r["validated_threshold"] <= 0.8:  # a lower litter threshold keeps at least as much
+                assert own["validated"]["kept_per_frame"] >= own["litter"]["kept_per_frame"]
             if ll.worlds.get(world).clutter:
                 assert 0 < r["n_frames_with_clutter"] <= r["n_frames"]
             else:

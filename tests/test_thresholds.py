@@ -64,7 +64,7 @@ def test_missing_validated_tables_are_an_error_not_hand_set_ones(tmp_path, monke
 
 
 def test_shipped_validated_thresholds_are_on_the_grid_and_in_their_tables():
-    for world in ("seabed",):
+    for world in ll.worlds.names():
         for sensor in ("camera", "sonar"):
             tau = ll.detect.load_threshold(sensor, world)
             assert tau in THRESHOLD_GRID

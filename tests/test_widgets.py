@@ -123,15 +123,19 @@ def test_results_table_is_computed_from_the_cached_experiments():
     seabed = results_rows(caches["seabed"])
     assert all(f"| {s[3]} |" in main for s in seabed if s[3])  # the seabed's column is its own
     parts = {part.splitlines()[0]: part for part in md.split("## ")[1:]}
-    # the detectors under both rules: per world and sensor, the world's T and T = 1, two rules each
+    # the detectors under the rules: per world and sensor, the world's T and T = 1, the two fixed
+    # rules each, and the validated rule at the world's T
     detectors = [p for title, p in parts.items() if "detectors on its test split" in title]
     assert len(detectors) == 2
     for part in detectors:
-        assert part.count("\n|") == 2 + 2 * 2 * 2
-    # the seabed's scene 1 under its rule and the validated one: the rows of scene 1, two columns
-    (validated,) = (p for title, p in parts.items() if "validated threshold" in title)
-    assert validated.count("\n|") == 2 + 14
-    assert all(line.count(" | ") == 2 for line in validated.splitlines() if line.startswith("| scene"))
+        assert part.count("\n|") == 2 + 2 * (2 * 2 + 1)
+        assert part.count("| validated (0.") == 2
+    # each world's scene 1 under its rule and the validated one: the rows of scene 1, two columns
+    validated = [p for title, p in parts.items() if "validated threshold" in title]
+    assert [p.split(" world")[0] for p in validated] == ["The paper", "The seabed"]
+    for part in validated:
+        assert part.count("\n|") == 2 + 14
+        assert all(line.count(" | ") == 2 for line in part.splitlines() if line.startswith("| scene"))
     # the held-out layouts: one row each and the pooled row
     (held,) = (p for title, p in parts.items() if "held-out random layouts" in title)
     assert held.count("\n| random-") == 5

@@ -62,18 +62,22 @@ REPORT_TEMPERATURES = (1.0,)
 def rule_report(
     sensor: str, recompute: bool = False, progress: bool = True, n: int | None = None, world: str = DEFAULT_WORLD
 ) -> dict:
-    """``world``'s test split under both detection rules
+    """``world``'s test split under the detection rules
     (``data/worlds/WORLD/results/detection_rules_SENSOR.json``).
 
     The test frames are rendered again from their seeds (the same frames the card's metrics come
     from, now with their clutter masks). Per temperature (the detector's own, ``"temperature"``,
-    and :data:`REPORT_TEMPERATURES`) and rule, ``by_temperature[T][rule]`` holds:
+    and :data:`REPORT_TEMPERATURES`) and rule, ``by_temperature[T][rule]`` holds, for the two
+    fixed rules at every T and, at the detector's own T, for ``validated`` when the world has a
+    validated threshold (:func:`~litterlab.detect.thresholds.choose_threshold`, chosen at that T;
+    ``"validated_threshold"`` says which):
 
     * ``ap50``: AP at IoU 0.5 per class, detections ranked by the rule's confidence (class score
-      for ``paper``, litter confidence for ``litter``) — the paper's rule is the card's ranking;
-    * ``kept_per_frame``: detections that pass the rule (>= 0.8) per frame;
+      for ``paper``, litter confidence otherwise) — the paper's rule is the card's ranking;
+    * ``kept_per_frame``: detections that pass the rule (>= 0.8, or the validated threshold) per
+      frame;
     * ``false_alarms_per_frame``: kept detections that match no object (IoU >= 0.5; of their own
-      class under ``paper``, of any class under ``litter``), split into those on clutter (at
+      class under ``paper``, of any class otherwise), split into those on clutter (at
       least :data:`ON_CLUTTER` of their pixels on a clutter item) and those on the bare floor,
       over all frames and over the frames with clutter in view.
     """
@@ -84,11 +88,15 @@ def rule_report(
     from ..detect import load_detector
     from ..detect.evaluate import ground_truth
     from ..detect.rules import FIXED_RULES
+    from ..detect.thresholds import threshold_path, threshold_record
     from ..detect.train import DEFAULT_SIZES
     from ..sim import render_camera, render_sonar
     from ..sim.datasets import sample
 
     det = load_detector(sensor, world=world)
+    validated = threshold_record(sensor, world) if threshold_path(sensor, world).is_file() else None
+    if validated is not None and validated["temperature"] != det.temperature:
+        validated = None  # chosen for another detector's T: not this one's threshold
     seed = det.card.get("dataset", {}).get("seed", 0)
     n = n or DEFAULT_SIZES["test"]
     temps = tuple(dict.fromkeys((det.temperature, *REPORT_TEMPERATURES)))
@@ -120,8 +128,16 @@ def rule_report(
         "n_frames_with_clutter": int(with_clutter.sum()),
         "by_temperature": {},
     }
+    if validated is not None:
+        out["validated_threshold"] = validated["threshold"]
     for t in temps:
-        per_rule = {rule: _rule_stats(gts, dets[t], clutter, with_clutter, rule, det.classes) for rule in FIXED_RULES}
+        rules: dict[str, float | None] = dict.fromkeys(FIXED_RULES)
+        if validated is not None and t == det.temperature:
+            rules["validated"] = validated["threshold"]
+        per_rule = {
+            rule: _rule_stats(gts, dets[t], clutter, with_clutter, rule, det.classes, threshold)
+            for rule, threshold in rules.items()
+        }
         out["by_temperature"][f"{t:g}"] = per_rule
         if t == det.temperature:
             out.update(per_rule)
@@ -129,7 +145,9 @@ def rule_report(
     return out
 
 
-def _rule_stats(gts, dets, clutter, with_clutter, rule: str, classes: tuple[str, ...]) -> dict:
+def _rule_stats(
+    gts, dets, clutter, with_clutter, rule: str, classes: tuple[str, ...], threshold: float | None = None
+) -> dict:
     from ..detect.evaluate import average_precision, class_ids, iou, match, pr_curve
     from ..detect.rules import confidence, is_detection
 
@@ -143,10 +161,10 @@ def _rule_stats(gts, dets, clutter, with_clutter, rule: str, classes: tuple[str,
     fa_clutter, fa_floor, kept = np.zeros(n), np.zeros(n), np.zeros(n)
     for k, (g, d) in enumerate(zip(gts, dets, strict=True)):
         for x in d:
-            if not is_detection(x, rule):
+            if not is_detection(x, rule, threshold=threshold):
                 continue
             kept[k] += 1
-            same = [m.mask for m in g if rule == "litter" or m.class_id == x.class_id]
+            same = [m.mask for m in g if rule != "paper" or m.class_id == x.class_id]
             if any(iou(x.mask, m) >= 0.5 for m in same):
                 continue
             on = clutter[k][x.mask].mean() >= ON_CLUTTER

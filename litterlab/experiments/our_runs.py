@@ -158,10 +158,11 @@ def _held_out(world: str) -> dict[str, Experiment]:
     }
 
 
-#: Beyond the paper, on the seabed: its scene-1 experiments again under the ``"validated"`` rule
+#: Beyond the paper, in both worlds: scene 1's experiments again under the ``"validated"`` rule
 #: (a threshold per sensor chosen on validation, :mod:`litterlab.detect.thresholds`), named
 #: ``NAME_validated``, beside the world's own rule: name -> seeds (the 3 m grid on 5, its camera
-#: alone running the full 150 m in most seeds: the time box of the session that added it).
+#: alone running the full 150 m in most seeds on the seabed: the time box of the session that
+#: added it).
 VALIDATED_EXPERIMENTS = {"scene1_active_vs_lawnmower": tuple(range(N_SEEDS)), "scene1_sensor_sets": tuple(range(5))}
 
 
@@ -171,8 +172,6 @@ def validated_name(name: str) -> str:
 
 
 def _validated(world: str) -> dict[str, Experiment]:
-    if world != "seabed":
-        return {}
     return {
         validated_name(name): Experiment(
             validated_name(name),
@@ -223,8 +222,8 @@ def _utility(world: str) -> dict[str, Experiment]:
 
 
 #: Every experiment in every world: ``EXPERIMENTS[world][name]`` (the paper's three in both, the
-#: held-out random layouts in the paper's, the validated rule's twins on the seabed, the fusion
-#: experiment's utility twins in both).
+#: held-out random layouts in the paper's, the validated rule's twins and the utility twins in
+#: both).
 EXPERIMENTS: dict[str, dict[str, Experiment]] = {
     w: {
         **{

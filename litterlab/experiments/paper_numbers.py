@@ -169,8 +169,8 @@ def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str
         "from `data/worlds/WORLD/results/`."
     )
     out = ["# Results: the paper's numbers beside ours, in both worlds", "", *lines, "", note, ""]
-    if "seabed" in caches:
-        out += [*validated_markdown(caches["seabed"]), ""]
+    for c in caches.values():
+        out += [*validated_markdown(c), ""]
     if DEFAULT_WORLD in caches:
         out += [*held_out_markdown(caches[DEFAULT_WORLD]), ""]
     out += [*fusion_markdown(caches), ""]
@@ -195,7 +195,7 @@ def _scene1_column(caches: Caches, pair: Sequence[str]) -> list[tuple[str, str, 
 
 
 def validated_markdown(caches: Caches) -> list[str]:
-    """The seabed world's scene-1 experiments under its own rule and under the validated one."""
+    """A world's scene-1 experiments under its own rule and under the validated one."""
     from ..detect.thresholds import threshold_record
     from .our_runs import validated_name
 
@@ -344,10 +344,14 @@ def held_out_markdown(caches: Caches) -> list[str]:
     return lines
 
 
+def _rule_text(rule: str, report: dict) -> str:
+    return f"validated ({report['validated_threshold']:g})" if rule == "validated" else rule
+
+
 def detection_markdown(caches: Caches, world: str) -> list[str]:
-    """``world``'s detectors on its test split under both rules (:func:`~.detection.rule_report`)."""
+    """``world``'s detectors on its test split under the detection rules (:func:`~.detection.rule_report`)."""
     lines = [
-        f"## The {world} world's detectors on its test split, under both detection rules",
+        f"## The {world} world's detectors on its test split, under the detection rules",
         "",
         "| sensor | rule | AP50 per class | kept per frame | false alarms per frame on clutter "
         "| on bare floor | on clutter, frames with clutter in view |",
@@ -356,12 +360,11 @@ def detection_markdown(caches: Caches, world: str) -> list[str]:
     for sensor in ("camera", "sonar"):
         r = caches.rules(sensor)
         for t, per_rule in r["by_temperature"].items():
-            for rule in ("paper", "litter"):
-                x = per_rule[rule]
+            for rule, x in per_rule.items():
                 fa, fc = x["false_alarms_per_frame"], x["false_alarms_per_frame_with_clutter"]
                 shipped = " (the world's)" if float(t) == r["temperature"] else ""
                 lines.append(
-                    f"| {sensor}, T = {t}{shipped} | {rule} | "
+                    f"| {sensor}, T = {t}{shipped} | {_rule_text(rule, r)} | "
                     + ", ".join(f"{c} {ap:.3f}" for c, ap in x["ap50"].items())
                     + " "
                     f"| {x['kept_per_frame']:.3f} | {fa['on_clutter']:.3f} | {fa['on_floor']:.3f} "
@@ -369,7 +372,9 @@ def detection_markdown(caches: Caches, world: str) -> list[str]:
                 )
     lines += [
         "",
-        "Kept: class score (paper) or litter confidence (litter) >= 0.8 at that T (the world's and T = 1). "
+        "Kept: class score (paper) or litter confidence (litter) >= 0.8 at that T (the world's and T = 1); "
+        "validated: litter confidence >= the threshold chosen on the validation split at the world's T "
+        "(`litterlab.detect.thresholds`), reported at that T. "
         "A false alarm is a kept "
         "detection matching no object at IoU >= 0.5 (of its class under the paper's rule); it is on clutter when "
         "at least half its pixels lie on a rock or shell patch. AP50 ranks detections by the rule's confidence. "

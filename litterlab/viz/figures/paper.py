@@ -183,21 +183,19 @@ def fig_sonar_heatmap(caches: Caches) -> Figure:
     return _table_figure("sonar", caches.world)
 
 
-# Beyond the paper, on the seabed: scene 1 again under the validated rule (a threshold per
+# Beyond the paper, in both worlds: scene 1 again under the validated rule (a threshold per
 # sensor chosen on validation, litterlab.detect.thresholds) beside the world's own 0.8.
 _register_found(
     "active_vs_lawnmower_validated",
-    "Seabed: active mapping vs lawnmower, scene 1, the validated rule (beyond the paper)",
+    "Active mapping vs lawnmower, scene 1, the validated rule (beyond the paper)",
     validated_name("scene1_active_vs_lawnmower"),
     "Active mapping vs lawnmower, scene 1, validated detection thresholds",
-    worlds=("seabed",),
 )
 _register_found(
     "active_comparison_validated",
-    "Seabed: fused vs single-sensor active mapping, 3 m grid, the validated rule (beyond the paper)",
+    "Fused vs single-sensor active mapping, 3 m grid, the validated rule (beyond the paper)",
     validated_name("scene1_sensor_sets"),
     "Active mapping: fused vs sonar-only vs camera-only, 3 m grid, validated thresholds",
-    worlds=("seabed",),
 )
 
 _register_found(
@@ -214,19 +212,11 @@ _register_found(
 )
 
 
-@register(
-    "sonar_heatmap_validated",
-    "Seabed: the sonar's tables under the validated rule (beyond the paper)",
-    worlds=("seabed",),
-)
+@register("sonar_heatmap_validated", "The sonar's tables under the validated rule (beyond the paper)")
 def fig_sonar_heatmap_validated(caches: Caches) -> Figure:
     return _table_figure("sonar", caches.world, "validated")
 
 
-@register(
-    "cam_heatmap_validated",
-    "Seabed: the camera's tables under the validated rule (beyond the paper)",
-    worlds=("seabed",),
-)
+@register("cam_heatmap_validated", "The camera's tables under the validated rule (beyond the paper)")
 def fig_cam_heatmap_validated(caches: Caches) -> Figure:
     return _table_figure("camera", caches.world, "validated")
