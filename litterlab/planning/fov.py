@@ -166,11 +166,12 @@ class RunLengthFOV:
             The candidate's index.
         """
         _layers, _ny, nx = self.shape
-        out = []
-        for k in range(int(self.ptr[candidate]), int(self.ptr[candidate + 1])):
-            row, col = divmod(int(self.start[k]), nx + 1)
-            out.append(row * nx + np.arange(col, col + int(self.length[k])))
-        return np.concatenate(out) if out else np.zeros(0, dtype=np.int64)
+        k0, k1 = int(self.ptr[candidate]), int(self.ptr[candidate + 1])
+        row, col = np.divmod(self.start[k0:k1].astype(np.int64), nx + 1)
+        length = self.length[k0:k1].astype(np.int64)
+        # run k covers row * nx + col + [0, length): its first voxel, then one per position
+        first = row * nx + col - (np.cumsum(length) - length)
+        return np.repeat(first, length) + np.arange(int(length.sum()), dtype=np.int64)
 
 
 def _length_dtype(shape: tuple[int, int, int]) -> type:
