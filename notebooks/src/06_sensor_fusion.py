@@ -163,6 +163,25 @@ for level in ("b_lo", "b_hi"):
 # confirms far gives the paper world's result, not the paper's: fusion is about twice as fast
 # only where the sonar flags from afar but confirms slowly and the camera confirms up close.
 #
+# The paper's world has a validated threshold of its own, 0.65 for both sensors: at the paper's
+# `T` its confidences still rank objects above the floor, so the threshold wins back most of
+# what the raised `T` took (README "Detection"). The same experiment under it, with each run's
+# first waypoint:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+pv = ll.experiments.Caches(progress=False).experiment("scene1_sensor_sets_validated").episodes
+for label, eps in pv.items():
+    d = ", ".join("never" if np.isnan(e.distance_all_found) else f"{e.distance_all_found:.1f}" for e in eps)
+    x, y, _yaw = eps[0].waypoints[0]
+    print(f"paper world, validated rule, {label:<6}: distance to find all (m) {d}; first waypoint ({x:g}, {y:g})")
+
+# %% [markdown]
+# Fused 5.6 m against the sonar alone's 18.0 m looks like the paper's finding, but it is the
+# first leg, not fusion: alone, the sonar heads for (23, 0), straight ahead of the start, and
+# the four cubes at (8.5–11.3, 18.6–21.2) stay beyond its fan's ±60° until it turns there, 18 m
+# on; fused, the first waypoint is (35, 24), and the turn towards it sweeps them at the start.
+#
 # ## Another utility: what each look would teach
 #
 # Eq. (6) as written scores the entropy of every voxel in a view's frustum, whether or not a
