@@ -28,27 +28,8 @@ import dataclasses
 import numpy as np
 
 from litterlab.detect import load_detector
+from litterlab.detect.evaluate import mask_extents
 from litterlab.detect.train import DEFAULT_SIZES, class_weights, evaluate, get_dataset
-
-
-def extents(det, test, n: int) -> np.ndarray:
-    """Rows (IoU, predicted area, ground-truth area, range extent difference, beam extent
-    difference, ground truth's mean range bin), one per object of the first ``n`` frames that a
-    detection overlaps."""
-    rows = []
-    for k in range(min(n, len(test))):
-        dets = det(test.images[k])
-        for g in np.unique(test.instance[k]):
-            gm = test.instance[k] == g
-            if g < 0 or gm.sum() < 4:
-                continue
-            ious = [(x.mask & gm).sum() / (x.mask | gm).sum() for x in dets]
-            if not ious or max(ious) == 0:
-                continue
-            pm = dets[int(np.argmax(ious))].mask
-            (rg, bg), (rp, bp) = np.nonzero(gm), np.nonzero(pm)
-            rows.append((max(ious), pm.sum(), gm.sum(), np.ptp(rp) - np.ptp(rg), np.ptp(bp) - np.ptp(bg), rg.mean()))
-    return np.array(rows)
 
 
 def summary(ev: dict) -> str:
@@ -68,7 +49,7 @@ def main() -> None:
     args = ap.parse_args()
     det = load_detector("sonar", world=args.world)
     test = get_dataset("sonar", "test", DEFAULT_SIZES["test"], progress=True, world=args.world)
-    a = extents(det, test, args.frames)
+    a = mask_extents(det, test.images, test.instance, args.frames)
     print(f"{args.world} world, sonar, {len(a)} objects in the first {args.frames} test frames")
     for lo, hi in ((0, 50), (50, 100), (100, 200), (0, 200)):
         m = (a[:, 5] >= lo) & (a[:, 5] < hi)

@@ -204,15 +204,13 @@ def test_onnx_session_follows_the_weights():
         Detector("sonar", UNet(1, (4, 8, 8)), runtime="tflite")
 
 
-def test_the_sonar_mask_extent_diagnosis_measures_the_shipped_masks():
-    import importlib.util
+def test_mask_extents_measure_the_shipped_sonar_masks_against_the_ground_truth():
+    from litterlab.detect.evaluate import mask_extents
 
-    spec = importlib.util.spec_from_file_location("sonar_mask_extent", ROOT / "scripts" / "sonar_mask_extent.py")
-    diag = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(diag)
     det = load_detector("sonar", world="paper")
     ds = make_dataset("sonar", "test", 6, seed=0, progress=False, world="paper")
-    rows = diag.extents(det, ds, 6)
+    rows = mask_extents(det, ds.images, ds.instance)
+    assert rows.shape[1] == 6
     assert len(rows) >= 3  # frames with objects the detector overlaps
     iou, pred, truth = rows[:, 0], rows[:, 1], rows[:, 2]
     assert ((iou > 0) & (iou <= 1)).all()
@@ -220,3 +218,22 @@ def test_the_sonar_mask_extent_diagnosis_measures_the_shipped_masks():
     assert (pred >= 1).all()
     # the diagnosis the README reports: the shipped masks are wider than the ray-hit ground truth
     assert np.median(pred / truth) > 1.2
+    # a perfect detector's masks are the ground truth: IoU 1, no extent difference
+    frames = iter(ds.instance)  # mask_extents reads the frames in order, once each
+    perfect = mask_extents(lambda img: _truth_instances(next(frames)), ds.images, ds.instance)
+    assert np.allclose(perfect[:, 0], 1.0)
+    assert np.allclose(perfect[:, 3:5], 0.0)
+    assert mask_extents(lambda img: [], ds.images, ds.instance).shape == (0, 6)
+
+
+def _truth_instances(instance):
+    return [Instance(instance == j, "litter", 1.0, (0, 0, 1, 1), 1.0) for j in np.unique(instance[instance >= 0])]
+
+
+def test_the_sonar_mask_diagnosis_script_reads_the_package_function():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("sonar_mask_extent", ROOT / "scripts" / "sonar_mask_extent.py")
+    diag = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(diag)
+    assert diag.mask_extents is ll.detect.evaluate.mask_extents

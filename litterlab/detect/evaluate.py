@@ -205,3 +205,36 @@ def resolution_by_range(logits: np.ndarray, ds, edges, temperature: float = 1.0)
     for c, name in enumerate(("seen", "right_class", "class_kept", "litter_kept"), start=1):
         out[name] = np.array([r[k == b, c].mean() if (k == b).any() else np.nan for b in range(len(e) - 1)])
     return out
+
+
+def mask_extents(detector, images: np.ndarray, instance: np.ndarray, n: int | None = None) -> np.ndarray:
+    """How a detector's masks sit on the ground truth: one row per object of the first ``n``
+    frames (ground truth of at least :data:`MIN_PIXELS`) that some detection overlaps.
+
+    Columns: the best-overlapping detection's IoU, its area and the ground truth's (pixels or
+    cells), the difference of their extents along image rows (the sonar's range bins) and
+    columns (its beams), and the ground truth's mean row.
+
+    Parameters
+    ----------
+    detector : callable
+        A detector: image -> instances (:class:`~litterlab.detect.detector.Detector`).
+    images, instance : arrays
+        Frames (N, H, W[, 3]) and their instance maps (N, H, W; -1 off every object).
+    n : int, optional
+        Frames to read (default all).
+    """
+    rows = []
+    for k in range(len(images) if n is None else min(n, len(images))):
+        dets = detector(images[k])
+        for g in np.unique(instance[k][instance[k] >= 0]):
+            gm = instance[k] == g
+            if gm.sum() < MIN_PIXELS or not dets:
+                continue
+            ious = [iou(x.mask, gm) for x in dets]
+            if max(ious) == 0:
+                continue
+            pm = dets[int(np.argmax(ious))].mask
+            (rg, cg), (rp, cp) = np.nonzero(gm), np.nonzero(pm)
+            rows.append((max(ious), pm.sum(), gm.sum(), np.ptp(rp) - np.ptp(rg), np.ptp(cp) - np.ptp(cg), rg.mean()))
+    return np.array(rows, dtype=float).reshape(-1, 6)

@@ -144,6 +144,28 @@ for s, edges in (("sonar", [0, 4, 8, 12, 16, 20, 25, 30]), ("camera", [0, 3, 5, 
 # cells the rays that hit the object return into) and the network's blob differ by a cell or two
 # (median IoU 0.5); at IoU ≥ 0.25, the overlap the calibration counts, it is 0.91.
 #
+# Which way do they differ? Per object of the first 60 sonar test frames, the detection that
+# overlaps it best, its area against the ground truth's, and their extents in range bins and
+# beams (`ll.detect.evaluate.mask_extents`):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+ext = ll.detect.evaluate.mask_extents(dets["sonar"], test["sonar"].images, test["sonar"].instance, n=60)
+print(
+    f"{len(ext)} objects: median IoU {np.median(ext[:, 0]):.2f}, detected area / ground truth "
+    f"{np.median(ext[:, 1] / ext[:, 2]):.2f}, extent +{np.median(ext[:, 3]):.0f} range bins, "
+    f"+{np.median(ext[:, 4]):.0f} beams"
+)
+
+# %% [markdown]
+# The network's masks are wider than the truth, about a cell all round. Part of that is how it
+# was trained: litter covers well under 1 % of a sonar frame, so the cross-entropy weights
+# litter pixels 30 times a background pixel (`ll.detect.train.class_weights`), and a network
+# trained so learns logits shifted by ln 30 ≈ 3.4 nats toward litter — at a blob's edge, where
+# the evidence is even, the argmax says litter. `scripts/sonar_mask_extent.py` undoes the shift
+# at inference and measures AP@0.5 rising from 0.33 to 0.70–0.75 (README "Detection"); the
+# shipped detectors keep the masks they were calibrated with.
+#
 # ## Why a temperature?
 #
 # At `T = 1` the networks are sure of almost everything they find — too good to be true for real
