@@ -60,6 +60,7 @@ def test_missing_validated_tables_are_an_error_not_hand_set_ones(tmp_path, monke
         ll.SensorModel.load("sonar", "validated")
     with pytest.raises(ValueError, match="no validated threshold"):
         ll.detect.load_threshold("sonar", "seabed")
+    assert ll.detect.thresholds.threshold_at("sonar", "seabed", 2.5) is None  # none shipped here
     assert ll.SensorModel.load("sonar", "litter").source in ("analytic", "calibrated")
 
 
@@ -70,4 +71,8 @@ def test_shipped_validated_thresholds_are_on_the_grid_and_in_their_tables():
             assert tau in THRESHOLD_GRID
             m = ll.SensorModel.load(sensor, "validated", world)
             assert m.meta["threshold"] == tau
+            # shipped for the world's T, and for no other
+            t = ll.worlds.get(world).temperature[sensor]
+            assert ll.detect.thresholds.threshold_at(sensor, world, t) == tau
+            assert ll.detect.thresholds.threshold_at(sensor, world, t + 0.5) is None
             assert m.meta["rule"] == "validated"

@@ -31,6 +31,7 @@ The statistics are torch-free (:func:`rates`); :func:`choose_threshold` runs a d
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -146,6 +147,16 @@ def threshold_record(sensor: str, world: str | World = DEFAULT_WORLD) -> dict:
             f"run `litterlab calibrate --sensor {sensor} --world {worlds.get(world).name}`"
         )
     return json.loads(path.read_text())
+
+
+def threshold_at(sensor: str, world: str | World, temperature: float) -> float | None:
+    """The validated threshold shipped for ``sensor`` in ``world`` if it was chosen at
+    ``temperature`` (the detector's T it applies to), else None: none chosen yet, or chosen at
+    another T."""
+    if not threshold_path(sensor, world).is_file():
+        return None
+    rec = threshold_record(sensor, world)
+    return float(rec["threshold"]) if math.isclose(float(rec["temperature"]), temperature) else None
 
 
 def load_threshold(sensor: str, world: str | World = DEFAULT_WORLD) -> float:

@@ -43,7 +43,7 @@ import numpy as np
 
 from .._util import validate as v
 from ..detect.rules import FIXED_RULES, kept_mask
-from ..detect.thresholds import choose_threshold, confidence_image, threshold_path, threshold_record
+from ..detect.thresholds import choose_threshold, confidence_image, threshold_at
 from ..mapping.calibrate import SWEEP_TEMPERATURES, Sweep, sweep_path, table_extent, tables_from_sweep
 from ..mapping.observe import mask_lookup, mask_measurements
 from ..mapping.sensor_models import SensorModel, default_path
@@ -200,14 +200,6 @@ def background_points(sensor, scene: Scene, pose: Pose, seed: int, n: int = N_BA
     return pts[sensor.in_view(pose, pts)]
 
 
-def _shipped_threshold(sensor: str, world: World, temperature: float) -> float | None:
-    """The shipped validated threshold if it was chosen at ``temperature``, else None."""
-    if not threshold_path(sensor, world).is_file():
-        return None
-    rec = threshold_record(sensor, world)
-    return float(rec["threshold"]) if math.isclose(float(rec["temperature"]), temperature) else None
-
-
 def calibrate(
     sensor: str,
     seeds=(0, 1, 2, 3),
@@ -232,7 +224,7 @@ def calibrate(
     if from_sweep:
         sweep = Sweep.load(sweep_path(sensor, wld))
         sweep = dataclasses.replace(sweep.at(t, wld.rule), seeds=list(sweep.seeds))
-        tau = _shipped_threshold(sensor, wld, t)
+        tau = threshold_at(sensor, wld, t)
         if tau is None and sweep.confidence_at:  # none yet, or chosen at another T: choose it again
             tau = choose_threshold(sensor, wld, n=val_frames, save=save, progress=progress)["threshold"]
     else:

@@ -88,15 +88,13 @@ def rule_report(
     from ..detect import load_detector
     from ..detect.evaluate import ground_truth
     from ..detect.rules import FIXED_RULES
-    from ..detect.thresholds import threshold_path, threshold_record
+    from ..detect.thresholds import threshold_at
     from ..detect.train import DEFAULT_SIZES
     from ..sim import render_camera, render_sonar
     from ..sim.datasets import sample
 
     det = load_detector(sensor, world=world)
-    validated = threshold_record(sensor, world) if threshold_path(sensor, world).is_file() else None
-    if validated is not None and validated["temperature"] != det.temperature:
-        validated = None  # chosen for another detector's T: not this one's threshold
+    tau = threshold_at(sensor, world, det.temperature)  # None: none, or chosen for another T
     seed = det.card.get("dataset", {}).get("seed", 0)
     n = n or DEFAULT_SIZES["test"]
     temps = tuple(dict.fromkeys((det.temperature, *REPORT_TEMPERATURES)))
@@ -128,12 +126,12 @@ def rule_report(
         "n_frames_with_clutter": int(with_clutter.sum()),
         "by_temperature": {},
     }
-    if validated is not None:
-        out["validated_threshold"] = validated["threshold"]
+    if tau is not None:
+        out["validated_threshold"] = tau
     for t in temps:
         rules: dict[str, float | None] = dict.fromkeys(FIXED_RULES)
-        if validated is not None and t == det.temperature:
-            rules["validated"] = validated["threshold"]
+        if tau is not None and t == det.temperature:
+            rules["validated"] = tau
         per_rule = {
             rule: _rule_stats(gts, dets[t], clutter, with_clutter, rule, det.classes, threshold)
             for rule, threshold in rules.items()
