@@ -15,6 +15,7 @@ import numpy as np
 
 import litterlab as ll
 from litterlab import figures
+from litterlab.experiments.stats import distance_text
 
 # %config InlineBackend.figure_formats = ["jpeg"]
 ll.plots.use_style()
@@ -150,8 +151,8 @@ figures.show("active_comparison_validated", world="seabed")
 # NBVAL_CHECK_OUTPUT
 sv = ll.experiments.Caches(progress=False, world="seabed").experiment("scene1_sensor_sets_validated").episodes
 for label, eps in sv.items():
-    d = ", ".join("never" if np.isnan(e.distance_all_found) else f"{e.distance_all_found:.1f}" for e in eps)
-    print(f"seabed, validated rule, {label:<6}: distance to find all (m) {d}")
+    d = ", ".join(distance_text(e.distance_all_found) for e in eps)
+    print(f"seabed, validated rule, {label:<6}: distance to find all {d}")
 for level in ("b_lo", "b_hi"):
     who = Counter(s or "never" for e in sv["fused"] for s in e.lifted_by.get(level, []))
     print(f"past {level}: " + ", ".join(f"{k} {v}" for k, v in sorted(who.items())))
@@ -172,9 +173,9 @@ for level in ("b_lo", "b_hi"):
 # NBVAL_CHECK_OUTPUT
 pv = ll.experiments.Caches(progress=False).experiment("scene1_sensor_sets_validated").episodes
 for label, eps in pv.items():
-    d = ", ".join("never" if np.isnan(e.distance_all_found) else f"{e.distance_all_found:.1f}" for e in eps)
+    d = ", ".join(distance_text(e.distance_all_found) for e in eps)
     x, y, _yaw = eps[0].waypoints[0]
-    print(f"paper world, validated rule, {label:<6}: distance to find all (m) {d}; first waypoint ({x:g}, {y:g})")
+    print(f"paper world, validated rule, {label:<6}: distance to find all {d}; first waypoint ({x:g}, {y:g})")
 
 # %% [markdown]
 # Fused 5.6 m against the sonar alone's 18.0 m looks like the paper's finding, but it is the
@@ -202,9 +203,9 @@ for world in ll.worlds.names():
         eps = caches.experiment(name).episodes
         for label in ("fused", "sonar", "camera"):
             d = [e.distance_all_found for e in eps[label]][:3]  # seeds 0-2 in both
-            shown = ", ".join("never" if np.isnan(x) else f"{x:.1f}" for x in d)
+            shown = ", ".join(distance_text(x) for x in d)
             found = ", ".join(str(e.n_found) for e in eps[label][:3])
-            print(f"{world:<7} {name:<24} {label:<6}: all found at {shown} m (found {found} of 11)")
+            print(f"{world:<7} {name:<24} {label:<6}: all found at {shown} (found {found} of 11)")
 
 # %% [markdown]
 # On the seabed the expected-gain utility cures the stall: fused and the sonar alone find all 11
