@@ -3,9 +3,9 @@
     .venv/bin/python scripts/sonar_loss_whatif.py --weight 5 --dice [--world paper] [--out PATH]
 
 Trains a new sonar network of ``world`` on its shipped training data (the same splits, epochs
-and seed as ``litterlab train``) with class-weighted cross-entropy at weights ``1 / W / W``
-(``litterlab train`` uses 1 / 30 / 30, :func:`litterlab.detect.train.class_weights`), plus with
-``--dice`` a soft Dice loss on the foreground (any litter class against background), and prints
+and seed as ``litterlab train``) with class-weighted cross-entropy at weights ``1 / W / W``,
+plus with ``--dice`` a soft Dice loss on the foreground (any litter class against background;
+:class:`litterlab.detect.losses.CrossEntropyDice`), and prints
 its test-split AP50, AP, AP25, detections, the share of true detections scoring >= 0.9 at T = 1
 and how its masks sit on the ground truth (:func:`litterlab.detect.evaluate.mask_extents`).
 The weights go to ``--out`` (default ``/tmp/sonar_whatif.pt``), never to ``data/``: nothing
@@ -17,36 +17,16 @@ from __future__ import annotations
 
 import argparse
 import time
-from unittest import mock
 
 import numpy as np
 import torch
-from torch import nn
 
 from litterlab.detect import train as training
 from litterlab.detect.detector import Detector
 from litterlab.detect.evaluate import mask_extents
+from litterlab.detect.losses import LossRecipe
 from litterlab.sim.datasets import Dataset
 from litterlab.world import worlds
-
-#: torch's cross-entropy, kept before the what-if swaps ``nn.CrossEntropyLoss`` for its training.
-_CrossEntropy = nn.CrossEntropyLoss
-
-
-class CrossEntropyDice(nn.Module):
-    """Weighted cross-entropy plus ``1 - Dice`` of the foreground probability ``1 - p_background``
-    against the foreground truth, per image (smoothed by 1), averaged over the batch."""
-
-    def __init__(self, weight: torch.Tensor | None = None):
-        super().__init__()
-        self.ce = _CrossEntropy(weight=weight)
-
-    def forward(self, logits: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
-        fg = 1.0 - torch.softmax(logits, dim=1)[:, 0]
-        truth = (y > 0).float()
-        inter = (fg * truth).sum(dim=(1, 2))
-        dice = (2.0 * inter + 1.0) / (fg.sum(dim=(1, 2)) + truth.sum(dim=(1, 2)) + 1.0)
-        return self.ce(logits, y) + (1.0 - dice).mean()
 
 
 def whatif(
@@ -57,13 +37,10 @@ def whatif(
     wld = worlds.get(world)
     sizes = frames or training.DEFAULT_SIZES
     data = {s: training.get_dataset("sonar", s, sizes[s], seed=0, progress=False, world=wld) for s in sizes}
-    weights = torch.tensor([1.0, weight, weight], dtype=torch.float32)
-    loss = CrossEntropyDice if dice else nn.CrossEntropyLoss
-    with (
-        mock.patch.object(training, "class_weights", return_value=weights),
-        mock.patch.object(training.nn, "CrossEntropyLoss", loss),
-    ):
-        model, _history = training.train_model(data["train"], data["val"], epochs=epochs, seed=0, progress=True)
+    recipe = LossRecipe(litter_weight=weight, dice=dice)
+    model, _history = training.train_model(
+        data["train"], data["val"], epochs=epochs, seed=0, progress=True, loss=recipe
+    )
     det = Detector("sonar", model, 1.0, classes=tuple(wld.classes["sonar"]))
     return det, training.evaluate(det, data["test"], (1.0,)), data["test"]
 
@@ -71,7 +48,7 @@ def whatif(
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--world", default="paper", choices=("paper", "seabed"))
-    ap.add_argument("--weight", type=float, default=5.0, help="litter classes' cross-entropy weight (shipped: 30)")
+    ap.add_argument("--weight", type=float, default=5.0, help="litter classes' cross-entropy weight (shipped: 5)")
     ap.add_argument("--dice", action="store_true", help="add a soft Dice loss on the foreground")
     ap.add_argument("--out", default="/tmp/sonar_whatif.pt")
     args = ap.parse_args()

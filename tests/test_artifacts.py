@@ -257,15 +257,9 @@ def test_the_sonar_loss_whatif_trains_and_evaluates_on_small_data(tmp_data):
     spec = importlib.util.spec_from_file_location("sonar_loss_whatif", ROOT / "scripts" / "sonar_loss_whatif.py")
     whatif = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(whatif)
-    import torch
 
-    # the combined loss: cross-entropy plus 1 - Dice, so never below the cross-entropy alone
-    logits, y = torch.randn(2, 3, 8, 8), torch.randint(0, 3, (2, 8, 8))
-    ce = torch.nn.CrossEntropyLoss()(logits, y)
-    assert whatif.CrossEntropyDice()(logits, y) >= ce
     det, ev, test = whatif.whatif(5.0, True, frames={"train": 12, "val": 4, "test": 4}, epochs=1)
     assert len(test) == 4
     assert det.temperature == 1.0
     assert set(ev[next(iter(ev))]["classes"]) == {"litter"}
-    assert torch.nn.CrossEntropyLoss is whatif._CrossEntropy  # the swap is undone after training
     assert not (REPO_DATA / "worlds" / "paper" / "models" / "sonar_whatif.pt").exists()

@@ -10,7 +10,8 @@ torch = pytest.importorskip("torch")
 from litterlab.detect import instances_from_logits, load_detector, softmax  # noqa: E402
 from litterlab.detect.evaluate import GroundTruth, average_precision, coco_ap, match, pr_curve  # noqa: E402
 from litterlab.detect.instances import Instance  # noqa: E402
-from litterlab.detect.train import class_weights, train_model  # noqa: E402
+from litterlab.detect.losses import class_weights  # noqa: E402
+from litterlab.detect.train import train_model  # noqa: E402
 from litterlab.sim.datasets import make_dataset  # noqa: E402
 
 
@@ -237,3 +238,22 @@ def test_the_sonar_mask_diagnosis_script_reads_the_package_function():
     diag = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(diag)
     assert diag.mask_extents is ll.detect.evaluate.mask_extents
+
+
+def test_the_sonar_loss_is_cross_entropy_plus_one_minus_dice():
+    import torch
+
+    from litterlab.detect.losses import LOSSES, CrossEntropyDice, LossRecipe, make_loss
+
+    logits, y = torch.randn(2, 3, 8, 8), torch.randint(0, 3, (2, 8, 8))
+    ce = torch.nn.CrossEntropyLoss()(logits, y)
+    both = CrossEntropyDice()(logits, y)
+    assert ce < both <= ce + 1  # 1 - Dice lies in [0, 1]
+    # a perfect foreground: Dice 1, only the cross-entropy is left
+    perfect = torch.where(torch.nn.functional.one_hot(y, 3).permute(0, 3, 1, 2) > 0, 30.0, -30.0)
+    assert float(CrossEntropyDice()(perfect, y)) == pytest.approx(0.0, abs=1e-6)
+    assert isinstance(make_loss(LOSSES["camera"], y.numpy()), torch.nn.CrossEntropyLoss)
+    sonar = make_loss(LOSSES["sonar"], y.numpy())
+    assert isinstance(sonar, CrossEntropyDice)
+    assert sonar.ce.weight.tolist() == [1.0, 5.0, 5.0]
+    assert "Dice" in LossRecipe(5.0, True).describe()

@@ -1,9 +1,10 @@
 """Training on CPU, temperature choice and the test-split evaluation behind the model card.
 
 ``litterlab train --sensor camera|sonar`` renders the simulator's datasets if they are missing,
-trains a :class:`UNet` with class-weighted cross-entropy (litter covers well under 1 % of a sonar
-frame), keeps the weights of the epoch with the lowest validation loss (early stopping), picks
-the temperature, evaluates on the test split and writes ``data/models/SENSOR.pt`` and its card.
+trains a :class:`UNet` on its sensor's loss (:mod:`.losses`: class-weighted cross-entropy, the
+sonar's plus a soft Dice loss; litter covers well under 1 % of a sonar frame), keeps the
+weights of the epoch with the lowest validation loss (early stopping), picks the temperature,
+evaluates on the test split and writes ``data/models/SENSOR.pt`` and its card.
 """
 
 from __future__ import annotations
@@ -16,7 +17,6 @@ from typing import Any
 
 import numpy as np
 import torch
-from torch import nn
 
 from .._util.io import atomic_write_text
 from ..sim.datasets import Dataset, default_path, make_dataset
@@ -24,6 +24,7 @@ from ..world import worlds
 from ..world.worlds import DEFAULT_WORLD, World
 from .detector import IN_CHANNELS, Detector, save_detector
 from .evaluate import average_precision, class_ids, coco_ap, ground_truth, match, match_litter, pr_curve
+from .losses import LOSSES, LossRecipe, make_loss
 from .model import UNet, to_input
 from .rules import DETECTION_THRESHOLD
 
@@ -62,13 +63,6 @@ def _head(ds: Dataset, n: int) -> Dataset:
     )
 
 
-def class_weights(labels: np.ndarray) -> torch.Tensor:
-    """Inverse-frequency weights, square-root damped and capped, so rare litter pixels count."""
-    freq = np.bincount(labels.ravel(), minlength=3).astype(float) + 1.0
-    w = np.sqrt(freq[0] / freq)
-    return torch.tensor(np.clip(w, 1.0, 30.0), dtype=torch.float32)
-
-
 def train_model(
     train: Dataset,
     val: Dataset,
@@ -79,16 +73,21 @@ def train_model(
     patience: int = 5,  # 2 ended a 20-epoch camera run at epoch 5 on two noisy validation epochs
     progress: bool = True,
     max_seconds: float | None = None,
+    loss: LossRecipe | None = None,
 ) -> tuple[UNet, dict]:
-    """Train a U-Net; returns the best-on-validation model and the history."""
+    """Train a U-Net; returns the best-on-validation model and the history.
+
+    ``loss``: the recipe (:mod:`.losses`); default the sensor's :data:`~.losses.LOSSES` entry.
+    """
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     model = UNet(IN_CHANNELS[train.sensor])
     opt = torch.optim.Adam(model.parameters(), lr=lr)
     sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=max(epochs, 1))
-    loss_fn = nn.CrossEntropyLoss(weight=class_weights(train.label))
+    recipe = LOSSES[train.sensor] if loss is None else loss
+    loss_fn = make_loss(recipe, train.label)
     x_val, y_val = to_input(val.images), torch.as_tensor(val.label.astype(np.int64))
-    history: dict[str, Any] = {"train_loss": [], "val_loss": [], "epoch_s": []}
+    history: dict[str, Any] = {"train_loss": [], "val_loss": [], "epoch_s": [], "loss": recipe.describe()}
     best, best_state, bad = math.inf, None, 0
     t_start = time.perf_counter()
     bar = None
