@@ -9,8 +9,9 @@ Reads ``world``'s shipped sonar detector and its test split (rendered if missing
   over the ground truth's and the difference of their extents in range bins and beams, by range;
 - AP50, AP@[.5:.95], AP25 (our matching), detections and the share of true ones scoring >= 0.9,
   at T = 1, for the shipped masks and for three variants that undo the class weights of training
-  (``detect.train.class_weights``: weighted cross-entropy learns logits shifted by ln w_c, so
-  the argmax favours the rare litter classes at a blob's edge):
+  (``detect.losses.LOSSES["sonar"]``: weighted cross-entropy learns logits shifted by ln w_c,
+  so the argmax favours the rare litter classes at a blob's edge; the sonar trained at weights
+  1 / 30 / 30 until its loss became 1 / 5 / 5 plus Dice):
 
   * ``prior``: the logits minus ln w_c (blobs, masks and scores all from them);
   * ``half prior``: minus ln(w_c) / 2;
@@ -29,7 +30,8 @@ import numpy as np
 
 from litterlab.detect import load_detector
 from litterlab.detect.evaluate import mask_extents
-from litterlab.detect.train import DEFAULT_SIZES, class_weights, evaluate, get_dataset
+from litterlab.detect.losses import LOSSES, recipe_weights
+from litterlab.detect.train import DEFAULT_SIZES, evaluate, get_dataset
 
 
 def summary(ev: dict) -> str:
@@ -59,7 +61,7 @@ def main() -> None:
             f"ground truth {np.median(a[m, 2]):.0f} cells, extent +{np.median(a[m, 3]):.0f} bins "
             f"+{np.median(a[m, 4]):.0f} beams"
         )
-    w = class_weights(test.label).numpy().astype(np.float64)
+    w = recipe_weights(LOSSES["sonar"], test.label).numpy().astype(np.float64)
     shift = np.log(w).astype(np.float32)[None, :, None, None]
     print(f"class weights (background, classes): {w.round(2).tolist()}; ln w = {np.log(w).round(2).tolist()}")
     logits, instances = det.logits, det.instances

@@ -257,3 +257,23 @@ def test_the_sonar_loss_is_cross_entropy_plus_one_minus_dice():
     assert isinstance(sonar, CrossEntropyDice)
     assert sonar.ce.weight.tolist() == [1.0, 5.0, 5.0]
     assert "Dice" in LossRecipe(5.0, True).describe()
+
+
+def test_saving_a_detector_is_byte_stable_and_leaves_unchanged_weights_alone(tmp_path):
+    import os
+
+    from litterlab.detect import save_detector
+    from litterlab.detect.detector import Detector
+    from litterlab.detect.model import UNet
+
+    torch.manual_seed(0)
+    det = Detector("sonar", UNet(1), 1.0, classes=("litter",))
+    det.card = {"sensor": "sonar"}
+    a, b = save_detector(det, tmp_path / "a.pt"), save_detector(det, tmp_path / "b.pt")
+    assert a.read_bytes() == b.read_bytes()  # no temporary file's name inside the archive
+    os.utime(a, ns=(1, 1))
+    save_detector(det, a)  # the same weights and settings: the file is not rewritten
+    assert a.stat().st_mtime_ns == 1
+    det.temperature = 2.0
+    save_detector(det, a)
+    assert a.stat().st_mtime_ns != 1

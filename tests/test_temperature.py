@@ -52,6 +52,10 @@ def test_the_shipped_temperature_is_the_committed_fits_choice():
     assert dict(ll.worlds.get("seabed").temperature) == d["chosen"]  # the same T in both worlds
     assert len(d["table"]) == len(d["grid"]) ** 2
     assert d["best"]["loss"] == min(r["loss"] for r in d["table"])
+    # a tie goes to the smallest temperatures, and every tied pair is listed
+    tied = [tuple(p) for p in d["tied"]]
+    assert tied[0] == (d["chosen"]["camera"], d["chosen"]["sonar"]) == min(tied)
+    assert {(r["T_camera"], r["T_sonar"]) for r in d["table"] if r["loss"] == d["best"]["loss"]} == set(tied)
 
 
 def test_the_fit_figure_names_the_chosen_pair():

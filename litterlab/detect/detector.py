@@ -9,6 +9,7 @@ logits within 1e-5 of torch's. ``runtime="torch"`` (or ``$LITTERLAB_RUNTIME=torc
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import pickle
@@ -133,6 +134,24 @@ class Detector:
         return f"Detector({self.sensor!r}, T={self.temperature:g}, classes={self.classes}, widths={self.model.widths})"
 
 
+def _same_payload(path: Path, payload: dict) -> bool:
+    """Whether ``path`` already holds ``payload`` (the same tensors and settings), so that
+    rewriting the card (``litterlab train --skip-training``) leaves the weights' bytes, and the
+    experiments keyed on them, alone."""
+    if not path.is_file():
+        return False
+    try:
+        old = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception:
+        return False
+    sd, new_sd = old.get("state_dict", {}), payload["state_dict"]
+    return (
+        {k: old.get(k) for k in payload if k != "state_dict"} == {k: v for k, v in payload.items() if k != "state_dict"}
+        and sd.keys() == new_sd.keys()
+        and all(torch.equal(sd[k], new_sd[k]) for k in new_sd)
+    )
+
+
 def save_detector(det: Detector, path: Path | None = None, world: str | World = DEFAULT_WORLD) -> Path:
     """Write weights (``.pt``) and the model card (``.json``) atomically, by default where
     ``world``'s are shipped."""
@@ -146,7 +165,10 @@ def save_detector(det: Detector, path: Path | None = None, world: str | World = 
         "widths": list(det.model.widths),
         "temperature": float(det.temperature),
     }
-    atomic_write(path, lambda p: torch.save(payload, p))
+    if not _same_payload(path, payload):
+        buf = io.BytesIO()  # a file path would name the archive's root after the temporary file
+        torch.save(payload, buf)
+        atomic_write(path, lambda p: p.write_bytes(buf.getvalue()))
     atomic_write_text(path.with_suffix(".json"), json.dumps({**det.card, "temperature": det.temperature}, indent=1))
     return path
 

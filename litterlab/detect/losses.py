@@ -80,10 +80,15 @@ class CrossEntropyDice(nn.Module):
         return self.ce(logits, y) + (1.0 - dice).mean()
 
 
+def recipe_weights(recipe: LossRecipe, labels: np.ndarray) -> torch.Tensor:
+    """The cross-entropy's class weights (background, classes) under ``recipe``, from the
+    training ``labels`` where they are inverse-frequency."""
+    if recipe.litter_weight is None:
+        return class_weights(labels)
+    return torch.tensor([1.0, recipe.litter_weight, recipe.litter_weight], dtype=torch.float32)
+
+
 def make_loss(recipe: LossRecipe, labels: np.ndarray) -> nn.Module:
     """The loss ``recipe`` names, its class weights from the training ``labels`` where needed."""
-    if recipe.litter_weight is None:
-        weight = class_weights(labels)
-    else:
-        weight = torch.tensor([1.0, recipe.litter_weight, recipe.litter_weight], dtype=torch.float32)
+    weight = recipe_weights(recipe, labels)
     return CrossEntropyDice(weight) if recipe.dice else nn.CrossEntropyLoss(weight=weight)

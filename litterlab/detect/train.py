@@ -30,8 +30,9 @@ from .rules import DETECTION_THRESHOLD
 
 DEFAULT_SIZES = {"train": 1500, "val": 300, "test": 400}
 #: Epochs per sensor: the camera in coastal water was still improving at 8 (validation loss
-#: 0.129, 0.120, 0.116 over epochs 6-8; AP50 0.624 at 8, 0.632 at 16); the sonar keeps 8
-#: (20 epochs gave AP50 0.307 against 0.270 but the same T = 8, as silent: README "Detectors").
+#: 0.129, 0.120, 0.116 over epochs 6-8; AP50 0.624 at 8, 0.632 at 16); the sonar keeps 8 (under
+#: its earlier loss 20 epochs gave AP50 0.307 against 0.270; under cross-entropy plus Dice the
+#: paper world's validation loss was lowest at epoch 7 of 8, AP50 0.858: README "Detection").
 DEFAULT_EPOCHS = {"camera": 16, "sonar": 8}
 #: Temperatures tried when choosing ``T`` (eq. 3).
 TEMPERATURES = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0)

@@ -31,7 +31,8 @@ temperature.
 ``D`` the median over seeds of the distance to find every object (a search that never finds
 them all within the cap counts :data:`NEVER` m), ``N27`` the median number found by 27 m. The
 pair with the least loss is the paper's T (:data:`~litterlab.world.worlds.PAPER_TEMPERATURE`,
-the same in both worlds); nothing else is fitted, and scene 2, random layouts and the seabed
+the same in both worlds); a tie goes to the smallest temperatures (the least degradation: the
+first in the grid's order, camera before sonar), and the record lists every tied pair (``tied``); nothing else is fitted, and scene 2, random layouts and the seabed
 world are predictions.
 
 ``litterlab infer-t`` writes ``data/worlds/paper/results/temperature_fit.json``: the grid, the
@@ -188,7 +189,8 @@ def infer_temperature(progress: bool = True, workers: int = 1, save: bool = True
             r = residuals(m)
             loss = sum(x * x for x in r.values())
             table.append({"T_camera": tc, "T_sonar": ts, "medians": m, "residuals": r, "loss": loss})
-    best = min(table, key=lambda row: row["loss"])
+    best = min(table, key=lambda row: row["loss"])  # the first in grid order: the smallest Ts of a tie
+    tied = [[row["T_camera"], row["T_sonar"]] for row in table if row["loss"] <= best["loss"] + 1e-12]
     out = {
         "key": fit_key(),
         "world": WORLD,
@@ -201,6 +203,7 @@ def infer_temperature(progress: bool = True, workers: int = 1, save: bool = True
         "loss": "sum of squared residuals (litterlab.experiments.temperature)",
         "chosen": {"camera": best["T_camera"], "sonar": best["T_sonar"]},
         "best": best,
+        "tied": tied,
         "table": table,
     }
     if save:

@@ -44,7 +44,7 @@ __all__ = [
 #: inferred once on scene 1 against the paper's scene-1 numbers (``litterlab infer-t``,
 #: ``data/worlds/paper/results/temperature_fit.json``; README "The paper's T"): the least loss
 #: of its 8 x 8 grid, with large residuals. The same in both worlds.
-PAPER_TEMPERATURE: Mapping[str, float] = MappingProxyType({"camera": 4.0, "sonar": 2.5})
+PAPER_TEMPERATURE: Mapping[str, float] = MappingProxyType({"camera": 4.0, "sonar": 1.0})
 #: The litter classes each sensor's detector resolves: the camera tells cubes from spheres; the
 #: sonar, whose 1.25 deg beams put a 0.5 m object a few cells across, reports litter alone (its
 #: network's litter confidence passes 0.8 on 96-99 % of target frames out to 25 m at T = 1 in the

@@ -57,7 +57,8 @@ for k in range(4):
 # ## Training
 #
 # `litterlab train --sensor camera --world paper` (the camera 16 epochs, about 22 minutes on 2
-# CPU cores; the sonar 8, 12 minutes) trains with class-weighted cross-entropy, keeps the epoch
+# CPU cores; the sonar 8, 13 minutes) trains on its sensor's loss (`ll.detect.losses.LOSSES`:
+# class-weighted cross-entropy, the sonar's plus a soft Dice loss, below), keeps the epoch
 # with the lowest validation loss, evaluates at `T = 1` and at the paper's `T`, and writes
 # `data/worlds/paper/models/camera.pt` with a JSON card. This notebook loads the shipped
 # weights; set `RETRAIN = True` to train again (it overwrites them).
@@ -130,23 +131,24 @@ for s, edges in (("sonar", [0, 4, 8, 12, 16, 20, 25, 30]), ("camera", [0, 3, 5, 
         )
 
 # %% [markdown]
-# The sonar sees nearly every object and is sure it is litter at every range, but names the
-# class right on only 86–91 % and passes 0.8 on the class score on only 53–81 % (4–8 m, where a
-# near object often splits into blobs of both classes, is the worst). So, as the paper's rule
+# The sonar sees 97 % of the objects out to 12 m, 90–92 % to 20 m and 67–76 % beyond, and is
+# sure it is litter whenever it sees one, but names the class right on only 47–64 % — a coin
+# toss — and passes 0.8 on the class score on at most 19 % of them from 4 m on (its loss weighs
+# the two litter classes alike and its Dice term asks only for the foreground). So, as the paper's rule
 # allows, the sonar reports the one class it can resolve, `litter`, and "the target class at
 # ≥ 0.8" reads that class (`ll.worlds.get("paper").classes`). The camera keeps both.
 
 # %% [markdown]
 # At `T = 1` both are near-ideal, as the paper's were: the camera's AP@0.5 is 0.95 for cubes and
-# 0.98 for spheres, and every one of its true detections scores at least 0.9; the sonar puts a
-# detection on 98–100 % of the objects at every range, 96 % of its true ones at 0.9 or more. Its
-# AP@0.5, 0.33, is the mask overlap of objects 5–12 cells across, where the ground truth (the
-# cells the rays that hit the object return into) and the network's blob differ by a cell or two
-# (median IoU 0.5); at IoU ≥ 0.25, the overlap the calibration counts, it is 0.91.
+# 0.98 for spheres, and every one of its true detections scores at least 0.9; so does every one
+# of the sonar's. The sonar's AP@0.5, 0.86, is the mask overlap of objects 5–12 cells across,
+# where the ground truth (the cells the rays that hit the object return into) and the network's
+# blob can differ by a cell, which halves the IoU; at IoU ≥ 0.25, the overlap the calibration
+# counts, it is 0.91.
 #
-# Which way do they differ? Per object of the first 60 sonar test frames, the detection that
-# overlaps it best, its area against the ground truth's, and their extents in range bins and
-# beams (`ll.detect.evaluate.mask_extents`):
+# How do the masks sit on the truth? Per object of the first 60 sonar test frames, the detection
+# that overlaps it best, its area against the ground truth's, and their extents in range bins
+# and beams (`ll.detect.evaluate.mask_extents`):
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -158,13 +160,15 @@ print(
 )
 
 # %% [markdown]
-# The network's masks are wider than the truth, about a cell all round. Part of that is how it
-# was trained: litter covers well under 1 % of a sonar frame, so the cross-entropy weights
-# litter pixels 30 times a background pixel (`ll.detect.train.class_weights`), and a network
-# trained so learns logits shifted by ln 30 ≈ 3.4 nats toward litter — at a blob's edge, where
-# the evidence is even, the argmax says litter. `scripts/sonar_mask_extent.py` undoes the shift
-# at inference and measures AP@0.5 rising from 0.33 to 0.70–0.75 (README "Detection"); the
-# shipped detectors keep the masks they were calibrated with.
+# The masks have the truth's area and extent. They did not when the sonar trained on the
+# camera's loss: litter covers well under 1 % of a sonar frame, so the inverse-frequency
+# cross-entropy weighted litter pixels 30 times a background pixel
+# (`ll.detect.losses.class_weights`), and a network trained so learns logits shifted by
+# ln 30 ≈ 3.4 nats toward litter — at a blob's edge, where the evidence is even, the argmax said
+# litter, the masks came out twice the truth's area and AP@0.5 was 0.33. The sonar now trains at
+# weights 1 / 5 / 5 plus a soft Dice loss, `1 - 2|F∩G| / (|F| + |G|)` on the foreground, which
+# counts a mask's extra cells against its overlap (`ll.detect.losses.CrossEntropyDice`; the
+# measurements behind the choice are in the README, "The sonar's loss").
 #
 # ## Why a temperature?
 #
@@ -173,7 +177,8 @@ print(
 # the masks do not change (the argmax does not), but confidences spread out and fewer
 # detections pass the 0.8 threshold. The paper raised `T` on purpose and does not say by how
 # much; the project infers the paper's `T` once, on scene 1 (notebook 04): `T_camera = 4`,
-# `T_sonar = 2.5`. Beside it the card records the `T` a calibration criterion would pick (the
+# `T_sonar = 1` (every `T_sonar` of the grid ties there: this sonar is too sure for a `T` to
+# change what it finds). Beside it the card records the `T` a calibration criterion would pick (the
 # lowest validation Brier score of the class scores against being right), which is a different
 # question — how much to trust a score — from the paper's:
 
@@ -209,7 +214,7 @@ logits_c = det.logits(frame)[0].astype(np.float64)  # (3, H, W)
 top = det(frame)[0]  # the detector's instances at its own T, most confident first
 pooled = logits_c[:, top.mask].mean(axis=1)  # one logit per class for the region
 c = 1 if top.label == "cube" else 2
-for T in (1.0, det.temperature, 4.0):
+for T in sorted({1.0, det.temperature, 8.0}):
     e = np.exp(pooled / T)
     P = e / e.sum()  # eq. (3): P_c = exp(l_c / T) / sum_c' exp(l_c' / T)
     same = next(i for i in ll.detect.instances_from_logits(logits_c, T) if np.array_equal(i.mask, top.mask))

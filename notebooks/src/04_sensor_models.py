@@ -149,7 +149,8 @@ print("the shipped table's               :", np.round(shipped.tp_table[:12, 4], 
 # Every sweep frame was also scored at ten temperatures (the network runs once per frame; only
 # eq. 3 is re-applied). A hotter `T` lowers confidences, so fewer detections pass 0.8: `t̂`
 # shrinks, first at long range where the objects are small and the network least sure — the
-# graded loss of reach the paper's degradation relies on.
+# graded loss of reach the paper's degradation relies on. The camera's reach falls from 8 m at
+# `T = 1` to 5 m at 4; the sonar's does not move from 28 m: it is sure of everything it finds.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -224,6 +225,7 @@ best = fit["best"]
 print("grid:", fit["grid"], "for both sensors;", len(fit["seeds"]), "seeds a pair, scene 1,", fit["measurement"])
 print(f"chosen: T_camera = {best['T_camera']:g}, T_sonar = {best['T_sonar']:g}, loss {best['loss']:.3f}")
 print("the worlds' T:", dict(ll.worlds.get("paper").temperature), dict(ll.worlds.get("seabed").temperature))
+print("pairs tied at the least loss (the smallest T of a tie is chosen):", fit["tied"])
 for name, r in best["residuals"].items():
     print(f"  residual {name:>16}: {r:+.3f}")
 for label, m in best["medians"].items():
@@ -231,3 +233,12 @@ for label, m in best["medians"].items():
 
 # %%
 figures.show("temperature_fit")
+
+# %% [markdown]
+# Every `T_sonar` of the grid ties: the sonar, trained on cross-entropy plus a Dice loss
+# (notebook 03), is so sure of what it finds that dividing its logits by up to 6 barely moves its
+# tables, and scene 1's five curves come out the same. `T_sonar` is not identified, and the tie
+# goes to the smallest, `T = 1`. Whatever the pair, the sonar confirms all 11 objects within 9 m
+# of the start on its own, so fused = sonar alone: the middle ground the paper's lawnmower
+# timing implies — a sonar present but weak and slow to confirm at range — is not something a
+# temperature can give this sonar.
