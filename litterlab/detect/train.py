@@ -109,10 +109,10 @@ def train_model(
             flip = torch.as_tensor(rng.uniform(size=len(idx)) < 0.5)  # mirror port/starboard
             x[flip], y[flip] = x[flip].flip(-1), y[flip].flip(-1)
             opt.zero_grad()
-            loss = loss_fn(model(x), y)
-            loss.backward()
+            batch_loss = loss_fn(model(x), y)
+            batch_loss.backward()
             opt.step()
-            losses.append(loss.item())
+            losses.append(batch_loss.item())
             if bar is not None:
                 bar.update(1)
                 bar.set_postfix(loss=f"{np.mean(losses[-20:]):.3f}")
