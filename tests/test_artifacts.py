@@ -217,9 +217,16 @@ def test_rule_report_regenerates_on_small_data(tmp_data):
     assert set(r["by_temperature"]) == {"1", f"{r['temperature']:g}"}
     # the validated rule at the world's T only: its threshold was chosen at that T
     assert r["validated_threshold"] == ll.detect.load_threshold("sonar", "seabed")
-    assert "validated" in r["by_temperature"][f"{r['temperature']:g}"]
-    assert "validated" not in r["by_temperature"]["1"]
+    for t, rules in r["by_temperature"].items():
+        assert ("validated" in rules) == (t == f"{r['temperature']:g}")
     assert rule_report("sonar", progress=False, world="seabed") == r  # read back from the cache
+    # another threshold (or weights, or T) makes the cached report stale: it is recomputed
+    rec = json.loads((results / "threshold_sonar.json").read_text())
+    rec["threshold"] = 0.95 if rec["threshold"] != 0.95 else 0.9
+    (results / "threshold_sonar.json").write_text(json.dumps(rec))
+    again = rule_report("sonar", progress=False, n=6, world="seabed")
+    assert again["validated_threshold"] == rec["threshold"] != r["validated_threshold"]
+    assert again["detector"] != r["detector"]
 
 
 def test_an_experiment_at_another_temperature_uses_that_ts_tables_and_detector(monkeypatch):

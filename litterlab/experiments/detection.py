@@ -59,6 +59,17 @@ def rules_path(sensor: str, world: str = DEFAULT_WORLD) -> Path:
 REPORT_TEMPERATURES = (1.0,)
 
 
+def _detector_key(sensor: str, world: str) -> str:
+    """What a rule report depends on besides its frames: the detector's weights (their digest),
+    its T and the validated threshold shipped for that T; a cached report made with another is
+    recomputed (a retrained detector left the old report in place before)."""
+    from ..detect.thresholds import threshold_at
+    from .episodes import weights_digest
+
+    t = float(worlds.get(world).temperature[sensor])
+    return f"{weights_digest((sensor,), world)}:T={t:g}:validated={threshold_at(sensor, world, t)}"
+
+
 def rule_report(
     sensor: str, recompute: bool = False, progress: bool = True, n: int | None = None, world: str = DEFAULT_WORLD
 ) -> dict:
@@ -82,8 +93,9 @@ def rule_report(
       over all frames and over the frames with clutter in view.
     """
     path = rules_path(sensor, world)
+    key = _detector_key(sensor, world)
     cached = None if recompute else _cached(path)
-    if cached is not None:
+    if cached is not None and cached.get("detector") == key:
         return cached
     from ..detect import load_detector
     from ..detect.evaluate import ground_truth
@@ -124,6 +136,7 @@ def rule_report(
         "temperature": det.temperature,
         "n_frames": n,
         "n_frames_with_clutter": int(with_clutter.sum()),
+        "detector": key,
         "by_temperature": {},
     }
     if tau is not None:
