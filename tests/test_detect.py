@@ -217,8 +217,10 @@ def test_mask_extents_measure_the_shipped_sonar_masks_against_the_ground_truth()
     assert ((iou > 0) & (iou <= 1)).all()
     assert (truth >= 4).all()
     assert (pred >= 1).all()
-    # the diagnosis the README reports: the shipped masks are wider than the ray-hit ground truth
-    assert np.median(pred / truth) > 1.2
+    # what the README reports: trained on cross-entropy plus Dice, the shipped masks have the
+    # ray-hit ground truth's area (median 1.00x over 150 frames; 2.0x under the earlier loss)
+    assert 0.8 <= np.median(pred / truth) <= 1.25
+    assert np.median(iou) >= 0.6
     # a perfect detector's masks are the ground truth: IoU 1, no extent difference
     frames = iter(ds.instance)  # mask_extents reads the frames in order, once each
     perfect = mask_extents(lambda img: _truth_instances(next(frames)), ds.images, ds.instance)

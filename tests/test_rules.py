@@ -62,11 +62,12 @@ def test_each_rule_has_its_own_tables_and_job_ids():
         m = ll.SensorModel.load("sonar", rule)
         assert m.source == "calibrated"
         assert m.meta["rule"] == rule
-    # the validated rule's tables are the seabed's (the paper world's sweeps predate its confidences)
+    # the validated rule's tables are thresholded where validation chose (0.85 for the seabed's
+    # sonar since its Dice-trained weights: above the paper's 0.8 as readily as below it)
     assert (*FIXED_RULES, "validated") == RULES
     m = ll.SensorModel.load("sonar", "validated", "seabed")
     assert m.meta["rule"] == "validated"
-    assert m.meta["threshold"] < 0.8
+    assert m.meta["threshold"] == ll.detect.load_threshold("sonar", "seabed")
     jobs = expand(SweepSpec(rule=["paper", "litter"], seeds=1))
     assert sorted(j.rule for j in jobs) == ["litter", "paper"]
     assert jobs[0].id != jobs[1].id
