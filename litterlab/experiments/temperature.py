@@ -32,8 +32,9 @@ temperature.
 them all within the cap counts :data:`NEVER` m), ``N27`` the median number found by 27 m. The
 pair with the least loss is the paper's T (:data:`~litterlab.world.worlds.PAPER_TEMPERATURE`,
 the same in both worlds); a tie goes to the smallest temperatures (the least degradation: the
-first in the grid's order, camera before sonar), and the record lists every tied pair (``tied``); nothing else is fitted, and scene 2, random layouts and the seabed
-world are predictions.
+first in the grid's order, camera before sonar), and the record lists every tied pair
+(``tied``); nothing else is fitted, and scene 2, random layouts and the seabed world are
+predictions.
 
 ``litterlab infer-t`` writes ``data/worlds/paper/results/temperature_fit.json``: the grid, the
 loss, every pair's medians and loss, the chosen pair and its residuals.
