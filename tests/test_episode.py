@@ -286,3 +286,26 @@ def test_persistent_model_mode_repeats_an_outcome_per_object_and_cell(scene1):
     assert u.min() >= 0.0
     assert u.max() < 1.0
     assert abs(float(hashed_uniform(5, np.arange(20000), np.zeros(20000, int)).mean()) - 0.5) < 0.01
+
+
+def test_the_fusion_control_script_runs_the_experiments_curves_with_a_silent_camera():
+    """scripts/fusion_control.py: an uninformative camera leaves the map to the sonar alone, yet
+    takes its random draw, so the control is the fused episode minus the camera's updates."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "scripts" / "fusion_control.py"
+    spec = importlib.util.spec_from_file_location("fusion_control", path)
+    fc = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(fc)
+    cam = ll.mapping.SensorModel.load("camera", "paper", "paper")
+    silent = fc.uninformative(cam)
+    assert silent.shape == cam.shape
+    assert np.all(silent.flat_lr_hit == 0)
+    assert np.all(silent.flat_lr_miss == 0)
+    assert fc.SPACING == 3.0
+    d = fc.searches("paper", seed=0, measurement="model", max_distance=12.0)
+    assert set(d) == {"fused", "control", "sonar"}
+    assert all(v > 0 for v in d.values())
+    assert fc._seeds("10-12") == [10, 11, 12]
+    assert fc._seeds("4") == [4]

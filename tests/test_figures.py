@@ -63,5 +63,6 @@ def test_the_fusion_note_says_in_words_which_curve_never_finishes():
     assert _fusion_note(st(10.0, inf, inf)).endswith("here: neither sensor alone finds all")
     assert _fusion_note(st(inf, inf, inf)).endswith("here: no median finds all")
     one = _fusion_note(st(10.0, 20.0, inf))
-    assert "fused vs sonar 2.00x" in one
+    assert "speed-up over sonar 0.50x" in _fusion_note(st(20.0, 10.0, inf))  # fused slower: below 1
+    assert "speed-up over sonar 2.00x" in one
     assert "camera alone never finds all" in one

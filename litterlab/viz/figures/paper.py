@@ -52,7 +52,7 @@ def _fusion_note(st: dict[str, dict]) -> str:
     for lab in ("sonar", "camera"):
         single = st[lab]["median"]
         t = speedup_text(single, fused, lab)
-        parts.append(f"fused vs {lab} {t}" if np.isfinite(single) and np.isfinite(fused) else t)
+        parts.append(f"speed-up over {lab} {t}" if np.isfinite(single) and np.isfinite(fused) else t)
     return paper + "; ".join(dict.fromkeys(parts))  # "neither finds all" once
 
 
