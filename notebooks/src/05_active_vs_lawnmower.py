@@ -116,8 +116,8 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
 
 # %% [markdown]
 # **In the paper's world the finding holds, and far more strongly than the paper's.** Active
-# search finds all 11 in every seed by a median 5.6 m (paper: 27 m), the lawnmower by 45.5 m
-# (paper: 110 m); the first object is found at 0 m, while the UUV turns at the start. The sonar,
+# search finds all 11 in every seed by a median 7.8 m (paper: 27 m), the lawnmower by 45.6 m
+# (paper: 110 m); seven objects are found at 0 m, while the UUV turns at the start. The sonar,
 # near-ideal and free of false alarms on the bare floor, sees the whole area from the start pose
 # and confirms most objects with one look each; the lawnmower has to fly its first lane and
 # half its second before every object has been in the sonar's fan at a range it confirms. No

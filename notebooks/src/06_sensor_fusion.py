@@ -25,7 +25,7 @@ scene = ll.Scene.paper("scene1")
 # ## The two sensors in the paper's world
 #
 # Both detectors are near-ideal at `T = 1` and run at the paper's `T` (notebook 04): the camera
-# confirms litter straight ahead to about 5 m, the sonar to 26 m, neither with false alarms on
+# confirms litter straight ahead to about 5 m, the sonar to 28 m, neither with false alarms on
 # the bare floor. On the seabed (its own detectors, the same `T`) both see less and rocks fool
 # them:
 
@@ -92,11 +92,16 @@ for q, paper, single, spread in ll.experiments.results_rows()[4:9]:
     print(f"{q:<45} paper {paper or '-':>10} | ours: {single:>8}, median [IQR] {spread}")
 
 # %% [markdown]
-# **Here our result differs from the paper's.** Fused and the sonar alone find all 11 in every
-# seed by a median 5.6 m — a ratio of 1.00, not the paper's half — and the camera alone never
-# within 150 m (7–8 of 11): in the paper's world the sonar sees the whole area from the start
-# pose and confirms each object with one look, so there is nothing left for the camera to do,
-# and eq. (6) as written flies the camera alone on long legs between far-apart waypoints.
+# **Here our result differs from the paper's.** Fused finds all 11 in every seed by a median
+# 7.8 m, the sonar alone by 6.1 m — fusion's speed-up 0.77×, not the paper's 2× — and the camera
+# alone never within 150 m (7–8 of 11): in the paper's world the sonar sees the whole area from
+# the start pose and confirms each object with one look, so there is nothing left for the camera
+# to do, and eq. (6) as written flies the camera alone on long legs between far-apart waypoints.
+# The 0.77× is not the camera slowing the sonar down: fused and the sonar alone fly the same
+# single leg, to (35, 24), and a fused run whose camera tables tell the map nothing (`t̂ = f̂`)
+# ends within 0.01 m of the shipped fused run in all 10 seeds (`scripts/fusion_control.py`).
+# What differs is the speckle each sonar frame draws; on seeds 10–19 the order turns (fused
+# 6.7 m, the sonar alone 7.8 m).
 #
 # ## Why fusion helps, or does not: who lifted each object
 #
@@ -118,7 +123,7 @@ for level in ("b_lo", "b_hi"):
 # and helps the other on the way — a sonar that flags candidates from afar but confirms them
 # slowly, a camera that confirms up close. The mechanism missing here is the first half: a
 # sonar present but weak at range. The sensors' reach straight ahead side by side, at the
-# paper's T: the sonar's `t̂ ≥ 0.5` to 26 m, the camera's to 5 m (above); the same question on a
+# paper's T: the sonar's `t̂ ≥ 0.5` to 28 m, the camera's to 5 m (above); the same question on a
 # real seabed, with that world's detectors:
 
 # %%
@@ -164,10 +169,10 @@ for level in ("b_lo", "b_hi"):
 # confirms far gives the paper world's result, not the paper's: fusion is about twice as fast
 # only where the sonar flags from afar but confirms slowly and the camera confirms up close.
 #
-# The paper's world has a validated threshold of its own, 0.65 for both sensors: at the paper's
-# `T` its confidences still rank objects above the floor, so the threshold wins back most of
-# what the raised `T` took (README "Detection"). The same experiment under it, with each run's
-# first waypoint:
+# The paper's world has a validated threshold of its own, 0.65 for the camera and 0.90 for the
+# sonar (README "Detection"): the sonar's confidences sit at 0.9–1.0, so 0.90 keeps what 0.8
+# keeps, and the camera's threshold wins back what the raised `T` took from it. The same
+# experiment under it, with each run's first waypoint:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -178,10 +183,9 @@ for label, eps in pv.items():
     print(f"paper world, validated rule, {label:<6}: distance to find all {d}; first waypoint ({x:g}, {y:g})")
 
 # %% [markdown]
-# Fused 5.6 m against the sonar alone's 18.0 m looks like the paper's finding, but it is the
-# first leg, not fusion: alone, the sonar heads for (23, 0), straight ahead of the start, and
-# the four cubes at (8.5–11.3, 18.6–21.2) stay beyond its fan's ±60° until it turns there, 18 m
-# on; fused, the first waypoint is (35, 24), and the turn towards it sweeps them at the start.
+# The sonar alone runs exactly as under 0.8, seed for seed, and fused as closely (both fly to
+# (35, 24) first); the camera alone, now sure to 8 m, confirms 10 of 11 in every seed and still
+# never all within 150 m.
 #
 # ## Another utility: what each look would teach
 #
@@ -218,7 +222,7 @@ for world in ll.worlds.names():
 # 5 m view the same expected gain, and it zigzags across the area on long legs (seed 0, paper
 # world: median leg 25.6 m, 6 waypoints, against 16.2 m and 10 under eq. 6; seabed 17.5 against
 # 15.0 m), seeing little on the way. In the paper's world fused and the sonar
-# alone take exactly the distances they took under eq. (6) (5.2–7.6 m): its sonar confirms
+# alone take exactly the distances they took under eq. (6) (5.0–8.0 m): its sonar confirms
 # from the start pose under any utility. The same comparison in model mode, 10 seeds
 # and all three utilities (`litterlab sweep --preset fusion`):
 
