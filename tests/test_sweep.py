@@ -267,3 +267,30 @@ def test_a_sweep_runs_each_world_under_its_own_rule_unless_told():
     assert [(j.world, j.rule) for j in told] == [("seabed", "paper")]
     # the paper world's jobs keep the keys they had when the rule was spelled out
     assert {j.id for j in expand(SweepSpec(seeds=2))} == {j.id for j in expand(SweepSpec(rule=["paper"], seeds=2))}
+
+
+def test_a_preset_recomputed_after_its_tables_changed_keeps_only_its_own_rows(tmp_path, monkeypatch):
+    """Rows of a stale job (say, tables recalibrated for a retrained detector: new job ids) are
+    dropped from the committed table once the preset's own rows are in, the kept ones byte for byte."""
+    from litterlab.experiments import presets
+    from litterlab.experiments.sweep import keep_only
+
+    out = tmp_path / "p.csv"
+    rows = sweep(SMALL, out, workers=1, progress=False)
+    before = out.read_bytes()
+    first = before.decode().splitlines(keepends=True)[1]
+    stale = "0123456789abcdef" + first[first.index(","):]  # the same row under a job id no spec has
+    with open(out, "a", newline="") as f:
+        f.write(stale)
+    assert len(read_rows(out)) == len(rows) + 1
+    assert keep_only(out, [r["job"] for r in rows]) == 1
+    assert out.read_bytes() == before
+    assert keep_only(out, [r["job"] for r in rows]) == 0
+
+    monkeypatch.setattr(presets, "preset_path", lambda name, world="paper": out)
+    monkeypatch.setattr(presets, "preset_spec", lambda name, world="paper": SMALL)
+    with open(out, "a", newline="") as f:
+        f.write(stale)
+    again = presets.preset_rows("alpha", workers=1, progress=False)
+    assert [r["job"] for r in again] == [r["job"] for r in rows]
+    assert out.read_bytes() == before

@@ -12,7 +12,7 @@ from pathlib import Path
 from ..planning.factory import PLANNERS
 from ..world import worlds
 from ..world.worlds import DEFAULT_WORLD
-from .sweep import SweepSpec, sweep
+from .sweep import SweepSpec, keep_only, sweep
 
 #: The sweeps behind the sensitivity figures (model mode; the paper's planner, eq. 6 as written,
 #: except where a preset compares planners; the sonar's own reach, which the paper's T sets,
@@ -87,4 +87,8 @@ def preset_rows(
     path = preset_path(name, world)
     if recompute and path.is_file():
         path.unlink()
-    return sweep(spec, path, workers=workers, progress=progress, dask=dask)
+    rows = sweep(spec, path, workers=workers, progress=progress, dask=dask)
+    # The committed table holds this preset's rows and no others: a recompute after the tables
+    # changed (new job ids) appends, and would otherwise leave the stale rows beside the new.
+    keep_only(path, (r["job"] for r in rows))
+    return rows

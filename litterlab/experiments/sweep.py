@@ -22,12 +22,13 @@ import itertools
 import json
 import math
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
 from .._util import validate as v
+from .._util.io import atomic_write_text
 from ..detect.rules import DEFAULT_RULE, check_rule
 from ..episode.loop import MEASUREMENTS, run_episode
 from ..mapping.sensor_models import SensorModel
@@ -275,6 +276,26 @@ def read_rows(path) -> list[dict]:
             except (ValueError, json.JSONDecodeError):
                 continue
     return rows
+
+
+def keep_only(path, jobs: Iterable[str]) -> int:
+    """Drop from a sweep CSV every row whose job is not in ``jobs`` — rows of settings that have
+    since changed, such as tables recalibrated for a retrained detector, whose job ids no longer
+    match — and rewrite it atomically, the kept rows byte for byte. Returns how many were dropped
+    (0 leaves the file untouched)."""
+    path, keep = Path(path), set(jobs)
+    if not path.is_file():
+        return 0
+    with open(path, newline="") as f:
+        lines = f.read().splitlines(keepends=True)
+    if not lines:
+        return 0
+    header, body = lines[0], lines[1:]
+    kept = [line for line in body if next(csv.reader([line]), [""])[0] in keep]
+    dropped = len(body) - len(kept)
+    if dropped:
+        atomic_write_text(path, header + "".join(kept))
+    return dropped
 
 
 def _typed(r: dict) -> dict:

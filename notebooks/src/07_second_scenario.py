@@ -100,9 +100,10 @@ for r in ll.experiments.held_out_ratios():
     print(f"    fused {d['fused']} m, sonar {d['sonar']} m, camera {d['camera']} m")
 
 # %% [markdown]
-# Pooled over the 15 layout-seeds, active / lawnmower is a median 0.08 and fused / best single
+# Pooled over the 15 layout-seeds, active / lawnmower is a median 0.00 and fused / best single
 # 1.00, but both are the start pose's numbers: the paper world's sonar sees most of the area from
-# (5, 0) and confirms what it sees in one look, so the sonar alone finds everything within 17 m
-# (at 0 m, during the start turn, on two layouts), the lawnmower too finishes within 8 m on three
-# layouts, and the camera alone never does within 150 m. The paper's findings need a sonar that
-# is present but weak at range; the fitted `T` gives none, here as on scene 1.
+# (5, 0) and confirms what it sees in one look, so on four layouts active search, fused and the
+# sonar alone find everything at 0 m, during the start turn, the lawnmower within 0.2 m on three
+# of them (45 m on random-102), all within 6 m on random-101, and the camera alone never within
+# 150 m. The paper's findings need a sonar that is present but weak at range; the fitted `T`
+# gives none, here as on scene 1.
