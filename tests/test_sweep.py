@@ -279,7 +279,7 @@ def test_a_preset_recomputed_after_its_tables_changed_keeps_only_its_own_rows(tm
     rows = sweep(SMALL, out, workers=1, progress=False)
     before = out.read_bytes()
     first = before.decode().splitlines(keepends=True)[1]
-    stale = "0123456789abcdef" + first[first.index(","):]  # the same row under a job id no spec has
+    stale = "0123456789abcdef" + first[first.index(",") :]  # the same row under a job id no spec has
     with open(out, "a", newline="") as f:
         f.write(stale)
     assert len(read_rows(out)) == len(rows) + 1
