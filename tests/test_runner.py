@@ -48,7 +48,8 @@ def test_an_episode_jobs_digests_follow_its_inputs():
     # the tables: explicit ones, or the shipped ones at another temperature
     analytic = {n: ll.SensorModel.analytic(n) for n in ("camera", "sonar")}
     assert EpisodeJob.make(scene, "active", analytic).tables != base.tables
-    assert EpisodeJob.make(scene, "active", temperatures=(("sonar", 1.0),)).tables != base.tables
+    hot = ll.worlds.get("paper").temperature["camera"] + 1.0  # a T other than the world's
+    assert EpisodeJob.make(scene, "active", temperatures=(("camera", hot),)).tables != base.tables
     # the planner's defaults, through its describe()
     assert EpisodeJob.make(scene, "active", planner_kw=(("alpha", 6.0),)).planner_settings != base.planner_settings
     # the detector weights, in pipeline mode only, and the world's own

@@ -135,12 +135,16 @@ def test_shipped_tables_are_their_sweeps_at_the_detectors_temperature():
                 assert np.allclose(shipped.fp_table, again.fp_table)
 
 
-def test_in_the_papers_world_the_sonar_out_reaches_the_camera_and_t_shortens_its_reach():
+def test_in_the_papers_world_the_sonar_out_reaches_the_camera_and_t_shortens_the_cameras_reach():
     from litterlab.mapping.calibrate import tables_at
 
     sonar, camera = SensorModel.load("sonar"), SensorModel.load("camera")
     assert sonar.reach_ahead() > 2 * camera.reach_ahead()  # t_hat >= 0.5 straight ahead
     for sensor in ("camera", "sonar"):
         reach = [tables_at(sensor, t).reach_ahead() for t in (1.0, 2.0, 4.0)]
-        assert reach[0] >= reach[1] >= reach[2]  # a raised T shortens the reach
-        assert reach[0] > reach[2]
+        assert reach[0] >= reach[1] >= reach[2]  # a raised T never lengthens the reach
+    assert tables_at("camera", 1.0).reach_ahead() > tables_at("camera", 4.0).reach_ahead()
+    # the sonar trained on cross-entropy + Dice scores its true detections >= 0.9: T barely moves
+    # its tables (README "The paper's T": by at most 0.09 a cell from T = 1 to 6)
+    cool, hot = tables_at("sonar", 1.0), tables_at("sonar", 6.0)
+    assert np.abs(cool.tp_table - hot.tp_table).max() <= 0.1

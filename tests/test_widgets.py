@@ -37,9 +37,10 @@ def test_explorer_sonar_temperature_changes_what_the_sonar_reports(explorer):
     shipped = explorer.result
     hot = explorer.set(sonar_temperature=8.0)
     assert explorer.controls["sonar_temperature"].value == 8.0
-    # a hotter sonar keeps fewer detections: its tables reach less far, and the search changes
+    # a hotter sonar keeps fewer detections: its tables reach less far, and what it finds changes
+    # (its first waypoint may not: this sonar is sure enough at T = 8 to plan the same leg)
     assert sonar_tables(8.0).reach_ahead() < sonar_tables(0.0).reach_ahead()
-    assert not np.array_equal(hot.path, shipped.path)
+    assert not np.array_equal(hot.found_at, shipped.found_at)
     explorer.set(sonar_temperature=0.0)
 
 
@@ -123,12 +124,16 @@ def test_results_table_is_computed_from_the_cached_experiments():
     seabed = results_rows(caches["seabed"])
     assert all(f"| {s[3]} |" in main for s in seabed if s[3])  # the seabed's column is its own
     parts = {part.splitlines()[0]: part for part in md.split("## ")[1:]}
-    # the detectors under the rules: per world and sensor, the world's T and T = 1, the two fixed
-    # rules each, and the validated rule at the world's T
-    detectors = [p for title, p in parts.items() if "detectors on its test split" in title]
-    assert len(detectors) == 2
-    for part in detectors:
-        assert part.count("\n|") == 2 + 2 * (2 * 2 + 1)
+    # the detectors under the rules: per world and sensor, the world's T and T = 1 (one T where
+    # they coincide, as for the sonar at T = 1), the two fixed rules each, and the validated rule
+    # at the world's T
+    from litterlab import worlds
+
+    detectors = {t.split(" world")[0]: p for t, p in parts.items() if "detectors on its test split" in t}
+    assert list(detectors) == ["The paper", "The seabed"]
+    for world, part in zip(("paper", "seabed"), detectors.values(), strict=True):
+        temps = worlds.get(world).temperature
+        assert part.count("\n|") == 2 + sum(2 * len({1.0, temps[s]}) + 1 for s in ("camera", "sonar"))
         assert part.count("| validated (0.") == 2
     # each world's scene 1 under its rule and the validated one: the rows of scene 1, two columns
     validated = [p for title, p in parts.items() if "validated threshold" in title]

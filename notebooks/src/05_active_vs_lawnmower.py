@@ -129,36 +129,31 @@ figures.show("active_vs_lawnmower", world="seabed")
 
 # %% [markdown]
 # On the seabed (pipeline mode; its own detectors at the paper's `T`, 0.8 on the litter
-# confidence) the finding turns over: the lawnmower finds all 11 in every seed by a median
-# 65.2 m, eq. (6) as written in 1 seed of 10 (144 m). Active search is ahead early — 4 by 27 m
-# against the lawnmower's 3 — and has 10 of 11 by about 107 m, but one cube, at (32.3, 5.2), it
-# never confirms in 9 seeds of 10 (seed 0 shuttles between (35, 24), (5, 24) and (11, 0) and
-# passes no closer than 11.4 m to it; the lawnmower's lanes pass within 5.2 m). At 0.8 the
-# seabed sonar confirms only to about 12 m while eq. (6) scores its whole 30 m frustum, so the
-# planner goes on choosing views that hold voxels no look of it resolves.
+# confidence) both strategies find all 11 in every seed, and the finding splits in two. Active
+# search is ahead early — 9 objects against the lawnmower's 7 by 27 m — but the lawnmower
+# finishes first, by a median 55.0 m against 76.0 m. The episodes' waypoints say why: in 9 seeds
+# of 10 eq. (6) as written flies to (35, 24), then 24 m back down to (35, 0), a leg that finds
+# nothing, and only then across to (11, 24) or (5, 24), where the last cubes of the cluster at
+# (8.5–11.3, 18.6–21.2) are confirmed at 65–80 m. The seed that goes from (35, 24) straight to
+# (5, 24) finishes at 49.7 m.
 #
-# The paper's threshold is not the seabed's best: at the paper's `T` the seabed detectors' litter
-# confidences are squashed, and 0.8 throws away most of what they find. A threshold chosen on the
-# validation split to maximise what one look tells the map (`validated` rule, 0.55 for both
-# sensors; notebook 06, README "Detection") gives the seabed sonar `t̂ ≥ 0.5` to 28 m — and the
-# same experiment then reads:
+# A threshold chosen on the validation split to maximise what one look tells the map
+# (`validated` rule; notebook 06, README "Sensor models") changes nothing here: at the paper's
+# `T` the seabed sonar's confidences sit at 0.9–1.0, so its chosen 0.85 keeps what 0.8 keeps,
+# and only the camera's threshold moves (0.55):
 
 # %%
 figures.show("active_vs_lawnmower_validated", world="seabed")
 
 # %% [markdown]
-# Active search finds all 11 in every seed by a median 38.4 m, the lawnmower by 48.0 m (0.80×),
-# 9 objects against 7 by 27 m: the paper's first finding survives on a real seabed once the
-# threshold is chosen for the seabed's detectors, though by far less than the paper's 27 against
-# 110 m. The price is false finds: 2–5 a search for active search (0–1 for the lawnmower), places
-# past `b_hi` where no litter lies.
+# Active search 76.0 m, the lawnmower 55.0 m, as under 0.8.
 #
-# A second remedy, beyond the paper and under the seabed's own 0.8: a utility that counts, per
-# voxel, each sensor's *expected* entropy reduction from one look (`active-gain`), so that
-# voxels no look can resolve count for nothing. On the 6 m grid it is ahead early (7 against the
-# lawnmower's 3 by 27 m) but still never finds all 11 within 150 m (9–10 of 11, 3 seeds): it
-# misses a cube or two of the cluster at (8.5–11.3, 18.6–21.2); on the 3 m grid it finishes
-# every seed (notebook 06):
+# A remedy beyond the paper, under the seabed's own 0.8: a utility that counts, per voxel, each
+# sensor's *expected* entropy reduction from one look (`active-gain`), so that voxels no look can
+# resolve count for nothing. On the 6 m grid (3 seeds) it flies (23, 0) and then (5, 24), and
+# finds all 11 by 32.7 m against the lawnmower's 55.5 m (0.59×; 10 against 6 by 27 m): the
+# paper's first finding, on a real seabed. On the 3 m grid it does worse than eq. (6) (notebook
+# 06):
 
 # %%
 figures.show("active_vs_lawnmower_gain", world="seabed")

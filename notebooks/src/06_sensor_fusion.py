@@ -137,17 +137,21 @@ for level in ("b_lo", "b_hi"):
     print(f"seabed, past {level}: " + ", ".join(f"{k} {v}" for k, v in sorted(who.items())))
 
 # %% [markdown]
-# On the seabed (pipeline mode, 0.8 on the litter confidence) fused finds all 11 in 5 seeds of
-# 10 by a median 81.1 m, the sonar alone in 4, the camera alone in none (10 of 11 in every
-# seed): fused is the best of the three, but not twice as fast, and again the sonar's samples
-# lifted the objects (105 of the 110 fused object-runs past `b_hi`; 5 never got there).
+# On the seabed (pipeline mode, 0.8 on the litter confidence) fused finds all 11 in every seed by
+# a median 51.6 m, the sonar alone by 52.4 m, the camera alone never (10 of 11 in every seed): a
+# speed-up of 1.01×, and again the sonar's samples lifted every object. Where the camera does
+# count is the plan: fused flies (35, 24) and then (8, 21) or (8, 24) in all 10 seeds, finishing on
+# that second leg, while the sonar alone turns back to (32, 3) in 3 seeds and takes 74–137 m. The
+# camera keeps the fused search off the sonar's detours through eq. (6)'s score, never through
+# its detections.
 #
 # ## The seabed under a threshold chosen on validation
 #
-# The paper fixes 0.8. On the seabed, at the paper's `T`, that threshold throws away most of
-# what the detectors find: on the validation split the sonar's kept instances cover 30 % of the
-# objects at 0.8 and 86 % at 0.55, the threshold that maximises what one look tells the map
-# (`ll.detect.thresholds`; README "Detection"). The same experiment under that `validated` rule:
+# The paper fixes 0.8. A threshold chosen on the validation split to maximise what one look
+# tells the map (`ll.detect.thresholds`; README "Sensor models") is 0.85 for the seabed sonar —
+# whose confidences sit at 0.9–1.0, so it keeps what 0.8 keeps — and 0.55 for its camera, whose
+# kept instances then cover 76 % of the validation objects instead of 34 %. The same experiment
+# under that `validated` rule:
 
 # %%
 figures.show("active_comparison_validated", world="seabed")
@@ -163,11 +167,10 @@ for level in ("b_lo", "b_hi"):
     print(f"past {level}: " + ", ".join(f"{k} {v}" for k, v in sorted(who.items())))
 
 # %% [markdown]
-# Under the validated threshold every curve but the camera's finds all 11 in every seed: fused
-# by 38.4 m, the sonar alone by the same 38.4 m (59.6 m in one seed), the camera alone never
-# (9–10 of 11). The sonar lifted all 55 fused object-runs past both levels. A seabed sonar that
-# confirms far gives the paper world's result, not the paper's: fusion is about twice as fast
-# only where the sonar flags from afar but confirms slowly and the camera confirms up close.
+# Fused and the sonar alone find all 11 in every seed, as under 0.8 (52.3 and 55.3 m, 5 seeds);
+# the camera alone, now sure to 7.5 m, confirms 9–10 of 11 and pays for it with 3–5 false finds a
+# search. Fusion is about twice as fast only where the sonar flags from afar but confirms slowly
+# and the camera confirms up close; a seabed sonar that confirms to 12–16 m is not that sonar.
 #
 # The paper's world has a validated threshold of its own, 0.65 for the camera and 0.90 for the
 # sonar (README "Detection"): the sonar's confidences sit at 0.9–1.0, so 0.90 keeps what 0.8
@@ -212,19 +215,17 @@ for world in ll.worlds.names():
             print(f"{world:<7} {name:<24} {label:<6}: all found at {shown} (found {found} of 11)")
 
 # %% [markdown]
-# On the seabed the expected-gain utility cures the stall: fused and the sonar alone find all 11
-# in every seed, by 55–57 m and 53–57 m, where eq. (6) as written took fused 79–81 m on the
-# same seeds and left the sonar alone short of one object in one of them (58.1 m, never,
-# 78.3 m). Fused is still not faster than the sonar alone (55.9 against 53.7 m, medians): once
-# the planner looks where the sonar can confirm, the camera adds nothing the sonar would not.
-# The camera alone does worse under it (8–9 of 11 on the seabed against 10 under eq. 6; 3–4 in
-# the paper world against 7–8): with no travel cost every unseen patch offers the camera's
-# 5 m view the same expected gain, and it zigzags across the area on long legs (seed 0, paper
-# world: median leg 25.6 m, 6 waypoints, against 16.2 m and 10 under eq. 6; seabed 17.5 against
-# 15.0 m), seeing little on the way. In the paper's world fused and the sonar
-# alone take exactly the distances they took under eq. (6) (5.0–8.0 m): its sonar confirms
-# from the start pose under any utility. The same comparison in model mode, 10 seeds
-# and all three utilities (`litterlab sweep --preset fusion`):
+# On the seabed the expected-gain utility, which finishes the 6 m grid's search at 32.7 m
+# (notebook 05), does worse on the 3 m grid than eq. (6) as written: fused finds all 11 only in
+# one seed of 3 (130.7 m; 10 of 11 in the others), the sonar alone in two (91.6 and 115.0 m),
+# where eq. (6) finished every seed (fused 52–53 m, the sonar alone 52–137 m); both shuttle among
+# waypoints along the south and east edges (untraced). The camera alone does worse under it too
+# (8–9 of 11 on the seabed against 10 under eq. 6; 3–4 in the paper world against 7–8): with no
+# travel cost every unseen patch offers the camera's 5 m view the same expected gain, and it
+# zigzags across the area on long legs, seeing little on the way. In the paper's world fused and
+# the sonar alone take exactly the distances they took under eq. (6) (5.0–8.0 m): its sonar
+# confirms from the start pose under any utility. The same comparison in model mode, 10 seeds and
+# all three utilities (`litterlab sweep --preset fusion`):
 
 # %%
 figures.show("fusion_planners")
@@ -233,8 +234,10 @@ figures.show("fusion_planners")
 figures.show("fusion_planners", world="seabed")
 
 # %% [markdown]
-# Model mode says the same for fusion (fused / better single 0.99–1.51, never below 0.99) but
-# flatters the seabed: there every frame's independent draw lets the sonar alone finish in 7–18 m.
+# Model mode says much the same for fusion — fused / better single 0.99–1.01 under eq. (6) as
+# written and `active-gain` in both worlds; 0.70 on the seabed over informative voxels only
+# (`active`: fused 6.9 m, the sonar alone 9.8 m), the one case where fusion is clearly faster —
+# but it flatters the seabed: every frame's independent draw lets the sonar alone finish in 7–10 m.
 #
 # Where the paper's finding holds over the worlds and T, under both fixed rules:
 

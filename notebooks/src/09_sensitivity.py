@@ -90,10 +90,12 @@ for (reach, sensors, fam), c in sorted(sensitivity.alpha_curves(rows["alpha"]).i
     print(f"{head} alpha=5: {at5:6.1f} m   best alpha {best:g}: {med.min():6.1f} m")
 
 # %% [markdown]
-# Every alpha from 0 to 10⁴ gives the same search, with both sensors or the sonar alone: scene 1
-# in 4.8 m, scene 2 in 4.1 m, the random layouts at 0 m (found while the UUV turns at the start).
-# Alpha weighs voxels left inside `[b_lo, b_hi]`; this sonar's one look takes a voxel from 0.5
-# past 0.99 and leaves none there (notebook 08 counts the terms).
+# Every alpha from 0 to 500 gives the same search, with both sensors or the sonar alone: scene 1
+# in 4.8 m, scene 2 in 4.1 m, the random layouts at 0–3.4 m (0 m: found while the UUV turns at the
+# start). From alpha 2000 the fused search slows to 32.9 m on both scenes while the sonar alone
+# does not move (untraced; the camera's weaker looks are the only ones that leave voxels inside
+# the interval). Alpha weighs voxels left inside `[b_lo, b_hi]`; this sonar's one look takes a
+# voxel from 0.5 past 0.99 and leaves almost none there (notebook 08 counts the terms).
 #
 # ## The exploitation interval
 
@@ -101,9 +103,8 @@ for (reach, sensors, fam), c in sorted(sensitivity.alpha_curves(rows["alpha"]).i
 figures.show("sensitivity_bounds")
 
 # %% [markdown]
-# Every `(b_lo, b_hi)` of the grid gives 4.8 m on scene 1, at alpha 5 and 500, but `b_hi = 0.99`
-# at alpha 500 (33.3 m): an object then counts as found only past 0.99, and the interval term
-# holds the UUV on voxels one look left between 0.95 and 0.99.
+# Every `(b_lo, b_hi)` of the grid gives 4.8 m on scene 1, at alpha 5 and at 500: with this sonar
+# no object waits between the bounds long enough for the interval term to hold the UUV on it.
 #
 # ## Random layouts and sensor reach
 
@@ -154,13 +155,12 @@ figures.show("random_layouts", world="seabed")
 figures.show("reach_advantage", world="seabed")
 
 # %% [markdown]
-# Alpha and the bounds change nothing on the seabed either (scene 1 in 6.9–7.0 m at every alpha;
-# 41.7–48.0 m only where `b_hi = 0.99` at alpha 500), and active search wins on 19 of 20 random
-# layouts. Against reach, eq. (6) as written never finishes scene 1 with the sonar cut to 8 or
-# 12 m, the same stall as in the paper's world (at 6 m neither strategy finishes), and needs
-# 0.13× the lawnmower's distance at the full 30 m. **Model mode flatters the seabed**: the
-# seabed's pipeline — real frames through its detectors — never confirms all of scene 1 under
-# eq. (6) in 9 of 10 seeds, against the lawnmower's 65.2 m (README "Results"), because a real
-# detector that misses an object from one range and bearing keeps missing it, where a fresh
-# draw per frame confirms within a metre. Read these sweeps as where the planner's settings
-# could matter, and the pipeline as the verdict.
+# Alpha and the bounds change nothing on the seabed either below alpha 2000 (scene 1 in 6.9–7.0 m;
+# with both sensors 34.9 m from alpha 2000, as in the paper's world), and active search wins on 17
+# of 20 random layouts (one tie). Against reach, eq. (6) as written never finishes scene 1 with
+# the sonar cut to 8 or 12 m, the same stall as in the paper's world (at 6 m neither strategy
+# finishes), and needs 0.14× the lawnmower's distance at the full 30 m. **Model mode flatters the
+# seabed**: the seabed's pipeline — real frames through its detectors — takes 76.0 m on scene 1
+# under eq. (6), against the lawnmower's 55.0 m (README "Results"), where a fresh draw per frame
+# confirms within a metre what the rendered frames of one object, correlated, confirm later.
+# Read these sweeps as where the planner's settings could matter, and the pipeline as the verdict.
