@@ -93,9 +93,12 @@ for (reach, sensors, fam), c in sorted(sensitivity.alpha_curves(rows["alpha"]).i
 # Every alpha from 0 to 500 gives the same search, with both sensors or the sonar alone: scene 1
 # in 4.8 m, scene 2 in 4.1 m, the random layouts at 0–3.4 m (0 m: found while the UUV turns at the
 # start). From alpha 2000 the fused search slows to 32.9 m on both scenes while the sonar alone
-# does not move (untraced; the camera's weaker looks are the only ones that leave voxels inside
-# the interval). Alpha weighs voxels left inside `[b_lo, b_hi]`; this sonar's one look takes a
-# voxel from 0.5 past 0.99 and leaves almost none there (notebook 08 counts the terms).
+# does not move: after the start samples the fused map holds two voxels inside the interval,
+# neither in an object (the sonar alone's holds none), and at alpha 2000 their 4000 outweigh the
+# entropy difference between the first waypoints, so the search flies to (35, 0), whose view
+# holds them, and needs a second leg. Alpha weighs voxels left inside `[b_lo, b_hi]`; this
+# sonar's one look takes a voxel from 0.5 past 0.99 and leaves none there (notebook 08 counts
+# the terms).
 #
 # ## The exploitation interval
 
