@@ -545,3 +545,23 @@ def test_the_gain_utilitys_incremental_scores_equal_full_rescoring():
     assert np.array_equal(runs[0].found_at, runs[1].found_at, equal_nan=True)
     with pytest.raises(ValueError, match="horizon"):
         ll.make_planner("active-gain-h2")
+
+
+def test_the_decision_scores_script_splits_each_score_into_eq6s_two_terms(capsys):
+    """scripts/decision_scores.py (the README's trace of the seabed's empty leg): per decision,
+    the chosen candidate tops the list and each printed score is its entropy plus exploitation."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "scripts" / "decision_scores.py"
+    spec = importlib.util.spec_from_file_location("decision_scores", path)
+    ds = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ds)
+    rows = ds.main(["--world", "paper", "--measurement", "model", "--max-distance", "6", "--top", "3", "--at", "11,24"])
+    assert rows
+    first = rows[0]
+    assert first["top"][0][0][:2] == first["chosen"][:2]
+    for _cand, score, entropy, exploit in first["top"]:
+        assert score == pytest.approx(entropy + exploit, rel=1e-6)
+    assert first["at"][0][0] == (11.0, 24.0)
+    assert "decision 1" in capsys.readouterr().out

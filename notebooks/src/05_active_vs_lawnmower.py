@@ -134,8 +134,11 @@ figures.show("active_vs_lawnmower", world="seabed")
 # finishes first, by a median 55.0 m against 76.0 m. The episodes' waypoints say why: in 9 seeds
 # of 10 eq. (6) as written flies to (35, 24), then 24 m back down to (35, 0), a leg that finds
 # nothing, and only then across to (11, 24) or (5, 24), where the last cubes of the cluster at
-# (8.5–11.3, 18.6–21.2) are confirmed at 65–80 m. The seed that goes from (35, 24) straight to
-# (5, 24) finishes at 49.7 m.
+# (8.5–11.3, 18.6–21.2) are confirmed at 65–80 m. After the first leg the map is nearly resolved
+# (the best view holds 493 nats of entropy, against 34 803 from the start), and the far corner
+# (35, 0) beats (11, 24) by 4 % (493 against 475 nats): eq. (6) has no travel cost, so a 24 m leg
+# wins on a near-tie of leftovers. The seed that goes from (35, 24) straight to (5, 24)
+# finishes at 49.7 m.
 #
 # A threshold chosen on the validation split to maximise what one look tells the map
 # (`validated` rule; notebook 06, README "Sensor models") changes nothing here: at the paper's
