@@ -49,13 +49,11 @@ class DecisionLog:
         self.vmap = vmap
 
     def terms(self) -> tuple[np.ndarray, np.ndarray]:
-        """Per candidate, eq. (6)'s entropy sum and exploitation sum over its view, on the map now."""
-        pl, lo_hi = self.planner, self.planner.bounds
+        """Per candidate, eq. (6)'s entropy sum and exploitation sum over its view, on the map now:
+        the planner's own per-voxel value (:meth:`ActivePlanner.values`) less its entropy."""
+        pl = self.planner
         entropy = pl.fov.scores(self.vmap.blockwise(binary_entropy))
-        exploit = pl.fov.scores(
-            self.vmap.blockwise(lambda b: pl.alpha * ((b >= lo_hi[0]) & (b <= lo_hi[1])).astype(float))
-        )
-        return entropy, exploit
+        return entropy, pl.fov.scores(pl.values(self.vmap)) - entropy
 
     def decision(self, tick, wp, score) -> None:
         s, c = self.planner.last_scores, self.planner.candidates
@@ -92,6 +90,8 @@ def main(argv: list[str] | None = None) -> list[dict]:
     ap.add_argument("--at", type=_point, action="append", default=[], help="x,y: also print the best view from here")
     a = ap.parse_args(argv)
     planner = make_planner(a.planner or worlds.get(a.world).planner)
+    if getattr(planner, "utility", "gain") == "gain":  # a lawnmower, or a score beyond eq. (6)'s two terms
+        ap.error(f"{a.planner!r}: an eq. (6) planner is needed (utility 'paper' or 'informative')")
     log = DecisionLog(planner, a.top, tuple(a.at))
     res = run_episode(
         Scene.paper("scene1"),

@@ -23,6 +23,7 @@ writes nothing.
 from __future__ import annotations
 
 import argparse
+import math
 
 import numpy as np
 
@@ -30,12 +31,13 @@ from litterlab.episode import run_episode
 from litterlab.experiments.episodes import sensor_models
 from litterlab.experiments.our_runs import SENSOR_SET_RUNS
 from litterlab.mapping.sensor_models import SensorModel
-from litterlab.planning import make_planner
 from litterlab.world import worlds
 from litterlab.world.scene import Scene
 
-#: The fusion experiment's 3 m grid, from the one definition of its curves.
-SPACING = next(r.spacing for r in SENSOR_SET_RUNS if r.label == "fused")
+#: The fusion experiment's curves, from their one definition: the control is the fused curve.
+RUNS = {r.label: r for r in SENSOR_SET_RUNS}
+#: Its 3 m grid.
+SPACING = RUNS["fused"].spacing
 
 
 def uninformative(model: SensorModel) -> SensorModel:
@@ -46,19 +48,18 @@ def uninformative(model: SensorModel) -> SensorModel:
 
 def searches(world: str, seed: int, measurement: str, max_distance: float) -> dict[str, float]:
     """The three searches of one seed (module docstring): label -> distance to find all (inf: never)."""
-    w = worlds.get(world)
-    models = sensor_models(w.rule, world=world)
+    models = sensor_models(worlds.get(world).rule, world=world)
     runs = {
-        "fused": (("camera", "sonar"), models),
-        "control": (("camera", "sonar"), dict(models, camera=uninformative(models["camera"]))),
-        "sonar": (("sonar",), models),
+        "fused": (RUNS["fused"], models),
+        "control": (RUNS["fused"], dict(models, camera=uninformative(models["camera"]))),
+        "sonar": (RUNS["sonar"], models),
     }
     out = {}
-    for label, (sensors, m) in runs.items():
+    for label, (run, m) in runs.items():
         res = run_episode(
             Scene.paper("scene1"),
-            make_planner(w.planner, spacing=SPACING),
-            sensors=sensors,
+            run.make_planner(world),
+            sensors=run.sensors,
             models=m,
             measurement=measurement,
             seed=seed,
@@ -88,7 +89,7 @@ def main(argv: list[str] | None = None) -> None:
         rows.append(d)
         print(f"seed {seed}: " + ", ".join(f"{k} {v:.2f} m" for k, v in d.items()), flush=True)
     med = {k: float(np.median([r[k] for r in rows])) for k in rows[0]}
-    same = sum(abs(r["control"] - r["fused"]) <= 0.01 or r["control"] == r["fused"] for r in rows)
+    same = sum(math.isclose(r["control"], r["fused"], abs_tol=0.01) for r in rows)  # never == never
     print("medians: " + ", ".join(f"{k} {v:.2f} m" for k, v in med.items()))
     print(f"control within 0.01 m of fused in {same} of {len(rows)} seeds")
 

@@ -32,6 +32,23 @@ def small():
     return ll.Scene.from_dict(SMALL)
 
 
+@pytest.fixture(scope="session")
+def load_script():
+    """``load_script(NAME)``: the module ``scripts/NAME.py``, imported from its file (the
+    scripts are not a package), for tests of what a script computes."""
+    import importlib.util
+    from pathlib import Path
+
+    def load(name: str):
+        path = Path(__file__).resolve().parents[1] / "scripts" / f"{name}.py"
+        spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module
+
+    return load
+
+
 @pytest.fixture
 def rng():
     return np.random.default_rng(0)

@@ -14,7 +14,6 @@ from litterlab._util.paths import data_dir
 pytest.importorskip("torch")
 pytest.importorskip("open3d")
 REPO_DATA = data_dir()
-ROOT = Path(__file__).resolve().parent.parent
 
 
 def _copy_weights(tmp_data: Path, sensor: str, world: str = "paper") -> None:
@@ -258,12 +257,8 @@ def test_an_experiment_at_another_temperature_uses_that_ts_tables_and_detector(m
 
 
 @pytest.mark.slow
-def test_the_sonar_loss_whatif_trains_and_evaluates_on_small_data(tmp_data):
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("sonar_loss_whatif", ROOT / "scripts" / "sonar_loss_whatif.py")
-    whatif = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(whatif)
+def test_the_sonar_loss_whatif_trains_and_evaluates_on_small_data(tmp_data, load_script):
+    whatif = load_script("sonar_loss_whatif")
 
     det, ev, test = whatif.whatif(5.0, True, frames={"train": 12, "val": 4, "test": 4}, epochs=1)
     assert len(test) == 4

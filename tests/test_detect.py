@@ -1,5 +1,4 @@
 import functools
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -27,7 +26,6 @@ def scene_with(*objects):
 
 
 POSE = ll.Pose(5.0, 15.0, -18.0, 0.0)
-ROOT = Path(__file__).resolve().parent.parent
 
 
 def test_eq3_temperature():
@@ -233,12 +231,8 @@ def _truth_instances(instance):
     return [Instance(instance == j, "litter", 1.0, (0, 0, 1, 1), 1.0) for j in np.unique(instance[instance >= 0])]
 
 
-def test_the_sonar_mask_diagnosis_script_reads_the_package_function():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("sonar_mask_extent", ROOT / "scripts" / "sonar_mask_extent.py")
-    diag = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(diag)
+def test_the_sonar_mask_diagnosis_script_reads_the_package_function(load_script):
+    diag = load_script("sonar_mask_extent")
     assert diag.mask_extents is ll.detect.evaluate.mask_extents
 
 

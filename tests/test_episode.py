@@ -288,16 +288,10 @@ def test_persistent_model_mode_repeats_an_outcome_per_object_and_cell(scene1):
     assert abs(float(hashed_uniform(5, np.arange(20000), np.zeros(20000, int)).mean()) - 0.5) < 0.01
 
 
-def test_the_fusion_control_script_runs_the_experiments_curves_with_a_silent_camera():
+def test_the_fusion_control_script_runs_the_experiments_curves_with_a_silent_camera(load_script):
     """scripts/fusion_control.py: an uninformative camera leaves the map to the sonar alone, yet
     takes its random draw, so the control is the fused episode minus the camera's updates."""
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "scripts" / "fusion_control.py"
-    spec = importlib.util.spec_from_file_location("fusion_control", path)
-    fc = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(fc)
+    fc = load_script("fusion_control")
     cam = ll.mapping.SensorModel.load("camera", "paper", "paper")
     silent = fc.uninformative(cam)
     assert silent.shape == cam.shape

@@ -547,16 +547,10 @@ def test_the_gain_utilitys_incremental_scores_equal_full_rescoring():
         ll.make_planner("active-gain-h2")
 
 
-def test_the_decision_scores_script_splits_each_score_into_eq6s_two_terms(capsys):
+def test_the_decision_scores_script_splits_each_score_into_eq6s_two_terms(capsys, load_script):
     """scripts/decision_scores.py (the README's trace of the seabed's empty leg): per decision,
     the chosen candidate tops the list and each printed score is its entropy plus exploitation."""
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "scripts" / "decision_scores.py"
-    spec = importlib.util.spec_from_file_location("decision_scores", path)
-    ds = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(ds)
+    ds = load_script("decision_scores")
     rows = ds.main(["--world", "paper", "--measurement", "model", "--max-distance", "6", "--top", "3", "--at", "11,24"])
     assert rows
     first = rows[0]

@@ -128,12 +128,13 @@ def test_results_table_is_computed_from_the_cached_experiments():
     # they coincide, as for the sonar at T = 1), the two fixed rules each, and the validated rule
     # at the world's T
     from litterlab import worlds
+    from litterlab.experiments.detection import REPORT_TEMPERATURES
 
     detectors = {t.split(" world")[0]: p for t, p in parts.items() if "detectors on its test split" in t}
     assert list(detectors) == ["The paper", "The seabed"]
     for world, part in zip(("paper", "seabed"), detectors.values(), strict=True):
         temps = worlds.get(world).temperature
-        assert part.count("\n|") == 2 + sum(2 * len({1.0, temps[s]}) + 1 for s in ("camera", "sonar"))
+        assert part.count("\n|") == 2 + sum(2 * len({*REPORT_TEMPERATURES, temps[s]}) + 1 for s in ("camera", "sonar"))
         assert part.count("| validated (0.") == 2
     # each world's scene 1 under its rule and the validated one: the rows of scene 1, two columns
     validated = [p for title, p in parts.items() if "validated threshold" in title]

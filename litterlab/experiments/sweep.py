@@ -290,8 +290,13 @@ def keep_only(path, jobs: Iterable[str]) -> int:
         lines = f.read().splitlines(keepends=True)
     if not lines:
         return 0
-    header, body = lines[0], lines[1:]
-    kept = [line for line in body if next(csv.reader([line]), [""])[0] in keep]
+    header, body, col = lines[0], lines[1:], COLUMNS.index("job")
+
+    def job(line: str) -> str | None:
+        cells = next(csv.reader([line]), [])
+        return cells[col] if len(cells) > col else None
+
+    kept = [line for line in body if job(line) in keep]
     dropped = len(body) - len(kept)
     if dropped:
         atomic_write_text(path, header + "".join(kept))
