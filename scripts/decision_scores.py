@@ -1,17 +1,23 @@
-"""What eq. (6) weighed at each decision of one scene-1 search: the best candidates' scores,
-split into the frustum's entropy and the exploitation term, and the best view from chosen spots.
+"""What the planner weighed at each decision of one scene-1 search: the best candidates' scores,
+split into their terms, where the chosen view's value lies, and the best view from chosen spots.
 
     .venv/bin/python scripts/decision_scores.py [--world paper|seabed] [--seed 0]
-        [--measurement pipeline|model] [--planner active-paper] [--max-distance 64] [--top 6]
-        [--at 11,24 --at 5,24]
+        [--measurement pipeline|model] [--planner active-paper|active|active-gain]
+        [--spacing 6] [--sensors camera,sonar] [--max-distance 64] [--top 6] [--at 11,24 --at 5,24]
 
-Runs the world's active search on scene 1 (6 m grid, both sensors; as ``scene1_active_vs_lawnmower``
-runs it) and, after each waypoint choice, prints the ``--top`` candidates by score with
+Runs the world's active search on scene 1 (6 m grid, both sensors: as ``scene1_active_vs_lawnmower``
+runs it; ``--spacing 3`` and ``--sensors`` as ``scene1_sensor_sets``) and, after each waypoint
+choice, prints the ``--top`` candidates by score with its terms: for eq. (6) (``active-paper``,
+``active``)
 
     score = sum over the view of [ h(b_i) + alpha I(b_lo <= b_i <= b_hi) ]   (eq. 6)
 
-as its two sums, then, for each ``--at x,y``, the best heading from there. Writes nothing. The
-README's trace of the seabed's empty second leg is ``--world seabed --seed 0``.
+as its two sums, for ``active-gain`` the exploitation sum and each sensor's expected entropy
+reduction over its own informative view. Then the chosen view's value split by where it lies
+(on or next to litter, on clutter, elsewhere), the belief of each object not yet found (its
+voxels' largest b), and, for each ``--at x,y``, the best heading from there. Writes nothing. The
+README's trace of the seabed's empty second leg is ``--world seabed --seed 0``; of the
+``active-gain`` stall on the 3 m grid ``--world seabed --planner active-gain --spacing 3``.
 """
 
 from __future__ import annotations
@@ -26,18 +32,23 @@ from litterlab.planning import make_planner
 from litterlab.world import worlds
 from litterlab.world.scene import Scene
 
+#: Where a view's value can lie (:meth:`DecisionLog.places`).
+PLACES = ("litter", "clutter", "elsewhere")
+
 
 class DecisionLog:
-    """An episode observer that prints eq. (6)'s terms at every decision of ``planner``."""
+    """An episode observer that prints the planner's score terms at every decision of ``planner``."""
 
     seconds = 0.0
 
     def __init__(self, planner, top: int = 6, at: tuple[tuple[float, float], ...] = ()):
         self.planner, self.top, self.at = planner, top, at
         self.vmap = None
+        self.scene = None
         self.rows: list[dict] = []
 
-    def start(self, *_a) -> None: ...
+    def start(self, scene, *_a) -> None:
+        self.scene = scene
 
     def sample(self, *_a) -> None: ...
 
@@ -48,28 +59,80 @@ class DecisionLog:
     def map(self, tick, vmap) -> None:
         self.vmap = vmap
 
-    def terms(self) -> tuple[np.ndarray, np.ndarray]:
-        """Per candidate, eq. (6)'s entropy sum and exploitation sum over its view, on the map now:
-        the planner's own per-voxel value (:meth:`ActivePlanner.values`) less its entropy."""
-        pl = self.planner
-        entropy = pl.fov.scores(self.vmap.blockwise(binary_entropy))
-        return entropy, pl.fov.scores(pl.values(self.vmap)) - entropy
+    def terms(self) -> list[tuple[str, object, np.ndarray]]:
+        """Per candidate, the score's terms on the map now, as ``(name, view, per-voxel value)``;
+        each term's per-candidate sum is ``view.scores(value)`` and the terms add up to the score.
+
+        Eq. (6) (utilities ``paper``, ``informative``): the entropy and the exploitation, the
+        latter the planner's own per-voxel value (:meth:`ActivePlanner.values`) less the entropy.
+        ``gain``: the exploitation (its ``values``) and, per sensor, the expected entropy
+        reduction over that sensor's informative view."""
+        pl, vmap = self.planner, self.vmap
+        values = pl.values(vmap)
+        if pl.utility == "gain":
+            gains = [
+                (f"gain {name}", own, vmap.blockwise(lambda b, look=look: pl.gain_values(b, look)))
+                for name, (own, look) in pl.gain_views.items()
+            ]
+            return [("exploitation", pl.fov, values), *gains]
+        entropy = vmap.blockwise(binary_entropy)
+        return [("entropy", pl.fov, entropy), ("exploitation", pl.fov, values - entropy)]
+
+    def places(self) -> dict[str, np.ndarray]:
+        """Per voxel, where it lies: ``litter`` (inside or next to an object's voxels), ``clutter``
+        (over a clutter item's footprint, not litter), ``elsewhere``."""
+        from scipy import ndimage
+
+        vmap = self.vmap
+        litter = ndimage.binary_dilation(vmap.occupied.reshape(vmap.shape), structure=np.ones((3, 3, 3), bool))
+        gx, gy = np.meshgrid(vmap.xs, vmap.ys)
+        under = np.zeros(gx.shape, dtype=bool)
+        for item in self.scene.clutter:
+            under |= np.hypot(gx - item.center[0], gy - item.center[1]) <= item.size / 2 + vmap.res
+        clutter = np.broadcast_to(under, vmap.shape) & ~litter
+        litter, clutter = litter.ravel(), clutter.ravel()
+        return {"litter": litter, "clutter": clutter, "elsewhere": ~(litter | clutter)}
 
     def decision(self, tick, wp, score) -> None:
         s, c = self.planner.last_scores, self.planner.candidates
-        entropy, exploit = self.terms()
-        row = {"tick": tick, "chosen": (wp.x, wp.y, wp.yaw), "top": [], "at": []}
+        terms = self.terms()
+        sums = {name: view.scores(value) for name, view, value in terms}
+        row = {"tick": tick, "chosen": (wp.x, wp.y, wp.yaw), "top": [], "at": [], "places": {}, "unfound": {}}
         print(f"decision {len(self.rows) + 1} (tick {tick}): to ({wp.x:g}, {wp.y:g}), yaw {wp.yaw:.2f}")
+        names = " + ".join(sums)
         for i in np.argsort(-s)[: self.top]:
-            row["top"].append((tuple(c[i]), float(s[i]), float(entropy[i]), float(exploit[i])))
-            print(f"   ({c[i, 0]:g}, {c[i, 1]:g}, {c[i, 2]:.2f}): {s[i]:.0f} = {entropy[i]:.0f} + {exploit[i]:.0f}")
+            parts = {n: float(v[i]) for n, v in sums.items()}
+            row["top"].append((tuple(c[i]), float(s[i]), parts))
+            print(
+                f"   ({c[i, 0]:g}, {c[i, 1]:g}, {c[i, 2]:.2f}): {s[i]:.0f} = "
+                + " + ".join(f"{v:.0f}" for v in parts.values())
+            )
+        chosen = int(np.argmax(s))
+        where = self.places()
+        for name, view, value in terms:
+            m = view.members(chosen)
+            row["places"][name] = {p: float(value[m][where[p][m]].sum()) for p in PLACES}
+        print(
+            f"   chosen view's {names} by place: "
+            + "; ".join(f"{n}: " + ", ".join(f"{p} {v:.0f}" for p, v in d.items()) for n, d in row["places"].items())
+        )
+        b = self.vmap.b
+        found = self.vmap.found(self.planner.bounds[1])
+        for j, vox in enumerate(self.vmap.object_voxels):
+            if not found[j]:
+                row["unfound"][j] = float(b[vox].max())
+        if row["unfound"]:
+            print(
+                "   not found yet (object: largest b): " + ", ".join(f"{j}: {v:.3f}" for j, v in row["unfound"].items())
+            )
         for x, y in self.at:
             here = np.flatnonzero((np.abs(c[:, 0] - x) < 1e-6) & (np.abs(c[:, 1] - y) < 1e-6))
             if here.size:
                 j = here[np.argmax(s[here])]
                 row["at"].append(((x, y), float(s[j])))
                 print(
-                    f"   best from ({x:g}, {y:g}): yaw {c[j, 2]:.2f}, {s[j]:.0f} = {entropy[j]:.0f} + {exploit[j]:.0f}"
+                    f"   best from ({x:g}, {y:g}): yaw {c[j, 2]:.2f}, {s[j]:.0f} = "
+                    + " + ".join(f"{v[j]:.0f}" for v in sums.values())
                 )
         self.rows.append(row)
 
@@ -85,17 +148,26 @@ def main(argv: list[str] | None = None) -> list[dict]:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--measurement", default="pipeline", choices=("pipeline", "model"))
     ap.add_argument("--planner", default=None, help="a planner name (default: the world's)")
+    ap.add_argument("--spacing", type=float, default=None, help="candidate grid spacing, m (default: the planner's)")
+    ap.add_argument("--sensors", default="camera,sonar", help="comma-separated (default camera,sonar)")
     ap.add_argument("--max-distance", type=float, default=64.0)
     ap.add_argument("--top", type=int, default=6)
     ap.add_argument("--at", type=_point, action="append", default=[], help="x,y: also print the best view from here")
     a = ap.parse_args(argv)
-    planner = make_planner(a.planner or worlds.get(a.world).planner)
-    if getattr(planner, "utility", "gain") == "gain":  # a lawnmower, or a score beyond eq. (6)'s two terms
-        ap.error(f"{a.planner!r}: an eq. (6) planner is needed (utility 'paper' or 'informative')")
+    sensors = tuple(x for x in a.sensors.split(",") if x)
+    if not sensors or set(sensors) - {"camera", "sonar"}:
+        ap.error(f"--sensors {a.sensors!r}: camera, sonar or both")
+    kw = {} if a.spacing is None else {"spacing": a.spacing}
+    planner = make_planner(a.planner or worlds.get(a.world).planner, **kw)
+    if not hasattr(planner, "utility"):
+        ap.error(f"{a.planner!r}: an active planner is needed (a lawnmower has no scores)")
+    if planner.travel != "none" or planner.horizon > 1:
+        ap.error(f"{a.planner!r}: a one-step planner without travel cost is needed (its score is its terms' sum)")
     log = DecisionLog(planner, a.top, tuple(a.at))
     res = run_episode(
         Scene.paper("scene1"),
         planner,
+        sensors=sensors,
         measurement=a.measurement,
         seed=a.seed,
         observer=log,

@@ -547,15 +547,45 @@ def test_the_gain_utilitys_incremental_scores_equal_full_rescoring():
         ll.make_planner("active-gain-h2")
 
 
-def test_the_decision_scores_script_splits_each_score_into_eq6s_two_terms(capsys, load_script):
-    """scripts/decision_scores.py (the README's trace of the seabed's empty leg): per decision,
-    the chosen candidate tops the list and each printed score is its entropy plus exploitation."""
+def test_the_decision_scores_script_splits_each_score_into_its_terms(capsys, load_script):
+    """scripts/decision_scores.py (the README's traces of the seabed's empty leg and of the gain
+    utility's stall): per decision, the chosen candidate tops the list, each printed score is the
+    sum of its terms (eq. 6: entropy plus exploitation; gain: exploitation plus one gain per
+    informative sensor), and the chosen view's terms split by place add up to the same terms."""
     ds = load_script("decision_scores")
     rows = ds.main(["--world", "paper", "--measurement", "model", "--max-distance", "6", "--top", "3", "--at", "11,24"])
     assert rows
     first = rows[0]
     assert first["top"][0][0][:2] == first["chosen"][:2]
-    for _cand, score, entropy, exploit in first["top"]:
-        assert score == pytest.approx(entropy + exploit, rel=1e-6)
+    for _cand, score, parts in first["top"]:
+        assert list(parts) == ["entropy", "exploitation"]
+        assert score == pytest.approx(sum(parts.values()), rel=1e-6)
+    for name, by_place in first["places"].items():
+        assert sum(by_place.values()) == pytest.approx(first["top"][0][2][name], rel=1e-6, abs=1e-6)
     assert first["at"][0][0] == (11.0, 24.0)
+    assert set(first["unfound"]) <= set(range(11))
     assert "decision 1" in capsys.readouterr().out
+    rows = ds.main(
+        [
+            "--world",
+            "paper",
+            "--measurement",
+            "model",
+            "--planner",
+            "active-gain",
+            "--spacing",
+            "6",
+            "--sensors",
+            "sonar",
+            "--max-distance",
+            "6",
+            "--top",
+            "2",
+        ]
+    )
+    _cand, score, parts = rows[0]["top"][0]
+    assert list(parts) == ["exploitation", "gain sonar"]
+    assert parts["gain sonar"] > 0
+    assert score == pytest.approx(sum(parts.values()), rel=1e-6)
+    with pytest.raises(SystemExit):
+        ds.main(["--planner", "lawnmower"])

@@ -128,9 +128,9 @@ class ActivePlanner:
         self._scorer = IncrementalScores(self.fov, self.voxel_values)
         self._first_best: float | None = None
         self.last_scores: np.ndarray | None = None
-        #: utility "gain": per sensor with an informative table, its informative view, its
-        #: typical look (t_hat, f_hat) and the incremental scorer of its gain
-        self._gain_terms: list[tuple[RunLengthFOV, tuple[float, float], IncrementalScores]] = []
+        #: utility "gain": per sensor with an informative table, its name, its informative view,
+        #: its typical look (t_hat, f_hat) and the incremental scorer of its gain
+        self._gain_terms: list[tuple[str, RunLengthFOV, tuple[float, float], IncrementalScores]] = []
 
     def describe(self) -> dict:
         return {
@@ -171,7 +171,7 @@ class ActivePlanner:
                         "informative",
                         self.informative_threshold,
                     )
-                    self._gain_terms.append((own, look, IncrementalScores(own, self._gain_fn(look))))
+                    self._gain_terms.append((name, own, look, IncrementalScores(own, self._gain_fn(look))))
         # The look assumed by the non-myopic expected update: the median informative bin of the
         # sensor with the largest median t_hat - f_hat.
         looks = [tf for m in models.values() if (tf := typical_look(m, self.informative_threshold)) is not None]
@@ -235,9 +235,15 @@ class ActivePlanner:
             The map the planner was reset on, as it is now.
         """
         s = self.fov.scores(self.values(vmap))
-        for own, look, _ in self._gain_terms:
+        for own, look in self.gain_views.values():
             s = s + own.scores(vmap.blockwise(self._gain_fn(look)))
         return s
+
+    @property
+    def gain_views(self) -> dict[str, tuple[RunLengthFOV, tuple[float, float]]]:
+        """Utility ``"gain"``: per sensor with an informative table, its informative view and its
+        typical look ``(t_hat, f_hat)`` (empty for the other utilities, and before a reset)."""
+        return {name: (own, look) for name, own, look, _ in self._gain_terms}
 
     def expected_values(self, b: np.ndarray) -> np.ndarray:
         """Per voxel, the expected eq. (6) value after one more look with ``t, f = self._look``
@@ -278,7 +284,7 @@ class ActivePlanner:
                 self._scorer = IncrementalScores(self.fov, self.voxel_values)
             s = self._scorer.update(vmap).copy()
             values = self._scorer.values
-            for _own, _look, scorer in self._gain_terms:
+            for *_, scorer in self._gain_terms:
                 s += scorer.update(vmap)
         else:
             values = self.values(vmap)
