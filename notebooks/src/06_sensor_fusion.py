@@ -219,7 +219,12 @@ for world in ll.worlds.names():
 # (notebook 05), does worse on the 3 m grid than eq. (6) as written: fused finds all 11 only in
 # one seed of 3 (130.7 m; 10 of 11 in the others), the sonar alone in two (91.6 and 115.0 m),
 # where eq. (6) finished every seed (fused 52–53 m, the sonar alone 52–137 m); both shuttle among
-# waypoints along the south and east edges (untraced). The camera alone does worse under it too
+# waypoints along the south and east edges. Traced (README, "Under the expected-gain utility"):
+# on its first leg the sonar misses the cube at (10.5, 21.2) frame after frame from 14–22 m, where
+# its table promises t̂ 0.10–0.46 against f̂ 0.001, and by the second decision that cube's voxels
+# sit at the clamp (b 0.001): a voxel the map holds as surely empty offers no gain, and it is never
+# looked at from close by again, while the exploitation term sends the vehicle back to re-confirm
+# objects already found whose beliefs the same far misses keep knocking down. The camera alone does worse under it too
 # (8–9 of 11 on the seabed against 10 under eq. 6; 3–4 in the paper world against 7–8): with no
 # travel cost every unseen patch offers the camera's 5 m view the same expected gain, and it
 # zigzags across the area on long legs, seeing little on the way. In the paper's world fused and
