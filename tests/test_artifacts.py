@@ -56,6 +56,19 @@ def test_train_writes_weights_and_card(tmp_data):
 
 
 @pytest.mark.slow
+def test_the_sonar_card_reports_ap50_within_each_reach(tmp_data):
+    from litterlab.detect.evaluate import SONAR_REACHES
+    from litterlab.detect.train import train_detector
+
+    _det, card = train_detector("sonar", {"train": 8, "val": 4, "test": 8}, epochs=1, progress=False)
+    within = card["metrics"]["1.0"]["AP50_within_m"]
+    assert list(within) == [f"{r:g}" for r in SONAR_REACHES]
+    counts = [v["n_gt"] for v in within.values()]
+    assert counts == sorted(counts)  # a farther edge keeps every object a nearer one keeps
+    assert all(0.0 <= v["AP50"] <= 1.0 for v in within.values())
+
+
+@pytest.mark.slow
 def test_calibrate_writes_tables(tmp_data):
     from litterlab.experiments.calibration import calibrate
     from litterlab.mapping.calibrate import Sweep, sweep_path

@@ -7,7 +7,7 @@ import litterlab as ll
 
 torch = pytest.importorskip("torch")
 from litterlab.detect import instances_from_logits, load_detector, softmax  # noqa: E402
-from litterlab.detect.evaluate import GroundTruth, average_precision, coco_ap, match, pr_curve  # noqa: E402
+from litterlab.detect.evaluate import GroundTruth, ap50_within, average_precision, coco_ap, match, pr_curve  # noqa: E402
 from litterlab.detect.instances import Instance  # noqa: E402
 from litterlab.detect.losses import class_weights  # noqa: E402
 from litterlab.detect.train import train_model  # noqa: E402
@@ -100,6 +100,25 @@ def test_pr_and_ap_on_a_hand_made_case():
     assert coco["cube"]["AP50"] == pytest.approx(want, abs=1e-6)
 
 
+def test_ap50_within_cuts_frames_to_their_near_rows():
+    near, far, straddle = (np.zeros((40, 10), bool) for _ in range(3))
+    near[2:5, 2:5] = True
+    far[30:34, 2:5] = True
+    straddle[8:14, 6:9] = True  # 2 of its 6 rows lie inside the first 10
+    gts = [[GroundTruth(0, 1, near), GroundTruth(0, 1, far), GroundTruth(0, 1, straddle)]]
+    # the near object found, the far one missed, the straddling one found whole
+    dets = [[Instance(near, "litter", 0.9, (2, 2, 5, 5), 0.9), Instance(straddle, "litter", 0.8, (6, 8, 9, 14), 0.8)]]
+    ap_all, n_all = ap50_within(gts, dets, 40)
+    assert n_all == 3
+    assert ap_all == pytest.approx(67 / 101)  # precision 1 up to recall 2/3
+    ap_near, n_near = ap50_within(gts, dets, 10)
+    assert n_near == 2  # the far object is out; the straddling one keeps 6 pixels
+    assert ap_near == pytest.approx(1.0)
+    ap_tight, n_tight = ap50_within(gts, dets, 4)
+    assert n_tight == 1  # only the near object keeps 4 pixels; the other detection is cut away
+    assert ap_tight == pytest.approx(1.0)
+
+
 def test_a_few_training_steps_lower_the_loss():
     ds = make_dataset("camera", "train", 12, seed=3, progress=False)
     val = make_dataset("camera", "val", 4, seed=3, progress=False)
@@ -124,6 +143,8 @@ def test_shipped_detectors(sensor, world):
     hits = [det(render(scene_with(("cube", ahead, 15.0)), POSE, seed=k).image) for k in range(3)]
     want = "cube" if "cube" in det.classes else "litter"  # the sonar resolves litter alone
     assert det.classes == tuple(ll.worlds.get(world).classes[sensor])
+    if sensor == "sonar":  # the card says how AP50 falls with range (README "Detection")
+        assert set(det.card["metrics"]["1.0"]["AP50_within_m"]) == {"8", "12", "16", "20"}
     assert sum(any(i.label == want for i in h) for h in hits) >= 2
     empty = [det(render(scene_with(), POSE, seed=k).image) for k in range(3)]
     assert sum(len(e) for e in empty) <= 1

@@ -59,4 +59,7 @@ def run(args: argparse.Namespace) -> int:
             f"  T={t}: AP50 {r['AP50']:.3f} ({per}), AP {r['AP']:.3f}, detections >= 0.8: "
             f"{100 * r['share_above_0.8']:.0f} %, true ones >= 0.9: {100 * r['share_tp_above_0.9']:.0f} %"
         )
+        if "AP50_within_m" in r:
+            within = ", ".join(f"{k} m {v['AP50']:.3f}" for k, v in r["AP50_within_m"].items())
+            print(f"    AP50 within {within}")
     return 0

@@ -9,6 +9,7 @@ detections that small; COCO's own area ranges are kept at "all".
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import io
 from dataclasses import dataclass
 
@@ -98,6 +99,34 @@ def average_precision(precision: np.ndarray, recall: np.ndarray) -> float:
     pts = np.linspace(0, 1, 101)
     idx = np.searchsorted(recall, pts, side="left")
     return float(np.where(idx < p.size, p[np.minimum(idx, p.size - 1)], 0.0).mean())
+
+
+#: Far edges (m) within which a sonar detector's AP50 is also reported: its echoes fade with
+#: range (the echo chain, README "Sonar physics"), so AP50 over the whole 30 m fan mixes the
+#: ranges it can see with ranges where no detector could (README "Detection").
+SONAR_REACHES = (8.0, 12.0, 16.0, 20.0)
+
+
+def ap50_within(
+    gts: list[list[GroundTruth]], dets: list[list[Instance]], rows: int, thr: float = 0.5
+) -> tuple[float, int]:
+    """AP at IoU >= ``thr`` for litter of any class (:func:`match_litter`) on the first ``rows``
+    rows of every frame (a sonar image's nearest ranges).
+
+    Every mask is cut to those rows; ground truth left with fewer than :data:`MIN_PIXELS` pixels
+    and detections left empty are dropped. Returns ``(AP, number of objects)``.
+    """
+
+    def cut(m: np.ndarray) -> np.ndarray:
+        c = m.copy()
+        c[rows:] = False
+        return c
+
+    g = [[GroundTruth(x.image, x.class_id, c) for x in gi if (c := cut(x.mask)).sum() >= MIN_PIXELS] for gi in gts]
+    d = [[dataclasses.replace(x, mask=c) for x in di if (c := cut(x.mask)).any()] for di in dets]
+    s, tp, n = match_litter(g, d, thr)
+    p, r, _ = pr_curve(s, tp, n)
+    return average_precision(p, r), n
 
 
 def coco_ap(

@@ -21,9 +21,20 @@ import torch
 from .._util.io import atomic_write_text
 from ..sim.datasets import Dataset, default_path, make_dataset
 from ..world import worlds
+from ..world.sensors import Sonar
 from ..world.worlds import DEFAULT_WORLD, World
 from .detector import IN_CHANNELS, Detector, save_detector
-from .evaluate import average_precision, class_ids, coco_ap, ground_truth, match, match_litter, pr_curve
+from .evaluate import (
+    SONAR_REACHES,
+    ap50_within,
+    average_precision,
+    class_ids,
+    coco_ap,
+    ground_truth,
+    match,
+    match_litter,
+    pr_curve,
+)
 from .losses import LOSSES, LossRecipe, make_loss
 from .model import UNet, to_input
 from .rules import DETECTION_THRESHOLD
@@ -32,7 +43,9 @@ DEFAULT_SIZES = {"train": 1500, "val": 300, "test": 400}
 #: Epochs per sensor: the camera in coastal water was still improving at 8 (validation loss
 #: 0.129, 0.120, 0.116 over epochs 6-8; AP50 0.624 at 8, 0.632 at 16); the sonar keeps 8 (under
 #: its earlier loss 20 epochs gave AP50 0.307 against 0.270; under cross-entropy plus Dice the
-#: paper world's validation loss was lowest at epoch 7 of 8, AP50 0.858: README "Detection").
+#: paper world's validation loss was lowest at epoch 7 of 8, AP50 0.858; in the seabed world 20
+#: epochs gave AP50 0.585 against 0.517, its validation loss flat at 0.40-0.41 from epoch 14:
+#: README "Detection").
 DEFAULT_EPOCHS = {"camera": 16, "sonar": 8}
 #: Temperatures tried when choosing ``T`` (eq. 3).
 TEMPERATURES = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0)
@@ -210,7 +223,22 @@ def evaluate(det: Detector, test: Dataset, temperatures: tuple[float, ...]) -> d
         res["n_detections"] = int(all_scores.size)
         tp_scores = np.concatenate([res["classes"][n]["scores_tp"] for n in det.classes])
         res["share_tp_above_0.9"] = float((tp_scores >= 0.9).mean()) if tp_scores.size else 0.0
+        if det.sensor == "sonar":
+            res["ap50_within"] = sonar_ap50_within(gts, dets, shape[0])
         out[str(t)] = res
+    return out
+
+
+def sonar_ap50_within(gts, dets, n_rows: int) -> dict[str, dict]:
+    """Per far edge of :data:`~litterlab.detect.evaluate.SONAR_REACHES`, a sonar test split's
+    AP50 and object count within that range (``{"12": {"AP50": ..., "n_gt": ...}}``); the rows'
+    ranges are the paper's sonar's (:meth:`Sonar.paper`) over ``n_rows`` range bins."""
+    son = Sonar.paper()
+    centres = son.min_range + (np.arange(n_rows) + 0.5) * (son.max_range - son.min_range) / n_rows
+    out = {}
+    for reach in SONAR_REACHES:
+        ap, n = ap50_within(gts, dets, int(np.searchsorted(centres, reach)))
+        out[f"{reach:g}"] = {"AP50": ap, "n_gt": n}
     return out
 
 
@@ -293,6 +321,7 @@ def train_detector(
                 "litter_precision_kept": r["litter_precision_kept"],
                 "share_tp_above_0.9": r["share_tp_above_0.9"],
                 "n_detections": r["n_detections"],
+                **({"AP50_within_m": r["ap50_within"]} if "ap50_within" in r else {}),
             }
             for t, r in ev.items()
         },
