@@ -92,6 +92,26 @@ for s, d in dets.items():
         )
 
 # %% [markdown]
+# The sonar's AP50 counts every object of its 30 m fan, and its echoes fade with range (notebook
+# 02: spreading, absorption, a receiver's noise). So its card also gives AP50 with every mask
+# cut to the nearest 8, 12, 16 and 20 m, here beside the seabed world's sonar, which sees through
+# coastal water and among rocks:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+for world in ("paper", "seabed"):
+    m = ll.detect.load_detector("sonar", world=world).card["metrics"]["1.0"]
+    within = ", ".join(f"{k} m {v['AP50']:.3f}" for k, v in m["AP50_within_m"].items())
+    print(f"{world:<6} sonar: AP50 {m['AP50']:.3f} over the fan; within {within}")
+
+# %% [markdown]
+# In the paper's world the sonar keeps its AP50 at every reach. On the seabed it falls from 0.82
+# within 8 m to 0.52 over the whole fan: the seabed's target (AP50 ≥ 0.6) is missed at the far
+# ranges, where the echo has sunk into the noise, not near the vehicle, where it is past 0.78 to
+# 12 m. Training it 20 epochs instead of 8 gave 0.585 and left the far ranges where they were
+# (README "Detection").
+
+# %% [markdown]
 # ## The paper's detection figures
 #
 # Confidence histograms (Fig. 2), precision-recall at IoU ≥ 0.5 (Fig. 3) and example outputs
