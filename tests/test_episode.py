@@ -303,3 +303,35 @@ def test_the_fusion_control_script_runs_the_experiments_curves_with_a_silent_cam
     assert all(v > 0 for v in d.values())
     assert fc._seeds("10-12") == [10, 11, 12]
     assert fc._seeds("4") == [4]
+
+
+def test_the_forgetting_script_counts_a_found_object_falling_below_b_lo(load_script, capsys):
+    """scripts/forgetting.py (the README's count of found objects the seabed map forgets): a found
+    object counts once when it falls below b_lo, again only after it has been back above b_hi;
+    an object never found is never forgotten."""
+    fg = load_script("forgetting")
+    log = fg.ForgetLog((0.7, 0.95))
+    log._reset(3)
+    log.found_mask[:] = [True, True, False]
+    readings = [
+        [0.99, 0.99, 0.001],
+        [0.5, 0.99, 0.001],  # object 0 forgotten
+        [0.001, 0.99, 0.001],  # still forgotten: no new count
+        [0.8, 0.99, 0.001],  # back above b_lo, not past b_hi: still forgotten
+        [0.97, 0.99, 0.001],  # re-confirmed
+        [0.2, 0.6, 0.001],  # both forgotten
+    ]
+    for top in readings:
+        log.update(np.array(top))
+    assert log.events.tolist() == [2, 1, 0]
+    assert log.seconds_forgotten.tolist() == [4, 1, 0]
+    log.end_belief = np.array([0.2, 0.96, 0.001])
+    row = log.row()
+    assert (row["forgettings"], row["objects_forgotten"]) == (3, 2)
+    assert (row["forgotten_at_end"], row["below_b_hi_at_end"]) == (1, 1)
+    rows = fg.main(["--world", "paper", "--measurement", "model", "--seeds", "0", "--max-distance", "6"])
+    assert rows[0]["found"] <= 11
+    assert max(rows[0]["forgotten_at_end"], rows[0]["objects_forgotten"]) <= rows[0]["found"]
+    assert "totals:" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        fg.main(["--seeds", "a,b"])

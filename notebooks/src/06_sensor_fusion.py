@@ -224,7 +224,10 @@ for world in ll.worlds.names():
 # its table promises t̂ 0.10–0.46 against f̂ 0.001, and by the second decision that cube's voxels
 # sit at the clamp (b 0.001): a voxel the map holds as surely empty offers no gain, and it is never
 # looked at from close by again, while the exploitation term sends the vehicle back to re-confirm
-# objects already found whose beliefs the same far misses keep knocking down. The camera alone does worse under it too
+# objects already found whose beliefs the same far misses keep knocking down. Counted over whole
+# searches (`scripts/forgetting.py`, 3 seeds): on the seabed's 3 m grid a fused search under eq. (6)
+# lets a found object fall back below b_lo 11–17 times and ends with 3–4 of the 11 there; under
+# the gain utility 38–44 times; in the paper's world 1–3 times. The camera alone does worse under it too
 # (8–9 of 11 on the seabed against 10 under eq. 6; 3–4 in the paper world against 7–8): with no
 # travel cost every unseen patch offers the camera's 5 m view the same expected gain, and it
 # zigzags across the area on long legs, seeing little on the way. In the paper's world fused and

@@ -1,0 +1,146 @@
+"""Does the map forget what it found? Per search of scene 1, how often an object, once found
+(some voxel of it past b_hi), falls back below b_lo, and how it ends.
+
+    .venv/bin/python scripts/forgetting.py [--world paper|seabed] [--seeds 0,1,2]
+        [--measurement pipeline|model] [--planner NAME] [--spacing 3] [--sensors camera,sonar]
+        [--max-distance 150]
+
+The record counts an object found when it first passes b_hi and keeps it found; the belief does
+not keep it. Each frame's miss multiplies a voxel's odds by (1 - t_hat) / (1 - f_hat), and a
+pipeline detector's miss at one geometry repeats frame after frame, so a found object seen again
+from where the detector misses it can fall to the clamp (README, "Under the expected-gain
+utility"). Once a second of episode time this reads each found object's largest belief; a
+*forgetting* is a found object's fall below b_lo (it counts again only after the object has been
+back above b_hi). Prints one line per seed and the totals; writes nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from litterlab.episode import run_episode
+from litterlab.mapping.voxelmap import PAPER_BOUNDS
+from litterlab.planning import make_planner
+from litterlab.world import worlds
+from litterlab.world.scene import Scene
+
+
+class ForgetLog:
+    """An episode observer that follows each found object's largest belief once a second.
+
+    Parameters
+    ----------
+    bounds : (float, float)
+        ``(b_lo, b_hi)``: a found object below ``b_lo`` is forgotten, above ``b_hi`` confirmed.
+    """
+
+    seconds = 0.0
+
+    def __init__(self, bounds: tuple[float, float]):
+        self.lo, self.hi = bounds
+        self.found_mask: np.ndarray | None = None
+        self.forgotten: np.ndarray | None = None
+        self.events: np.ndarray | None = None
+        self.seconds_forgotten: np.ndarray | None = None
+        self.end_belief: np.ndarray | None = None
+
+    def _reset(self, n: int) -> None:
+        self.found_mask = np.zeros(n, bool)
+        self.forgotten = np.zeros(n, bool)
+        self.events = np.zeros(n, int)
+        self.seconds_forgotten = np.zeros(n, int)
+
+    def start(self, scene, *_a) -> None:
+        self._reset(len(scene.objects))
+
+    def sample(self, *_a) -> None: ...
+
+    def decision(self, *_a) -> None: ...
+
+    def found(self, tick, objects, distance, n_found) -> None:
+        self.found_mask[np.asarray(objects, int)] = True
+
+    def beliefs(self, vmap) -> np.ndarray:
+        """Each object's largest voxel belief on ``vmap`` now."""
+        b = vmap.b
+        return np.array([b[vox].max() if len(vox) else 0.0 for vox in vmap.object_voxels])
+
+    def update(self, top: np.ndarray) -> None:
+        """One reading of the objects' largest beliefs ``top``."""
+        fell = self.found_mask & ~self.forgotten & (top < self.lo)
+        self.events += fell
+        self.forgotten = (self.forgotten | fell) & ~(top > self.hi)
+        self.seconds_forgotten += self.forgotten
+
+    def map(self, tick, vmap) -> None:
+        self.update(self.beliefs(vmap))
+
+    def close(self, tick, vmap) -> None:
+        self.end_belief = self.beliefs(vmap)
+
+    def row(self) -> dict:
+        """What this search did with what it found."""
+        found, end = self.found_mask, self.end_belief
+        return {
+            "found": int(found.sum()),
+            "forgettings": int(self.events.sum()),
+            "objects_forgotten": int((self.events > 0).sum()),
+            "forgotten_at_end": int((found & (end < self.lo)).sum()),
+            "below_b_hi_at_end": int((found & (end <= self.hi)).sum()),
+            "seconds_forgotten": int(self.seconds_forgotten.sum()),
+        }
+
+
+def main(argv: list[str] | None = None) -> list[dict]:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--world", default="seabed", choices=worlds.names())
+    ap.add_argument("--seeds", default="0,1,2", help="comma-separated episode seeds")
+    ap.add_argument("--measurement", default="pipeline", choices=("pipeline", "model"))
+    ap.add_argument("--planner", default=None, help="a planner name (default: the world's)")
+    ap.add_argument("--spacing", type=float, default=None, help="candidate grid spacing, m (default: the planner's)")
+    ap.add_argument("--sensors", default="camera,sonar", help="comma-separated (default camera,sonar)")
+    ap.add_argument("--max-distance", type=float, default=150.0)
+    a = ap.parse_args(argv)
+    sensors = tuple(x for x in a.sensors.split(",") if x)
+    if not sensors or set(sensors) - {"camera", "sonar"}:
+        ap.error(f"--sensors {a.sensors!r}: camera, sonar or both")
+    try:
+        seeds = [int(s) for s in a.seeds.split(",") if s]
+    except ValueError:
+        ap.error(f"--seeds {a.seeds!r}: comma-separated integers")
+    name = a.planner or worlds.get(a.world).planner
+    rows = []
+    for seed in seeds:
+        planner = make_planner(name, **({} if a.spacing is None else {"spacing": a.spacing}))
+        log = ForgetLog(PAPER_BOUNDS)
+        res = run_episode(
+            Scene.paper("scene1"),
+            planner,
+            sensors=sensors,
+            measurement=a.measurement,
+            seed=seed,
+            observer=log,
+            world=a.world,
+            max_distance=a.max_distance,
+            keep_map=False,
+        )
+        done = res.distance_all_found
+        done = None if done is None or not np.isfinite(done) else float(done)
+        row = {"seed": seed, **log.row(), "all_found_at": done}
+        rows.append(row)
+        when = "" if done is None else f" (all at {done:.1f} m)"
+        print(
+            f"{a.world} {name} {'+'.join(sensors)} seed {seed}: found {row['found']} of {len(res.found_at)}{when}; "
+            f"{row['forgettings']} forgettings of {row['objects_forgotten']} objects, "
+            f"{row['seconds_forgotten']} object-seconds forgotten; at the end {row['forgotten_at_end']} "
+            f"below b_lo, {row['below_b_hi_at_end']} at or below b_hi"
+        )
+    keys = ("forgettings", "objects_forgotten", "forgotten_at_end", "below_b_hi_at_end")
+    print("totals:", ", ".join(f"{k} {sum(r[k] for r in rows)}" for k in keys))
+    return rows
+
+
+if __name__ == "__main__":
+    main()
