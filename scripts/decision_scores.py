@@ -157,8 +157,7 @@ def main(argv: list[str] | None = None) -> list[dict]:
     sensors = tuple(x for x in a.sensors.split(",") if x)
     if not sensors or set(sensors) - {"camera", "sonar"}:
         ap.error(f"--sensors {a.sensors!r}: camera, sonar or both")
-    kw = {} if a.spacing is None else {"spacing": a.spacing}
-    planner = make_planner(a.planner or worlds.get(a.world).planner, **kw)
+    planner = make_planner(a.planner or worlds.get(a.world).planner, spacing=a.spacing)
     if not hasattr(planner, "utility"):
         ap.error(f"{a.planner!r}: an active planner is needed (a lawnmower has no scores)")
     if planner.travel != "none" or planner.horizon > 1:

@@ -17,6 +17,7 @@ back above b_hi). Prints one line per seed and the totals; writes nothing.
 from __future__ import annotations
 
 import argparse
+import math
 
 import numpy as np
 
@@ -113,7 +114,7 @@ def main(argv: list[str] | None = None) -> list[dict]:
     name = a.planner or worlds.get(a.world).planner
     rows = []
     for seed in seeds:
-        planner = make_planner(name, **({} if a.spacing is None else {"spacing": a.spacing}))
+        planner = make_planner(name, spacing=a.spacing)
         log = ForgetLog(PAPER_BOUNDS)
         res = run_episode(
             Scene.paper("scene1"),
@@ -126,8 +127,7 @@ def main(argv: list[str] | None = None) -> list[dict]:
             max_distance=a.max_distance,
             keep_map=False,
         )
-        done = res.distance_all_found
-        done = None if done is None or not np.isfinite(done) else float(done)
+        done = res.distance_all_found if math.isfinite(res.distance_all_found) else None
         row = {"seed": seed, **log.row(), "all_found_at": done}
         rows.append(row)
         when = "" if done is None else f" (all at {done:.1f} m)"

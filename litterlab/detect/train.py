@@ -233,8 +233,7 @@ def sonar_ap50_within(gts, dets, n_rows: int) -> dict[str, dict]:
     """Per far edge of :data:`~litterlab.detect.evaluate.SONAR_REACHES`, a sonar test split's
     AP50 and object count within that range (``{"12": {"AP50": ..., "n_gt": ...}}``); the rows'
     ranges are the paper's sonar's (:meth:`Sonar.paper`) over ``n_rows`` range bins."""
-    son = Sonar.paper()
-    centres = son.min_range + (np.arange(n_rows) + 0.5) * (son.max_range - son.min_range) / n_rows
+    centres = Sonar(n_ranges=n_rows).ranges
     out = {}
     for reach in SONAR_REACHES:
         ap, n = ap50_within(gts, dets, int(np.searchsorted(centres, reach)))
