@@ -273,8 +273,18 @@ def test_an_experiment_at_another_temperature_uses_that_ts_tables_and_detector(m
 def test_the_sonar_loss_whatif_trains_and_evaluates_on_small_data(tmp_data, load_script):
     whatif = load_script("sonar_loss_whatif")
 
-    det, ev, test = whatif.whatif(5.0, True, frames={"train": 12, "val": 4, "test": 4}, epochs=1)
+    det, ev, test = whatif.whatif(5.0, True, frames={"train": 12, "val": 4, "test": 4}, epochs=1, merge=True)
     assert len(test) == 4
     assert det.temperature == 1.0
     assert set(ev[next(iter(ev))]["classes"]) == {"litter"}
+    assert det.card["one_class"]
+    assert det.card["training"]["epochs"] == 1
+    merged = whatif.one_class(test)
+    assert set(np.unique(merged.label)) <= {0, 1}
+    assert (merged.label > 0).sum() == (test.label > 0).sum()
+    # what it writes is a detector load_detector (and scripts/sonar_misses.py --weights) reads
+    path = whatif.save_detector(det, tmp_data / "whatif.pt")
+    back = ll.detect.load_detector("sonar", path=path, temperature=1.0)
+    img = test.images[0]
+    assert np.array_equal(back.logits(img[None]), det.logits(img[None]))
     assert not (REPO_DATA / "worlds" / "paper" / "models" / "sonar_whatif.pt").exists()

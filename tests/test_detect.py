@@ -119,6 +119,58 @@ def test_ap50_within_cuts_frames_to_their_near_rows():
     assert ap_tight == pytest.approx(1.0)
 
 
+def test_recall_by_size_splits_objects_by_their_cells_and_counts_the_untouched():
+    from litterlab.detect.evaluate import best_overlaps, recall_by_size
+
+    small, small_missed, big = (np.zeros((20, 20), bool) for _ in range(3))
+    small[1:3, 1:3] = True  # 4 cells
+    small_missed[10:12, 1:4] = True  # 6 cells, no detection near it
+    big[5:9, 10:15] = True  # 20 cells
+    half = np.zeros((20, 20), bool)
+    half[5:9, 10:12] = True  # 8 of the big object's 20 cells: IoU 0.4
+    gts = [[GroundTruth(0, 1, small), GroundTruth(0, 1, small_missed)], [GroundTruth(1, 1, big)]]
+    dets = [[Instance(small, "litter", 0.9, (1, 1, 3, 3), 0.9)], [Instance(half, "litter", 0.9, (10, 5, 12, 9), 0.9)]]
+    b = best_overlaps(gts, dets)
+    assert b.tolist() == [[4, 1.0], [6, 0.0], [20, pytest.approx(0.4)]]
+    rows = recall_by_size(gts, dets)
+    assert [r["cells"] for r in rows] == ["4-7", "8-15", ">=16"]
+    assert [r["n"] for r in rows] == [2, 0, 1]
+    assert (rows[0]["recall@0.25"], rows[0]["recall@0.5"], rows[0]["untouched"]) == (0.5, 0.5, 0.5)
+    assert np.isnan(rows[1]["recall@0.5"])
+    assert (rows[2]["recall@0.25"], rows[2]["recall@0.5"], rows[2]["untouched"]) == (1.0, 0.0, 0.0)
+
+
+def test_litter_over_background_keeps_a_cell_whose_litter_probability_is_split(load_script):
+    misses = load_script("sonar_misses")
+    # background 0.37 against cube and sphere 0.31 each: the argmax of three says background,
+    # litter (0.63) beats it
+    lg = np.zeros((1, 3, 4, 4), np.float32)
+    lg[0, 1:, 1:3, 1:3] = -0.2
+    lg[0, 1:, 0, 0] = -5.0
+    merged = misses.litter_over_background(lg)
+    assert (lg[0].argmax(axis=0) == 0).all()
+    fg = merged[0].argmax(axis=0) > 0
+    assert fg[1:3, 1:3].all()
+    assert not fg[0, 0]
+    assert (merged[0].argmax(axis=0) != 2).all()  # the third class never wins
+    assert softmax(merged[0])[0, 1, 1] == pytest.approx(softmax(lg[0])[0, 1, 1])  # P(background) kept
+
+
+def test_the_sonar_misses_script_reports_recall_by_size_for_both_masks(load_script, capsys, tmp_path, monkeypatch):
+    misses = load_script("sonar_misses")
+    weights = ll.worlds.get("paper").weights_path("sonar")
+    monkeypatch.setenv("LITTERLAB_DATA", str(tmp_path))  # its 12 rendered frames stay out of data/
+    out = misses.main(["--world", "paper", "--frames", "12", "--weights", str(weights)])
+    assert (tmp_path / "datasets" / "paper" / "sonar_test.npz").is_file()
+    assert set(out) == {"shipped masks", "litter over background"}
+    for rows in out.values():
+        assert sum(r["n"] for r in rows) > 0
+        assert all(0 <= r["untouched"] <= 1 for r in rows if r["n"])
+    text = capsys.readouterr().out
+    assert "echo peak" in text
+    assert "litter over background: AP50" in text
+
+
 def test_a_few_training_steps_lower_the_loss():
     ds = make_dataset("camera", "train", 12, seed=3, progress=False)
     val = make_dataset("camera", "val", 4, seed=3, progress=False)

@@ -101,9 +101,10 @@ def average_precision(precision: np.ndarray, recall: np.ndarray) -> float:
     return float(np.where(idx < p.size, p[np.minimum(idx, p.size - 1)], 0.0).mean())
 
 
-#: Far edges (m) within which a sonar detector's AP50 is also reported: its echoes fade with
-#: range (the echo chain, README "Sonar physics"), so AP50 over the whole 30 m fan mixes the
-#: ranges it can see with ranges where no detector could (README "Detection").
+#: Far edges (m) within which a sonar detector's AP50 is also reported: a 0.5 m object shrinks
+#: with range to a few cells, the size of a rock's echo (its echo stays far above the noise:
+#: README "The sonar's echo chain"), so AP50 over the whole 30 m fan mixes the ranges where a
+#: detector tells litter from clutter with ranges where the seabed's does not (README "Detection").
 SONAR_REACHES = (8.0, 12.0, 16.0, 20.0)
 
 
@@ -127,6 +128,47 @@ def ap50_within(
     s, tp, n = match_litter(g, d, thr)
     p, r, _ = pr_curve(s, tp, n)
     return average_precision(p, r), n
+
+
+#: Ground-truth sizes (cells) at which :func:`recall_by_size` splits a split's objects: the
+#: sonar's 4-7-cell objects (far, or barely in the beam) hold most of its misses (README
+#: "Detection").
+SIZE_EDGES = (4, 8, 16)
+
+
+def best_overlaps(gts: list[list[GroundTruth]], dets: list[list[Instance]]) -> np.ndarray:
+    """Per ground-truth object (frame order), its size in cells and its best IoU with any
+    detection of its frame, whatever the class (0 where none touches it): ``(n, 2)``."""
+    rows = [
+        (g.mask.sum(), max((iou(d.mask, g.mask) for d in di if (d.mask & g.mask).any()), default=0.0))
+        for gi, di in zip(gts, dets, strict=True)
+        for g in gi
+    ]
+    return np.array(rows, dtype=float).reshape(-1, 2)
+
+
+def recall_by_size(
+    gts: list[list[GroundTruth]],
+    dets: list[list[Instance]],
+    edges: tuple[int, ...] = SIZE_EDGES,
+    thresholds: tuple[float, ...] = (0.25, 0.5),
+) -> list[dict]:
+    """Which objects a detector misses, by size: one row per bin ``[edges[k], edges[k + 1])``
+    cells of ground truth (the last bin open), with its objects ``n``, the share that some
+    detection overlaps at IoU >= each threshold (``recall@0.25``, ...; any detection, not a
+    one-to-one matching, so an upper bound on the PR curves' recall) and the share that no
+    detection touches at all (``untouched``)."""
+    b = best_overlaps(gts, dets)
+    k = np.digitize(b[:, 0], edges) - 1
+    out = []
+    for j, lo in enumerate(edges):
+        m = k == j
+        row: dict = {"cells": f"{lo}-{edges[j + 1] - 1}" if j + 1 < len(edges) else f">={lo}", "n": int(m.sum())}
+        for t in thresholds:
+            row[f"recall@{t:g}"] = float((b[m, 1] >= t).mean()) if m.any() else float("nan")
+        row["untouched"] = float((b[m, 1] == 0).mean()) if m.any() else float("nan")
+        out.append(row)
+    return out
 
 
 def coco_ap(

@@ -9,7 +9,7 @@ ground truth (median IoU 0.50) and right detections of 5-11-cell objects sat at 
 0.326 in the paper world). Measured with ``scripts/sonar_loss_whatif.py`` (paper world, 8
 epochs, seed 0): unweighted cross-entropy collapses to background (no detection), 1 / 5 / 5
 gives AP50 0.710, 1 / 5 / 5 plus Dice 0.858 with masks 1.00x the ground truth (README
-"Why the sonar's AP50 is low").
+"The sonar's loss").
 """
 
 from __future__ import annotations

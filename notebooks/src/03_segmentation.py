@@ -92,10 +92,11 @@ for s, d in dets.items():
         )
 
 # %% [markdown]
-# The sonar's AP50 counts every object of its 30 m fan, and its echoes fade with range (notebook
-# 02: spreading, absorption, a receiver's noise). So its card also gives AP50 with every mask
-# cut to the nearest 8, 12, 16 and 20 m, here beside the seabed world's sonar, which sees through
-# coastal water and among rocks:
+# The sonar's AP50 counts every object of its 30 m fan, and an object shrinks with range: a
+# 0.5 m cube fills 29 cells at 4 m and 5 at 25 m (notebook 02), while its echo stays far above
+# the receiver's noise. So its card also gives AP50 with every mask cut to the nearest 8, 12, 16
+# and 20 m, here beside the seabed world's sonar, which sees through coastal water and among
+# rocks:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -107,9 +108,14 @@ for world in ("paper", "seabed"):
 # %% [markdown]
 # In the paper's world the sonar keeps its AP50 at every reach. On the seabed it falls from 0.82
 # within 8 m to 0.52 over the whole fan: the seabed's target (AP50 ≥ 0.6) is missed at the far
-# ranges, where the echo has sunk into the noise, not near the vehicle, where it is past 0.78 to
-# 12 m. Training it 20 epochs instead of 8 gave 0.585 and left the far ranges where they were
-# (README "Detection").
+# ranges. Not because the echo has faded there: litter's brightest cell reads a median 173–190
+# of 255 at every range, against 24–50 on bare seafloor at the same ranges beyond 12 m
+# (`scripts/sonar_misses.py`, README "Detection"). From 12 m on a 0.5 m object is a few cells,
+# the size of a rock's echo, and the seabed's network, trained among rocks, leaves most such
+# blobs alone: on the paper world's bare frames it still overlaps only 21 % of the objects at
+# 24–30 m, where the paper world's network overlaps 82 % (and, run on the seabed's frames, 83 %
+# of the litter along with thousands of rocks). Training it 20 epochs instead of 8 gave 0.585
+# and left the far ranges where they were.
 
 # %% [markdown]
 # ## The paper's detection figures
@@ -189,6 +195,32 @@ print(
 # weights 1 / 5 / 5 plus a soft Dice loss, `1 - 2|F∩G| / (|F| + |G|)` on the foreground, which
 # counts a mask's extra cells against its overlap (`ll.detect.losses.CrossEntropyDice`; the
 # measurements behind the choice are in the README, "The sonar's loss").
+#
+# So what keeps the sonar's AP@0.5 at 0.86 rather than 0.9? Not the masks of the objects it
+# finds. Split the test objects by how many cells their ground truth holds, and ask of each
+# whether some detection overlaps it at IoU ≥ 0.25 and ≥ 0.5, or touches it at all
+# (`ll.detect.evaluate.recall_by_size`):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from litterlab.detect.evaluate import recall_by_size
+from litterlab.detect.train import truth_and_logits
+
+gts, lg = truth_and_logits(dets["sonar"], test["sonar"])
+for r in recall_by_size(gts, [dets["sonar"].instances(x, 1.0) for x in lg]):
+    print(
+        f"{r['cells']:>5} cells: {r['n']:3d} objects, IoU >= 0.25 {r['recall@0.25']:.2f}, "
+        f">= 0.5 {r['recall@0.5']:.2f}, untouched {r['untouched']:.2f}"
+    )
+
+# %% [markdown]
+# Every object of 8 cells or more is found; the misses are all among the 4–7-cell ones (far, or
+# barely in the beam), more than half of the split, and 13 % of those no detection touches,
+# though their echo is plain in the frame (a median peak of 166 on the object against 21 around
+# it: `scripts/sonar_misses.py`). Three what-ifs, measured and not shipped, each leave AP@0.5
+# below 0.9: training 16 epochs instead of 8 (0.85, tighter masks, the same misses), training on
+# one litter class instead of cube and sphere (0.87), and masks where litter beats background
+# rather than the argmax of three classes (0.87) (README "Detection").
 #
 # ## Why a temperature?
 #
