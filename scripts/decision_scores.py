@@ -27,7 +27,7 @@ import argparse
 import numpy as np
 
 from litterlab.episode import run_episode
-from litterlab.mapping.voxelmap import binary_entropy
+from litterlab.mapping.voxelmap import binary_entropy, probability
 from litterlab.planning import make_planner
 from litterlab.world import worlds
 from litterlab.world.scene import Scene
@@ -116,11 +116,10 @@ class DecisionLog:
             f"   chosen view's {names} by place: "
             + "; ".join(f"{n}: " + ", ".join(f"{p} {v:.0f}" for p, v in d.items()) for n, d in row["places"].items())
         )
-        b = self.vmap.b
+        top = probability(self.vmap.object_logodds())  # each object's largest b
         found = self.vmap.found(self.planner.bounds[1])
-        for j, vox in enumerate(self.vmap.object_voxels):
-            if not found[j]:
-                row["unfound"][j] = float(b[vox].max())
+        for j in np.flatnonzero(~found):
+            row["unfound"][int(j)] = float(top[j])
         if row["unfound"]:
             print(
                 "   not found yet (object: largest b): " + ", ".join(f"{j}: {v:.3f}" for j, v in row["unfound"].items())

@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from litterlab.episode import run_episode
-from litterlab.mapping.voxelmap import PAPER_BOUNDS
+from litterlab.mapping.voxelmap import PAPER_BOUNDS, probability
 from litterlab.planning import make_planner
 from litterlab.world import worlds
 from litterlab.world.scene import Scene
@@ -64,9 +64,9 @@ class ForgetLog:
         self.found_mask[np.asarray(objects, int)] = True
 
     def beliefs(self, vmap) -> np.ndarray:
-        """Each object's largest voxel belief on ``vmap`` now."""
-        b = vmap.b
-        return np.array([b[vox].max() if len(vox) else 0.0 for vox in vmap.object_voxels])
+        """Each object's largest voxel belief on ``vmap`` now (``b = 1 / (1 + exp(-l))`` of
+        :meth:`~litterlab.mapping.voxelmap.VoxelMap.object_logodds`)."""
+        return probability(vmap.object_logodds())
 
     def update(self, top: np.ndarray) -> None:
         """One reading of the objects' largest beliefs ``top``."""

@@ -31,7 +31,7 @@ import numpy as np
 from litterlab.detect import load_detector
 from litterlab.detect.evaluate import mask_extents
 from litterlab.detect.losses import LOSSES, recipe_weights
-from litterlab.detect.train import DEFAULT_SIZES, evaluate, get_dataset
+from litterlab.detect.train import DEFAULT_SIZES, evaluate, get_dataset, truth_and_logits
 
 
 def summary(ev: dict) -> str:
@@ -64,12 +64,11 @@ def main() -> None:
     w = recipe_weights(LOSSES["sonar"], test.label).numpy().astype(np.float64)
     shift = np.log(w).astype(np.float32)[None, :, None, None]
     print(f"class weights (background, classes): {w.round(2).tolist()}; ln w = {np.log(w).round(2).tolist()}")
-    logits, instances = det.logits, det.instances
-    print(f"  shipped masks:  {summary(evaluate(det, test, (1.0,)))}")
+    gts, logits = truth_and_logits(det, test)  # the network runs once; every variant reads its logits
+    instances = det.instances
+    print(f"  shipped masks:  {summary(evaluate(det, test, (1.0,), truth=(gts, logits)))}")
     for name, frac in (("prior", 1.0), ("half prior", 0.5)):
-        det.logits = lambda images, f=frac: logits(images) - f * shift
-        print(f"  {name + ':':<15} {summary(evaluate(det, test, (1.0,)))}")
-    det.logits = logits
+        print(f"  {name + ':':<15} {summary(evaluate(det, test, (1.0,), truth=(gts, logits - frac * shift)))}")
 
     def mask_only(lg, temperature=None):
         fg = (lg - shift[0]).argmax(axis=0) > 0
@@ -80,7 +79,7 @@ def main() -> None:
         return out
 
     det.instances = mask_only
-    print(f"  {'mask only:':<15} {summary(evaluate(det, test, (1.0,)))}")
+    print(f"  {'mask only:':<15} {summary(evaluate(det, test, (1.0,), truth=(gts, logits)))}")
 
 
 if __name__ == "__main__":

@@ -49,67 +49,49 @@ def litter_over_background(logits: np.ndarray) -> np.ndarray:
     return np.concatenate([lg[:, :1], np.logaddexp(lg[:, 1:2], lg[:, 2:3]), never], axis=1)
 
 
-def echo(images: np.ndarray, gts, touched: np.ndarray, max_cells: int = SIZE_EDGES[1] - 1) -> dict[str, tuple]:
-    """Median peak level on, and mean level around, the objects of at most ``max_cells`` cells,
-    split by whether a detection touches them: ``{"touched": (n, peak, ring), "untouched": ...}``."""
-    rows = []
-    for gi in gts:
-        for g in gi:
-            if g.mask.sum() > max_cells:
-                rows.append(None)
-                continue
-            img = images[g.image].astype(float)
-            near = ndimage.binary_dilation(g.mask, iterations=1)
-            ring = ndimage.binary_dilation(g.mask, iterations=3) & ~near
-            rows.append((img[g.mask].max(), img[ring].mean()))
-    out = {}
-    for name, want in (("touched", True), ("untouched", False)):
-        r = np.array([x for x, t in zip(rows, touched, strict=True) if x is not None and t == want]).reshape(-1, 2)
-        out[name] = (len(r), *(np.median(r, axis=0) if len(r) else (np.nan, np.nan)))
-    return out
-
-
 RANGE_EDGES = (0.0, 8.0, 12.0, 16.0, 20.0, 24.0, 30.0)
 
 
-def echo_by_range(ds, gts, touched: np.ndarray, edges=RANGE_EDGES, seed: int = 0) -> list[tuple]:
-    """Per range bin of the objects (m): ``(lo, hi, n, share touched, median object peak, median
-    peak of the same cells on bare seafloor)`` (module docstring); ``touched`` per object in
-    ``gts`` order."""
+def object_echoes(ds, gts, seed: int = 0) -> np.ndarray:
+    """Per ground-truth object (``gts`` order), what the frame shows of it, whatever a detector
+    makes of it: ``(n, 5)`` rows of its cells, its range (m), its peak level, the mean level on a
+    ring 2-3 cells around it, and the median peak of the same cells moved sideways by up to 40
+    beams (5 draws) onto bare seafloor clear of every object (NaN where no draw lands there)."""
     rng = np.random.default_rng(seed)
     rows = []
     for gi in gts:
+        if not gi:
+            continue
+        i = gi[0].image
+        img = ds.images[i].astype(float)
+        objs = ds.objects[ds.objects[:, 0] == i]
+        clear = ~ndimage.binary_dilation(ds.instance[i] >= 0, iterations=4)
         for g in gi:
-            i = g.image
-            img = ds.images[i].astype(float)
             j = int(np.unique(ds.instance[i][g.mask])[0])
-            rng_m = ds.objects[ds.objects[:, 0] == i][j][2]
-            clear = ~ndimage.binary_dilation(ds.instance[i] >= 0, iterations=4)
+            ring = ndimage.binary_dilation(g.mask, iterations=3) & ~ndimage.binary_dilation(g.mask, iterations=1)
             r, c = np.nonzero(g.mask)
             bare = []
             for shift in rng.integers(-40, 41, size=5):
                 c2 = c + shift
                 if c2.min() >= 0 and c2.max() < img.shape[1] and clear[r, c2].all():
                     bare.append(img[r, c2].max())
-            rows.append((rng_m, img[g.mask].max(), np.median(bare) if bare else np.nan))
-    a = np.array(rows, dtype=float).reshape(-1, 3)
-    out = []
-    for lo, hi in itertools.pairwise(edges):
-        m = (a[:, 0] >= lo) & (a[:, 0] < hi)
-        if m.any():
-            out.append((lo, hi, int(m.sum()), float(touched[m].mean()), np.median(a[m, 1]), np.nanmedian(a[m, 2])))
-    return out
+            rows.append(
+                (g.mask.sum(), objs[j][2], img[g.mask].max(), img[ring].mean(), np.median(bare) if bare else np.nan)
+            )
+    return np.array(rows, dtype=float).reshape(-1, 5)
 
 
-def report(det: Detector, ds, label: str) -> list[dict]:
-    """Print one variant's AP, recall by size and echo; returns the recall rows."""
-    e = evaluate(det, ds, (1.0,))["1.0"]
+def report(det: Detector, ds, label: str, truth: tuple, echoes: np.ndarray) -> list[dict]:
+    """Print one variant's AP, recall by size and echo from its ``truth`` (ground truth and
+    logits, :func:`~litterlab.detect.train.truth_and_logits`) and the split's
+    :func:`object_echoes`; returns the recall rows."""
+    e = evaluate(det, ds, (1.0,), truth=truth)["1.0"]
     c, own = e["coco"]["litter"], e["classes"]["litter"]
     print(
         f"{label}: AP50 {c['AP50']:.3f}, AP {c['AP']:.3f}, AP25 {own['ap25_own']:.3f}, "
         f"{own['n_det']} detections of {own['n_gt']} objects"
     )
-    gts, logits = truth_and_logits(det, ds)
+    gts, logits = truth
     dets = [det.instances(lg, 1.0) for lg in logits]
     rows = recall_by_size(gts, dets)
     for r in rows:
@@ -118,13 +100,17 @@ def report(det: Detector, ds, label: str) -> list[dict]:
             f">= 0.5 {r['recall@0.5']:.3f}, untouched {r['untouched']:.3f}"
         )
     touched = best_overlaps(gts, dets)[:, 1] > 0
-    for name, (n, peak, ring) in echo(ds.images, gts, touched).items():
-        print(f"  4-7-cell objects {name}: {n}, echo peak {peak:.0f}, around them {ring:.0f} (median, 0-255)")
-    for lo, hi, n, share, peak, bare in echo_by_range(ds, gts, touched):
-        print(
-            f"  {lo:4.0f}-{hi:<2.0f} m: {n:>3} objects, touched {share:.2f}, echo peak {peak:.0f}, "
-            f"bare seafloor {bare:.0f}"
-        )
+    small = echoes[:, 0] < SIZE_EDGES[1]
+    for name, m in (("touched", small & touched), ("untouched", small & ~touched)):
+        peak, ring = np.median(echoes[m, 2:4], axis=0) if m.any() else (np.nan, np.nan)
+        print(f"  4-7-cell objects {name}: {m.sum()}, echo peak {peak:.0f}, around them {ring:.0f} (median, 0-255)")
+    for lo, hi in itertools.pairwise(RANGE_EDGES):
+        m = (echoes[:, 1] >= lo) & (echoes[:, 1] < hi)
+        if m.any():
+            print(
+                f"  {lo:4.0f}-{hi:<2.0f} m: {m.sum():>3} objects, touched {touched[m].mean():.2f}, "
+                f"echo peak {np.median(echoes[m, 2]):.0f}, bare seafloor {np.nanmedian(echoes[m, 4]):.0f}"
+            )
     return rows
 
 
@@ -138,11 +124,14 @@ def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
     det = load_detector("sonar", temperature=1.0, path=a.weights, world=a.world)
     ds = get_dataset("sonar", a.split, a.frames or DEFAULT_SIZES[a.split], progress=True, world=a.world)
     print(f"{a.world} world, sonar, {a.split} split ({len(ds)} frames), T = 1")
-    out = {"shipped masks": report(det, ds, "shipped masks")}
-    logits = det.logits
-    det.logits = lambda images: litter_over_background(logits(images))  # type: ignore[method-assign]
-    out["litter over background"] = report(det, ds, "litter over background")
-    return out
+    gts, logits = truth_and_logits(det, ds)  # the network runs once; both variants read its logits
+    echoes = object_echoes(ds, gts)
+    return {
+        "shipped masks": report(det, ds, "shipped masks", (gts, logits), echoes),
+        "litter over background": report(
+            det, ds, "litter over background", (gts, litter_over_background(logits)), echoes
+        ),
+    }
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import litterlab as ll
-from litterlab.mapping.voxelmap import CLAMP
+from litterlab.mapping.voxelmap import CLAMP, probability
 
 
 def test_band_layout(scene1):
@@ -100,6 +100,16 @@ def test_found_rule(small):
     free = np.flatnonzero(~m.occupied)[:100]
     m.logodds[free] = 5.0  # litter-like belief where there is none does not "find" anything
     assert m.found().tolist() == [False, True]
+
+
+def test_object_logodds_is_each_objects_largest_voxel_logodds(small):
+    m = ll.VoxelMap.from_scene(small)
+    m.logodds[:] = np.random.default_rng(3).uniform(-6.0, 6.0, m.size)
+    want = [m.logodds[ix].max() for ix in m.object_voxels]
+    assert m.object_logodds().tolist() == want
+    # the beliefs scripts/forgetting.py reads: the same numbers as the map's own b per voxel
+    assert probability(m.object_logodds()).tolist() == [m.b[ix].max() for ix in m.object_voxels]
+    assert m.found(0.9).tolist() == [w > math.log(9.0) for w in want]
 
 
 def test_objects_need_a_voxel(small_dict):

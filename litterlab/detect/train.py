@@ -189,10 +189,13 @@ def choose_temperature(det: Detector, val: Dataset, temperatures=TEMPERATURES) -
     return best, brier
 
 
-def evaluate(det: Detector, test: Dataset, temperatures: tuple[float, ...]) -> dict:
-    """AP (COCO), PR curves, confidence histograms and the share above 0.8, per temperature."""
+def evaluate(det: Detector, test: Dataset, temperatures: tuple[float, ...], truth: tuple | None = None) -> dict:
+    """AP (COCO), PR curves, confidence histograms and the share above 0.8, per temperature.
+
+    ``truth``: the split's :func:`truth_and_logits` if already at hand (or logits of a variant
+    of the network's, as the diagnosis scripts pass), so the network does not run again."""
     shape = test.images.shape[1:3]
-    gts, logits = truth_and_logits(det, test)
+    gts, logits = truth_and_logits(det, test) if truth is None else truth
     out = {}
     for t in temperatures:
         dets = [det.instances(lg, t) for lg in logits]

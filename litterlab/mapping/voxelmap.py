@@ -350,6 +350,16 @@ class VoxelMap:
         other.logodds = self.logodds.copy()
         return other
 
+    def object_logodds(self) -> np.ndarray:
+        """Each object's largest voxel log-odds, (objects,): ``max_{i in object j} l_i``, one
+        pass over the objects' voxels (what :meth:`found` thresholds)."""
+        if not self.object_voxels:
+            return np.zeros(0, dtype=self.logodds.dtype)
+        if self._obj_flat is None or self._obj_start is None:
+            self._obj_flat = np.concatenate(self.object_voxels)
+            self._obj_start = np.cumsum([0] + [len(ix) for ix in self.object_voxels[:-1]], dtype=np.int64)
+        return np.maximum.reduceat(self.logodds[self._obj_flat], self._obj_start)
+
     def found(self, threshold: float = FOUND_THRESHOLD) -> np.ndarray:
         """The paper's "object found" rule (§IV), the one every episode applies: per object, does
         some voxel whose centre lies inside it have ``b > threshold``? (The paper's threshold is
@@ -363,13 +373,8 @@ class VoxelMap:
             The found threshold, in (0, 1).
         """
         threshold = v.finite("threshold", threshold, 0.0, 1.0, lo_open=True, hi_open=True)
-        if not self.object_voxels:
-            return np.zeros(0, dtype=bool)
-        if self._obj_flat is None or self._obj_start is None:
-            self._obj_flat = np.concatenate(self.object_voxels)
-            self._obj_start = np.cumsum([0] + [len(ix) for ix in self.object_voxels[:-1]], dtype=np.int64)
         l_thr = math.log(threshold / (1 - threshold))
-        return np.maximum.reduceat(self.logodds[self._obj_flat], self._obj_start) > l_thr
+        return self.object_logodds() > l_thr
 
     def false_finds(self, threshold: float = FOUND_THRESHOLD, clutter: Sequence[Any] = ()) -> int:
         """Places the map would report as litter that hold none (beyond the paper): connected
