@@ -25,12 +25,9 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
+from _scene1_search import add_search_args, planner_of, run_scene1, sensors_of
 
-from litterlab.episode import run_episode
 from litterlab.mapping.voxelmap import binary_entropy, probability
-from litterlab.planning import make_planner
-from litterlab.world import worlds
-from litterlab.world.scene import Scene
 
 #: Where a view's value can lie (:meth:`DecisionLog.places`).
 PLACES = ("litter", "clutter", "elsewhere")
@@ -143,36 +140,19 @@ def _point(text: str) -> tuple[float, float]:
 
 def main(argv: list[str] | None = None) -> list[dict]:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--world", default="seabed", choices=worlds.names())
+    add_search_args(ap, max_distance=64.0)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--measurement", default="pipeline", choices=("pipeline", "model"))
-    ap.add_argument("--planner", default=None, help="a planner name (default: the world's)")
-    ap.add_argument("--spacing", type=float, default=None, help="candidate grid spacing, m (default: the planner's)")
-    ap.add_argument("--sensors", default="camera,sonar", help="comma-separated (default camera,sonar)")
-    ap.add_argument("--max-distance", type=float, default=64.0)
     ap.add_argument("--top", type=int, default=6)
     ap.add_argument("--at", type=_point, action="append", default=[], help="x,y: also print the best view from here")
     a = ap.parse_args(argv)
-    sensors = tuple(x for x in a.sensors.split(",") if x)
-    if not sensors or set(sensors) - {"camera", "sonar"}:
-        ap.error(f"--sensors {a.sensors!r}: camera, sonar or both")
-    planner = make_planner(a.planner or worlds.get(a.world).planner, spacing=a.spacing)
+    sensors = sensors_of(ap, a)
+    planner = planner_of(a)
     if not hasattr(planner, "utility"):
         ap.error(f"{a.planner!r}: an active planner is needed (a lawnmower has no scores)")
     if planner.travel != "none" or planner.horizon > 1:
         ap.error(f"{a.planner!r}: a one-step planner without travel cost is needed (its score is its terms' sum)")
     log = DecisionLog(planner, a.top, tuple(a.at))
-    res = run_episode(
-        Scene.paper("scene1"),
-        planner,
-        sensors=sensors,
-        measurement=a.measurement,
-        seed=a.seed,
-        observer=log,
-        world=a.world,
-        max_distance=a.max_distance,
-        keep_map=False,
-    )
+    res = run_scene1(a, sensors, planner, a.seed, log)
     print("found at (m):", ", ".join("-" if not np.isfinite(d) else f"{d:.1f}" for d in res.found_at))
     return log.rows
 

@@ -20,12 +20,10 @@ import argparse
 import math
 
 import numpy as np
+from _scene1_search import add_search_args, planner_of, run_scene1, sensors_of
 
-from litterlab.episode import run_episode
 from litterlab.mapping.voxelmap import PAPER_BOUNDS, probability
-from litterlab.planning import make_planner
 from litterlab.world import worlds
-from litterlab.world.scene import Scene
 
 
 class ForgetLog:
@@ -96,17 +94,10 @@ class ForgetLog:
 
 def main(argv: list[str] | None = None) -> list[dict]:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--world", default="seabed", choices=worlds.names())
+    add_search_args(ap, max_distance=150.0)
     ap.add_argument("--seeds", default="0,1,2", help="comma-separated episode seeds")
-    ap.add_argument("--measurement", default="pipeline", choices=("pipeline", "model"))
-    ap.add_argument("--planner", default=None, help="a planner name (default: the world's)")
-    ap.add_argument("--spacing", type=float, default=None, help="candidate grid spacing, m (default: the planner's)")
-    ap.add_argument("--sensors", default="camera,sonar", help="comma-separated (default camera,sonar)")
-    ap.add_argument("--max-distance", type=float, default=150.0)
     a = ap.parse_args(argv)
-    sensors = tuple(x for x in a.sensors.split(",") if x)
-    if not sensors or set(sensors) - {"camera", "sonar"}:
-        ap.error(f"--sensors {a.sensors!r}: camera, sonar or both")
+    sensors = sensors_of(ap, a)
     try:
         seeds = [int(s) for s in a.seeds.split(",") if s]
     except ValueError:
@@ -114,19 +105,8 @@ def main(argv: list[str] | None = None) -> list[dict]:
     name = a.planner or worlds.get(a.world).planner
     rows = []
     for seed in seeds:
-        planner = make_planner(name, spacing=a.spacing)
         log = ForgetLog(PAPER_BOUNDS)
-        res = run_episode(
-            Scene.paper("scene1"),
-            planner,
-            sensors=sensors,
-            measurement=a.measurement,
-            seed=seed,
-            observer=log,
-            world=a.world,
-            max_distance=a.max_distance,
-            keep_map=False,
-        )
+        res = run_scene1(a, sensors, planner_of(a), seed, log)
         done = res.distance_all_found if math.isfinite(res.distance_all_found) else None
         row = {"seed": seed, **log.row(), "all_found_at": done}
         rows.append(row)

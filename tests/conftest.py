@@ -35,12 +35,18 @@ def small():
 @pytest.fixture(scope="session")
 def load_script():
     """``load_script(NAME)``: the module ``scripts/NAME.py``, imported from its file (the
-    scripts are not a package), for tests of what a script computes."""
+    scripts are not a package; their folder goes on ``sys.path`` as running one puts it), for
+    tests of what a script computes."""
     import importlib.util
+    import sys
     from pathlib import Path
 
+    folder = Path(__file__).resolve().parents[1] / "scripts"
+    if str(folder) not in sys.path:  # as `python scripts/NAME.py` has it: the scripts' shared modules import
+        sys.path.append(str(folder))
+
     def load(name: str):
-        path = Path(__file__).resolve().parents[1] / "scripts" / f"{name}.py"
+        path = folder / f"{name}.py"
         spec = importlib.util.spec_from_file_location(name, path)
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
