@@ -1,6 +1,7 @@
 """Which objects the sonar misses, and that their echo is there: recall by ground-truth size.
 
     .venv/bin/python scripts/sonar_misses.py [--world paper|seabed] [--split test|val] [--weights PATH]
+        [--frames N] [--postprocess]
 
 Reads ``world``'s sonar detector (or the network at ``--weights``, e.g. a what-if's) and the split
 (rendered if missing), and prints at T = 1:
@@ -11,7 +12,8 @@ Reads ``world``'s sonar detector (or the network at ``--weights``, e.g. a what-i
   detection touches;
 - the echo of the 4-7-cell objects, touched and untouched: the median over objects of the peak
   display level on the object's cells and of the mean level on a ring 2-3 cells around it
-  (0-255);
+  (0-255), and the untouched ones counted by the largest foreground blob the network marks on
+  them (:func:`foreground_blobs`; the detector drops blobs under ``MIN_PIXELS`` = 4 cells);
 - per range of the objects: the share some detection touches, the median peak level on the
   object, and the median peak on the same cells moved sideways by up to 40 beams onto bare
   seafloor (clear of every object), what the object has to stand out from at that range;
@@ -21,6 +23,14 @@ Reads ``world``'s sonar detector (or the network at ``--weights``, e.g. a what-i
   argmax of three the shipped masks take). A network that cannot tell cube from sphere splits
   a small object's probability between them, and the argmax can hand such a cell to background
   although litter is the likelier.
+
+With ``--postprocess`` it asks instead whether post-processing alone lifts AP50: over a grid of
+mask levels (a cell joins the mask where the network's litter probability beats 0.5, 0.3, 0.2
+or 0.1, :func:`litter_over_background`) and smallest instances (2, 3 or 4 cells; the shipped
+detector drops blobs under 4, ``MIN_PIXELS``), it chooses the pair with the best AP50 on the
+validation split and reads it on the test split, the shipped masks beside them. The small
+objects it misses are segmented 1-3 cells large where their ground truth is 4-7 (README "What
+the sonars miss").
 
 ``--weights data/worlds/paper/models/sonar.pt --world seabed`` runs the paper world's network on
 the seabed's frames (README "Detection": the detectors swapped). A diagnosis, not a setting: the
@@ -37,16 +47,66 @@ from scipy import ndimage
 
 from litterlab.detect import load_detector
 from litterlab.detect.detector import Detector
-from litterlab.detect.evaluate import SIZE_EDGES, best_overlaps, recall_by_size
+from litterlab.detect.evaluate import SIZE_EDGES, best_overlaps, coco_ap, recall_by_size
+from litterlab.detect.instances import MIN_PIXELS, instances_from_logits
 from litterlab.detect.train import DEFAULT_SIZES, evaluate, get_dataset, truth_and_logits
 
 
-def litter_over_background(logits: np.ndarray) -> np.ndarray:
-    """Logits (N, 3, H, W) whose argmax is "litter beats background": background's, the
-    litter classes' log-sum-exp, and a class that never wins (module docstring)."""
+def litter_over_background(logits: np.ndarray, level: float = 0.5) -> np.ndarray:
+    """Logits (N, 3, H, W) whose argmax is "litter's probability beats ``level``": background's
+    logit raised by ``logit(level) = ln(level / (1 - level))``, the litter classes'
+    log-sum-exp, and a class that never wins (module docstring). At ``level`` 0.5 litter beats
+    background; below it a cell goes to the mask on less. The raise is one constant on every
+    cell, so each blob's pooled litter score moves by a rank-keeping map and AP reads the
+    masks alone."""
     lg = np.asarray(logits, dtype=np.float32)
+    raise_bg = np.float32(np.log(level / (1.0 - level)))
     never = np.full_like(lg[:, :1], np.finfo(np.float32).min / 4)
-    return np.concatenate([lg[:, :1], np.logaddexp(lg[:, 1:2], lg[:, 2:3]), never], axis=1)
+    return np.concatenate([lg[:, :1] + raise_bg, np.logaddexp(lg[:, 1:2], lg[:, 2:3]), never], axis=1)
+
+
+#: The post-processing grid of ``--postprocess``: the litter probability a cell needs to join a
+#: mask, and the fewest cells an instance keeps (the shipped: argmax of three, MIN_PIXELS 4).
+MASK_LEVELS, MIN_SIZES = (0.5, 0.3, 0.2, 0.1), (2, 3, 4)
+
+
+def postprocess_grid(det: Detector, truths: dict[str, tuple], shape: tuple[int, int]) -> list[dict]:
+    """AP50 and AP per split of ``truths`` (split -> ground truth and logits) for every mask
+    level and smallest instance of :data:`MASK_LEVELS` x :data:`MIN_SIZES`, the shipped masks
+    (``level`` None) first."""
+    rows = []
+    for level, size in [(None, MIN_PIXELS), *itertools.product(MASK_LEVELS, MIN_SIZES)]:
+        row: dict = {"level": level, "min_pixels": size}
+        for split, (gts, logits) in truths.items():
+            lg = logits if level is None else litter_over_background(logits, level)
+            dets = [instances_from_logits(x, 1.0, size, det.classes) for x in lg]
+            c = coco_ap(gts, dets, shape, det.classes)["all"]
+            row[split] = {"AP50": c["AP50"], "AP": c["AP"], "n_det": sum(map(len, dets))}
+        rows.append(row)
+    return rows
+
+
+def postprocess(det: Detector, world: str, frames: int | None) -> dict:
+    """Choose the mask level and smallest instance on the validation split by AP50 and read the
+    choice on the test split (``--postprocess``); prints the grid, returns it and the choice."""
+    truths, shape = {}, (0, 0)
+    for split in ("val", "test"):
+        ds = get_dataset("sonar", split, frames or DEFAULT_SIZES[split], progress=True, world=world)
+        truths[split], shape = truth_and_logits(det, ds), ds.images.shape[1:3]
+    rows = postprocess_grid(det, truths, shape)
+    print(f"{world} world, sonar, T = 1: mask level and smallest instance, AP50 (AP) on val and test")
+    for r in rows:
+        name = "shipped (argmax of three)" if r["level"] is None else f"P(litter) > {r['level']:.1f}"
+        print(
+            f"  {name:>26}, >= {r['min_pixels']} cells: "
+            + ", ".join(f"{s} {r[s]['AP50']:.3f} ({r[s]['AP']:.3f}), {r[s]['n_det']} det" for s in truths)
+        )
+    best = max(rows, key=lambda r: r["val"]["AP50"])
+    print(
+        f"chosen on val: level {best['level']}, >= {best['min_pixels']} cells: val AP50 {best['val']['AP50']:.3f}, "
+        f"test AP50 {best['test']['AP50']:.3f} (shipped: test {rows[0]['test']['AP50']:.3f})"
+    )
+    return {"grid": rows, "chosen": best}
 
 
 RANGE_EDGES = (0.0, 8.0, 12.0, 16.0, 20.0, 24.0, 30.0)
@@ -81,6 +141,23 @@ def object_echoes(ds, gts, seed: int = 0) -> np.ndarray:
     return np.array(rows, dtype=float).reshape(-1, 5)
 
 
+def foreground_blobs(gts, logits: np.ndarray, classes: tuple[str, ...]) -> np.ndarray:
+    """Per ground-truth object (``gts`` order), the size in cells of the largest 8-connected
+    blob of the detector's foreground (argmax not background) that touches it, 0 where none
+    does: what the network marked there before the smallest-instance floor."""
+    out = []
+    for gi in gts:
+        if not gi:
+            continue
+        fg = logits[gi[0].image].argmax(axis=0) > 0
+        comp, _ = ndimage.label(fg, structure=np.ones((3, 3), bool))
+        sizes = np.bincount(comp.ravel())
+        for g in gi:
+            ids = np.unique(comp[g.mask])
+            out.append(max((sizes[k] for k in ids if k > 0), default=0))
+    return np.array(out, dtype=float)
+
+
 def report(det: Detector, ds, label: str, truth: tuple, echoes: np.ndarray) -> list[dict]:
     """Print one variant's AP, recall by size and echo from its ``truth`` (ground truth and
     logits, :func:`~litterlab.detect.train.truth_and_logits`) and the split's
@@ -104,6 +181,12 @@ def report(det: Detector, ds, label: str, truth: tuple, echoes: np.ndarray) -> l
     for name, m in (("touched", small & touched), ("untouched", small & ~touched)):
         peak, ring = np.median(echoes[m, 2:4], axis=0) if m.any() else (np.nan, np.nan)
         print(f"  4-7-cell objects {name}: {m.sum()}, echo peak {peak:.0f}, around them {ring:.0f} (median, 0-255)")
+    blobs = foreground_blobs(gts, logits, det.classes)[small & ~touched]
+    print(
+        "  4-7-cell objects untouched, by the largest foreground blob on them: "
+        + ", ".join(f"{k} cells {n}" for k, n in enumerate(np.bincount(blobs.astype(int), minlength=MIN_PIXELS)))
+        + f" (blobs under {MIN_PIXELS} cells are dropped)"
+    )
     for lo, hi in itertools.pairwise(RANGE_EDGES):
         m = (echoes[:, 1] >= lo) & (echoes[:, 1] < hi)
         if m.any():
@@ -114,14 +197,19 @@ def report(det: Detector, ds, label: str, truth: tuple, echoes: np.ndarray) -> l
     return rows
 
 
-def main(argv: list[str] | None = None) -> dict[str, list[dict]]:
+def main(argv: list[str] | None = None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--world", default="paper", choices=("paper", "seabed"))
     ap.add_argument("--split", default="test", choices=("test", "val"))
     ap.add_argument("--weights", default=None, help="another sonar network's file (default the world's)")
     ap.add_argument("--frames", type=int, default=None, help="the split's first N frames (default all)")
+    ap.add_argument(
+        "--postprocess", action="store_true", help="choose mask level and smallest instance on val, read test"
+    )
     a = ap.parse_args(argv)
     det = load_detector("sonar", temperature=1.0, path=a.weights, world=a.world)
+    if a.postprocess:
+        return postprocess(det, a.world, a.frames)
     ds = get_dataset("sonar", a.split, a.frames or DEFAULT_SIZES[a.split], progress=True, world=a.world)
     print(f"{a.world} world, sonar, {a.split} split ({len(ds)} frames), T = 1")
     gts, logits = truth_and_logits(det, ds)  # the network runs once; both variants read its logits

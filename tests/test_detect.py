@@ -169,6 +169,50 @@ def test_the_sonar_misses_script_reports_recall_by_size_for_both_masks(load_scri
     text = capsys.readouterr().out
     assert "echo peak" in text
     assert "litter over background: AP50" in text
+    assert "by the largest foreground blob on them" in text
+
+
+def test_foreground_blobs_reads_the_largest_blob_touching_each_object(load_script):
+    misses = load_script("sonar_misses")
+    lg = np.zeros((1, 3, 6, 6), np.float32)
+    lg[0, 0] = 1.0  # background everywhere but two blobs
+    lg[0, 1, 0, 0:2] = 2.0  # a 2-cell blob on the first object
+    lg[0, 2, 3:5, 3:5] = 2.0  # a 4-cell blob across the second
+    first = np.zeros((6, 6), bool)
+    first[0, 0:3] = True
+    second = np.zeros((6, 6), bool)
+    second[4, 4] = True
+    third = np.zeros((6, 6), bool)
+    third[2, 0] = True  # nothing marked there
+    gts = [[GroundTruth(0, 1, first), GroundTruth(0, 1, second), GroundTruth(0, 1, third)]]
+    assert misses.foreground_blobs(gts, lg, ("litter",)).tolist() == [2.0, 4.0, 0.0]
+
+
+def test_a_lower_mask_level_takes_a_cell_of_less_litter_probability(load_script):
+    misses = load_script("sonar_misses")
+    lg = np.zeros((1, 3, 2, 2), np.float32)
+    lg[0, 0] = np.log(0.6)  # P(background) 0.6, cube and sphere 0.2 each: P(litter) 0.4
+    lg[0, 1:] = np.log(0.2)
+    lg[0, :, 0, 0] = np.log([0.95, 0.025, 0.025])  # P(litter) 0.05
+    fg = {level: misses.litter_over_background(lg, level)[0].argmax(axis=0) > 0 for level in (0.5, 0.3)}
+    assert not fg[0.5].any()
+    assert fg[0.3].sum() == 3
+    assert not fg[0.3][0, 0]
+
+
+def test_the_sonar_misses_script_chooses_post_processing_on_val(load_script, capsys, tmp_path, monkeypatch):
+    misses = load_script("sonar_misses")
+    weights = ll.worlds.get("paper").weights_path("sonar")
+    monkeypatch.setenv("LITTERLAB_DATA", str(tmp_path))  # its rendered frames stay out of data/
+    out = misses.main(["--world", "paper", "--frames", "8", "--weights", str(weights), "--postprocess"])
+    grid = out["grid"]
+    assert (grid[0]["level"], grid[0]["min_pixels"]) == (None, 4)  # the shipped masks first
+    assert len(grid) == 1 + len(misses.MASK_LEVELS) * len(misses.MIN_SIZES)
+    assert out["chosen"]["val"]["AP50"] == max(r["val"]["AP50"] for r in grid)
+    for level in misses.MASK_LEVELS:  # a smaller smallest instance keeps at least as many
+        n = [r["test"]["n_det"] for r in grid if r["level"] == level]
+        assert n == sorted(n, reverse=True)
+    assert "chosen on val" in capsys.readouterr().out
 
 
 def test_a_few_training_steps_lower_the_loss():

@@ -215,12 +215,15 @@ for r in recall_by_size(gts, [dets["sonar"].instances(x, 1.0) for x in lg]):
 
 # %% [markdown]
 # Every object of 8 cells or more is found; the misses are all among the 4–7-cell ones (far, or
-# barely in the beam), more than half of the split, and 13 % of those no detection touches,
-# though their echo is plain in the frame (a median peak of 166 on the object against 21 around
-# it: `scripts/sonar_misses.py`). Three what-ifs, measured and not shipped, each leave AP@0.5
-# below 0.9: training 16 epochs instead of 8 (0.85, tighter masks, the same misses), training on
-# one litter class instead of cube and sphere (0.87), and masks where litter beats background
-# rather than the argmax of three classes (0.87) (README "Detection").
+# barely in the beam), more than half of the split, and 13 % of those no detection touches, though
+# their echo is plain in the frame (a median peak of 166 on the object against 21 around it:
+# `scripts/sonar_misses.py`). The network does see them: 40 of the 41 carry a cell at P(litter) >
+# 0.9, in a blob of 1–3 cells, and the detector drops every blob under 4 cells (`MIN_PIXELS`).
+# Four what-ifs, measured and not shipped, each leave AP@0.5 below 0.9: training 16 epochs instead
+# of 8 (0.85, tighter masks, the same misses), training on one litter class instead of cube and
+# sphere (0.87), masks where litter beats background rather than the argmax of three classes
+# (0.87), and a mask level and smallest blob chosen on the validation split (P(litter) > 0.3, 3
+# cells: 0.89 on test; `--postprocess`) (README "Detection").
 #
 # ## Why a temperature?
 #
