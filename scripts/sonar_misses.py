@@ -26,7 +26,8 @@ Reads ``world``'s sonar detector (or the network at ``--weights``, e.g. a what-i
 
 With ``--postprocess`` it asks instead whether post-processing alone lifts AP50: over a grid of
 mask levels (a cell joins the mask where the network's litter probability beats 0.5, 0.3, 0.2
-or 0.1, :func:`litter_over_background`) and smallest instances (2, 3 or 4 cells; the shipped
+or 0.1: ``mask_level`` of :func:`~litterlab.detect.instances.instances_from_logits`, which a
+detector's card can set) and smallest instances (2, 3 or 4 cells; the shipped
 detector drops blobs under 4, ``MIN_PIXELS``), it chooses the pair with the best AP50 on the
 validation split and reads it on the test split, the shipped masks beside them. The small
 objects it misses are segmented 1-3 cells large where their ground truth is 4-7 (README "What
@@ -52,17 +53,12 @@ from litterlab.detect.instances import MIN_PIXELS, instances_from_logits
 from litterlab.detect.train import DEFAULT_SIZES, evaluate, get_dataset, truth_and_logits
 
 
-def litter_over_background(logits: np.ndarray, level: float = 0.5) -> np.ndarray:
-    """Logits (N, 3, H, W) whose argmax is "litter's probability beats ``level``": background's
-    logit raised by ``logit(level) = ln(level / (1 - level))``, the litter classes'
-    log-sum-exp, and a class that never wins (module docstring). At ``level`` 0.5 litter beats
-    background; below it a cell goes to the mask on less. The raise is one constant on every
-    cell, so each blob's pooled litter score moves by a rank-keeping map and AP reads the
-    masks alone."""
+def litter_over_background(logits: np.ndarray) -> np.ndarray:
+    """Logits (N, 3, H, W) whose argmax is "litter beats background": background's, the
+    litter classes' log-sum-exp, and a class that never wins (module docstring)."""
     lg = np.asarray(logits, dtype=np.float32)
-    raise_bg = np.float32(np.log(level / (1.0 - level)))
     never = np.full_like(lg[:, :1], np.finfo(np.float32).min / 4)
-    return np.concatenate([lg[:, :1] + raise_bg, np.logaddexp(lg[:, 1:2], lg[:, 2:3]), never], axis=1)
+    return np.concatenate([lg[:, :1], np.logaddexp(lg[:, 1:2], lg[:, 2:3]), never], axis=1)
 
 
 #: The post-processing grid of ``--postprocess``: the litter probability a cell needs to join a
@@ -78,8 +74,7 @@ def postprocess_grid(det: Detector, truths: dict[str, tuple], shape: tuple[int, 
     for level, size in [(None, MIN_PIXELS), *itertools.product(MASK_LEVELS, MIN_SIZES)]:
         row: dict = {"level": level, "min_pixels": size}
         for split, (gts, logits) in truths.items():
-            lg = logits if level is None else litter_over_background(logits, level)
-            dets = [instances_from_logits(x, 1.0, size, det.classes) for x in lg]
+            dets = [instances_from_logits(x, 1.0, size, det.classes, mask_level=level) for x in logits]
             c = coco_ap(gts, dets, shape, det.classes)["all"]
             row[split] = {"AP50": c["AP50"], "AP": c["AP"], "n_det": sum(map(len, dets))}
         rows.append(row)

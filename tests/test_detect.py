@@ -7,9 +7,11 @@ import litterlab as ll
 
 torch = pytest.importorskip("torch")
 from litterlab.detect import instances_from_logits, load_detector, softmax  # noqa: E402
+from litterlab.detect.detector import Detector  # noqa: E402
 from litterlab.detect.evaluate import GroundTruth, ap50_within, average_precision, coco_ap, match, pr_curve  # noqa: E402
-from litterlab.detect.instances import Instance  # noqa: E402
+from litterlab.detect.instances import LITTER_ONLY, Instance, litter_foreground  # noqa: E402
 from litterlab.detect.losses import class_weights  # noqa: E402
+from litterlab.detect.model import UNet  # noqa: E402
 from litterlab.detect.train import train_model  # noqa: E402
 from litterlab.sim.datasets import make_dataset  # noqa: E402
 
@@ -188,16 +190,41 @@ def test_foreground_blobs_reads_the_largest_blob_touching_each_object(load_scrip
     assert misses.foreground_blobs(gts, lg, ("litter",)).tolist() == [2.0, 4.0, 0.0]
 
 
-def test_a_lower_mask_level_takes_a_cell_of_less_litter_probability(load_script):
-    misses = load_script("sonar_misses")
-    lg = np.zeros((1, 3, 2, 2), np.float32)
-    lg[0, 0] = np.log(0.6)  # P(background) 0.6, cube and sphere 0.2 each: P(litter) 0.4
-    lg[0, 1:] = np.log(0.2)
-    lg[0, :, 0, 0] = np.log([0.95, 0.025, 0.025])  # P(litter) 0.05
-    fg = {level: misses.litter_over_background(lg, level)[0].argmax(axis=0) > 0 for level in (0.5, 0.3)}
-    assert not fg[0.5].any()
-    assert fg[0.3].sum() == 3
-    assert not fg[0.3][0, 0]
+def test_a_lower_mask_level_takes_a_cell_of_less_litter_probability():
+    lg = np.zeros((3, 2, 2))
+    lg[0] = np.log(0.6)  # P(background) 0.6, cube and sphere 0.2 each: P(litter) 0.4
+    lg[1:] = np.log(0.2)
+    lg[:, 0, 0] = np.log([0.95, 0.025, 0.025])  # P(litter) 0.05
+    assert not litter_foreground(lg, 0.5).any()
+    assert litter_foreground(lg, 0.3).sum() == 3
+    assert not litter_foreground(lg, 0.3)[0, 0]
+    with pytest.raises(ValueError, match="mask level"):
+        litter_foreground(lg, 1.0)
+
+
+def test_a_mask_level_grows_a_litter_only_mask_and_keeps_its_pooled_score():
+    lg = np.full((3, 6, 6), -4.0)
+    lg[0] = 0.0
+    lg[1:, 2:4, 2:4] = 2.0  # a sure 2 x 2 core
+    lg[1:, 2:4, 4] = -0.9  # a rim of P(litter) 0.45: background by the argmax
+    shipped = instances_from_logits(lg, 1.0, 4, LITTER_ONLY)
+    grown = instances_from_logits(lg, 1.0, 4, LITTER_ONLY, mask_level=0.2)
+    assert [i.mask.sum() for i in shipped] == [4]
+    assert [i.mask.sum() for i in grown] == [6]
+    pooled = lg[:, grown[0].mask].mean(axis=1)  # eq. (3) on the blob's mean logits, unshifted
+    assert grown[0].score == pytest.approx(1 - softmax(pooled[:, None])[0, 0])
+    assert instances_from_logits(lg, 1.0, 5, LITTER_ONLY) == []  # under the smallest instance
+    with pytest.raises(ValueError, match="litter-only"):
+        instances_from_logits(lg, 1.0, 4, mask_level=0.3)
+
+
+def test_a_detectors_card_sets_how_its_logits_become_instances():
+    net = UNet(1)
+    assert load_detector("sonar", world="paper").min_pixels == 4
+    det = Detector("sonar", net, card={"min_pixels": 3, "mask_level": 0.3}, classes=LITTER_ONLY)
+    assert (det.min_pixels, det.mask_level) == (3, 0.3)
+    with pytest.raises(ValueError, match="mask_level"):
+        Detector("sonar", net, card={"mask_level": 1.5}, classes=LITTER_ONLY)
 
 
 def test_the_sonar_misses_script_chooses_post_processing_on_val(load_script, capsys, tmp_path, monkeypatch):

@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike
 from .._util import validate as v
 from ..world import worlds
 from ..world.worlds import DEFAULT_WORLD, World
-from .instances import BOTH_CLASSES, Instance, instances_from_logits
+from .instances import BOTH_CLASSES, MIN_PIXELS, Instance, instances_from_logits
 from .model import UNet, to_input
 
 #: Input channels of each sensor's network (the sensors are :data:`~litterlab.world.sensors.SENSORS`).
@@ -54,6 +54,11 @@ class Detector:
     (:data:`RUNTIMES`, default :data:`RUNTIME`) says where the network runs; on ONNX Runtime
     the network is exported from ``model``'s weights at the first call, and again whenever
     they have changed since (training edits them in place).
+
+    How logits become instances (:func:`~litterlab.detect.instances.instances_from_logits`)
+    follows the card: ``min_pixels`` (default :data:`~litterlab.detect.instances.MIN_PIXELS`)
+    and, for a litter-only detector, ``mask_level`` (default None, the argmax of all classes).
+    The shipped cards set neither.
     """
 
     def __init__(
@@ -69,6 +74,9 @@ class Detector:
         self.classes = tuple(classes)
         self.temperature = v.finite("temperature", temperature, 0.01, 1000.0)
         self.image_shape = tuple(self.card.get("image_shape", ())) or None
+        self.min_pixels = v.positive_int("min_pixels", self.card.get("min_pixels", MIN_PIXELS), 1, 1 << 20)
+        level = self.card.get("mask_level")
+        self.mask_level = None if level is None else v.finite("mask_level", level, 0.0, 1.0, lo_open=True, hi_open=True)
         self.runtime = runtime or RUNTIME
         if self.runtime not in RUNTIMES:
             raise ValueError(f"runtime must be one of {RUNTIMES}, got {self.runtime!r}")
@@ -128,7 +136,7 @@ class Detector:
         """Instances of one image's logits at ``temperature`` (default the detector's), in the
         classes it resolves (:attr:`classes`)."""
         t = self.temperature if temperature is None else temperature
-        return instances_from_logits(logits, t, classes=self.classes)
+        return instances_from_logits(logits, t, self.min_pixels, self.classes, self.mask_level)
 
     def __repr__(self) -> str:
         return f"Detector({self.sensor!r}, T={self.temperature:g}, classes={self.classes}, widths={self.model.widths})"

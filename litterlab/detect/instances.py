@@ -70,22 +70,42 @@ def softmax(logits: np.ndarray, temperature: float = 1.0) -> np.ndarray:
     return e / e.sum(axis=0, keepdims=True)
 
 
+def litter_foreground(logits: np.ndarray, level: float) -> np.ndarray:
+    """Cells of one image's logits (classes, H, W) where litter of any class is likelier than
+    ``level``: ``P_litter = 1 - P_background`` of eq. (3) at T = 1, i.e.
+    ``logsumexp(l_litter) - l_background > ln(level / (1 - level))``. At 0.5, litter beats
+    background; the argmax of all classes can instead hand a cell to background when a small
+    object's probability is split between cube and sphere."""
+    level = float(level)
+    if not 0.0 < level < 1.0:
+        raise ValueError(f"mask level must lie in (0, 1), got {level!r}")
+    lit = np.logaddexp.reduce(logits[1:], axis=0)
+    return lit - logits[0] > np.log(level / (1.0 - level))
+
+
 def instances_from_logits(
     logits: np.ndarray,
     temperature: float = 1.0,
     min_pixels: int = MIN_PIXELS,
     classes: tuple[str, ...] = BOTH_CLASSES,
+    mask_level: float | None = None,
 ) -> list[Instance]:
     """Instances of one image's logits (classes, H, W), highest class score first; ``classes``
     the detector resolves (:data:`BOTH_CLASSES`, or :data:`LITTER_ONLY`: foreground blobs
-    labelled ``litter``, module docstring)."""
+    labelled ``litter``, module docstring). Blobs under ``min_pixels`` cells are dropped. For a
+    litter-only detector, ``mask_level`` (default None: the argmax of all classes) makes the
+    foreground the cells of :func:`litter_foreground` at that level instead; scores are pooled
+    from the logits as they are either way."""
     logits = np.asarray(logits, dtype=np.float64)
     cls = argmax_rows(logits)[0]  # the temperature never changes the argmax: T only reshapes confidence
     litter_only = tuple(classes) == LITTER_ONLY
     if not litter_only and tuple(classes) != BOTH_CLASSES:
         raise ValueError(f"classes must be {BOTH_CLASSES} or {LITTER_ONLY}, got {classes!r}")
+    if mask_level is not None and not litter_only:
+        raise ValueError("mask_level applies to a litter-only detector (classes=LITTER_ONLY)")
     out = []
-    regions = {LITTER_ID: (cls > 0, LITTER)} if litter_only else {c: (cls == c, n) for c, n in LABELS.items()}
+    fg = (cls > 0) if mask_level is None else litter_foreground(logits, mask_level)
+    regions = {LITTER_ID: (fg, LITTER)} if litter_only else {c: (cls == c, n) for c, n in LABELS.items()}
     for c, (where, name) in regions.items():
         comp, n = ndimage.label(where, structure=_EIGHT)
         if n == 0:
