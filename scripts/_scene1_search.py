@@ -36,9 +36,14 @@ def sensors_of(ap: argparse.ArgumentParser, a: argparse.Namespace) -> tuple[str,
         ap.error(f"--sensors {a.sensors!r}: camera, sonar or both")
 
 
+def planner_name(a: argparse.Namespace) -> str:
+    """``--planner``, or the world's default planner."""
+    return a.planner or worlds.get(a.world).planner
+
+
 def planner_of(a: argparse.Namespace):
-    """The planner ``--planner`` (default the world's) at ``--spacing``."""
-    return make_planner(a.planner or worlds.get(a.world).planner, spacing=a.spacing)
+    """The planner :func:`planner_name` at ``--spacing``."""
+    return make_planner(planner_name(a), spacing=a.spacing)
 
 
 def run_scene1(a: argparse.Namespace, sensors: tuple[str, ...], planner, seed: int, observer):

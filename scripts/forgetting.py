@@ -20,10 +20,9 @@ import argparse
 import math
 
 import numpy as np
-from _scene1_search import add_search_args, planner_of, run_scene1, sensors_of
+from _scene1_search import add_search_args, planner_name, planner_of, run_scene1, sensors_of
 
 from litterlab.mapping.voxelmap import PAPER_BOUNDS, probability
-from litterlab.world import worlds
 
 
 class ForgetLog:
@@ -102,7 +101,7 @@ def main(argv: list[str] | None = None) -> list[dict]:
         seeds = [int(s) for s in a.seeds.split(",") if s]
     except ValueError:
         ap.error(f"--seeds {a.seeds!r}: comma-separated integers")
-    name = a.planner or worlds.get(a.world).planner
+    name = planner_name(a)
     rows = []
     for seed in seeds:
         log = ForgetLog(PAPER_BOUNDS)

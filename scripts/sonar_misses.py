@@ -136,7 +136,7 @@ def object_echoes(ds, gts, seed: int = 0) -> np.ndarray:
     return np.array(rows, dtype=float).reshape(-1, 5)
 
 
-def foreground_blobs(gts, logits: np.ndarray, classes: tuple[str, ...]) -> np.ndarray:
+def foreground_blobs(gts, logits: np.ndarray) -> np.ndarray:
     """Per ground-truth object (``gts`` order), the size in cells of the largest 8-connected
     blob of the detector's foreground (argmax not background) that touches it, 0 where none
     does: what the network marked there before the smallest-instance floor."""
@@ -176,7 +176,7 @@ def report(det: Detector, ds, label: str, truth: tuple, echoes: np.ndarray) -> l
     for name, m in (("touched", small & touched), ("untouched", small & ~touched)):
         peak, ring = np.median(echoes[m, 2:4], axis=0) if m.any() else (np.nan, np.nan)
         print(f"  4-7-cell objects {name}: {m.sum()}, echo peak {peak:.0f}, around them {ring:.0f} (median, 0-255)")
-    blobs = foreground_blobs(gts, logits, det.classes)[small & ~touched]
+    blobs = foreground_blobs(gts, logits)[small & ~touched]
     print(
         "  4-7-cell objects untouched, by the largest foreground blob on them: "
         + ", ".join(f"{k} cells {n}" for k, n in enumerate(np.bincount(blobs.astype(int), minlength=MIN_PIXELS)))

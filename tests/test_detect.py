@@ -187,7 +187,7 @@ def test_foreground_blobs_reads_the_largest_blob_touching_each_object(load_scrip
     third = np.zeros((6, 6), bool)
     third[2, 0] = True  # nothing marked there
     gts = [[GroundTruth(0, 1, first), GroundTruth(0, 1, second), GroundTruth(0, 1, third)]]
-    assert misses.foreground_blobs(gts, lg, ("litter",)).tolist() == [2.0, 4.0, 0.0]
+    assert misses.foreground_blobs(gts, lg).tolist() == [2.0, 4.0, 0.0]
 
 
 def test_a_lower_mask_level_takes_a_cell_of_less_litter_probability():
