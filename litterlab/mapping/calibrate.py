@@ -136,9 +136,14 @@ def sweep_path(sensor: str, world: str | World = DEFAULT_WORLD) -> Path:
 
 
 #: Temperatures at which every sweep frame is scored (the frames are rendered and the network
-#: run once; only eq. (3) is re-applied): the grid the paper's T is inferred on (README "The
-#: paper's T") and what the notebook on T shows.
-SWEEP_TEMPERATURES = (1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0)
+#: run once; only eq. (3) is re-applied): the grids the paper's T is inferred on (README "The
+#: paper's T") and what the notebook on T shows. They run to 24 because the paper world's sonar
+#: only starts to degrade near T = 9: its litter margins are 12-19 nats and keeping at 0.8 needs
+#: T ln 4 (25 nats at T = 18).
+SWEEP_TEMPERATURES = (
+    *(1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0),
+    *(9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 16.0, 18.0, 20.0, 22.0, 24.0),
+)
 
 
 def tables_from_sweep(sweep: Sweep, temperature: float | None = None) -> SensorModel:
