@@ -209,6 +209,30 @@ def test_a_changed_scene_makes_the_cached_experiment_stale(tmp_data, monkeypatch
     assert "computed under other settings" in capsys.readouterr().err
 
 
+def test_a_stale_cache_recomputes_only_the_episodes_whose_jobs_changed(tmp_data, monkeypatch, capsys):
+    from litterlab.experiments import our_runs as paper
+
+    runs = (paper.Run("active", "active"), paper.Run("lawnmower", "lawnmower"))
+    exp = paper.Experiment("tiny5", "scene2", runs, seeds=(0, 1), measurement="model", max_distance=6.0)
+    _with(monkeypatch, paper, exp)
+    first = paper.load_results("tiny5", progress=False)
+    cached = json.loads(paper.cache_path("tiny5").read_text())
+    assert [len(k) for k in cached["job_keys"].values()] == [2, 2]
+    # the active curve's planner changes; the lawnmower's jobs do not
+    changed = dataclasses.replace(exp, runs=(paper.Run("active", "active", spacing=3.0), runs[1]))
+    _with(monkeypatch, paper, changed)
+    calls = []
+    real = paper.episode_record
+    monkeypatch.setattr(paper, "episode_record", lambda job: calls.append(job.planner_kw) or real(job))
+    again = paper.load_results("tiny5", progress=False)
+    assert "computed under other settings" in capsys.readouterr().err
+    assert calls == [(("spacing", 3.0),)] * 2  # the two active episodes, not the lawnmower's
+    for a, b in zip(first.episodes["lawnmower"], again.episodes["lawnmower"], strict=True):
+        assert a.distance == b.distance
+        assert np.array_equal(a.found_at, b.found_at, equal_nan=True)
+    assert not paper.partial_path("tiny5").exists()
+
+
 @pytest.mark.slow
 def test_rule_report_regenerates_on_small_data(tmp_data):
     from litterlab.experiments.detection import rule_report, rules_path

@@ -268,21 +268,34 @@ def partial_path(name: str, world: str = DEFAULT_WORLD) -> Path:
 
 
 def run_experiment(
-    exp: Experiment, progress: bool = True, workers: int = 1, resume: bool = False, dask: str | None = None
+    exp: Experiment,
+    progress: bool = True,
+    workers: int = 1,
+    resume: bool = False,
+    dask: str | None = None,
+    reuse: dict[str, dict] | None = None,
 ) -> Results:
     """Run every curve of ``exp`` for every seed (paths kept for the first seed) through the
     runner (:func:`~.runner.run_jobs`).
 
     With ``resume``, each finished episode is appended to :func:`partial_path` and episodes
     already there under the same job key are not run again: an interrupted recompute resumes
-    where it stopped. ``workers > 1`` runs episodes in that many processes, ``dask`` on a Dask
-    cluster; each episode depends only on its job, so the results are the same either way.
+    where it stopped; ``reuse`` (job key -> episode record, from a stale cache) adds the records
+    of jobs that did not change to that log first. ``workers > 1`` runs episodes in that many
+    processes, ``dask`` on a Dask cluster; each episode depends only on its job, so the results
+    are the same either way.
     """
     items = exp.jobs()
+    store = JsonLines(partial_path(exp.name, exp.world)) if resume else None
+    if store is not None and reuse:
+        have = store.done()
+        for k in dict.fromkeys(job_key(job) for _, _, job in items):
+            if k in reuse and k not in have:
+                store.add(k, reuse[k])
     recs = run_jobs(
         [job for _, _, job in items],
         episode_record,
-        store=JsonLines(partial_path(exp.name, exp.world)) if resume else None,
+        store=store,
         workers=workers,
         dask=dask,
         progress=progress,
@@ -291,6 +304,31 @@ def run_experiment(
     done = {(run.label, seed): rec for (run, seed, _), rec in zip(items, recs, strict=True)}
     episodes = {r.label: [EpisodeResult.from_record(done[(r.label, s)]) for s in exp.seeds] for r in exp.runs}
     return Results(exp, episodes, {n: m.source for n, m in exp.models().items()})
+
+
+def cache_payload(res: Results) -> dict:
+    """What :func:`load_results` caches of ``res``: its key, the tables' sources, each curve's
+    episode records and their job keys (so that a cache made stale by a change keeps the
+    episodes whose jobs it left unchanged: :func:`reusable_episodes`)."""
+    exp = res.experiment
+    keys: dict[str, list[str]] = {}
+    for run, _seed, job in exp.jobs():
+        keys.setdefault(run.label, []).append(job_key(job))
+    return {
+        "key": _key(exp),
+        "experiment": exp.name,
+        "world": exp.world,
+        "version": __version__,
+        "tables": res.tables,
+        "episodes": {lab: [r.to_record(path=len(r.path) > 0) for r in eps] for lab, eps in res.episodes.items()},
+        "job_keys": keys,
+    }
+
+
+def reusable_episodes(cache: dict) -> dict[str, dict]:
+    """Job key -> episode record of a cache's episodes (none for a cache without job keys)."""
+    keys = cache.get("job_keys", {})
+    return {k: rec for lab, recs in cache["episodes"].items() for k, rec in zip(keys.get(lab, ()), recs, strict=lab in keys)}
 
 
 def load_results(
@@ -315,24 +353,23 @@ def load_results(
     exp = EXPERIMENTS[world][name]
     workers = v.positive_int("workers", workers, 1, 256)
     path, key = cache_path(name, world), _key(exp)
+    reuse: dict[str, dict] = {}
     if not recompute and path.is_file():
         try:
             d = json.loads(path.read_text())
             if d.get("key") == key:
                 eps = {lab: [EpisodeResult.from_record(r) for r in recs] for lab, recs in d["episodes"].items()}
                 return Results(exp, eps, d.get("tables", {}))
-            print(f"litterlab: {path.name} was computed under other settings; recomputing", file=sys.stderr)
+            reuse = reusable_episodes(d)
+            print(
+                f"litterlab: {path.name} was computed under other settings; recomputing the episodes whose jobs "
+                f"changed ({len(reuse)} of its episodes are there to keep where their job is unchanged)",
+                file=sys.stderr,
+            )
         except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
             print(f"litterlab: {path} is corrupt ({e}); recomputing", file=sys.stderr)
-    res = run_experiment(exp, progress=progress, workers=workers, resume=True, dask=dask)
-    payload = {
-        "key": key,
-        "experiment": name,
-        "world": world,
-        "version": __version__,
-        "tables": res.tables,
-        "episodes": {lab: [r.to_record(path=len(r.path) > 0) for r in eps] for lab, eps in res.episodes.items()},
-    }
+    res = run_experiment(exp, progress=progress, workers=workers, resume=True, dask=dask, reuse=reuse)
+    payload = cache_payload(res)
     atomic_write_text(path, json.dumps(payload, separators=(",", ":")))
     JsonLines(partial_path(name, world)).remove()
     return res
