@@ -25,15 +25,26 @@ def test_residuals_are_zero_at_the_papers_numbers():
 
 
 def test_the_fit_runs_on_a_tiny_grid_and_picks_its_least_loss(tmp_path, monkeypatch):
-    monkeypatch.setattr(fit, "GRID", (1.0, 3.0))
+    monkeypatch.setattr(fit, "GRID", {"camera": (1.0, 3.0), "sonar": (1.0, 3.0)})
+    monkeypatch.setattr(fit, "PIPELINE_SONAR", (1.0, 3.0))
+    monkeypatch.setattr(fit, "PIPELINE_MEASUREMENT", "model")  # the stage's plumbing, without rendering
     monkeypatch.setattr(fit, "SEEDS", (0,))
     monkeypatch.setattr(fit, "CAP", 8.0)
     monkeypatch.setattr(fit, "fit_path", lambda: tmp_path / "fit.json")
     analytic = {s: ll.SensorModel.analytic(s) for s in ("camera", "sonar")}
     monkeypatch.setattr(fit, "tables_at", lambda s, t, world=None: analytic[s].truncated(30.0 / t))
     out = fit.infer_temperature(progress=False)
-    assert len(out["table"]) == 4
-    best = min(out["table"], key=lambda r: r["loss"])
+    assert len(out["model"]["table"]) == 4
+    mb = min(out["model"]["table"], key=lambda r: r["loss"])
+    assert out["model"]["best"] == mb
+    # the pipeline stage runs at the model stage's T_camera, over PIPELINE_SONAR, and picks the pair
+    assert out["pipeline"]["T_camera"] == mb["T_camera"]
+    assert [(r["T_camera"], r["T_sonar"]) for r in out["pipeline"]["table"]] == [
+        (mb["T_camera"], 1.0),
+        (mb["T_camera"], 3.0),
+    ]
+    best = min(out["pipeline"]["table"], key=lambda r: r["loss"])
+    assert out["best"] == best
     assert out["chosen"] == {"camera": best["T_camera"], "sonar": best["T_sonar"]}
     assert set(best["residuals"]) == {"active", "lawnmower", "active_by_27", "lawnmower_by_27", "fusion", "singles_tie"}
     assert json.loads((tmp_path / "fit.json").read_text())["chosen"] == out["chosen"]
@@ -42,6 +53,19 @@ def test_the_fit_runs_on_a_tiny_grid_and_picks_its_least_loss(tmp_path, monkeypa
     jobs = fit.jobs()
     assert sum(label == "camera" for label, *_ in jobs) == 2
     assert sum(label == "active" for label, *_ in jobs) == 4
+    pjobs = fit.pipeline_jobs(1.0)
+    assert sum(label == "camera" for label, *_ in pjobs) == 1
+    assert {dict(j.temperatures).get("sonar") for label, _, _, j in pjobs if label == "sonar"} == {1.0, 3.0}
+
+
+def test_the_pipeline_stage_runs_the_detectors_at_its_temperatures(monkeypatch):
+    monkeypatch.setattr(fit, "PIPELINE_SONAR", (1.0, 3.0))
+    items = fit.pipeline_jobs(4.0)
+    assert {j.measurement for *_, j in items} == {"pipeline"}
+    for _label, (tc, ts), _seed, job in items:
+        assert dict(job.temperatures) == {s: t for s, t in (("camera", tc), ("sonar", ts)) if t is not None}
+        assert job.models is None  # the tables calibrated at those T, not given
+    assert {ts for label, (_tc, ts), *_ in items if label == "fused"} == set(fit.PIPELINE_SONAR)
 
 
 def test_the_shipped_temperature_is_the_committed_fits_choice():
@@ -50,12 +74,25 @@ def test_the_shipped_temperature_is_the_committed_fits_choice():
     assert d["scene"] == "scene1"
     assert d["chosen"] == dict(ll.worlds.get("paper").temperature)
     assert dict(ll.worlds.get("seabed").temperature) == d["chosen"]  # the same T in both worlds
-    assert len(d["table"]) == len(d["grid"]) ** 2
-    assert d["best"]["loss"] == min(r["loss"] for r in d["table"])
+    model, pipe = d["model"], d["pipeline"]
+    assert len(model["table"]) == len(d["grid"]["camera"]) * len(d["grid"]["sonar"])
+    assert model["best"]["loss"] == min(r["loss"] for r in model["table"])
+    stages = [model]
+    if pipe is None:  # no pipeline stage: the model stage's least loss is the choice
+        assert d["best"] == model["best"]
+    else:
+        assert pipe["T_camera"] == model["best"]["T_camera"]
+        assert [r["T_sonar"] for r in pipe["table"]] == pipe["T_sonar"]
+        assert d["best"] == pipe["best"]
+        assert d["best"]["loss"] == min(r["loss"] for r in pipe["table"])
+        stages.append(pipe)
     # a tie goes to the smallest temperatures, and every tied pair is listed
-    tied = [tuple(p) for p in d["tied"]]
-    assert tied[0] == (d["chosen"]["camera"], d["chosen"]["sonar"]) == min(tied)
-    assert {(r["T_camera"], r["T_sonar"]) for r in d["table"] if r["loss"] == d["best"]["loss"]} == set(tied)
+    for stage in stages:
+        tied = [tuple(p) for p in stage["tied"]]
+        assert tied[0] == (stage["best"]["T_camera"], stage["best"]["T_sonar"]) == min(tied)
+        assert {(r["T_camera"], r["T_sonar"]) for r in stage["table"] if r["loss"] == stage["best"]["loss"]} == set(
+            tied
+        )
 
 
 def test_the_fit_figure_names_the_chosen_pair():
@@ -68,7 +105,7 @@ def test_the_fit_figure_names_the_chosen_pair():
     figure = ll.figures.REGISTRY["temperature_fit"]
     assert figure.worlds == ("paper",)
     fig = figure.draw(progress=False)
-    title = fig.axes[0].get_title()
+    title = " ".join(ax.get_title() for ax in fig.axes)
     assert f"T_camera {d['chosen']['camera']:g}" in title
     assert f"T_sonar {d['chosen']['sonar']:g}" in title
     plt.close(fig)

@@ -7,7 +7,9 @@ import argparse
 
 def add(sub) -> None:
     p = sub.add_parser(
-        "infer-t", help="infer the paper's (T_camera, T_sonar) on scene 1 (model-persistent mode, resumable)"
+        "infer-t",
+        help="infer the paper's (T_camera, T_sonar) on scene 1"
+        " (a model-persistent grid, then a pipeline stage where one is set; resumable)",
     )
     p.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
     p.add_argument("--quiet", action="store_true")
@@ -20,10 +22,16 @@ def run(args: argparse.Namespace) -> int:
     if not 1 <= args.workers <= 256:
         raise ValueError(f"--workers must be in [1, 256], got {args.workers}")
     fit = infer_temperature(progress=not args.quiet, workers=args.workers)
-    best = fit["best"]
+    best, model, pipe, grid = fit["best"], fit["model"]["best"], fit["pipeline"], fit["grid"]
+    searched = f"the model stage's {len(grid['camera'])} x {len(grid['sonar'])} grid"
+    if pipe is not None:
+        searched = (
+            f"the pipeline stage over T_sonar {', '.join(f'{t:g}' for t in pipe['T_sonar'])}, after {searched} "
+            f"picked ({model['T_camera']:g}, {model['T_sonar']:g}) at loss {model['loss']:.3f}"
+        )
     print(
         f"wrote {fit_path()}: T_camera = {best['T_camera']:g}, T_sonar = {best['T_sonar']:g} "
-        f"(loss {best['loss']:.3f} over a {len(fit['grid'])} x {len(fit['grid'])} grid)"
+        f"(loss {best['loss']:.3f}; {searched})"
     )
     for name, r in best["residuals"].items():
         print(f"  residual {name}: {r:+.3f}")

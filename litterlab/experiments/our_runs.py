@@ -7,7 +7,8 @@ masks into ``z_i``, update with the calibrated tables; the paper's detection rul
 experiment names another), each episode capped at
 :data:`~.settings.MAX_DISTANCE`. Results are cached per world as JSON under ``data/worlds/WORLD/results/`` (written
 atomically, keyed by everything they depend on), so figures redraw in seconds; a cache that is
-missing, corrupt or computed under other settings is recomputed, with a note. Recomputing all
+missing, corrupt or computed under other settings is recomputed, with a note (a stale one only
+in the episodes whose jobs changed: the cache keeps each episode's job key). Recomputing all
 of them takes about 64 minutes on 2 cores, the paper's three 36 (``litterlab figures --recompute
 --workers 2``).
 """
@@ -328,7 +329,9 @@ def cache_payload(res: Results) -> dict:
 def reusable_episodes(cache: dict) -> dict[str, dict]:
     """Job key -> episode record of a cache's episodes (none for a cache without job keys)."""
     keys = cache.get("job_keys", {})
-    return {k: rec for lab, recs in cache["episodes"].items() for k, rec in zip(keys.get(lab, ()), recs, strict=lab in keys)}
+    return {
+        k: rec for lab, recs in cache["episodes"].items() for k, rec in zip(keys.get(lab, ()), recs, strict=lab in keys)
+    }
 
 
 def load_results(

@@ -9,17 +9,23 @@ against the paper's scene-1 numbers (§IV):
 * ``active_comparison`` (the 3 m grid): fused search about twice as fast as either sensor alone,
   with no clear winner between the two singles.
 
-**Grid**: both temperatures over :data:`GRID` (a subset of the temperatures every sweep frame
-is scored at, :data:`~litterlab.mapping.calibrate.SWEEP_TEMPERATURES`, so each pair's tables
-come from the paper world's sweep records without rendering: :func:`~litterlab.mapping.calibrate.tables_at`).
-
 **Episodes**: each pair runs the five curves (active and lawnmower with both sensors on the 6 m
 grid and 12 m lanes; fused, sonar alone and camera alone on the 3 m grid) for :data:`SEEDS`
-seeds in ``"model-persistent"`` mode: ``z`` drawn from the pair's tables once per object (or
-seafloor voxel) and table cell, the persistence real detections have (a detector that misses an
-object from one spot misses it there again), about 50 times faster than the pipeline. Camera
-alone depends on ``T_camera`` only and sonar alone on ``T_sonar`` only, so each runs once per
-temperature.
+seeds. Camera alone depends on ``T_camera`` only and sonar alone on ``T_sonar`` only, so each
+runs once per temperature.
+
+**Two stages.** The *model stage* searches each sensor's T over its grid (:data:`GRID`, a subset
+of the temperatures every sweep frame is scored at,
+:data:`~litterlab.mapping.calibrate.SWEEP_TEMPERATURES`, so each pair's tables come from the
+paper world's sweep records without rendering: :func:`~litterlab.mapping.calibrate.tables_at`)
+in ``"model-persistent"`` mode: ``z`` drawn from the pair's tables once per object (or seafloor
+voxel) and table cell, the persistence real detections have, about 50 times faster than the
+pipeline. Where the sonar degrades, model mode does not stand for the pipeline (persistent model
+mode put fused search at 40 m at (4, 14), where rendered frames take 11 m), so a *pipeline
+stage* can confirm on rendered frames: ``T_camera`` at the model stage's choice, ``T_sonar`` over
+:data:`PIPELINE_SONAR`, the detectors run at those T and the tables calibrated at them, the same
+curves, seeds and loss; its least loss is then the paper's T. (The shipped fit has none: its
+grid stops at 6, where every T_sonar ties.)
 
 **Loss**: the sum of squared residuals
 
@@ -32,12 +38,12 @@ temperature.
 them all within the cap counts :data:`NEVER` m), ``N27`` the median number found by 27 m. The
 pair with the least loss is the paper's T (:data:`~litterlab.world.worlds.PAPER_TEMPERATURE`,
 the same in both worlds); a tie goes to the smallest temperatures (the least degradation: the
-first in the grid's order, camera before sonar), and the record lists every tied pair
+first in the grid's order, camera before sonar), and each stage's record lists every tied pair
 (``tied``); nothing else is fitted, and scene 2, random layouts and the seabed world are
 predictions.
 
-``litterlab infer-t`` writes ``data/worlds/paper/results/temperature_fit.json``: the grid, the
-loss, every pair's medians and loss, the chosen pair and its residuals.
+``litterlab infer-t`` writes ``data/worlds/paper/results/temperature_fit.json``: the grids, the
+loss, every pair's medians and loss in each stage, the chosen pair and its residuals.
 """
 
 from __future__ import annotations
@@ -57,15 +63,22 @@ from ..mapping.calibrate import Sweep, sweep_path, tables_at
 from ..mapping.sensor_models import SensorModel
 from ..world import worlds
 from ..world.scene import Scene
-from .episodes import EpisodeJob
+from .episodes import EpisodeJob, weights_digest
 from .runner import JsonLines, run_jobs
 from .settings import MAX_DISTANCE
 from .stats import count_quartiles, found_by, never_as_inf
 
-#: The temperatures each sensor's T is searched over.
-GRID = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0)
+#: The temperatures each sensor's T is searched over in the model stage.
+GRID: dict[str, tuple[float, ...]] = {
+    "camera": (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0),
+    "sonar": (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0),
+}
+#: The pipeline stage's sonar temperatures (none: the shipped fit has no pipeline stage; every
+#: T_sonar of its grid ties, README "The paper's T").
+PIPELINE_SONAR: tuple[float, ...] = ()
 SEEDS = (0, 1, 2)
 MEASUREMENT = "model-persistent"
+PIPELINE_MEASUREMENT = "pipeline"
 #: Each episode's distance cap (m), and what a search that never finds everything within it
 #: counts as in the loss.
 CAP = MAX_DISTANCE
@@ -96,23 +109,35 @@ def _pair(label: str, tc: float, ts: float) -> tuple[float | None, float | None]
     return (tc if "camera" in sensors else None, ts if "sonar" in sensors else None)
 
 
-def _pairs(label: str) -> list[tuple[float | None, float | None]]:
-    """The pairs a curve is run at (each once)."""
-    return list(dict.fromkeys(_pair(label, tc, ts) for tc in GRID for ts in GRID))
+def _grid_pairs(cameras: tuple[float, ...], sonars: tuple[float, ...]) -> list[tuple[float, float]]:
+    """Every (T_camera, T_sonar) of a stage, camera major."""
+    return [(tc, ts) for tc in cameras for ts in sonars]
 
 
-def jobs() -> list[tuple[str, tuple[float | None, float | None], int, EpisodeJob]]:
-    """Every episode of the fit: ``(curve, (T_camera, T_sonar), seed, job)``."""
+def _jobs(
+    pairs: list[tuple[float, float]], measurement: str
+) -> list[tuple[str, tuple[float | None, float | None], int, EpisodeJob]]:
+    """Every episode of one stage at ``pairs``: ``(curve, (T_camera, T_sonar), seed, job)``, each
+    curve once per pair it depends on. Model mode runs the pair's tables
+    (:func:`~litterlab.mapping.calibrate.tables_at`); the pipeline runs the detectors at those T
+    with the tables calibrated at them (the job's ``temperatures``)."""
     wld = worlds.get(WORLD)
     scene = wld.scene(Scene.paper(SCENE))
-    tables: dict[tuple[str, float | None], SensorModel] = {
-        (s, t): tables_at(s, t, world=WORLD) for s in ("camera", "sonar") for t in GRID
-    }
+    tables: dict[tuple[str, float], SensorModel] = {}
     out = []
     for label, (planner, sensors, spacing) in CURVES.items():
         name = wld.planner_for(planner)
-        for tc, ts in _pairs(label):
-            models = {s: tables[s, tc if s == "camera" else ts] for s in sensors}
+        for tc, ts in dict.fromkeys(_pair(label, tc, ts) for tc, ts in pairs):
+            temps = tuple((s, t) for s, t in (("camera", tc), ("sonar", ts)) if t is not None)
+            if measurement == PIPELINE_MEASUREMENT:
+                settings: dict[str, Any] = {"temperatures": temps}
+                models = None
+            else:
+                settings = {}
+                for s, t in temps:
+                    if (s, t) not in tables:
+                        tables[s, t] = tables_at(s, t, world=WORLD)
+                models = {s: tables[s, t] for s, t in temps}
             for seed in SEEDS:
                 job = EpisodeJob.make(
                     scene,
@@ -120,13 +145,24 @@ def jobs() -> list[tuple[str, tuple[float | None, float | None], int, EpisodeJob
                     models,
                     planner_kw=(("spacing", spacing),) if spacing is not None else (),
                     sensors=sensors,
-                    measurement=MEASUREMENT,
+                    measurement=measurement,
                     world=WORLD,
                     seed=seed,
                     max_distance=CAP,
+                    **settings,
                 )
                 out.append((label, (tc, ts), seed, job))
     return out
+
+
+def jobs() -> list[tuple[str, tuple[float | None, float | None], int, EpisodeJob]]:
+    """Every episode of the model stage: ``(curve, (T_camera, T_sonar), seed, job)``."""
+    return _jobs(_grid_pairs(GRID["camera"], GRID["sonar"]), MEASUREMENT)
+
+
+def pipeline_jobs(t_camera: float) -> list[tuple[str, tuple[float | None, float | None], int, EpisodeJob]]:
+    """Every episode of the pipeline stage, at ``T_camera = t_camera`` and :data:`PIPELINE_SONAR`."""
+    return _jobs(_grid_pairs((t_camera,), PIPELINE_SONAR), PIPELINE_MEASUREMENT)
 
 
 def _summary(job: EpisodeJob) -> dict:
@@ -160,52 +196,78 @@ def residuals(m: dict[str, dict[str, float]]) -> dict[str, float]:
 
 
 def fit_key() -> str:
-    """The fit's cache key: its settings, the paper world's sweep records and the package version."""
-    h = hashlib.sha1(repr((GRID, SEEDS, MEASUREMENT, CAP, NEVER, TARGETS, CURVES, SCENE, __version__)).encode())
+    """The fit's cache key: its settings, the paper world's sweep records at the grids'
+    temperatures, the detector weights (the pipeline stage's) and the package version."""
+    settings = (GRID, PIPELINE_SONAR, SEEDS, MEASUREMENT, PIPELINE_MEASUREMENT, CAP, NEVER, TARGETS, CURVES, SCENE)
+    h = hashlib.sha1(repr((*settings, __version__)).encode())
     for sensor in ("camera", "sonar"):
         path = sweep_path(sensor, WORLD)
         if not path.is_file():
             h.update(b"missing")
             continue
         sw = Sweep.load(path)  # what it recorded, not which T it was last rebinned at
-        for a in (sw.ranges, sw.bearings, sw.present, *(sw.detected_at[k] for k in sorted(sw.detected_at))):
+        temps = set(GRID[sensor]) | (set(PIPELINE_SONAR) if sensor == "sonar" else set())
+        keys = sorted(k for k in sw.detected_at if k[1] in temps)
+        for a in (sw.ranges, sw.bearings, sw.present, *(sw.detected_at[k] for k in keys)):
             h.update(np.ascontiguousarray(a).tobytes())
+    h.update(weights_digest(("camera", "sonar"), WORLD).encode())
     return h.hexdigest()
 
 
-def infer_temperature(progress: bool = True, workers: int = 1, save: bool = True) -> dict:
-    """Run the fit (resumable: finished episodes are kept in a log beside the result) and return
-    its record: grid, loss, per-pair medians and loss, the chosen pair and its residuals."""
-    items = jobs()
-    store = JsonLines(fit_path().with_suffix(".partial.jsonl"))
-    recs = run_jobs([j for *_, j in items], _summary, store=store, workers=workers, progress=progress, desc="T fit")
+def _stage(
+    items: list[tuple[str, tuple[float | None, float | None], int, EpisodeJob]],
+    pairs: list[tuple[float, float]],
+    store: JsonLines,
+    workers: int,
+    progress: bool,
+    desc: str,
+) -> dict[str, Any]:
+    """Run one stage's episodes and score its pairs: its table (per-pair medians, residuals and
+    loss), its least-loss row and every pair tied with it."""
+    recs = run_jobs([j for *_, j in items], _summary, store=store, workers=workers, progress=progress, desc=desc)
     by: dict[tuple[str, float | None, float | None], list[dict]] = {}
     for (label, (tc, ts), _seed, _job), rec in zip(items, recs, strict=True):
         by.setdefault((label, tc, ts), []).append(rec)
     medians = {k: {"distance": _median_distance(v), "by_27": _median_count(v)} for k, v in by.items()}
     table: list[dict[str, Any]] = []
-    for tc in GRID:
-        for ts in GRID:
-            m = {lab: medians[(lab, *_pair(lab, tc, ts))] for lab in CURVES}
-            r = residuals(m)
-            loss = sum(x * x for x in r.values())
-            table.append({"T_camera": tc, "T_sonar": ts, "medians": m, "residuals": r, "loss": loss})
+    for tc, ts in pairs:
+        m = {lab: medians[(lab, *_pair(lab, tc, ts))] for lab in CURVES}
+        r = residuals(m)
+        table.append(
+            {"T_camera": tc, "T_sonar": ts, "medians": m, "residuals": r, "loss": sum(x * x for x in r.values())}
+        )
     best = min(table, key=lambda row: row["loss"])  # the first in grid order: the smallest Ts of a tie
     tied = [[row["T_camera"], row["T_sonar"]] for row in table if row["loss"] <= best["loss"] + 1e-12]
+    return {"table": table, "best": best, "tied": tied}
+
+
+def infer_temperature(progress: bool = True, workers: int = 1, save: bool = True) -> dict:
+    """Run the fit, both stages (resumable: finished episodes are kept in a log beside the
+    result), and return its record: the grids, the loss, each stage's per-pair medians and loss,
+    its least loss and ties, and the chosen pair (the pipeline stage's) with its residuals."""
+    store = JsonLines(fit_path().with_suffix(".partial.jsonl"))
+    pairs = _grid_pairs(GRID["camera"], GRID["sonar"])
+    model = _stage(jobs(), pairs, store, workers, progress, "T fit, model stage")
+    t_camera = model["best"]["T_camera"]
+    pipeline = None
+    if PIPELINE_SONAR:
+        pipe_pairs = _grid_pairs((t_camera,), PIPELINE_SONAR)
+        stage = _stage(pipeline_jobs(t_camera), pipe_pairs, store, workers, progress, "T fit, pipeline stage")
+        pipeline = {"measurement": PIPELINE_MEASUREMENT, "T_camera": t_camera, "T_sonar": list(PIPELINE_SONAR), **stage}
+    best = (pipeline or model)["best"]
     out = {
         "key": fit_key(),
         "world": WORLD,
         "scene": SCENE,
-        "measurement": MEASUREMENT,
         "seeds": list(SEEDS),
-        "grid": list(GRID),
+        "grid": {s: list(g) for s, g in GRID.items()},
         "targets": TARGETS,
         "never_counts_as_m": NEVER,
         "loss": "sum of squared residuals (litterlab.experiments.temperature)",
         "chosen": {"camera": best["T_camera"], "sonar": best["T_sonar"]},
         "best": best,
-        "tied": tied,
-        "table": table,
+        "model": {"measurement": MEASUREMENT, **model},
+        "pipeline": pipeline,
     }
     if save:
         atomic_write_text(fit_path(), json.dumps(out, indent=1))

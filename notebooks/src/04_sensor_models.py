@@ -146,10 +146,10 @@ print("the shipped table's               :", np.round(shipped.tp_table[:12, 4], 
 # %% [markdown]
 # ## What temperature does to the tables
 #
-# Every sweep frame was also scored at ten temperatures (the network runs once per frame; only
-# eq. 3 is re-applied). A hotter `T` lowers confidences, so fewer detections pass 0.8: `t̂`
-# shrinks, first at long range where the objects are small and the network least sure — the
-# graded loss of reach the paper's degradation relies on. The camera's reach falls from 8 m at
+# Every sweep frame was also scored at 21 temperatures from 1 to 24 (the network runs once per
+# frame; only eq. 3 is re-applied). A hotter `T` lowers confidences, so fewer detections pass
+# 0.8: `t̂` shrinks, first at long range where the objects are small and the network least sure
+# — the graded loss of reach the paper's degradation relies on. The camera's reach falls from 8 m at
 # `T = 1` to 5 m at 4; the sonar's does not move from 28 m: it is sure of everything it finds.
 
 # %%
@@ -221,11 +221,12 @@ for ax, (mode, r) in zip(axes, runs.items(), strict=True):
 from litterlab.experiments.temperature import load_fit
 
 fit = load_fit()
-best = fit["best"]
-print("grid:", fit["grid"], "for both sensors;", len(fit["seeds"]), "seeds a pair, scene 1,", fit["measurement"])
+best, model, pipe = fit["best"], fit["model"], fit["pipeline"]
+print("grid:", fit["grid"], ";", len(fit["seeds"]), "seeds a pair, scene 1,", model["measurement"])
+print("pipeline stage:", "none" if pipe is None else f"T_camera {pipe['T_camera']:g}, T_sonar {pipe['T_sonar']}")
 print(f"chosen: T_camera = {best['T_camera']:g}, T_sonar = {best['T_sonar']:g}, loss {best['loss']:.3f}")
 print("the worlds' T:", dict(ll.worlds.get("paper").temperature), dict(ll.worlds.get("seabed").temperature))
-print("pairs tied at the least loss (the smallest T of a tie is chosen):", fit["tied"])
+print("pairs tied at the least loss (the smallest T of a tie is chosen):", (pipe or model)["tied"])
 for name, r in best["residuals"].items():
     print(f"  residual {name:>16}: {r:+.3f}")
 for label, m in best["medians"].items():
