@@ -57,6 +57,14 @@ def test_an_episode_jobs_digests_follow_its_inputs():
     piped = EpisodeJob.make(scene, "active", measurement="pipeline")
     assert piped.weights != ""
     assert EpisodeJob.make(scene, "active", measurement="pipeline", world="seabed").weights != piped.weights
+    # and the T the detectors run at: the job's, else the world's (the same tables can come from two Ts)
+    hot_piped = EpisodeJob.make(scene, "active", measurement="pipeline", temperatures=(("camera", hot),))
+    assert hot_piped.weights != piped.weights
+    own = ll.worlds.get("paper").temperature["camera"]
+    assert (
+        EpisodeJob.make(scene, "active", measurement="pipeline", temperatures=(("camera", own),)).weights
+        == piped.weights
+    )
     # the world's tables
     assert EpisodeJob.make(scene, "active", world="seabed").tables != base.tables
 

@@ -1,5 +1,6 @@
 """Parameter sweeps: expansion, identical rows however they run, resume, clear errors."""
 
+import dataclasses
 import json
 
 import pytest
@@ -213,6 +214,21 @@ def test_a_changed_scene_or_table_gives_new_job_ids(tmp_path):
     scene["seafloor"]["clutter"] = {"density": 0.02, "seed": 1}
     path.write_text(json.dumps(scene))
     assert not set(first) & {j.id for j in expand(spec)}  # resume will not reuse stale rows
+
+
+def test_a_pipeline_sweep_is_keyed_by_its_detectors_temperature(monkeypatch):
+    from litterlab.world import worlds
+
+    spec = SweepSpec(measurement=["model", "pipeline"], seeds=1)
+    model, piped = (j.inputs for j in expand(spec))
+    paper = worlds.get("paper")
+    hotter = {**paper.temperature, "sonar": paper.temperature["sonar"] + 1.0}
+    real = worlds.get
+    hot = dataclasses.replace(paper, temperature=hotter)
+    monkeypatch.setattr(worlds, "get", lambda name="paper": hot if name in ("paper", paper) else real(name))
+    model2, piped2 = (j.inputs for j in expand(spec))
+    assert model2 == model  # model mode reads the tables alone
+    assert piped2 != piped  # the same tables, frames segmented at another T
 
 
 @pytest.mark.parametrize(("marker", "world"), [("planners-table", "paper"), ("planners-table-seabed", "seabed")])

@@ -51,7 +51,7 @@ class EpisodeJob:
     keep_path: bool = False
     planner_settings: str = ""  # the planner's full settings (describe(), defaults included)
     tables: str = ""  # digest of the tables the episode runs with
-    weights: str = ""  # digest of the detector weights (pipeline mode)
+    weights: str = ""  # digest of the detectors: their weights and the T each runs at (pipeline mode)
     version: str = __version__
     #: Tables given explicitly (the claims grid's, learned per cell); their digest is ``tables``.
     models: dict[str, SensorModel] | None = field(default=None, compare=False, repr=False, metadata={"key": False})
@@ -67,7 +67,7 @@ class EpisodeJob:
         h = hashlib.sha1()
         for n in sorted(tables):
             h.update(n.encode() + tables[n].flat_tp.tobytes() + tables[n].flat_fp.tobytes())
-        weights = weights_digest(job.sensors, job.world) if job.measurement == "pipeline" else ""
+        weights = detector_digest(job.sensors, job.world, job.temperatures) if job.measurement == "pipeline" else ""
         planner_settings = json.dumps(job.make_planner().describe(), sort_keys=True)
         return cls(
             **{**job.__dict__, "planner_settings": planner_settings, "tables": h.hexdigest()[:16], "weights": weights}
@@ -128,6 +128,21 @@ def weights_digest(sensors: tuple[str, ...], world: str = DEFAULT_WORLD) -> str:
         stat = path.stat() if path.is_file() else None
         files.append((n, str(path), (stat.st_size, stat.st_mtime_ns) if stat else None))
     return _weights_digest(tuple(files))
+
+
+def detector_digest(
+    sensors: tuple[str, ...], world: str = DEFAULT_WORLD, temperatures: tuple[tuple[str, float], ...] = ()
+) -> str:
+    """Digest of what a pipeline episode segments with: ``world``'s shipped weights of
+    ``sensors`` (:func:`weights_digest`) and the T each detector runs at, the job's
+    ``temperatures`` or else the world's (two Ts can give the same tables and different frames)."""
+    from ..world import worlds
+
+    t, wt = dict(temperatures), worlds.get(world).temperature
+    h = hashlib.sha1(weights_digest(sensors, world).encode())
+    for n in sorted(sensors):
+        h.update(f"{n}:T={float(t.get(n, wt[n]))!r}".encode())
+    return h.hexdigest()[:16]
 
 
 @functools.lru_cache(maxsize=16)

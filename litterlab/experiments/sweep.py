@@ -36,9 +36,10 @@ from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.factory import make_planner, planner_kwargs
 from ..world import worlds
 from ..world.scene import PAPER_SCENES, Scene
-from ..world.sensors import SENSOR_SETS
+from ..world.sensors import SENSOR_SETS, SENSORS
 from ..world.specs import resolve_scene
 from ..world.worlds import DEFAULT_WORLD
+from .episodes import detector_digest
 from .runner import run_jobs
 from .settings import MAX_DISTANCE
 
@@ -183,7 +184,7 @@ def expand(spec: SweepSpec) -> list[Job]:
     max_d = v.finite("max_distance", spec.max_distance, 0.0, 1e6)
     seeds = _seeds(spec.seeds)
     jobs: dict[str, Job] = {}
-    digests: dict[tuple[str, str, str, float], str] = {}
+    digests: dict[tuple[str, str, str, float, str], str] = {}
     for scene, planner, sensors, meas, rule_, wld, reach in itertools.product(
         scenes, spec.planner, spec.sensors, spec.measurement, rules, wlds, reaches
     ):
@@ -194,9 +195,10 @@ def expand(spec: SweepSpec) -> list[Job]:
             alphas if active else [5.0], bounds if active else [PAPER_BOUNDS], spacings, yaws if active else [8]
         ):
             for seed in seeds:
-                if (scene, rule, wld, reach) not in digests:
-                    digests[scene, rule, wld, reach] = inputs_digest(scene, reach, rule, wld)
-                digest = digests[scene, rule, wld, reach]
+                at = (scene, rule, wld, reach, meas)
+                if at not in digests:
+                    digests[at] = inputs_digest(scene, reach, rule, wld, meas)
+                digest = digests[at]
                 job = Job(
                     scene, planner, alpha, lo, hi, spacing, n_yaw, sensors, meas, rule, wld, reach, seed, max_d, digest
                 )
@@ -212,11 +214,16 @@ def _models(sonar_reach: float, rule: str, world: str = DEFAULT_WORLD) -> dict[s
     }
 
 
-def inputs_digest(scene: str, sonar_reach: float, rule: str = DEFAULT_RULE, world: str = DEFAULT_WORLD) -> str:
-    """Digest of a job's inputs: the named scene's content and the tables it runs with."""
+def inputs_digest(
+    scene: str, sonar_reach: float, rule: str = DEFAULT_RULE, world: str = DEFAULT_WORLD, measurement: str = "model"
+) -> str:
+    """Digest of a job's inputs: the named scene's content, the tables it runs with and, in
+    pipeline mode, the detectors (their weights and T: :func:`~.episodes.detector_digest`)."""
     h = hashlib.sha1(json.dumps(_scene(scene).to_dict(), sort_keys=True).encode())
     for m in _models(sonar_reach, rule, world).values():
         h.update(m.flat_tp.tobytes() + m.flat_fp.tobytes())
+    if measurement == "pipeline":
+        h.update(detector_digest(tuple(SENSORS), world).encode())
     return h.hexdigest()[:16]
 
 
