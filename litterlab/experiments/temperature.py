@@ -79,6 +79,9 @@ PIPELINE_SONAR: tuple[float, ...] = ()
 SEEDS = (0, 1, 2)
 MEASUREMENT = "model-persistent"
 PIPELINE_MEASUREMENT = "pipeline"
+#: One episode of the fit: ``(curve, (T_camera, T_sonar), seed, job)``, None for a sensor the
+#: curve does not use.
+Item = tuple[str, tuple[float | None, float | None], int, EpisodeJob]
 #: Each episode's distance cap (m), and what a search that never finds everything within it
 #: counts as in the loss.
 CAP = MAX_DISTANCE
@@ -114,9 +117,7 @@ def _grid_pairs(cameras: tuple[float, ...], sonars: tuple[float, ...]) -> list[t
     return [(tc, ts) for tc in cameras for ts in sonars]
 
 
-def _jobs(
-    pairs: list[tuple[float, float]], measurement: str
-) -> list[tuple[str, tuple[float | None, float | None], int, EpisodeJob]]:
+def _jobs(pairs: list[tuple[float, float]], measurement: str) -> list[Item]:
     """Every episode of one stage at ``pairs``: ``(curve, (T_camera, T_sonar), seed, job)``, each
     curve once per pair it depends on. Model mode runs the pair's tables
     (:func:`~litterlab.mapping.calibrate.tables_at`); the pipeline runs the detectors at those T
@@ -155,12 +156,12 @@ def _jobs(
     return out
 
 
-def jobs() -> list[tuple[str, tuple[float | None, float | None], int, EpisodeJob]]:
+def jobs() -> list[Item]:
     """Every episode of the model stage: ``(curve, (T_camera, T_sonar), seed, job)``."""
     return _jobs(_grid_pairs(GRID["camera"], GRID["sonar"]), MEASUREMENT)
 
 
-def pipeline_jobs(t_camera: float) -> list[tuple[str, tuple[float | None, float | None], int, EpisodeJob]]:
+def pipeline_jobs(t_camera: float) -> list[Item]:
     """Every episode of the pipeline stage, at ``T_camera = t_camera`` and :data:`PIPELINE_SONAR`."""
     return _jobs(_grid_pairs((t_camera,), PIPELINE_SONAR), PIPELINE_MEASUREMENT)
 
@@ -215,7 +216,7 @@ def fit_key() -> str:
 
 
 def _stage(
-    items: list[tuple[str, tuple[float | None, float | None], int, EpisodeJob]],
+    items: list[Item],
     pairs: list[tuple[float, float]],
     store: JsonLines,
     workers: int,
