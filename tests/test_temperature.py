@@ -24,16 +24,23 @@ def test_residuals_are_zero_at_the_papers_numbers():
     assert r["fusion"] == 0.0  # fused against the better single, still half
 
 
-def test_the_fit_runs_on_a_tiny_grid_and_picks_its_least_loss(tmp_path, monkeypatch):
+@pytest.fixture
+def tiny_fit(tmp_path, monkeypatch):
+    """Both stages of the fit on a 2 x 2 grid, one seed, 8 m, analytic tables (the pipeline stage
+    in model mode: its plumbing, without rendering)."""
     monkeypatch.setattr(fit, "GRID", {"camera": (1.0, 3.0), "sonar": (1.0, 3.0)})
     monkeypatch.setattr(fit, "PIPELINE_SONAR", (1.0, 3.0))
-    monkeypatch.setattr(fit, "PIPELINE_MEASUREMENT", "model")  # the stage's plumbing, without rendering
+    monkeypatch.setattr(fit, "PIPELINE_MEASUREMENT", "model")
     monkeypatch.setattr(fit, "SEEDS", (0,))
     monkeypatch.setattr(fit, "CAP", 8.0)
     monkeypatch.setattr(fit, "fit_path", lambda: tmp_path / "fit.json")
     analytic = {s: ll.SensorModel.analytic(s) for s in ("camera", "sonar")}
     monkeypatch.setattr(fit, "tables_at", lambda s, t, world=None: analytic[s].truncated(30.0 / t))
-    out = fit.infer_temperature(progress=False)
+    return fit.infer_temperature(progress=False)
+
+
+def test_the_fit_runs_on_a_tiny_grid_and_picks_its_least_loss(tiny_fit, tmp_path):
+    out = tiny_fit
     assert len(out["model"]["table"]) == 4
     mb = min(out["model"]["table"], key=lambda r: r["loss"])
     assert out["model"]["best"] == mb
@@ -108,4 +115,22 @@ def test_the_fit_figure_names_the_chosen_pair():
     title = " ".join(ax.get_title() for ax in fig.axes)
     assert f"T_camera {d['chosen']['camera']:g}" in title
     assert f"T_sonar {d['chosen']['sonar']:g}" in title
+    plt.close(fig)
+
+
+def test_the_fit_figure_draws_a_pipeline_stage_beside_the_model_stage(tiny_fit, monkeypatch):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from litterlab.viz.figures import temperature as figure_module
+
+    monkeypatch.setattr(figure_module, "load_fit", lambda: tiny_fit)
+    fig = ll.figures.REGISTRY["temperature_fit"].draw(progress=False)
+    panel = next(ax for ax in fig.axes if ax.get_title().startswith("chosen"))
+    assert len(panel.get_lines()) == 3  # the model stage, the pipeline stage, the chosen T ringed
+    best = tiny_fit["best"]
+    assert f"T_sonar {best['T_sonar']:g}" in panel.get_title()
+    assert "pipeline loss" in panel.get_title()
     plt.close(fig)
