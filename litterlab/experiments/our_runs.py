@@ -246,6 +246,7 @@ class Results:
     experiment: Experiment
     episodes: dict[str, list[EpisodeResult]]
     tables: dict[str, str] = field(default_factory=dict)  # sensor -> table source
+    job_keys: dict[str, list[str]] = field(default_factory=dict)  # label -> each seed's job key (when run)
 
 
 def _key(exp: Experiment) -> str:
@@ -304,25 +305,26 @@ def run_experiment(
     )
     done = {(run.label, seed): rec for (run, seed, _), rec in zip(items, recs, strict=True)}
     episodes = {r.label: [EpisodeResult.from_record(done[(r.label, s)]) for s in exp.seeds] for r in exp.runs}
-    return Results(exp, episodes, {n: m.source for n, m in exp.models().items()})
-
-
-def cache_payload(res: Results) -> dict:
-    """What :func:`load_results` caches of ``res``: its key, the tables' sources, each curve's
-    episode records and their job keys (so that a cache made stale by a change keeps the
-    episodes whose jobs it left unchanged: :func:`reusable_episodes`)."""
-    exp = res.experiment
     keys: dict[str, list[str]] = {}
-    for run, _seed, job in exp.jobs():
+    for run, _seed, job in items:
         keys.setdefault(run.label, []).append(job_key(job))
+    return Results(exp, episodes, {n: m.source for n, m in exp.models().items()}, keys)
+
+
+def cache_payload(res: Results, key: str) -> dict:
+    """What :func:`load_results` caches of ``res`` (run by :func:`run_experiment`) under ``key``
+    (:func:`_key`): the tables' sources, each curve's episode records and their job keys (so that
+    a cache made stale by a change keeps the episodes whose jobs it left unchanged:
+    :func:`reusable_episodes`)."""
+    exp = res.experiment
     return {
-        "key": _key(exp),
+        "key": key,
         "experiment": exp.name,
         "world": exp.world,
         "version": __version__,
         "tables": res.tables,
         "episodes": {lab: [r.to_record(path=len(r.path) > 0) for r in eps] for lab, eps in res.episodes.items()},
-        "job_keys": keys,
+        "job_keys": res.job_keys,
     }
 
 
@@ -372,7 +374,7 @@ def load_results(
         except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
             print(f"litterlab: {path} is corrupt ({e}); recomputing", file=sys.stderr)
     res = run_experiment(exp, progress=progress, workers=workers, resume=True, dask=dask, reuse=reuse)
-    payload = cache_payload(res)
+    payload = cache_payload(res, key)
     atomic_write_text(path, json.dumps(payload, separators=(",", ":")))
     JsonLines(partial_path(name, world)).remove()
     return res
