@@ -25,9 +25,9 @@ def test_residuals_are_zero_at_the_papers_numbers():
 
 
 @pytest.fixture
-def tiny_fit(tmp_path, monkeypatch):
-    """Both stages of the fit on a 2 x 2 grid, one seed, 8 m, analytic tables (the pipeline stage
-    in model mode: its plumbing, without rendering)."""
+def tiny(tmp_path, monkeypatch):
+    """The fit set to both stages on a 2 x 2 grid, one seed, 8 m, analytic tables (the pipeline
+    stage in model mode: its plumbing, without rendering), writing to ``tmp_path``."""
     monkeypatch.setattr(fit, "GRID", {"camera": (1.0, 3.0), "sonar": (1.0, 3.0)})
     monkeypatch.setattr(fit, "PIPELINE_SONAR", (1.0, 3.0))
     monkeypatch.setattr(fit, "PIPELINE_MEASUREMENT", "model")
@@ -36,7 +36,24 @@ def tiny_fit(tmp_path, monkeypatch):
     monkeypatch.setattr(fit, "fit_path", lambda: tmp_path / "fit.json")
     analytic = {s: ll.SensorModel.analytic(s) for s in ("camera", "sonar")}
     monkeypatch.setattr(fit, "tables_at", lambda s, t, world=None: analytic[s].truncated(30.0 / t))
+
+
+@pytest.fixture
+def tiny_fit(tiny):
+    """:func:`tiny`'s fit, run."""
     return fit.infer_temperature(progress=False)
+
+
+def test_infer_t_cli_reports_both_stages_and_rejects_bad_input(tiny, tmp_path, capsys):
+    from litterlab.cli import main
+
+    assert main(["infer-t", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    d = json.loads((tmp_path / "fit.json").read_text())
+    assert f"T_camera = {d['chosen']['camera']:g}, T_sonar = {d['chosen']['sonar']:g}" in out
+    assert "pipeline stage over T_sonar 1, 3, after the model stage's 2 x 2 grid" in out
+    assert main(["infer-t", "--workers", "0"]) == 2
+    assert "--workers" in capsys.readouterr().err
 
 
 def test_the_fit_runs_on_a_tiny_grid_and_picks_its_least_loss(tiny_fit, tmp_path):
