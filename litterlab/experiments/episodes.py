@@ -26,6 +26,7 @@ from ..episode.result import EpisodeResult
 from ..mapping.sensor_models import SensorModel
 from ..planning.base import Planner
 from ..planning.factory import make_planner
+from ..world import worlds
 from ..world.scene import Scene
 from ..world.sensors import SENSORS
 from ..world.worlds import DEFAULT_WORLD
@@ -136,8 +137,6 @@ def detector_digest(
     """Digest of what a pipeline episode segments with: ``world``'s shipped weights of
     ``sensors`` (:func:`weights_digest`) and the T each detector runs at, the job's
     ``temperatures`` or else the world's (two Ts can give the same tables and different frames)."""
-    from ..world import worlds
-
     t, wt = dict(temperatures), worlds.get(world).temperature
     h = hashlib.sha1(weights_digest(sensors, world).encode())
     for n in sorted(sensors):

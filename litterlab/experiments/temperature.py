@@ -216,15 +216,16 @@ def fit_key() -> str:
 
 
 def _stage(
-    items: list[Item],
     pairs: list[tuple[float, float]],
+    measurement: str,
     store: JsonLines,
     workers: int,
     progress: bool,
     desc: str,
 ) -> dict[str, Any]:
-    """Run one stage's episodes and score its pairs: its table (per-pair medians, residuals and
-    loss), its least-loss row and every pair tied with it."""
+    """Run one stage's episodes (:func:`_jobs` at ``pairs``) and score its pairs: its table
+    (per-pair medians, residuals and loss), its least-loss row and every pair tied with it."""
+    items = _jobs(pairs, measurement)
     recs = run_jobs([j for *_, j in items], _summary, store=store, workers=workers, progress=progress, desc=desc)
     by: dict[tuple[str, float | None, float | None], list[dict]] = {}
     for (label, (tc, ts), _seed, _job), rec in zip(items, recs, strict=True):
@@ -248,12 +249,12 @@ def infer_temperature(progress: bool = True, workers: int = 1, save: bool = True
     its least loss and ties, and the chosen pair (the pipeline stage's) with its residuals."""
     store = JsonLines(fit_path().with_suffix(".partial.jsonl"))
     pairs = _grid_pairs(GRID["camera"], GRID["sonar"])
-    model = _stage(jobs(), pairs, store, workers, progress, "T fit, model stage")
+    model = _stage(pairs, MEASUREMENT, store, workers, progress, "T fit, model stage")
     t_camera = model["best"]["T_camera"]
     pipeline = None
     if PIPELINE_SONAR:
         pipe_pairs = _grid_pairs((t_camera,), PIPELINE_SONAR)
-        stage = _stage(pipeline_jobs(t_camera), pipe_pairs, store, workers, progress, "T fit, pipeline stage")
+        stage = _stage(pipe_pairs, PIPELINE_MEASUREMENT, store, workers, progress, "T fit, pipeline stage")
         pipeline = {"measurement": PIPELINE_MEASUREMENT, "T_camera": t_camera, "T_sonar": list(PIPELINE_SONAR), **stage}
     best = (pipeline or model)["best"]
     out = {
