@@ -8,7 +8,7 @@ from scipy import ndimage
 import litterlab as ll
 
 pytest.importorskip("open3d")
-from litterlab.sim.datasets import Dataset, make_dataset
+from litterlab.sim.datasets import Dataset, busiest_sample, make_dataset
 
 
 def scene_with(*objects, relief=0.0):
@@ -173,6 +173,18 @@ def test_datasets_are_deterministic(tmp_path):
     (tmp_path / "bad.npz").write_bytes(b"x")
     with pytest.raises(ValueError, match="not a valid"):
         Dataset.load(tmp_path / "bad.npz")
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_the_busiest_sample_is_the_rendered_splits_argmax(seed):
+    # the first frame with the most objects in view, as rendering all n and taking the argmax
+    ds = make_dataset("camera", "test", 24, seed=seed, progress=False)
+    counts = [len(np.unique(m[m >= 0])) for m in ds.instance]
+    i, frame = busiest_sample("camera", "test", 24, seed=seed)
+    assert i == int(np.argmax(counts))
+    assert np.array_equal(frame.image, ds.images[i])
+    with pytest.raises(ValueError, match="sensor"):
+        busiest_sample("lidar", "test", 3)
 
 
 def test_datasets_mix_empty_single_and_several():

@@ -141,6 +141,54 @@ def sample(sensor: str, split: str, seed: int, i: int, world: str | World = DEFA
     return w.scene(scene), pose, settings
 
 
+def render_sample(
+    sensor: str,
+    split: str,
+    seed: int,
+    i: int,
+    world: str | World = DEFAULT_WORLD,
+    camera: Camera | None = None,
+    sonar: Sonar | None = None,
+) -> tuple[Scene, Pose, CameraFrame | SonarFrame, Camera | Sonar]:
+    """Sample ``i`` of a split rendered (:func:`sample`): its scene, pose, frame and sensor, the
+    frame :func:`make_dataset` stores at index ``i``."""
+    from .camera import render_camera
+    from .sonar import render_sonar
+
+    scene, pose, st = sample(sensor, split, seed, i, world)
+    if sensor == "camera":
+        f = render_camera(scene, pose, seed=st["seed"], turbidity=st["turbidity"], camera=camera, world=world)
+        return scene, pose, f, camera or Camera.paper()
+    return scene, pose, render_sonar(scene, pose, seed=st["seed"], sonar=sonar, world=world), sonar or Sonar.paper()
+
+
+def busiest_sample(
+    sensor: str, split: str, n: int, seed: int = 0, world: str | World = DEFAULT_WORLD
+) -> tuple[int, CameraFrame | SonarFrame]:
+    """The first of the split's ``n`` frames with the most objects in view (distinct instance
+    ids), and that frame, rendering as few frames as it can.
+
+    A frame shows at most the objects its sample placed, so the samples are drawn (no
+    rendering) and, in index order, those that placed the most are rendered until one shows all
+    of them: that is the first argmax over all ``n`` frames. Only if none does are the rest
+    rendered too. Same answer as rendering the split and taking the argmax, in a few renders.
+    """
+    if sensor not in SENSORS:
+        raise ValueError(f"sensor must be one of {tuple(SENSORS)}, got {sensor!r}")
+    n = v.positive_int("n", n, 1, 1_000_000)
+    placed = np.array([len(sample(sensor, split, seed, i, world)[0].objects) for i in range(n)])
+    best, best_i, best_f = -1, n, None
+    for i in sorted(range(n), key=lambda k: (-placed[k], k)):
+        if (placed[i], -i) < (best, -best_i):  # it cannot show more, nor as many from earlier
+            break
+        f = render_sample(sensor, split, seed, i, world)[2]
+        count = len(np.unique(f.instance[f.instance >= 0]))
+        if (count, -i) > (best, -best_i):
+            best, best_i, best_f = count, i, f
+    assert best_f is not None
+    return best_i, best_f
+
+
 def make_dataset(
     sensor: str,
     split: str,
@@ -152,9 +200,6 @@ def make_dataset(
     world: str | World = DEFAULT_WORLD,
 ) -> Dataset:
     """Render ``n`` frames of ``sensor`` for ``split`` in ``world``."""
-    from .camera import render_camera
-    from .sonar import render_sonar
-
     if sensor not in SENSORS:
         raise ValueError(f"sensor must be one of {tuple(SENSORS)}, got {sensor!r}")
     if split not in SPLITS:
@@ -168,15 +213,7 @@ def make_dataset(
         it = tqdm(it, desc=f"{sensor} {split}", unit="frame", file=sys.stderr)
     images, instances, labels, rows = [], [], [], []
     for i in it:
-        scene, pose, st = sample(sensor, split, seed, i, world)
-        f: CameraFrame | SonarFrame
-        s: Camera | Sonar
-        if sensor == "camera":
-            f = render_camera(scene, pose, seed=st["seed"], turbidity=st["turbidity"], camera=camera, world=world)
-            s = camera or Camera.paper()
-        else:
-            f = render_sonar(scene, pose, seed=st["seed"], sonar=sonar, world=world)
-            s = sonar or Sonar.paper()
+        scene, pose, f, s = render_sample(sensor, split, seed, i, world, camera=camera, sonar=sonar)
         images.append(f.image)
         instances.append(f.instance.astype(np.int16))
         labels.append(f.label)

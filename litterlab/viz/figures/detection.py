@@ -70,24 +70,18 @@ def fig_pr(caches: Caches) -> Figure:
 @register("detection_outputs", "Segmenter outputs on test frames: masks, boxes, classes, scores (paper Fig. 4)")
 def fig_detection_outputs(caches: Caches) -> Figure:
     from ...detect import load_detector
-    from ...detect.train import DEFAULT_SIZES, get_dataset
+    from ...detect.train import DEFAULT_SIZES
+    from ...sim.datasets import busiest_sample
 
     fig, axes = new_figure(2, height=3.0)
     colours = CLASS_COLORS
     for ax, sensor in zip(axes, ("camera", "sonar"), strict=True):
         det = load_detector(sensor, world=caches.world)
-        test = get_dataset(
-            sensor,
-            "test",
-            DEFAULT_SIZES["test"],
-            seed=det.card.get("dataset", {}).get("seed", 0),
-            progress=caches.progress,
-            world=caches.world,
-        )
-        # the test frame with the most objects in view (first such), so the figure shows several
-        counts = [len(np.unique(test.instance[i][test.instance[i] >= 0])) for i in range(len(test))]
-        i = int(np.argmax(counts))
-        img = test.images[i]
+        # the test frame with the most objects in view (first such), so the figure shows several;
+        # found in a few renders, not the split's 400
+        seed = det.card.get("dataset", {}).get("seed", 0)
+        i, frame = busiest_sample(sensor, "test", DEFAULT_SIZES["test"], seed=seed, world=caches.world)
+        img = frame.image
         insts = det(img)
         if sensor == "camera":
             ax.imshow(img)
