@@ -42,7 +42,7 @@ def test_found_figure_shows_the_papers_points_and_its_fusion_claim():
     assert fig.axes[1].get_xlim()[1] >= 110.0  # the paper's lawnmower point is on the plot
     plt.close(fig)
     fig = ll.figures.REGISTRY["active_comparison"].draw(progress=False)
-    assert "paper: fused about 2x faster" in fig.axes[1].get_title()
+    assert "paper: fused about 2x faster" in fig._suptitle.get_text()  # across the top, not over one panel
     plt.close(fig)
 
 

@@ -33,7 +33,9 @@ def test_quartiles_count_never_as_infinite_and_never_interpolate():
     assert quartiles([10.0, 20.0, math.nan]) == (10.0, 20.0, INF)
     assert quartiles([30.0, 10.0, 20.0, 40.0]) == (10.0, 20.0, 30.0)  # values some episode had
     assert quartiles([math.nan, math.nan, 5.0])[1] == INF  # most never: the median is never
-    assert count_quartiles([3, 11, 7, 7]) == (3.0, 7.0, 7.0)
+    # counts take the upper order statistic where n q is whole (the duals of the distances')
+    assert count_quartiles([3, 11, 7, 7]) == (7.0, 7.0, 11.0)
+    assert count_quartiles([3, 11, 7]) == (3.0, 7.0, 11.0)  # odd n: the plain quartiles
 
 
 def test_found_by_and_found_quantiles():
@@ -41,7 +43,19 @@ def test_found_by_and_found_quantiles():
     assert found_by(eps, 3.0).tolist() == [1, 2]
     q = found_quantiles(eps, np.array([0.0, 2.0, 10.0]))
     assert q.shape == (3, 3)
-    assert q[1].tolist() == [0, 1, 2]
+    assert q[1].tolist() == [0, 1, 3]
+
+
+def test_median_found_curve_reaches_all_at_the_median_distance_to_find_all():
+    # 10 episodes of 4 objects, finishing at 10, 20, ..., 100 m: the median distance to find all
+    # (inverted_cdf) is the 5th, 50 m; the median found curve must reach 4 there, not at 60 m.
+    eps = [SimpleNamespace(found_at=np.array([1.0, 2.0, 3.0, 10.0 * (k + 1)])) for k in range(10)]
+    med_all = quartiles(max(e.found_at) for e in eps)[1]
+    grid = np.arange(0.0, 101.0, 1.0)
+    curve = found_quantiles(eps, grid)[1]
+    assert med_all == 50.0
+    assert grid[np.argmax(curve >= 4)] == med_all
+    assert count_quartiles(found_by(eps, 50.0))[1] == 4
 
 
 def test_found_stats_reports_single_median_and_never():

@@ -5,6 +5,11 @@
   least half the episodes never found everything.
 * Quartiles are ``numpy.quantile(..., method="inverted_cdf")``: every quartile is a distance
   some episode actually had (no interpolation between a finite distance and ``inf``).
+* Quartiles of counts (objects found by a distance) are the duals of the distance quartiles,
+  ``Q_count(q) = -Q(-counts, 1 - q)``: where ``n q`` is a whole number ``inverted_cdf`` takes
+  the lower of two order statistics, so counts need the upper one for the median found curve to
+  reach every object exactly at the median distance to find all (with 10 seeds, at the 5th
+  episode to finish, not the 6th).
 * Ratios ``x / base`` (:func:`ratio`): 1 for a tie (equal, including both 0 m or both never),
   0 where only the baseline never found everything, ``inf`` where only ``x`` never did or the
   baseline is 0 m and ``x`` is not.
@@ -36,9 +41,16 @@ def quartiles(values: Iterable[float]) -> tuple[float, float, float]:
     return float(q1), float(med), float(q3)
 
 
+def _count_quantiles(counts: np.ndarray, q: Sequence[float], axis: int | None = None) -> np.ndarray:
+    """Quantiles of counts over ``axis``, the duals of the distance quantiles (module docstring),
+    ``Q_count(q) = -Q(-counts, 1 - q)``."""
+    return -np.quantile(-counts, 1.0 - np.asarray(q, dtype=float), axis=axis, method="inverted_cdf")
+
+
 def count_quartiles(counts: Iterable[int]) -> tuple[float, float, float]:
-    """``(q1, median, q3)`` of counts (objects found by some distance), same method."""
-    q1, med, q3 = np.quantile(np.asarray(list(counts), dtype=float), QUARTILES, method="inverted_cdf")
+    """``(q1, median, q3)`` of counts (objects found by some distance), the duals of
+    :func:`quartiles` (module docstring)."""
+    q1, med, q3 = _count_quantiles(np.asarray(list(counts), dtype=float), QUARTILES)
     return float(q1), float(med), float(q3)
 
 
@@ -70,12 +82,14 @@ def found_quantiles(
     episodes: Sequence[HasFoundAt], grid: np.ndarray, q: Sequence[float] = QUARTILES, axis: str = "distance"
 ) -> np.ndarray:
     """Quantiles over episodes of objects found at each distance (``axis="distance"``, m) or time
-    (``"time"``, s, from ``found_at_time``) of ``grid``: (len(q), len(grid))."""
+    (``"time"``, s, from ``found_at_time``) of ``grid``: (len(q), len(grid)), the duals of the
+    distance quantiles (module docstring), so the median curve reaches every object at the
+    median distance to find all."""
     if axis not in ("distance", "time"):
         raise ValueError(f"axis must be 'distance' or 'time', got {axis!r}")
     at = [r.found_at if axis == "distance" else r.found_at_time for r in episodes]  # type: ignore[attr-defined]
     counts = np.array([(np.sort(a[np.isfinite(a)])[None, :] <= grid[:, None]).sum(axis=1) for a in at])
-    return np.quantile(counts, q, axis=0, method="inverted_cdf")
+    return _count_quantiles(counts, q, axis=0)
 
 
 class HasDistances(HasFoundAt, Protocol):

@@ -79,7 +79,7 @@ def fig_claims_map(caches: Caches) -> Figure:
                 ax.add_patch(Rectangle((j0 - 0.48, i0 - 0.48), 0.96, 0.96, fill=False, lw=2.0, ec="k"))
             ax.set_xticks(range(len(temps)), [ship if t == "shipped" else f"{t:g}" for t in temps])
             ax.set_yticks(range(len(dens)), [f"{w}\n{x:g} / m²" if x else f"{w}\nbare" for w, x in dens])
-            ax.set_xlabel("T of both detectors (paper's: inferred)")
+            ax.set_xlabel("T of both detectors, then the paper's (camera, sonar)")
             ax.set_ylabel("world, clutter")
             ax.set_title(f"{rule} rule: {title}")
             fig.colorbar(im, ax=ax, shrink=0.85, label="ratio of medians")
@@ -87,6 +87,7 @@ def fig_claims_map(caches: Caches) -> Figure:
     fig.suptitle(
         f"Where the paper's findings hold, scene 1 (model mode, {n} seeds a cell)\n"
         "top: the paper's rule (class score >= 0.8); bottom: the litter rule (litter confidence >= 0.8)\n"
-        "bold: meets the target; grey: neither median finds all within the cap; ringed: the paper's world at its T"
+        "bold: meets the target; grey: neither median finds all within the cap; ringed: the paper's world at its T\n"
+        "model mode draws z from the tables: where the sonar is degraded, rendered frames may disagree"
     )
     return fig

@@ -42,7 +42,7 @@ def _source_note(res: Results) -> str:
 def _fusion_note(st: dict[str, dict]) -> str:
     """Ours beside the paper's fusion claim: each single sensor's median over the fused one's
     (``st``: :func:`found_stats` of the experiment), in words where one never finds all."""
-    paper = f"paper: fused about {PAPER_FUSION_SPEEDUP:g}x faster than either alone\nhere: "
+    paper = f"paper: fused about {PAPER_FUSION_SPEEDUP:g}x faster than either alone; here: "
     if not any(np.isfinite(st[lab]["median"]) for lab in ("fused", "sonar", "camera")):
         return paper + "no median finds all"  # ties by the stats convention (1.00x), not speed-ups
     fused = st["fused"]["median"]
@@ -78,8 +78,7 @@ def _found_figure(res: Results, title: str) -> Figure:
             dist, count = (list(k) for k in zip(*pts, strict=True))
             plot_paper_points(ax, dist, count, label=f"paper: {label}", mec=COLORS[label])
     n = len(res.experiment.make_scene().objects)
-    sub_b = _fusion_note(stats) if "fused" in stats else "median and IQR over seeds"
-    for ax, sub in ((a, f"single run (seed {res.experiment.seeds[0]})"), (b, sub_b)):
+    for ax, sub in ((a, f"single run (seed {res.experiment.seeds[0]})"), (b, "median and IQR over seeds")):
         ax.set_xlabel("distance travelled (m)")
         ax.set_title(sub)
         ax.set_xlim(0, top)
@@ -90,7 +89,9 @@ def _found_figure(res: Results, title: str) -> Figure:
         ax.set_ylim(-0.3, n + 0.5)
         ax.legend(loc="lower right")
     a.set_ylabel("objects found")
-    fig.suptitle(f"{title}\n({_source_note(res)})")
+    # The fusion claim across the top: in panel b's title it crowded the medians it speaks of.
+    fusion = f"\n{_fusion_note(stats)}" if "fused" in stats else ""
+    fig.suptitle(f"{title}\n({_source_note(res)}){fusion}")
     return fig
 
 
