@@ -66,3 +66,30 @@ def test_the_fusion_note_says_in_words_which_curve_never_finishes():
     assert "speed-up over sonar 0.50x" in _fusion_note(st(20.0, 10.0, inf))  # fused slower: below 1
     assert "speed-up over sonar 2.00x" in one
     assert "camera alone never finds all" in one
+
+
+def test_each_world_runs_scene_1_again_under_its_twin_rule_and_draws_it_there_only():
+    from litterlab.detect.rules import RULES
+    from litterlab.experiments.our_runs import EXPERIMENTS, RULE_TWINS, rule_twin_name, twin_of
+    from litterlab.experiments.paper_numbers import _rule_words
+
+    for name in ll.worlds.names():
+        w = ll.worlds.get(name)
+        assert w.twin_rule in RULES, name
+        assert w.twin_rule != w.rule, name
+        for base in RULE_TWINS:
+            exp = EXPERIMENTS[name][rule_twin_name(base, w.twin_rule)]
+            assert (exp.rule, exp.world, twin_of(exp.name)) == (w.twin_rule, name, base)
+    for rule in RULES:
+        drawn_in = {n for n in ll.worlds.names() if ll.worlds.get(n).twin_rule == rule}
+        for fig in (f"active_vs_lawnmower_{rule}", f"active_comparison_{rule}", f"sonar_heatmap_{rule}"):
+            if drawn_in:
+                assert set(ll.figures.REGISTRY[fig].worlds) == drawn_in
+            else:
+                assert fig not in ll.figures.REGISTRY  # no figure drawn in no world
+    taus = {"camera": {"threshold": 0.65}, "sonar": {"threshold": 0.9}}
+    assert _rule_words("validated", taus) == (
+        "validated rule (camera >= 0.65, sonar >= 0.90)",
+        "the validated threshold",
+    )
+    assert _rule_words("litter", taus) == ("litter rule (>= 0.8)", "the litter rule at 0.8")

@@ -24,7 +24,7 @@ from pathlib import Path
 from .._util import validate as v
 from .._util.io import atomic_write_text
 from .._version import __version__
-from ..detect.rules import DEFAULT_RULE
+from ..detect.rules import DEFAULT_RULE, RULES
 from ..episode.result import EpisodeResult
 from ..mapping.sensor_models import SensorModel
 from ..planning.base import Planner
@@ -159,30 +159,31 @@ def _held_out(world: str) -> dict[str, Experiment]:
     }
 
 
-#: Beyond the paper, in both worlds: scene 1's experiments again under the ``"validated"`` rule
-#: (a threshold per sensor chosen on validation, :mod:`litterlab.detect.thresholds`), named
-#: ``NAME_validated``, beside the world's own rule: name -> seeds (the 3 m grid on 5, its camera
-#: alone running the full 150 m in most seeds on the seabed: the time box of the session that
-#: added it).
-VALIDATED_EXPERIMENTS = {"scene1_active_vs_lawnmower": tuple(range(N_SEEDS)), "scene1_sensor_sets": tuple(range(5))}
+#: Beyond the paper, in both worlds: scene 1's experiments again under the world's other rule
+#: (:attr:`~litterlab.world.worlds.World.twin_rule`: the ``"validated"`` threshold per sensor
+#: chosen on validation, :mod:`litterlab.detect.thresholds`, beside a fixed 0.8), named
+#: ``NAME_RULE``, beside the world's own rule: name -> seeds (the 3 m grid on 5, its camera alone
+#: running the full 150 m in most seeds on the seabed: the time box of the session that added it).
+RULE_TWINS = {"scene1_active_vs_lawnmower": tuple(range(N_SEEDS)), "scene1_sensor_sets": tuple(range(5))}
 
 
-def validated_name(name: str) -> str:
-    """The validated-rule twin of experiment ``name``."""
-    return f"{name}_validated"
+def rule_twin_name(name: str, rule: str) -> str:
+    """The twin of experiment ``name`` under detection rule ``rule``: ``NAME_RULE``."""
+    return f"{name}_{rule}"
 
 
-def _validated(world: str) -> dict[str, Experiment]:
+def _rule_twins(world: str) -> dict[str, Experiment]:
+    rule = worlds.get(world).twin_rule
     return {
-        validated_name(name): Experiment(
-            validated_name(name),
+        rule_twin_name(name, rule): Experiment(
+            rule_twin_name(name, rule),
             *PAPER_EXPERIMENTS[name],
             seeds,
             measurement=MEASUREMENT[world],
-            rule="validated",
+            rule=rule,
             world=world,
         )
-        for name, seeds in VALIDATED_EXPERIMENTS.items()
+        for name, seeds in RULE_TWINS.items()
     }
 
 
@@ -201,10 +202,11 @@ def utility_name(name: str, utility: str) -> str:
 
 
 def twin_of(name: str) -> str:
-    """The paper experiment that experiment ``name`` is a twin of (``NAME_validated``,
+    """The paper experiment that experiment ``name`` is a twin of (``NAME_RULE``,
     ``NAME_UTILITY``: the same scene and curves), or ``name`` itself."""
     for base in PAPER_EXPERIMENTS:
-        if name in (validated_name(base), *(utility_name(base, u) for u in UTILITY_EXPERIMENTS)):
+        twins = (*(rule_twin_name(base, r) for r in RULES), *(utility_name(base, u) for u in UTILITY_EXPERIMENTS))
+        if name in twins:
             return base
     return name
 
@@ -223,8 +225,7 @@ def _utility(world: str) -> dict[str, Experiment]:
 
 
 #: Every experiment in every world: ``EXPERIMENTS[world][name]`` (the paper's three in both, the
-#: held-out random layouts in the paper's, the validated rule's twins and the utility twins in
-#: both).
+#: held-out random layouts in the paper's, the rule twins and the utility twins in both).
 EXPERIMENTS: dict[str, dict[str, Experiment]] = {
     w: {
         **{
@@ -232,7 +233,7 @@ EXPERIMENTS: dict[str, dict[str, Experiment]] = {
             for name, (scene, runs) in PAPER_EXPERIMENTS.items()
         },
         **_held_out(w),
-        **_validated(w),
+        **_rule_twins(w),
         **_utility(w),
     }
     for w in worlds.names()

@@ -170,7 +170,7 @@ def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str
     )
     out = ["# Results: the paper's numbers beside ours, in both worlds", "", *lines, "", note, ""]
     for c in caches.values():
-        out += [*validated_markdown(c), ""]
+        out += [*rule_twins_markdown(c), ""]
     if DEFAULT_WORLD in caches:
         out += [*held_out_markdown(caches[DEFAULT_WORLD]), ""]
     out += [*fusion_markdown(caches), ""]
@@ -194,23 +194,50 @@ def _scene1_column(caches: Caches, pair: Sequence[str]) -> list[tuple[str, str, 
     ]
 
 
-def validated_markdown(caches: Caches) -> list[str]:
-    """A world's scene-1 experiments under its own rule and under the validated one."""
-    from ..detect.thresholds import threshold_record
-    from .our_runs import validated_name
+def _rule_words(rule: str, taus: Mapping[str, dict]) -> tuple[str, str]:
+    """How :func:`rule_twins_markdown` names ``rule``: its column's head, and itself in a sentence."""
+    if rule == "validated":
+        return "validated rule (" + ", ".join(f"{s} >= {d['threshold']:.2f}" for s, d in taus.items()) + ")", (
+            "the validated threshold"
+        )
+    return f"{rule} rule (>= 0.8)", f"the {rule} rule at 0.8"
 
-    own = ("scene1_active_vs_lawnmower", "scene1_sensor_sets")
-    valid = tuple(validated_name(n) for n in own)
-    cols = [_scene1_column(caches, pair) for pair in (own, valid)]
+
+def _threshold_note(taus: Mapping[str, dict]) -> str:
+    """What the validated threshold is and where each sensor's lies (``taus``: its records)."""
+
+    def at(d: dict, key: str) -> float:
+        return d[key][d["grid"].index(d["threshold"])]
+
+    return (
+        " The validated threshold maximises J(t, f) = (t - f) "
+        "ln[t (1 - f) / (f (1 - t))] on the validation split at the world's T (`litterlab.detect.thresholds`): "
+        + "; ".join(
+            f"{s}: t {at(d, 't'):.2f}, f {at(d, 'f'):.5f} (at 0.8: t {d['at_0.8']['t']:.2f}, f {d['at_0.8']['f']:.5f})"
+            for s, d in taus.items()
+        )
+        + "."
+    )
+
+
+def rule_twins_markdown(caches: Caches) -> list[str]:
+    """A world's scene-1 experiments under its own rule and under its twins' (its
+    :attr:`~litterlab.world.worlds.World.twin_rule`)."""
+    from ..detect.thresholds import threshold_record
+    from .our_runs import rule_twin_name
+
     w = worlds.get(caches.world)
+    own = ("scene1_active_vs_lawnmower", "scene1_sensor_sets")
+    twins = tuple(rule_twin_name(n, w.twin_rule) for n in own)
+    cols = [_scene1_column(caches, pair) for pair in (own, twins)]
     taus = {s: threshold_record(s, w) for s in ("camera", "sonar")}
-    rule = caches.experiment("scene1_active_vs_lawnmower").experiment.rule
+    rule = caches.experiment(own[0]).experiment.rule
+    (own_col, own_words), (twin_col, twin_words) = _rule_words(rule, taus), _rule_words(w.twin_rule, taus)
+    own_head = own_words if rule == "validated" else f"{rule}, 0.8"
     lines = [
-        f"## The {w.name} world under two rules: its own ({rule}, 0.8) and the validated threshold",
+        f"## The {w.name} world under two rules: its own ({own_head}) and {twin_words}",
         "",
-        f"| quantity | {rule} rule (>= 0.8) | validated rule ("
-        + ", ".join(f"{s} >= {d['threshold']:.2f}" for s, d in taus.items())
-        + ") |",
+        f"| quantity | {own_col} | {twin_col} |",
         "|---|---|---|",
     ]
     for (q, _s, m0), (_q, _s1, m1) in zip(*cols, strict=True):
@@ -218,16 +245,9 @@ def validated_markdown(caches: Caches) -> list[str]:
     lines += [
         "",
         "Median [IQR] over seeds ("
-        + ", ".join(f"`{n}` {len(caches.experiment(n).experiment.seeds)}" for n in (*own, *valid))
-        + f"), {caches.experiment(own[0]).experiment.measurement} mode. "
-        "The validated threshold maximises J(t, f) = (t - f) "
-        "ln[t (1 - f) / (f (1 - t))] on the validation split at the world's T (`litterlab.detect.thresholds`): "
-        + "; ".join(
-            f"{s}: t {d['t'][d['grid'].index(d['threshold'])]:.2f}, f {d['f'][d['grid'].index(d['threshold'])]:.5f} "
-            f"(at 0.8: t {d['at_0.8']['t']:.2f}, f {d['at_0.8']['f']:.5f})"
-            for s, d in taus.items()
-        )
-        + ".",
+        + ", ".join(f"`{n}` {len(caches.experiment(n).experiment.seeds)}" for n in (*own, *twins))
+        + f"), {caches.experiment(own[0]).experiment.measurement} mode."
+        + (_threshold_note(taus) if "validated" in (rule, w.twin_rule) else ""),
     ]
     return lines
 

@@ -85,6 +85,10 @@ class World:
         chosen as 0.8".
     planner : str
         The planner a search runs when none is named (:data:`~litterlab.planning.PLANNERS`).
+    twin_rule : str
+        The other detection rule scene 1's experiments are run under beside :attr:`rule`, as
+        their twins ``NAME_RULE`` (:mod:`litterlab.experiments.our_runs`), with that rule's
+        tables drawn as ``SENSOR_heatmap_RULE``: the validated threshold beside a fixed 0.8.
     """
 
     name: str
@@ -97,6 +101,7 @@ class World:
     classes: Mapping[str, tuple[str, ...]] = field(default_factory=lambda: CLASSES)
     rule: str = "paper"
     planner: str = "active-paper"
+    twin_rule: str = "validated"
 
     def scene(self, scene: Scene) -> Scene:
         """``scene`` as this world has it: without its natural clutter where the world has none.
@@ -142,7 +147,7 @@ class World:
         ----------
         sensor : {"camera", "sonar"}
             Whose tables.
-        rule : {"paper", "litter"}, optional
+        rule : {"paper", "litter", "validated"}, optional
             Under which detection rule.
         """
         return self.root / "sensor_models" / f"{sensor}_{self.rule if rule is None else rule}.npz"

@@ -6,7 +6,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ...experiments.caches import Caches
-from ...experiments.our_runs import Results, twin_of, utility_name, validated_name
+from ...experiments.our_runs import Results, rule_twin_name, twin_of, utility_name
 from ...experiments.paper_numbers import PAPER_FUSION_SPEEDUP, PAPER_POINTS, speedup_text
 from ...experiments.stats import found_stats, never_as_inf
 from ...mapping.sensor_models import SensorModel
@@ -184,20 +184,36 @@ def fig_sonar_heatmap(caches: Caches) -> Figure:
     return _table_figure("sonar", caches.world)
 
 
-# Beyond the paper, in both worlds: scene 1 again under the validated rule (a threshold per
-# sensor chosen on validation, litterlab.detect.thresholds) beside the world's own 0.8.
-_register_found(
-    "active_vs_lawnmower_validated",
-    "Active mapping vs lawnmower, scene 1, the validated rule (beyond the paper)",
-    validated_name("scene1_active_vs_lawnmower"),
-    "Active mapping vs lawnmower, scene 1, validated detection thresholds",
-)
-_register_found(
-    "active_comparison_validated",
-    "Fused vs single-sensor active mapping, 3 m grid, the validated rule (beyond the paper)",
-    validated_name("scene1_sensor_sets"),
-    "Active mapping: fused vs sonar-only vs camera-only, 3 m grid, validated thresholds",
-)
+def _twin_worlds(rule: str) -> tuple[str, ...]:
+    """The worlds whose scene-1 twins run under ``rule`` (:attr:`~litterlab.world.worlds.World.twin_rule`)."""
+    return tuple(w for w in worlds.names() if worlds.get(w).twin_rule == rule)
+
+
+#: How a twin's figures name its rule: in full, and short for the longer title.
+_TWIN_WORDS = {
+    "validated": ("validated detection thresholds", "validated thresholds"),
+    "litter": ("the litter confidence >= 0.8", "litter confidence >= 0.8"),
+    "paper": ("the class score >= 0.8", "class score >= 0.8"),
+}
+
+# Beyond the paper, in both worlds: scene 1 again under the world's other rule (World.twin_rule:
+# the validated threshold per sensor, litterlab.detect.thresholds, beside a fixed 0.8), with
+# that rule's tables; each figure drawn in the worlds whose twins run under its rule.
+for _rule in dict.fromkeys(worlds.get(w).twin_rule for w in worlds.names()):
+    _register_found(
+        f"active_vs_lawnmower_{_rule}",
+        f"Active mapping vs lawnmower, scene 1, the {_rule} rule (beyond the paper)",
+        rule_twin_name("scene1_active_vs_lawnmower", _rule),
+        f"Active mapping vs lawnmower, scene 1, {_TWIN_WORDS[_rule][0]}",
+        worlds=_twin_worlds(_rule),
+    )
+    _register_found(
+        f"active_comparison_{_rule}",
+        f"Fused vs single-sensor active mapping, 3 m grid, the {_rule} rule (beyond the paper)",
+        rule_twin_name("scene1_sensor_sets", _rule),
+        f"Active mapping: fused vs sonar-only vs camera-only, 3 m grid, {_TWIN_WORDS[_rule][1]}",
+        worlds=_twin_worlds(_rule),
+    )
 
 _register_found(
     "active_vs_lawnmower_gain",
@@ -213,11 +229,15 @@ _register_found(
 )
 
 
-@register("sonar_heatmap_validated", "The sonar's tables under the validated rule (beyond the paper)")
-def fig_sonar_heatmap_validated(caches: Caches) -> Figure:
-    return _table_figure("sonar", caches.world, "validated")
+def _register_twin_tables(sensor: str, name: str, rule: str) -> None:
+    """Register figure ``name``: the ``sensor``'s tables under the twins' ``rule``."""
+
+    def draw(caches: Caches) -> Figure:
+        return _table_figure(sensor, caches.world, rule)
+
+    register(name, f"The {sensor}'s tables under the {rule} rule (beyond the paper)", _twin_worlds(rule))(draw)
 
 
-@register("cam_heatmap_validated", "The camera's tables under the validated rule (beyond the paper)")
-def fig_cam_heatmap_validated(caches: Caches) -> Figure:
-    return _table_figure("camera", caches.world, "validated")
+for _rule in dict.fromkeys(worlds.get(w).twin_rule for w in worlds.names()):
+    _register_twin_tables("sonar", f"sonar_heatmap_{_rule}", _rule)
+    _register_twin_tables("camera", f"cam_heatmap_{_rule}", _rule)
