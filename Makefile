@@ -22,9 +22,12 @@ figures: $(STAMP)
 	$(BIN)/litterlab figures
 
 # Types first (seconds), then the unit tests and every notebook under nbval, then the contract.
+# The tests run in TEST_WORKERS processes (pytest-xdist), each file (a notebook's cells in order)
+# in one of them; `make test TEST_WORKERS=0` runs them in this one.
+TEST_WORKERS ?= 2
 test: $(STAMP)
 	$(BIN)/mypy
-	$(PYTEST) tests notebooks --nbval-lax --nbval-current-env
+	$(PYTEST) tests notebooks --nbval-lax --nbval-current-env -n $(TEST_WORKERS) --dist loadfile
 	@if [ -f ../shared/contract_check.py ]; then $(BIN)/python ../shared/contract_check.py; fi
 
 # The quick loop while working: no episode-heavy, training or browser tests, no notebooks.
