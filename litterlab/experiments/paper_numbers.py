@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from ..detect.rules import DETECTION_THRESHOLD, FIXED_RULES
 from ..world import worlds
 from ..world.worlds import DEFAULT_WORLD
 from .caches import Caches
@@ -196,11 +197,11 @@ def _scene1_column(caches: Caches, pair: Sequence[str]) -> list[tuple[str, str, 
 
 def _rule_words(rule: str, taus: Mapping[str, dict]) -> tuple[str, str]:
     """How :func:`rule_twins_markdown` names ``rule``: its column's head, and itself in a sentence."""
-    if rule == "validated":
-        return "validated rule (" + ", ".join(f"{s} >= {d['threshold']:.2f}" for s, d in taus.items()) + ")", (
-            "the validated threshold"
-        )
-    return f"{rule} rule (>= 0.8)", f"the {rule} rule at 0.8"
+    if rule in FIXED_RULES:
+        return f"{rule} rule (>= {DETECTION_THRESHOLD:g})", f"the {rule} rule at {DETECTION_THRESHOLD:g}"
+    return "validated rule (" + ", ".join(f"{s} >= {d['threshold']:.2f}" for s, d in taus.items()) + ")", (
+        "the validated threshold"
+    )
 
 
 def _threshold_note(taus: Mapping[str, dict]) -> str:
@@ -233,7 +234,7 @@ def rule_twins_markdown(caches: Caches) -> list[str]:
     taus = {s: threshold_record(s, w) for s in ("camera", "sonar")}
     rule = caches.experiment(own[0]).experiment.rule
     (own_col, own_words), (twin_col, twin_words) = _rule_words(rule, taus), _rule_words(w.twin_rule, taus)
-    own_head = own_words if rule == "validated" else f"{rule}, 0.8"
+    own_head = f"{rule}, {DETECTION_THRESHOLD:g}" if rule in FIXED_RULES else own_words
     lines = [
         f"## The {w.name} world under two rules: its own ({own_head}) and {twin_words}",
         "",

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
+from ...detect.rules import DETECTION_THRESHOLD
 from ...experiments.caches import Caches
 from ...experiments.our_runs import Results, rule_twin_name, twin_of, utility_name
 from ...experiments.paper_numbers import PAPER_FUSION_SPEEDUP, PAPER_POINTS, speedup_text
@@ -189,17 +190,19 @@ def _twin_worlds(rule: str) -> tuple[str, ...]:
     return tuple(w for w in worlds.names() if worlds.get(w).twin_rule == rule)
 
 
+#: The rules the worlds' scene-1 twins run under, each once.
+_TWIN_RULES = tuple(dict.fromkeys(worlds.get(w).twin_rule for w in worlds.names()))
 #: How a twin's figures name its rule: in full, and short for the longer title.
 _TWIN_WORDS = {
     "validated": ("validated detection thresholds", "validated thresholds"),
-    "litter": ("the litter confidence >= 0.8", "litter confidence >= 0.8"),
-    "paper": ("the class score >= 0.8", "class score >= 0.8"),
+    "litter": (f"the litter confidence >= {DETECTION_THRESHOLD:g}", f"litter confidence >= {DETECTION_THRESHOLD:g}"),
+    "paper": (f"the class score >= {DETECTION_THRESHOLD:g}", f"class score >= {DETECTION_THRESHOLD:g}"),
 }
 
 # Beyond the paper, in both worlds: scene 1 again under the world's other rule (World.twin_rule:
 # the validated threshold per sensor, litterlab.detect.thresholds, beside a fixed 0.8), with
 # that rule's tables; each figure drawn in the worlds whose twins run under its rule.
-for _rule in dict.fromkeys(worlds.get(w).twin_rule for w in worlds.names()):
+for _rule in _TWIN_RULES:
     _register_found(
         f"active_vs_lawnmower_{_rule}",
         f"Active mapping vs lawnmower, scene 1, the {_rule} rule (beyond the paper)",
@@ -238,6 +241,6 @@ def _register_twin_tables(sensor: str, name: str, rule: str) -> None:
     register(name, f"The {sensor}'s tables under the {rule} rule (beyond the paper)", _twin_worlds(rule))(draw)
 
 
-for _rule in dict.fromkeys(worlds.get(w).twin_rule for w in worlds.names()):
+for _rule in _TWIN_RULES:
     _register_twin_tables("sonar", f"sonar_heatmap_{_rule}", _rule)
     _register_twin_tables("camera", f"cam_heatmap_{_rule}", _rule)
