@@ -9,7 +9,7 @@
 #   (litterlab figures --recompute), the preset sweeps (both worlds), the notebooks and the
 #   figures. Measured on 2 cores (README, "Figures"): training about 12 min (sonar, 8 epochs) and
 #   20-45 min (camera, 16) per world, calibration 5-8 min per sensor and world, infer-t about
-#   20 min, the experiments about an hour per world.
+#   2 h (its pipeline stage 98 min), the experiments one to two hours per world.
 #   Each step logs to logs/regenerate/STEP.log. After a kill, rerun with --from the step that was
 #   running: finished steps are skipped, an experiment resumes its unfinished episodes from its
 #   partial log, the sweeps resume their CSV tables and infer-t its partial log.

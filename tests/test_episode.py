@@ -298,7 +298,7 @@ def test_the_fusion_control_script_runs_the_experiments_curves_with_a_silent_cam
     assert np.all(silent.flat_lr_hit == 0)
     assert np.all(silent.flat_lr_miss == 0)
     assert fc.SPACING == 3.0
-    d = fc.searches("paper", seed=0, measurement="model", max_distance=12.0)
+    d = fc.searches("paper", seed=0, measurement="model", max_distance=25.0)  # all three finish by 25 m
     assert set(d) == {"fused", "control", "sonar"}
     assert all(v > 0 for v in d.values())
     assert fc._seeds("10-12") == [10, 11, 12]

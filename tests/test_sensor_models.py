@@ -139,7 +139,8 @@ def test_in_the_papers_world_the_sonar_out_reaches_the_camera_and_t_shortens_the
     from litterlab.mapping.calibrate import tables_at
 
     sonar, camera = SensorModel.load("sonar"), SensorModel.load("camera")
-    assert sonar.reach_ahead() > 2 * camera.reach_ahead()  # t_hat >= 0.5 straight ahead
+    # at the paper's T the sonar is weak but informative (t_hat - f_hat > 0.05) far beyond the camera
+    assert sonar.reach() > 2 * camera.reach()
     for sensor in ("camera", "sonar"):
         reach = [tables_at(sensor, t).reach_ahead() for t in (1.0, 2.0, 4.0)]
         assert reach[0] >= reach[1] >= reach[2]  # a raised T never lengthens the reach
@@ -148,3 +149,5 @@ def test_in_the_papers_world_the_sonar_out_reaches_the_camera_and_t_shortens_the
     # its tables (README "The paper's T": by at most 0.09 a cell from T = 1 to 6)
     cool, hot = tables_at("sonar", 1.0), tables_at("sonar", 6.0)
     assert np.abs(cool.tp_table - hot.tp_table).max() <= 0.1
+    # ... and only a large T degrades it: at the paper's T its t_hat >= 0.5 reach shrinks to a few metres
+    assert sonar.reach_ahead() < cool.reach_ahead() / 2

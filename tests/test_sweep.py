@@ -278,7 +278,7 @@ def test_the_fusion_table_reads_each_sensor_set_and_the_ratio():
 
 def test_a_sweep_runs_each_world_under_its_own_rule_unless_told():
     jobs = expand(SweepSpec(world=["paper", "seabed"], seeds=1))
-    assert sorted((j.world, j.rule) for j in jobs) == [("paper", "paper"), ("seabed", "litter")]
+    assert sorted((j.world, j.rule) for j in jobs) == [("paper", "paper"), ("seabed", "validated")]
     told = expand(SweepSpec(world=["seabed"], rule=["paper"], seeds=1))
     assert [(j.world, j.rule) for j in told] == [("seabed", "paper")]
     # the paper world's jobs keep the keys they had when the rule was spelled out

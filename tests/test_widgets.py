@@ -35,12 +35,12 @@ def test_explorer_sonar_temperature_changes_what_the_sonar_reports(explorer):
     from litterlab.viz.widgets import sonar_tables
 
     shipped = explorer.result
-    hot = explorer.set(sonar_temperature=8.0)
-    assert explorer.controls["sonar_temperature"].value == 8.0
-    # a hotter sonar keeps fewer detections: its tables reach less far, and what it finds changes
-    # (its first waypoint may not: this sonar is sure enough at T = 8 to plan the same leg)
-    assert sonar_tables(8.0).reach_ahead() < sonar_tables(0.0).reach_ahead()
-    assert not np.array_equal(hot.found_at, shipped.found_at)
+    cool = explorer.set(sonar_temperature=1.0)
+    assert explorer.controls["sonar_temperature"].value == 1.0
+    # a cooler sonar than the paper's (T = 18) keeps more detections: its tables reach farther, and
+    # what it finds changes
+    assert sonar_tables(1.0).reach_ahead() > sonar_tables(0.0).reach_ahead()
+    assert not np.array_equal(cool.found_at, shipped.found_at)
     explorer.set(sonar_temperature=0.0)
 
 

@@ -152,7 +152,7 @@ def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str
     for k, (q, p, _s, _m) in enumerate(next(iter(per_world.values()))):
         lines.append(f"| {q} | {p} | " + " | ".join(per_world[w][k][3] for w in names) + " |")
     how = (
-        "render, segment, keep instances that pass the detection rule at 0.8, masks to z_i, eq. 1 "
+        "render, segment, keep instances that pass the world's detection rule, masks to z_i, eq. 1 "
         "with the calibrated tables"
         if mode == "pipeline"
         else "z_i drawn from the calibrated tables (t_hat inside objects, f_hat elsewhere), eq. 1"
@@ -163,8 +163,8 @@ def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str
     other = ", ".join(f"the {w} world's in {m} mode" for w, m in modes.items() if m != mode)
     note = (
         f"{mode.capitalize()} mode ({how}){'; ' + other if other else ''}; the paper's planner (eq. 6 as "
-        f"written, `active-paper`), {temps}; {rules} (the seabed camera passes the paper's class-score rule "
-        "almost nowhere at the paper's T, README). "
+        f"written, `active-paper`), {temps}; {rules} (at the paper's T the seabed sonar passes 0.8 on no "
+        "validation object and the seabed camera's class scores almost nowhere, README). "
         f"The paper world: no natural clutter, clear water; the seabed world: natural clutter, coastal water, "
         f"its own detectors and tables. Episodes capped at {MAX_DISTANCE:.0f} m; written by `litterlab figures` "
         "from `data/worlds/WORLD/results/`."

@@ -24,8 +24,7 @@ pipeline. Where the sonar degrades, model mode does not stand for the pipeline (
 mode put fused search at 40 m at (4, 14), where rendered frames take 11 m), so a *pipeline
 stage* can confirm on rendered frames: ``T_camera`` at the model stage's choice, ``T_sonar`` over
 :data:`PIPELINE_SONAR`, the detectors run at those T and the tables calibrated at them, the same
-curves, seeds and loss; its least loss is then the paper's T. (The shipped fit has none: its
-grid stops at 6, where every T_sonar ties.)
+curves, seeds and loss; its least loss is then the paper's T.
 
 **Loss**: the sum of squared residuals
 
@@ -71,11 +70,32 @@ from .stats import count_quartiles, found_by, never_as_inf
 #: The temperatures each sensor's T is searched over in the model stage.
 GRID: dict[str, tuple[float, ...]] = {
     "camera": (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0),
-    "sonar": (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0),
+    "sonar": (
+        1.0,
+        1.5,
+        2.0,
+        2.5,
+        3.0,
+        4.0,
+        5.0,
+        6.0,
+        8.0,
+        9.0,
+        10.0,
+        11.0,
+        12.0,
+        13.0,
+        14.0,
+        16.0,
+        18.0,
+        20.0,
+        22.0,
+        24.0,
+    ),
 }
-#: The pipeline stage's sonar temperatures (none: the shipped fit has no pipeline stage; every
-#: T_sonar of its grid ties, README "The paper's T").
-PIPELINE_SONAR: tuple[float, ...] = ()
+#: The pipeline stage's sonar temperatures: T = 1 and the model stage's band where the sonar's
+#: table starts to degrade (README "The paper's T").
+PIPELINE_SONAR: tuple[float, ...] = (1.0, 12.0, 14.0, 16.0, 18.0, 20.0)
 SEEDS = (0, 1, 2)
 MEASUREMENT = "model-persistent"
 PIPELINE_MEASUREMENT = "pipeline"

@@ -43,8 +43,9 @@ __all__ = [
 #: The temperature of eq. (3) per sensor: the paper's T, which the paper does not publish,
 #: inferred once on scene 1 against the paper's scene-1 numbers (``litterlab infer-t``,
 #: ``data/worlds/paper/results/temperature_fit.json``; README "The paper's T"): the least loss
-#: of its 8 x 8 grid, with large residuals. The same in both worlds.
-PAPER_TEMPERATURE: Mapping[str, float] = MappingProxyType({"camera": 4.0, "sonar": 1.0})
+#: of its pipeline stage (loss 0.79; T_camera from the model stage's 8 x 20 grid). The same in
+#: both worlds.
+PAPER_TEMPERATURE: Mapping[str, float] = MappingProxyType({"camera": 4.0, "sonar": 18.0})
 #: The litter classes each sensor's detector resolves: the camera tells cubes from spheres; the
 #: sonar, whose 1.25 deg beams put a 0.5 m object a few cells across, reports litter alone (its
 #: network's litter confidence passes 0.8 on 96-99 % of target frames out to 25 m at T = 1 in the
@@ -183,12 +184,15 @@ WORLDS: Mapping[str, World] = MappingProxyType(
             clutter=True,
             beam_attenuation=0.35,
             turbidity_range=(0.5, 2.0),
-            # At the paper's T the seabed camera's class scores pass 0.8 on 1 % of its test
-            # detections and its table under the paper's rule carries no information (t_hat =
-            # f_hat everywhere): the seabed world keeps the paper's 0.8 on the litter confidence
-            # (for the litter-only sonar the two rules coincide); the paper rule's tables are
-            # shipped beside them (README "Results").
-            rule="litter",
+            # At the paper's T a fixed 0.8 leaves the seabed's sensors nothing to say: its
+            # camera's class scores pass 0.8 on 1 % of its test detections (the paper rule's
+            # table: t_hat = f_hat everywhere), and at T_sonar = 18 its sonar's litter confidence
+            # passes 0.8 nowhere ahead (t_hat - f_hat <= 0.05 over 1-29 m under both fixed rules).
+            # So the seabed world runs the validated threshold (chosen per sensor on its
+            # validation split at that T) and its twins the paper's 0.8 on the litter confidence
+            # (README "The seabed world"): what the paper's fixed rule does on a real seabed.
+            rule="validated",
+            twin_rule="litter",
         ),
     }
 )

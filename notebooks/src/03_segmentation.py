@@ -228,14 +228,13 @@ for r in recall_by_size(gts, [dets["sonar"].instances(x, 1.0) for x in lg]):
 # ## Why a temperature?
 #
 # At `T = 1` the networks are sure of almost everything they find — too good to be true for real
-# underwater sensing, the paper's point. Dividing the logits by `T > 1` flattens the softmax:
-# the masks do not change (the argmax does not), but confidences spread out and fewer
-# detections pass the 0.8 threshold. The paper raised `T` on purpose and does not say by how
-# much; the project infers the paper's `T` once, on scene 1 (notebook 04): `T_camera = 4`,
-# `T_sonar = 1` (every `T_sonar` of the grid ties there: this sonar is too sure for a `T` to
-# change what it finds). Beside it the card records the `T` a calibration criterion would pick (the
-# lowest validation Brier score of the class scores against being right), which is a different
-# question — how much to trust a score — from the paper's:
+# underwater sensing, the paper's point. Dividing the logits by `T > 1` flattens the softmax: the
+# masks do not change (the argmax does not), but confidences spread out and fewer detections pass
+# the 0.8 threshold. The paper raised `T` on purpose and does not say by how much; the project
+# infers the paper's `T` once, on scene 1 (notebook 04): `T_camera = 4`, `T_sonar = 18` (this sonar
+# is so sure of what it finds that only a large `T` degrades it). Beside it the card records the `T`
+# a calibration criterion would pick (the lowest validation Brier score of the class scores against
+# being right), which is a different question — how much to trust a score — from the paper's:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -314,4 +313,4 @@ def show(T=1.0):
     plt.show()
 
 
-_ = widgets.interact(show, T=widgets.FloatSlider(value=dets["sonar"].temperature, min=1.0, max=8.0, step=0.5))
+_ = widgets.interact(show, T=widgets.FloatSlider(value=dets["sonar"].temperature, min=1.0, max=24.0, step=1.0))

@@ -150,21 +150,25 @@ print("the shipped table's               :", np.round(shipped.tp_table[:12, 4], 
 # frame; only eq. 3 is re-applied). A hotter `T` lowers confidences, so fewer detections pass
 # 0.8: `t̂` shrinks, first at long range where the objects are small and the network least sure
 # — the graded loss of reach the paper's degradation relies on. The camera's reach falls from 8 m at
-# `T = 1` to 5 m at 4; the sonar's does not move from 28 m: it is sure of everything it finds.
+# `T = 1` to 5 m at 4. The sonar is far surer of what it finds: its pooled litter margins are 12–19
+# nats, and keeping a detection at 0.8 needs a margin of `T ln 4` (8.3 nats at `T = 6`, 25 at 18),
+# so its reach holds at 28 m to `T = 6` and then gives way: 20 m at 12, 16 m at 14, and at the
+# paper's `T_sonar = 18` its `t̂` straight ahead is above 0.5 only at 2–4 m and 0.1–0.2 beyond:
+# present, but weak.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-temps = (1.0, 2.0, 2.5, 3.0, 4.0)
-fig, axes = plt.subplots(2, len(temps), figsize=(2.6 * len(temps), 4.8), layout="constrained", dpi=72)
+temps = {"sonar": (1.0, 6.0, 12.0, 14.0, 18.0), "camera": (1.0, 2.0, 2.5, 3.0, 4.0)}
+fig, axes = plt.subplots(2, 5, figsize=(2.6 * 5, 4.8), layout="constrained", dpi=72)
 for row, sensor in enumerate(("sonar", "camera")):
     sweep = Sweep.load(sweep_path(sensor))
     reach = []
-    for ax, t in zip(axes[row], temps, strict=True):
+    for ax, t in zip(axes[row], temps[sensor], strict=True):
         m = tables_from_sweep(sweep.at(t), t)
         ll.plots.plot_sensor_table(ax, m, "tp", colorbar=False)
         ax.set_title(f"{sensor} t_hat, T = {t:g}\nreach {m.reach_ahead():.1f} m")
         reach.append(m.reach_ahead())
-    print(f"{sensor}: reach (t >= 0.5 ahead) at T = {list(temps)}: {reach} m")
+    print(f"{sensor}: reach (t >= 0.5 ahead) at T = {list(temps[sensor])}: {reach} m")
 
 # %% [markdown]
 # ## Model mode and pipeline mode on the same episode
@@ -236,10 +240,12 @@ for label, m in best["medians"].items():
 figures.show("temperature_fit")
 
 # %% [markdown]
-# Every `T_sonar` of the grid ties: the sonar, trained on cross-entropy plus a Dice loss
-# (notebook 03), is so sure of what it finds that dividing its logits by up to 6 barely moves its
-# tables, and scene 1's five curves come out the same. `T_sonar` is not identified, and the tie
-# goes to the smallest, `T = 1`. Whatever the pair, the sonar confirms all 11 objects within 9 m
-# of the start on its own, so fused = sonar alone: the middle ground the paper's lawnmower
-# timing implies — a sonar present but weak and slow to confirm at range — is not something a
-# temperature can give this sonar.
+# The fit has two stages. In persistent model mode the sonar's `T` ties up to 9 (loss 4.36: the
+# sonar confirms all 11 objects within 9 m of the start on its own, fused = sonar alone) and the
+# least loss is at `(4, 14)`, 2.10; but model mode does not stand for the pipeline there (fused
+# search 40 m in model mode, 11 m on rendered frames). So the pipeline stage runs the same five
+# curves on rendered frames at `T_camera = 4` and `T_sonar` over 1, 12, 14, 16, 18 and 20, and its
+# least loss, 0.79 at `T_sonar = 18`, is the paper's `T`: active 23.8 m (the paper's 27), the
+# lawnmower 58.3 m (110), fused 0.36× the sonar alone (about 0.5); on rendered frames the camera
+# alone never finds all 11 within 150 m at any of these `T`. The largest residuals left are the
+# lawnmower's (−0.63) and the singles' (−0.50). At 20 no search with the sonar finds all 11.

@@ -78,8 +78,7 @@ assert best == int(np.argmax(package))
 #
 # One active episode in pipeline mode (every sensor sample rendered and segmented; about 50 s
 # here). Where the time goes is recorded per stage; a sample whose tables can inform no voxel
-# renders nothing (the shipped sonar's, whose tables are flat at its temperature), so the time
-# per frame divides by the samples of the sensors that inform:
+# renders nothing, so the time per frame divides by the samples of the sensors that inform:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -115,48 +114,48 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
     print(f"{q:<45} paper {paper:>5} | ours: {single:>8}, median [IQR] {spread}")
 
 # %% [markdown]
-# **In the paper's world the finding holds, and far more strongly than the paper's.** Active
-# search finds all 11 in every seed by a median 7.8 m (paper: 27 m), the lawnmower by 45.6 m
-# (paper: 110 m); seven objects are found at 0 m, while the UUV turns at the start. The sonar,
-# near-ideal and free of false alarms on the bare floor, sees the whole area from the start pose
-# and confirms most objects with one look each; the lawnmower has to fly its first lane and
-# half its second before every object has been in the sonar's fan at a range it confirms. No
-# temperature makes this sonar slow enough to give the paper's numbers (notebook 04; README,
-# "The paper's T"). The same experiment on a real seabed, with that world's own detectors:
+# **In the paper's world the finding holds.** Active search finds all 11 in every seed by a
+# median 23.8 m (paper: 27 m), the lawnmower by 58.3 m (paper: 110 m); by 27 m, 11 against 3
+# (paper: 11 and 4). Active search flies one leg, to (35, 24): the start turn toward it brings the
+# four west cubes, about 20 m off, into the sonar's fan, and they are confirmed at 0–4 m; the
+# spheres and the east cubes follow along the leg. The lawnmower heads east and reaches the west
+# cubes only on its way back, at 55–58 m. At the paper's `T` the sonar is present but weak beyond
+# 4 m (`t̂` 0.1–0.2, notebook 04), so an object takes several looks; what the fit could not give is
+# the paper's slower lawnmower, 110 m (README, "The paper's T"). The same experiment on a real
+# seabed, with that world's own detectors:
 
 # %%
 figures.show("active_vs_lawnmower", world="seabed")
 
 # %% [markdown]
-# On the seabed (pipeline mode; its own detectors at the paper's `T`, 0.8 on the litter
-# confidence) both strategies find all 11 in every seed, and the finding splits in two. Active
+# On the seabed (pipeline mode; its own detectors at the paper's `T`, under the threshold chosen
+# per sensor on its validation split: at this `T` its sonar passes the paper's 0.8 on no
+# validation object) both strategies find all 11 in every seed, and the finding splits in two. Active
 # search is ahead early — 9 objects against the lawnmower's 7 by 27 m — but the lawnmower
-# finishes first, by a median 55.0 m against 76.0 m. The episodes' waypoints say why: in 9 seeds
+# finishes first, by a median 55.0 m against 76.0 m. The episodes' waypoints say why: in 8 seeds
 # of 10 eq. (6) as written flies to (35, 24), then 24 m back down to (35, 0), a leg that finds
 # nothing, and only then across to (11, 24) or (5, 24), where the last cubes of the cluster at
 # (8.5–11.3, 18.6–21.2) are confirmed at 65–80 m. After the first leg the map is nearly resolved
-# (the best view holds 493 nats of entropy, against 34 803 from the start), and the far corner
-# (35, 0) beats (11, 24) by 4 % (493 against 475 nats): eq. (6) has no travel cost, so a 24 m leg
-# wins on a near-tie of leftovers. The seed that goes from (35, 24) straight to (5, 24)
-# finishes at 49.7 m.
+# (the best view is worth 614, against 34 803 from the start), and the far corner (35, 0) beats
+# (11, 24) by 3 % (614 against 596): eq. (6) has no travel cost, so a 24 m leg wins on a near-tie
+# of leftovers. By then the sonar's misses from afar, counted as independent, have driven the west
+# cubes and the three east cubes found at 12–13 m to the clamp (b = 0.001). The seed that goes
+# from (35, 24) straight to (5, 24) finishes at 49.7 m.
 #
-# A threshold chosen on the validation split to maximise what one look tells the map
-# (`validated` rule; notebook 06, README "Sensor models") changes nothing here: at the paper's
-# `T` the seabed sonar's confidences sit at 0.9–1.0, so its chosen 0.85 keeps what 0.8 keeps,
-# and only the camera's threshold moves (0.55):
+# The paper's fixed 0.8 on the litter confidence (the seabed's twins) leaves its sonar nothing
+# to report at this `T`, and the search is the camera's, which sees 4.5 m in coastal water:
 
 # %%
-figures.show("active_vs_lawnmower_validated", world="seabed")
+figures.show("active_vs_lawnmower_litter", world="seabed")
 
 # %% [markdown]
-# Active search 76.0 m, the lawnmower 55.0 m, as under 0.8.
+# Neither strategy finds all 11 within 150 m: active search confirms 4, the lawnmower 3.
 #
-# A remedy beyond the paper, under the seabed's own 0.8: a utility that counts, per voxel, each
-# sensor's *expected* entropy reduction from one look (`active-gain`), so that voxels no look can
-# resolve count for nothing. On the 6 m grid (3 seeds) it flies (23, 0) and then (5, 24), and
-# finds all 11 by 32.7 m against the lawnmower's 55.5 m (0.59×; 10 against 6 by 27 m): the
-# paper's first finding, on a real seabed. On the 3 m grid it does worse than eq. (6) (notebook
-# 06):
+# A remedy beyond the paper: a utility that counts, per voxel, each sensor's *expected* entropy
+# reduction from one look (`active-gain`), so that voxels no look can resolve count for nothing.
+# On the 6 m grid (3 seeds) it flies (35, 24) and then straight to (11, 24), skipping eq. (6)'s
+# empty leg, and finds all 11 by 50.9 m against the lawnmower's 55.5 m (0.92×; 8–9 against 6–7
+# by 27 m). On the 3 m grid it does worse than eq. (6) (notebook 06):
 
 # %%
 figures.show("active_vs_lawnmower_gain", world="seabed")
@@ -210,9 +209,10 @@ print(f"horizon-3 decision: {1e3 * (time.perf_counter() - t):.0f} ms")
 # All of them against the lawnmower on scene 1, scene 2 and 10 random layouts (the paper's
 # world, model mode, 3 seeds; `litterlab sweep --preset planners`). A bar below 1 means shorter
 # searches than the lawnmower; "n!" marks the layouts where a planner did worse. With this
-# sonar every planner finishes everywhere, in about a tenth of the lawnmower's distance (the
-# horizon-2 planner excepted): the sonar decides from the start pose, before any planner's
-# choices matter.
+# sonar every planner finishes everywhere, in 0.18–0.46 of the lawnmower's distance (medians
+# over layouts; eq. (6) as written the shortest, the horizon-2 planner the longest). In model mode
+# the lawnmower's 58.1 m matches the pipeline's 58.3 m, and active search's 10.9 m is under half
+# the pipeline's 23.8 m: independent draws confirm sooner than a detector whose misses repeat.
 
 # %%
 figures.show("planner_comparison")

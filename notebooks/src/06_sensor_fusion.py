@@ -25,9 +25,9 @@ scene = ll.Scene.paper("scene1")
 # ## The two sensors in the paper's world
 #
 # Both detectors are near-ideal at `T = 1` and run at the paper's `T` (notebook 04): the camera
-# confirms litter straight ahead to about 5 m, the sonar to 28 m, neither with false alarms on
-# the bare floor. On the seabed (its own detectors, the same `T`) both see less and rocks fool
-# them:
+# confirms litter straight ahead to about 5 m; the sonar's `t̂` is 0.8 at 2–4 m and 0.1–0.2 beyond,
+# out to 22 m — present, but weak; neither has false alarms on the bare floor. On the seabed (its
+# own detectors, the same `T`) both see less and rocks fool them:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -92,16 +92,11 @@ for q, paper, single, spread in ll.experiments.results_rows()[4:9]:
     print(f"{q:<45} paper {paper or '-':>10} | ours: {single:>8}, median [IQR] {spread}")
 
 # %% [markdown]
-# **Here our result differs from the paper's.** Fused finds all 11 in every seed by a median
-# 7.8 m, the sonar alone by 6.1 m — fusion's speed-up 0.77×, not the paper's 2× — and the camera
-# alone never within 150 m (7–8 of 11): in the paper's world the sonar sees the whole area from
-# the start pose and confirms each object with one look, so there is nothing left for the camera
-# to do, and eq. (6) as written flies the camera alone on long legs between far-apart waypoints.
-# The 0.77× is not the camera slowing the sonar down: fused and the sonar alone fly the same
-# single leg, to (35, 24), and a fused run whose camera tables tell the map nothing (`t̂ = f̂`)
-# ends within 0.01 m of the shipped fused run in all 10 seeds (`scripts/fusion_control.py`).
-# What differs is the speckle each sonar frame draws; on seeds 10–19 the order turns (fused
-# 6.7 m, the sonar alone 7.8 m).
+# **Here the paper's finding appears, and more, for a reason the paper does not give.** Fused
+# finds all 11 in every seed by a median 23.3 m, the sonar alone by 107.9 m — fused 0.22× the
+# sonar alone, a speed-up of 4.6× against the paper's 2× — and the camera alone never within 150 m
+# (7–8 of 11): eq. (6) as written flies the camera alone on long legs between far-apart
+# waypoints, and in clear water it sees about 8 m.
 #
 # ## Why fusion helps, or does not: who lifted each object
 #
@@ -119,12 +114,17 @@ for level in ("b_lo", "b_hi"):
 
 # %% [markdown]
 # Every object of every fused run was lifted past both levels by a sonar sample: the camera never
-# got there first. Fusion is about twice as fast where each sensor finds everything on its own
-# and helps the other on the way — a sonar that flags candidates from afar but confirms them
-# slowly, a camera that confirms up close. The mechanism missing here is the first half: a
-# sonar present but weak at range. The sensors' reach straight ahead side by side, at the
-# paper's T: the sonar's `t̂ ≥ 0.5` to 28 m, the camera's to 5 m (above); the same question on a
-# real seabed, with that world's detectors:
+# got there first, and adds no evidence the map keeps. It changes the plan. At the first decision
+# the map is the prior everywhere and eq. (6) scores each view by its frustum's entropy: the sonar
+# alone puts (8, 3) ahead of (35, 21) by 6 nats of 36 073, and the camera's frustum, added, tips
+# fused to (35, 21) by 7 (seed 0, `scripts/decision_scores.py --spacing 3 --sensors sonar`). Fused
+# flies that one leg through both east clusters; the sonar alone begins with a 4 m leg, works
+# along the south edge, and confirms the last two objects only on a final leg to (35, 21), at
+# 92–148 m. In the paper's account fusion is about twice as fast because a sonar flags candidates
+# from afar and a camera confirms them up close; here the camera confirms nothing first. The
+# sensors' reach straight ahead side by side, at the paper's `T`: the sonar's `t̂ ≥ 0.5` to 4 m
+# and 0.1–0.2 to 22 m, the camera's to 5 m (above). The same question on a real seabed, with that
+# world's detectors:
 
 # %%
 figures.show("active_comparison", world="seabed")
@@ -137,45 +137,43 @@ for level in ("b_lo", "b_hi"):
     print(f"seabed, past {level}: " + ", ".join(f"{k} {v}" for k, v in sorted(who.items())))
 
 # %% [markdown]
-# On the seabed (pipeline mode, 0.8 on the litter confidence) fused finds all 11 in every seed by
-# a median 51.6 m, the sonar alone by 52.4 m, the camera alone never (10 of 11 in every seed): a
-# speed-up of 1.01×, and again the sonar's samples lifted every object. Where the camera does
-# count is the plan: fused flies (35, 24) and then (8, 21) or (8, 24) in all 10 seeds, finishing on
-# that second leg, while the sonar alone turns back to (32, 3) in 3 seeds and takes 74–137 m. The
-# camera keeps the fused search off the sonar's detours through eq. (6)'s score, never through
-# its detections.
+# On the seabed (pipeline mode, under the threshold chosen on its validation split) fused finds
+# all 11 in every seed by a median 51.2 m, the sonar alone by 52.4 m, the camera alone never (9–10
+# of 11): a speed-up of 1.02×, and again the sonar's samples lifted every object. Where the camera
+# does count is the plan: fused flies (35, 24) and then (8, 21) or (8, 24) in all 10 seeds,
+# finishing on that second leg, while the sonar alone turns back to (32, 3) in 3 seeds and takes
+# 74–137 m. And the false finds: the camera alone, sure to 7.5 m under its validated 0.55, makes
+# 2–6 a search on the rocks, fused 0–1.
 #
-# ## The seabed under a threshold chosen on validation
+# ## The seabed under the paper's 0.8
 #
-# The paper fixes 0.8. A threshold chosen on the validation split to maximise what one look
-# tells the map (`ll.detect.thresholds`; README "Sensor models") is 0.85 for the seabed sonar —
-# whose confidences sit at 0.9–1.0, so it keeps what 0.8 keeps — and 0.55 for its camera, whose
-# kept instances then cover 76 % of the validation objects instead of 34 %. The same experiment
-# under that `validated` rule:
+# The paper fixes 0.8. At the paper's `T` the seabed sonar's litter confidence passes 0.8 on no
+# validation object, so under the paper's rule (here on the litter confidence, the seabed's twins)
+# its table is uninformative everywhere, and the camera's covers 34 % of the validation objects
+# instead of 76 %. The same experiment under it:
 
 # %%
-figures.show("active_comparison_validated", world="seabed")
+figures.show("active_comparison_litter", world="seabed")
 
 # %%
 # NBVAL_CHECK_OUTPUT
-sv = ll.experiments.Caches(progress=False, world="seabed").experiment("scene1_sensor_sets_validated").episodes
+sv = ll.experiments.Caches(progress=False, world="seabed").experiment("scene1_sensor_sets_litter").episodes
 for label, eps in sv.items():
     d = ", ".join(distance_text(e.distance_all_found) for e in eps)
-    print(f"seabed, validated rule, {label:<6}: distance to find all {d}")
-for level in ("b_lo", "b_hi"):
-    who = Counter(s or "never" for e in sv["fused"] for s in e.lifted_by.get(level, []))
-    print(f"past {level}: " + ", ".join(f"{k} {v}" for k, v in sorted(who.items())))
+    found = ", ".join(str(e.n_found) for e in eps)
+    print(f"seabed, litter rule at 0.8, {label:<6}: distance to find all {d} (found {found} of 11)")
 
 # %% [markdown]
-# Fused and the sonar alone find all 11 in every seed, as under 0.8 (52.3 and 55.3 m, 5 seeds);
-# the camera alone, now sure to 7.5 m, confirms 9–10 of 11 and pays for it with 3–5 false finds a
-# search. Fusion is about twice as fast only where the sonar flags from afar but confirms slowly
-# and the camera confirms up close; a seabed sonar that confirms to 12–16 m is not that sonar.
+# No search finds all 11: the camera alone confirms 10 of 11 in every seed, fused only 4 and the
+# silent sonar none. Fused does worse than the camera alone because eq. (6) as written still
+# scores the silent sonar's 30 m frustum, whose entropy no look can lower, and flies toward it
+# (first waypoint (35, 21) against the camera alone's (20, 9)): the oscillation that a sonar table
+# uninformative inside its frustum causes (`../shared/references/sonar-diagnosis.md`).
 #
-# The paper's world has a validated threshold of its own, 0.65 for the camera and 0.90 for the
-# sonar (README "Detection"): the sonar's confidences sit at 0.9–1.0, so 0.90 keeps what 0.8
-# keeps, and the camera's threshold wins back what the raised `T` took from it. The same
-# experiment under it, with each run's first waypoint:
+# The paper's world has a validated threshold of its own, 0.65 for both sensors (README "Sensor
+# models"): at the paper's `T` the sonar's confidences spread below 0.8, and 0.65 keeps 92 % of
+# the validation objects where 0.8 keeps 9 %; the camera's wins back what the raised `T` took from
+# it. The same experiment under it, with each run's first waypoint:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -186,9 +184,9 @@ for label, eps in pv.items():
     print(f"paper world, validated rule, {label:<6}: distance to find all {d}; first waypoint ({x:g}, {y:g})")
 
 # %% [markdown]
-# The sonar alone runs exactly as under 0.8, seed for seed, and fused as closely (both fly to
-# (35, 24) first); the camera alone, now sure to 8 m, confirms 10 of 11 in every seed and still
-# never all within 150 m.
+# Under it the paper world's sonar is the undegraded one again (`t̂ ≥ 0.5` to 28 m): fused and
+# the sonar alone both fly to (35, 24) and confirm the area in 7.1–8.1 and 5.0–7.1 m; the camera
+# alone, now sure to 8 m, confirms 10 of 11 in every seed and still never all within 150 m.
 #
 # ## Another utility: what each look would teach
 #
@@ -215,25 +213,24 @@ for world in ll.worlds.names():
             print(f"{world:<7} {name:<24} {label:<6}: all found at {shown} (found {found} of 11)")
 
 # %% [markdown]
-# On the seabed the expected-gain utility, which finishes the 6 m grid's search at 32.7 m
-# (notebook 05), does worse on the 3 m grid than eq. (6) as written: fused finds all 11 only in
-# one seed of 3 (130.7 m; 10 of 11 in the others), the sonar alone in two (91.6 and 115.0 m),
-# where eq. (6) finished every seed (fused 52–53 m, the sonar alone 52–137 m); both shuttle among
-# waypoints along the south and east edges. Traced (README, "Under the expected-gain utility"):
-# on its first leg the sonar misses the cube at (10.5, 21.2) frame after frame from 14–22 m, where
-# its table promises t̂ 0.10–0.46 against f̂ 0.001, and by the second decision that cube's voxels
-# sit at the clamp (b 0.001): a voxel the map holds as surely empty offers no gain, and it is never
-# looked at from close by again, while the exploitation term sends the vehicle back to re-confirm
-# objects already found whose beliefs the same far misses keep knocking down. Counted over whole
-# searches (`scripts/forgetting.py`, 3 seeds): on the seabed's 3 m grid a fused search under eq. (6)
-# lets a found object fall back below b_lo 11–17 times and ends with 3–4 of the 11 there; under
-# the gain utility 38–44 times; in the paper's world 1–3 times. The camera alone does worse under it too
-# (8–9 of 11 on the seabed against 10 under eq. 6; 3–4 in the paper world against 7–8): with no
-# travel cost every unseen patch offers the camera's 5 m view the same expected gain, and it
-# zigzags across the area on long legs, seeing little on the way. In the paper's world fused and
-# the sonar alone take exactly the distances they took under eq. (6) (5.0–8.0 m): its sonar
-# confirms from the start pose under any utility. The same comparison in model mode, 10 seeds and
-# all three utilities (`litterlab sweep --preset fusion`):
+# On the seabed the expected-gain utility, which finishes the 6 m grid's search at 50.9 m
+# (notebook 05), does worse on the 3 m grid than eq. (6) as written: fused never finds all 11 (9–10
+# of 11 in 150 m), the sonar alone all in two seeds of 3 (91.6 and 115.0 m), where eq. (6)
+# finished every seed (fused 51–53 m, the sonar alone 52–137 m); both shuttle among waypoints
+# along the south and east edges. The mechanism (README, "Under the expected-gain utility"): a
+# weak sonar's misses at the edge of its reach, counted as independent twenty frames a second,
+# drive an object's voxels to the clamp (b 0.001), where a look offers no gain, while the
+# exploitation term sends the vehicle back to re-confirm objects already found whose beliefs the
+# same far misses keep knocking down. Counted over whole searches (`scripts/forgetting.py`, 3
+# seeds): on the seabed's 3 m grid a fused search under eq. (6) lets a found object fall back
+# below b_lo 11–17 times and ends with 3–4 of the 11 there; under the gain utility 30–37 times;
+# in the paper's world 3–10 times. The camera alone does worse under it too (9 of 11 on
+# the seabed, with 3–6 false finds; 3–4 in the paper world against 7–8 under eq. 6): with no
+# travel cost every unseen patch offers the camera's short view the same expected gain, and it
+# zigzags across the area on long legs, seeing little on the way. In the paper's world the gain
+# utility helps the sonar alone (35.3–67.8 m against 107.9–148.4 m under eq. 6 on seeds 0–2) and
+# slows fused search (53.4–69.1 m against 22.6–45.5 m). The same comparison in model mode, 10 seeds
+# and all three utilities (`litterlab sweep --preset fusion`):
 
 # %%
 figures.show("fusion_planners")
@@ -242,10 +239,12 @@ figures.show("fusion_planners")
 figures.show("fusion_planners", world="seabed")
 
 # %% [markdown]
-# Model mode says much the same for fusion — fused / better single 0.99–1.01 under eq. (6) as
-# written and `active-gain` in both worlds; 0.70 on the seabed over informative voxels only
-# (`active`: fused 6.9 m, the sonar alone 9.8 m), the one case where fusion is clearly faster —
-# but it flatters the seabed: every frame's independent draw lets the sonar alone finish in 7–10 m.
+# Model mode, with a fresh draw every frame, tells a different story from the pipeline here. In
+# the paper's world fused and the sonar alone tie under eq. (6) (12.9 against 13.2 m, where the
+# pipeline gives 23.3 against 107.9 m), and over informative voxels or with the gain utility fused
+# is 2.56× and 1.74× the sonar alone; on the seabed fused and the sonar alone finish in 6.9–9.8 m
+# under every utility (the pipeline: 51–52 m), and the camera alone never. Independent draws let a
+# weak sonar's few hits add up quickly; the pipeline's correlated frames do not.
 #
 # Where the paper's finding holds over the worlds and T, under both fixed rules:
 

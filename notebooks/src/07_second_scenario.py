@@ -100,10 +100,10 @@ for r in ll.experiments.held_out_ratios():
     print(f"    fused {d['fused']} m, sonar {d['sonar']} m, camera {d['camera']} m")
 
 # %% [markdown]
-# Pooled over the 15 layout-seeds, active / lawnmower is a median 0.00 and fused / best single
-# 1.00, but both are the start pose's numbers: the paper world's sonar sees most of the area from
-# (5, 0) and confirms what it sees in one look, so on four layouts active search, fused and the
-# sonar alone find everything at 0 m, during the start turn, the lawnmower within 0.2 m on three
-# of them (45 m on random-102), all within 6 m on random-101, and the camera alone never within
-# 150 m. The paper's findings need a sonar that is present but weak at range; the fitted `T`
-# gives none, here as on scene 1.
+# Pooled over the 15 layout-seeds, active / lawnmower is a median 1.13 [IQR 0.00, 3.84] and fused
+# / best single 1.03 [0.98, 3.05] (0.00: only the lawnmower, or the better single sensor, never
+# finished within 150 m). The paper's findings, which hold on scene 1, where `T` was fitted, and on
+# scene 2, do not carry to these layouts: active search finishes before the lawnmower on
+# random-102 and 103, where the lawnmower never finishes, and after it, or never, on 101, 104 and
+# 105; fused trails the better single sensor on 101 and 104, ties it on 102 and 103, and never
+# finishes on 105; the camera alone never finishes any layout.

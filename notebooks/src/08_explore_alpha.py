@@ -105,10 +105,11 @@ _ = ax.set_title(f"scene 1 from the south, after {res.distance:.0f} m (the paper
 # ## Your turn: the live explorer
 #
 # Move a slider and the episode reruns and redraws in place (ipympl); settings seen before
-# redraw at once. Alpha is on a log scale. The explorer starts in the paper's world, where the
-# sonar finds everything within a few metres; things to try: cut the sonar's reach to 8–12 m and
-# watch eq. (6) as written shuttle; raise the sonar's T to 3 and 4; switch the world to the
-# seabed; push alpha past 300 and watch the trajectory change; narrow
+# redraw at once. Alpha is on a log scale. The explorer starts in the paper's world with the
+# shipped sensors at the paper's `T`, where the sonar is weak beyond 4 m and scene 1 takes about
+# 11 m in model mode; things to try: cut the sonar's reach to 8–16 m and watch eq. (6) as written
+# shuttle; set the sonar's `T` to 1 (the undegraded sonar, which sees the whole area from the
+# start) and to 20; switch the world to the seabed; push alpha past 300 and watch the trajectory change; narrow
 # `[b_lo, b_hi]` until nothing is ever a candidate; use the camera alone on the 6 m grid and then
 # on the 3 m grid (the paper's reason for the finer grid); add a travel cost (notebook 05's
 # distance-aware planners) and see the trajectory tighten. The status line shows what each change

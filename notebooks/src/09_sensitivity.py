@@ -90,15 +90,11 @@ for (reach, sensors, fam), c in sorted(sensitivity.alpha_curves(rows["alpha"]).i
     print(f"{head} alpha=5: {at5:6.1f} m   best alpha {best:g}: {med.min():6.1f} m")
 
 # %% [markdown]
-# Every alpha from 0 to 500 gives the same search, with both sensors or the sonar alone: scene 1
-# in 4.8 m, scene 2 in 4.1 m, the random layouts at 0–3.4 m (0 m: found while the UUV turns at the
-# start). From alpha 2000 the fused search slows to 32.9 m on both scenes while the sonar alone
-# does not move: after the start samples the fused map holds two voxels inside the interval,
-# neither in an object (the sonar alone's holds none), and at alpha 2000 their 4000 outweigh the
-# entropy difference between the first waypoints, so the search flies to (35, 0), whose view
-# holds them, and needs a second leg. Alpha weighs voxels left inside `[b_lo, b_hi]`; this
-# sonar's one look takes a voxel from 0.5 past 0.99 and leaves none there (notebook 08 counts
-# the terms).
+# Alpha moves nothing: scene 1 takes 11.0 m and scene 2 10.3 m at every alpha from 0 to 10 000,
+# with both sensors or the sonar alone, and each random layout its one distance. Alpha weighs
+# voxels whose belief sits inside `[b_lo, b_hi]`; at the paper's `T` one sonar hit is worth about 9
+# nats against a miss's 0.1–0.2 (`t̂` 0.1–0.2 beyond 4 m, `f̂` about 1e-5), so a voxel likely jumps
+# from below `b_lo` past `b_hi` in one frame and seldom waits between them (not traced).
 #
 # ## The exploitation interval
 
@@ -106,8 +102,9 @@ for (reach, sensors, fam), c in sorted(sensitivity.alpha_curves(rows["alpha"]).i
 figures.show("sensitivity_bounds")
 
 # %% [markdown]
-# Every `(b_lo, b_hi)` of the grid gives 4.8 m on scene 1, at alpha 5 and at 500: with this sonar
-# no object waits between the bounds long enough for the interval term to hold the UUV on it.
+# The bounds act only beside a large alpha: at alpha 5 scene 1 takes 10.8–11.4 m at every
+# `(b_lo, b_hi)` of the grid, at alpha 500 41–44 m where `b_hi` = 0.99 (the band then holds found
+# objects a while longer, and alpha pays for looking at them again) and 10.8–11.0 m elsewhere.
 #
 # ## Random layouts and sensor reach
 
@@ -125,20 +122,19 @@ for reach in sorted({k[1] for k in ratios}):
     print(f"sonar reach {reach:4.0f} m: active/lawnmower median {np.nanmedian(r):.2f}, worst {np.nanmax(r):.2f}")
 
 # %% [markdown]
-# On the 20 random layouts both strategies find everything (active at a median 0 m, the
-# lawnmower 4.4 m). Against reach — the sonar's calibrated tables cut beyond a range — active
-# search needs 0.11× the lawnmower's distance on scene 1 at the sonar's full 30 m and 0.31× at
-# 16 m; cut to 6–12 m, eq. (6) as written never finishes (it keeps scoring a 30 m frustum its table
-# no longer informs and shuttles between two waypoints), while the lawnmower does: 112.3 m at
-# 8 m, 65.5 m at 12 m. A sonar informative to about 8 m is what gives the paper's 110 m
-# lawnmower; no temperature gives ours such a table (notebook 04).
+# On the 20 random layouts both strategies find everything (active at a median 7.5 m, the
+# lawnmower 45.0 m). Against reach — the sonar's calibrated tables cut beyond a range — eq. (6) as
+# written finishes scene 1 at a reach of 20–30 m (14.9 m at 20, 11.0 m at 24 and 30, 0.19× the
+# lawnmower's 58.2 m) and never at 6–16 m, where it keeps scoring a 30 m frustum its table no
+# longer informs and shuttles; the lawnmower does finish: 60.5 m at 16 m, 78.0 m at 12, 112.5 m at
+# 8. A sonar informative to about 8 m gives the paper's 110 m lawnmower in model mode; the shipped
+# sonar, at the paper's `T`, informs weakly to 24 m.
 
-# %% [markdown]
 # ## The same sweeps on the seabed
 #
 # `litterlab sweep --preset NAME --world seabed` runs each preset in the seabed world: natural
-# clutter, coastal water, its own detectors and tables under its own rule (the litter
-# confidence at 0.8). Model mode again, so each frame draws `z` afresh from the tables:
+# clutter, coastal water, its own detectors and tables under its own rule (the threshold chosen
+# on its validation split). Model mode again, so each frame draws `z` afresh from the tables:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -158,12 +154,14 @@ figures.show("random_layouts", world="seabed")
 figures.show("reach_advantage", world="seabed")
 
 # %% [markdown]
-# Alpha and the bounds change nothing on the seabed either below alpha 2000 (scene 1 in 6.9–7.0 m;
-# with both sensors 34.9 m from alpha 2000, as in the paper's world), and active search wins on 17
-# of 20 random layouts (one tie). Against reach, eq. (6) as written never finishes scene 1 with
-# the sonar cut to 8 or 12 m, the same stall as in the paper's world (at 6 m neither strategy
-# finishes), and needs 0.14× the lawnmower's distance at the full 30 m. **Model mode flatters the
-# seabed**: the seabed's pipeline — real frames through its detectors — takes 76.0 m on scene 1
-# under eq. (6), against the lawnmower's 55.0 m (README "Results"), where a fresh draw per frame
-# confirms within a metre what the rendered frames of one object, correlated, confirm later.
+# On the seabed (its validated threshold) alpha matters from 500 with both sensors: scene 1 takes
+# 6.9 m below it and 34.9 m from it (the sonar alone 6.9 m at every alpha); at alpha 500 the
+# bounds decide (35–37 m for `b_lo` ≤ 0.7, 6.9 m at (0.8, 0.9) and (0.9, 0.95)). Active search wins
+# on 17 of 20 random layouts (one tie; a median 0.4 m against 7.5 m). Against reach, eq. (6) as
+# written never finishes scene 1 with the sonar cut to 6–12 m, the same stall as in the paper's
+# world, and needs 0.14× the lawnmower's distance at the full 30 m (6.9 against 49.3 m). **Model
+# mode flatters the seabed**: the seabed's pipeline — real frames through its detectors — takes
+# 76.0 m on scene 1 under eq. (6), against the lawnmower's 55.0 m (README "Results"), where a fresh
+# draw per frame confirms within a metre what the rendered frames of one object, correlated,
+# confirm later.
 # Read these sweeps as where the planner's settings could matter, and the pipeline as the verdict.
