@@ -6,8 +6,11 @@ the paper's were) and degraded by the paper's temperature. ``seabed`` puts the s
 real seabed: natural clutter (boulders, cobbles, shell patches), coastal water, its own detectors
 and tables, at the same T.
 
-Both share the method (detection rule, found rule, planner settings) and the sonar's echo chain
-(:class:`~litterlab.sim.acoustics.SonarPhysics`); a :class:`World` says only what differs, and
+Both share the method (found rule, planner settings) and the sonar's echo chain
+(:class:`~litterlab.sim.acoustics.SonarPhysics`). The paper world keeps the paper's detection rule;
+the seabed world, where at the paper's T that fixed 0.8 leaves its sonar silent, runs a threshold
+chosen on its validation split and reports the paper's rule beside it (:attr:`World.twin_rule`).
+A :class:`World` says only what differs, and
 where each world's shipped artefacts live: ``data/worlds/NAME/models/SENSOR.pt`` (detector
 weights and card), ``data/worlds/NAME/sensor_models/SENSOR[_RULE].npz`` (the t̂/f̂ tables),
 ``data/worlds/NAME/results/`` (sweep records and cached experiments) and ``figures/`` (paper) or
@@ -190,7 +193,8 @@ WORLDS: Mapping[str, World] = MappingProxyType(
             # passes 0.8 nowhere ahead (t_hat - f_hat <= 0.05 over 1-29 m under both fixed rules).
             # So the seabed world runs the validated threshold (chosen per sensor on its
             # validation split at that T) and its twins the paper's 0.8 on the litter confidence
-            # (README "The seabed world"): what the paper's fixed rule does on a real seabed.
+            # (README "The paper's T", "The seabed world's rule"): what the paper's fixed rule does
+            # on a real seabed.
             rule="validated",
             twin_rule="litter",
         ),
