@@ -68,30 +68,11 @@ from .settings import MAX_DISTANCE
 from .stats import count_quartiles, found_by, never_as_inf
 
 #: The temperatures each sensor's T is searched over in the model stage.
+_BASE_GRID = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0)
 GRID: dict[str, tuple[float, ...]] = {
-    "camera": (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0),
-    "sonar": (
-        1.0,
-        1.5,
-        2.0,
-        2.5,
-        3.0,
-        4.0,
-        5.0,
-        6.0,
-        8.0,
-        9.0,
-        10.0,
-        11.0,
-        12.0,
-        13.0,
-        14.0,
-        16.0,
-        18.0,
-        20.0,
-        22.0,
-        24.0,
-    ),
+    "camera": _BASE_GRID,
+    # the sonar degrades only from about T = 9 (README "The paper's T"), so its grid runs on to 24
+    "sonar": (*_BASE_GRID, *(8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0), *(16.0, 18.0, 20.0, 22.0, 24.0)),
 }
 #: The pipeline stage's sonar temperatures: T = 1 and the model stage's band where the sonar's
 #: table starts to degrade (README "The paper's T").
