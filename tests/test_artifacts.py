@@ -312,3 +312,28 @@ def test_the_sonar_loss_whatif_trains_and_evaluates_on_small_data(tmp_data, load
     img = test.images[0]
     assert np.array_equal(back.logits(img[None]), det.logits(img[None]))
     assert not (REPO_DATA / "worlds" / "paper" / "models" / "sonar_whatif.pt").exists()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("world", ["paper", "seabed"])
+def test_every_shipped_cache_is_current(world):
+    """Each committed cache carries the key the code computes from today's settings, tables and
+    weights, so `make figures` and the notebooks read it instead of recomputing (a weight file
+    rewritten with other bytes once left the T fit reading as stale)."""
+    from litterlab.experiments import claims, detection, our_runs, temperature
+
+    stale = []
+    for name, exp in our_runs.EXPERIMENTS[world].items():
+        d = json.loads(our_runs.cache_path(name, world).read_text())
+        if d["key"] != our_runs._key(exp):
+            stale.append(name)
+    for sensor in ("camera", "sonar"):
+        d = json.loads(detection.rules_path(sensor, world).read_text())
+        if d["detector"] != detection._detector_key(sensor, world):
+            stale.append(f"detection_rules_{sensor}")
+    if world == "paper":
+        if json.loads(temperature.fit_path().read_text())["key"] != temperature.fit_key():
+            stale.append("temperature_fit")
+        if json.loads(claims.claims_path().read_text())["key"] != claims._key(claims._temperatures()):
+            stale.append("claims_map")
+    assert not stale, f"stale shipped caches in the {world} world: {stale}"

@@ -400,6 +400,7 @@ def test_the_sonar_loss_is_cross_entropy_plus_one_minus_dice():
 
 
 def test_saving_a_detector_is_byte_stable_and_leaves_unchanged_weights_alone(tmp_path):
+    import json
     import os
 
     from litterlab.detect import save_detector
@@ -414,6 +415,12 @@ def test_saving_a_detector_is_byte_stable_and_leaves_unchanged_weights_alone(tmp
     os.utime(a, ns=(1, 1))
     save_detector(det, a)  # the same weights and settings: the file is not rewritten
     assert a.stat().st_mtime_ns == 1
-    det.temperature = 2.0
+    det.temperature = 2.0  # another T: the card records it, the weights file is left alone
+    save_detector(det, a)
+    assert a.stat().st_mtime_ns == 1
+    assert json.loads(a.with_suffix(".json").read_text())["temperature"] == 2.0
+    assert "temperature" not in torch.load(a, weights_only=True)
+    with torch.no_grad():
+        next(det.model.parameters()).add_(1.0)  # other weights: rewritten
     save_detector(det, a)
     assert a.stat().st_mtime_ns != 1

@@ -143,9 +143,10 @@ class Detector:
 
 
 def _same_payload(path: Path, payload: dict) -> bool:
-    """Whether ``path`` already holds ``payload`` (the same tensors and settings), so that
+    """Whether ``path`` already holds ``payload`` (the same tensors and architecture), so that
     rewriting the card (``litterlab train --skip-training``) leaves the weights' bytes, and the
-    experiments keyed on them, alone."""
+    experiments keyed on them, alone. Entries of ``path`` beyond the payload's are not compared:
+    weights written before T left the file carry a ``temperature`` entry, which nothing reads."""
     if not path.is_file():
         return False
     try:
@@ -162,7 +163,13 @@ def _same_payload(path: Path, payload: dict) -> bool:
 
 def save_detector(det: Detector, path: Path | None = None, world: str | World = DEFAULT_WORLD) -> Path:
     """Write weights (``.pt``) and the model card (``.json``) atomically, by default where
-    ``world``'s are shipped."""
+    ``world``'s are shipped.
+
+    The weights file holds what segments (the tensors and the architecture), not the detector's
+    T: T is the world's (:attr:`~litterlab.world.worlds.World.temperature`, what
+    :func:`load_detector` applies) and the card records it. So re-deriving the card at another T
+    leaves the file's bytes, and every cache keyed on them
+    (:func:`~litterlab.experiments.episodes.weights_digest`), alone."""
     from .._util.io import atomic_write, atomic_write_text
 
     path = Path(path or worlds.get(world).weights_path(det.sensor))
@@ -171,7 +178,6 @@ def save_detector(det: Detector, path: Path | None = None, world: str | World = 
         "sensor": det.sensor,
         "in_channels": det.model.in_channels,
         "widths": list(det.model.widths),
-        "temperature": float(det.temperature),
     }
     if not _same_payload(path, payload):
         buf = io.BytesIO()  # a file path would name the archive's root after the temporary file
