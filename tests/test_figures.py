@@ -93,3 +93,15 @@ def test_each_world_runs_scene_1_again_under_its_twin_rule_and_draws_it_there_on
         "the validated threshold",
     )
     assert _rule_words("litter", taus) == ("litter rule (>= 0.8)", "the litter rule at 0.8")
+
+
+def test_each_worlds_figure_folder_holds_what_make_figures_draws_there_and_nothing_else():
+    """No figure left behind by an earlier arrangement (a paper-world twin under a rule that world
+    no longer runs, a figure since renamed) sits beside the current ones as if it were current."""
+    for name in ll.worlds.names():
+        folder = ll.worlds.get(name).figures
+        drawn = {f"{n}.{ext}" for n, s in ll.figures.REGISTRY.items() if name in s.worlds for ext in ("png", "pdf")}
+        extra = {"results.md"} if name == ll.worlds.DEFAULT_WORLD else set()
+        have = {p.name for p in folder.iterdir() if p.is_file()}
+        assert have - drawn - extra == set(), f"{folder}: not drawn by `litterlab figures --world {name}`"
+        assert drawn - have == set(), f"{folder}: missing; `litterlab figures --world {name}` draws them"
