@@ -337,3 +337,18 @@ def test_every_shipped_cache_is_current(world):
         if json.loads(claims.claims_path().read_text())["key"] != claims._key(claims._temperatures()):
             stale.append("claims_map")
     assert not stale, f"stale shipped caches in the {world} world: {stale}"
+
+
+@pytest.mark.parametrize("world", ["paper", "seabed"])
+def test_each_worlds_results_folder_holds_the_current_caches_and_nothing_else(world):
+    """Every experiment, preset sweep and detector report of the world has its cache, and no
+    cache of an experiment or preset since removed is left beside them."""
+    from litterlab.experiments import our_runs, presets
+
+    want = {f"{n}.json" for n in our_runs.EXPERIMENTS[world]} | {f"sensitivity_{p}.csv" for p in presets.PRESETS}
+    for s in ("camera", "sonar"):
+        want |= {f"detection_{s}.json", f"detection_rules_{s}.json", f"sweep_{s}.npz", f"threshold_{s}.json"}
+    if world == ll.worlds.DEFAULT_WORLD:
+        want |= {"temperature_fit.json", "claims_map.json"}
+    have = {p.name for p in ll.worlds.get(world).results.iterdir() if not p.name.endswith(".partial.jsonl")}
+    assert (have - want, want - have) == (set(), set())
