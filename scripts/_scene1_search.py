@@ -46,8 +46,9 @@ def planner_of(a: argparse.Namespace):
     return make_planner(planner_name(a), spacing=a.spacing)
 
 
-def run_scene1(a: argparse.Namespace, sensors: tuple[str, ...], planner, seed: int, observer):
-    """One search of scene 1 under the options ``a``, watched by ``observer``."""
+def run_scene1(a: argparse.Namespace, sensors: tuple[str, ...], planner, seed: int, observer, models=None):
+    """One search of scene 1 under the options ``a``, watched by ``observer`` (with the tables
+    ``models`` where given, else the world's shipped ones)."""
     return run_episode(
         Scene.paper("scene1"),
         planner,
@@ -58,4 +59,5 @@ def run_scene1(a: argparse.Namespace, sensors: tuple[str, ...], planner, seed: i
         world=a.world,
         max_distance=a.max_distance,
         keep_map=False,
+        models=models,
     )

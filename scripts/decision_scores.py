@@ -2,8 +2,9 @@
 split into their terms, where the chosen view's value lies, and the best view from chosen spots.
 
     .venv/bin/python scripts/decision_scores.py [--world paper|seabed] [--seed 0]
-        [--measurement pipeline|model] [--planner active-paper|active|active-gain]
+        [--measurement pipeline|model] [--planner active-paper|active|active-gain|active-h2]
         [--spacing 6] [--sensors camera,sonar] [--max-distance 64] [--top 6] [--at 11,24 --at 5,24]
+        [--light-sweep]
 
 Runs the world's active search on scene 1 (6 m grid, both sensors: as ``scene1_active_vs_lawnmower``
 runs it; ``--spacing 3`` and ``--sensors`` as ``scene1_sensor_sets``) and, after each waypoint
@@ -15,9 +16,19 @@ choice, prints the ``--top`` candidates by score with its terms: for eq. (6) (``
 as its two sums, for ``active-gain`` the exploitation sum and each sensor's expected entropy
 reduction over its own informative view. Then the chosen view's value split by where it lies
 (on or next to litter, on clutter, elsewhere), the belief of each object not yet found (its
-voxels' largest b), and, for each ``--at x,y``, the best heading from there. Writes nothing. The
-README's trace of the seabed's empty second leg is ``--world seabed --seed 0``; of the
-``active-gain`` stall on the 3 m grid ``--world seabed --planner active-gain --spacing 3``.
+voxels' largest b), and, for each ``--at x,y``, the best heading from there. A planner of
+horizon 2 or more (``active-h2``) is scored by the best sequence starting at each candidate
+(:func:`~litterlab.planning.beam.sequence_scores`): each of the top candidates by its first step
+also shows that sequence total, and the chosen one its rank by the first step. ``--light-sweep``
+runs on the tables the ``claims_map`` grid learns from its light sweeps
+(:class:`~litterlab.experiments.claims.SweepJob`, the world's first clutter setting there) at the
+world's T under its rule, in model mode, instead of the shipped ones. Writes nothing.
+
+The README's traces: the seabed's empty second leg, ``--world seabed --seed 0``; the
+``active-gain`` stall on the 3 m grid, ``--world seabed --planner active-gain --spacing 3
+--max-distance 40``; the horizon-2 lag, ``--world paper --measurement model --planner active-h2
+--max-distance 40``; the claims grid's stall at the paper's T, ``--world paper --measurement model
+--light-sweep --max-distance 150``.
 """
 
 from __future__ import annotations
@@ -28,6 +39,8 @@ import numpy as np
 from _scene1_search import add_search_args, planner_of, run_scene1, sensors_of
 
 from litterlab.mapping.voxelmap import binary_entropy, probability
+from litterlab.planning.beam import sequence_scores
+from litterlab.world import worlds
 
 #: Where a view's value can lie (:meth:`DecisionLog.places`).
 PLACES = ("litter", "clutter", "elsewhere")
@@ -94,17 +107,31 @@ class DecisionLog:
         s, c = self.planner.last_scores, self.planner.candidates
         terms = self.terms()
         sums = {name: view.scores(value) for name, view, value in terms}
+        seq = None
+        if self.planner.horizon > 1:  # what the planner chose by: the best sequence from each candidate
+            seq = sequence_scores(self.planner, self.vmap, self.planner.values(self.vmap), s)
         row = {"tick": tick, "chosen": (wp.x, wp.y, wp.yaw), "top": [], "at": [], "places": {}, "unfound": {}}
         print(f"decision {len(self.rows) + 1} (tick {tick}): to ({wp.x:g}, {wp.y:g}), yaw {wp.yaw:.2f}")
         names = " + ".join(sums)
         for i in np.argsort(-s)[: self.top]:
             parts = {n: float(v[i]) for n, v in sums.items()}
-            row["top"].append((tuple(c[i]), float(s[i]), parts))
+            row["top"].append((tuple(c[i]), float(s[i]), parts, None if seq is None else float(seq[i])))
+            after = "" if seq is None else f"; best sequence from here {seq[i]:.0f}"
+            if seq is not None and not np.isfinite(seq[i]):
+                after = "; no sequence from here left in the beam"
             print(
                 f"   ({c[i, 0]:g}, {c[i, 1]:g}, {c[i, 2]:.2f}): {s[i]:.0f} = "
                 + " + ".join(f"{v:.0f}" for v in parts.values())
+                + after
             )
-        chosen = int(np.argmax(s))
+        chosen = int(np.argmin(np.abs(c - np.array([wp.x, wp.y, wp.yaw])).sum(axis=1)))
+        if seq is not None:
+            row["chosen_rank"] = int((s > s[chosen]).sum()) + 1
+            row["chosen_sequence"] = float(seq[chosen])
+            print(
+                f"   chosen: {row['chosen_rank']} by its first step ({s[chosen]:.0f}), "
+                f"its best sequence {seq[chosen]:.0f}"
+            )
         where = self.places()
         for name, view, value in terms:
             m = view.members(chosen)
@@ -133,6 +160,25 @@ class DecisionLog:
         self.rows.append(row)
 
 
+def light_sweep_tables(world: str, sensors: tuple[str, ...]) -> dict:
+    """The tables the ``claims_map`` grid runs ``world``'s shipped-T cell with: its light sweep of
+    each sensor (the world's first clutter density there), read at the world's T under its rule
+    (a fixed rule; a world whose rule is validated is read under the paper's, as the grid does)."""
+    from litterlab.detect.rules import FIXED_RULES
+    from litterlab.experiments.claims import SETTINGS, SweepJob
+    from litterlab.mapping.calibrate import tables_from_sweep
+
+    w = worlds.get(world)
+    density = next(d for name, d in SETTINGS if name == w.name)
+    rule = w.rule if w.rule in FIXED_RULES else "paper"
+    out = {}
+    for s in sensors:
+        t = float(w.temperature[s])
+        out[s] = tables_from_sweep(SweepJob(w.name, density, s).run().at(t, rule), t)
+        print(f"{s}: the claims grid's light sweep at T = {t:g}, rule {rule}: {out[s]}")
+    return out
+
+
 def _point(text: str) -> tuple[float, float]:
     x, y = (float(v) for v in text.split(","))
     return x, y
@@ -144,15 +190,19 @@ def main(argv: list[str] | None = None) -> list[dict]:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--top", type=int, default=6)
     ap.add_argument("--at", type=_point, action="append", default=[], help="x,y: also print the best view from here")
+    ap.add_argument("--light-sweep", action="store_true", help="the claims grid's light-sweep tables (model mode)")
     a = ap.parse_args(argv)
     sensors = sensors_of(ap, a)
     planner = planner_of(a)
     if not hasattr(planner, "utility"):
         ap.error(f"{a.planner!r}: an active planner is needed (a lawnmower has no scores)")
-    if planner.travel != "none" or planner.horizon > 1:
-        ap.error(f"{a.planner!r}: a one-step planner without travel cost is needed (its score is its terms' sum)")
+    if planner.travel != "none":
+        ap.error(f"{a.planner!r}: a planner without travel cost is needed (its score is its terms' sum)")
+    if a.light_sweep and a.measurement != "model":
+        ap.error("--light-sweep: the claims grid's tables are read in model mode (--measurement model)")
+    models = light_sweep_tables(a.world, sensors) if a.light_sweep else None
     log = DecisionLog(planner, a.top, tuple(a.at))
-    res = run_scene1(a, sensors, planner, a.seed, log)
+    res = run_scene1(a, sensors, planner, a.seed, log, models=models)
     print("found at (m):", ", ".join("-" if not np.isfinite(d) else f"{d:.1f}" for d in res.found_at))
     return log.rows
 

@@ -589,3 +589,21 @@ def test_the_decision_scores_script_splits_each_score_into_its_terms(capsys, loa
     assert score == pytest.approx(sum(parts.values()), rel=1e-6)
     with pytest.raises(SystemExit):
         ds.main(["--planner", "lawnmower"])
+
+
+def test_the_decision_trace_reads_a_horizon_2_planner_by_its_sequences(load_script, capsys):
+    """``scripts/decision_scores.py`` (the README's traces): for a horizon-2 planner each decision
+    lists the top candidates by their first step with the best sequence from each, and the one
+    flown is the best sequence's first waypoint; a planner with a travel cost is refused."""
+    trace = load_script("decision_scores")
+    rows = trace.main(["--world", "paper", "--measurement", "model", "--planner", "active-h2", "--max-distance", "6"])
+    assert rows
+    first = rows[0]
+    seqs = [t[3] for t in first["top"]]
+    assert all(s is None or isinstance(s, float) for s in seqs)
+    best = max(s for s in seqs if s is not None and np.isfinite(s))
+    assert first["chosen_rank"] >= 1
+    assert first["chosen_sequence"] == pytest.approx(best)  # the beam is the top candidates by first step
+    assert "best sequence from here" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        trace.main(["--measurement", "model", "--planner", "active-exp"])

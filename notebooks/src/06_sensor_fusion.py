@@ -250,3 +250,13 @@ figures.show("fusion_planners", world="seabed")
 
 # %%
 figures.show("claims_map")
+
+# %% [markdown]
+# The ringed cell, the paper's world at its T, reads "never" where the pipeline finishes every
+# seed (23.8 m). The grid learns its tables from light sweeps (2 seeds, every second stand-off),
+# the same for every cell so that cells compare, and at T_sonar = 18 that sweep leaves the sonar
+# informative in 13 bins of 120, none beyond 16 m. Eq. (6) then flies corner to corner toward
+# frustums full of entropy no look can lower, and the four west cubes, 11–14 m from every leg,
+# stay at the prior: 7 of 11 in 150 m (`scripts/decision_scores.py --world paper --measurement
+# model --light-sweep`). Where the sonar is this weak the grid's model mode is a screen, and the
+# pipeline the verdict.
