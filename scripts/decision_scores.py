@@ -115,7 +115,9 @@ class DecisionLog:
         names = " + ".join(sums)
         for i in np.argsort(-s)[: self.top]:
             parts = {n: float(v[i]) for n, v in sums.items()}
-            row["top"].append((tuple(c[i]), float(s[i]), parts, None if seq is None else float(seq[i])))
+            row["top"].append((tuple(c[i]), float(s[i]), parts))
+            if seq is not None:  # aligned with "top": the best sequence from each (-inf: none left in the beam)
+                row.setdefault("sequences", []).append(float(seq[i]))
             after = "" if seq is None else f"; best sequence from here {seq[i]:.0f}"
             if seq is not None and not np.isfinite(seq[i]):
                 after = "; no sequence from here left in the beam"

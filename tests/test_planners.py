@@ -599,9 +599,9 @@ def test_the_decision_trace_reads_a_horizon_2_planner_by_its_sequences(load_scri
     rows = trace.main(["--world", "paper", "--measurement", "model", "--planner", "active-h2", "--max-distance", "6"])
     assert rows
     first = rows[0]
-    seqs = [t[3] for t in first["top"]]
-    assert all(s is None or isinstance(s, float) for s in seqs)
-    best = max(s for s in seqs if s is not None and np.isfinite(s))
+    seqs = first["sequences"]
+    assert len(seqs) == len(first["top"])
+    best = max(s for s in seqs if np.isfinite(s))
     assert first["chosen_rank"] >= 1
     assert first["chosen_sequence"] == pytest.approx(best)  # the beam is the top candidates by first step
     assert "best sequence from here" in capsys.readouterr().out
