@@ -151,3 +151,21 @@ def test_the_fit_figure_draws_a_pipeline_stage_beside_the_model_stage(tiny_fit, 
     assert f"T_sonar {best['T_sonar']:g}" in panel.get_title()
     assert "pipeline loss" in panel.get_title()
     plt.close(fig)
+
+
+@pytest.mark.slow
+def test_the_camera_t_probe_reproduces_the_fits_own_row_at_its_t_camera(tiny_fit, load_script, capsys):
+    """``scripts/camera_t_probe.py`` runs the fit's pipeline stage at other T_camera (README
+    "The paper's T"): at the fit's own T_camera it gives the fit's row, and a T_sonar the stage
+    did not run is one clear error."""
+    probe = load_script("camera_t_probe")
+    row = next(r for r in tiny_fit["pipeline"]["table"] if r["T_sonar"] == 1.0)
+    other = 3.0 if row["T_camera"] == 1.0 else 1.0
+    rows = probe.probe([row["T_camera"], other], 1.0, progress=False)
+    assert [r["T_camera"] for r in rows] == [row["T_camera"], other]
+    assert rows[0]["medians"] == row["medians"]
+    assert rows[0]["loss"] == pytest.approx(row["loss"])
+    assert rows[1]["medians"]["sonar"] == row["medians"]["sonar"]  # the sonar alone does not depend on T_camera
+    with pytest.raises(SystemExit):
+        probe.main(["--t-sonar", "7"])
+    assert "no row at T_sonar 7" in capsys.readouterr().err

@@ -249,3 +249,8 @@ figures.show("temperature_fit")
 # lawnmower 58.3 m (110), fused 0.36× the sonar alone (about 0.5); on rendered frames the camera
 # alone never finds all 11 within 150 m at any of these `T`. The largest residuals left are the
 # lawnmower's (−0.63) and the singles' (−0.50). At 20 no search with the sonar finds all 11.
+#
+# The pipeline stage never varied `T_camera`. Run afterwards at `T_sonar = 18`
+# (`scripts/camera_t_probe.py`), `T_camera` 1 and 2 give loss 1.38 (fused too fast, 0.22× the
+# sonar), 5 and 6 give 0.75 (fused 42.3 m against 39.6): the pipeline does not pin `T_camera`
+# between 4 and 6, and the shipped pair stays the declared fit's (README, "The paper's T").
