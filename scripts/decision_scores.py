@@ -116,11 +116,12 @@ class DecisionLog:
         for i in np.argsort(-s)[: self.top]:
             parts = {n: float(v[i]) for n, v in sums.items()}
             row["top"].append((tuple(c[i]), float(s[i]), parts))
+            after = ""
             if seq is not None:  # aligned with "top": the best sequence from each (-inf: none left in the beam)
                 row.setdefault("sequences", []).append(float(seq[i]))
-            after = "" if seq is None else f"; best sequence from here {seq[i]:.0f}"
-            if seq is not None and not np.isfinite(seq[i]):
                 after = "; no sequence from here left in the beam"
+                if np.isfinite(seq[i]):
+                    after = f"; best sequence from here {seq[i]:.0f}"
             print(
                 f"   ({c[i, 0]:g}, {c[i, 1]:g}, {c[i, 2]:.2f}): {s[i]:.0f} = "
                 + " + ".join(f"{v:.0f}" for v in parts.values())

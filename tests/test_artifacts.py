@@ -343,12 +343,16 @@ def test_every_shipped_cache_is_current(world):
 def test_each_worlds_results_folder_holds_the_current_caches_and_nothing_else(world):
     """Every experiment, preset sweep and detector report of the world has its cache, and no
     cache of an experiment or preset since removed is left beside them."""
-    from litterlab.experiments import our_runs, presets
+    from litterlab.detect.thresholds import threshold_path
+    from litterlab.experiments import claims, detection, our_runs, presets, temperature
+    from litterlab.mapping.calibrate import sweep_path
 
-    want = {f"{n}.json" for n in our_runs.EXPERIMENTS[world]} | {f"sensitivity_{p}.csv" for p in presets.PRESETS}
+    w = ll.worlds.get(world)
+    want = {our_runs.cache_path(n, world) for n in our_runs.EXPERIMENTS[world]}
+    want |= {presets.preset_path(p, world) for p in presets.PRESETS}
     for s in ("camera", "sonar"):
-        want |= {f"detection_{s}.json", f"detection_rules_{s}.json", f"sweep_{s}.npz", f"threshold_{s}.json"}
+        want |= {w.evaluation_path(s), detection.rules_path(s, world), sweep_path(s, world), threshold_path(s, world)}
     if world == ll.worlds.DEFAULT_WORLD:
-        want |= {"temperature_fit.json", "claims_map.json"}
-    have = {p.name for p in ll.worlds.get(world).results.iterdir() if not p.name.endswith(".partial.jsonl")}
+        want |= {temperature.fit_path(), claims.claims_path()}
+    have = {p for p in w.results.iterdir() if not p.name.endswith(".partial.jsonl")}
     assert (have - want, want - have) == (set(), set())

@@ -336,5 +336,5 @@ def train_detector(
     det.card = card
     if save:
         save_detector(det, world=wld)
-        atomic_write_text(wld.results / f"detection_{sensor}.json", json.dumps(ev))
+        atomic_write_text(wld.evaluation_path(sensor), json.dumps(ev))
     return det, card

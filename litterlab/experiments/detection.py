@@ -30,7 +30,7 @@ def detection_results(sensor: str, recompute: bool = False, progress: bool = Tru
     """Test-split evaluation of ``world``'s shipped detector
     (``data/worlds/WORLD/results/detection_SENSOR.json``, written by ``litterlab train``);
     recomputed from the shipped weights when asked or missing."""
-    path = worlds.get(world).results / f"detection_{sensor}.json"
+    path = worlds.get(world).evaluation_path(sensor)
     cached = None if recompute else _cached(path)
     if cached is not None:
         return cached

@@ -161,6 +161,17 @@ class World:
         """``data/worlds/NAME/results``: sweep records and cached experiments."""
         return self.root / "results"
 
+    def evaluation_path(self, sensor: str) -> Path:
+        """Where this world's ``sensor`` detector's test-split evaluation is cached (written by
+        ``litterlab train``): ``results/detection_SENSOR.json``.
+
+        Parameters
+        ----------
+        sensor : {"camera", "sonar"}
+            Whose evaluation.
+        """
+        return self.results / f"detection_{sensor}.json"
+
     @property
     def figures(self) -> Path:
         """Where this world's figures are drawn: ``figures/`` for the paper's, ``figures/NAME/``."""
