@@ -169,3 +169,38 @@ def test_the_camera_t_probe_reproduces_the_fits_own_row_at_its_t_camera(tiny_fit
     with pytest.raises(SystemExit):
         probe.main(["--t-sonar", "7"])
     assert "no row at T_sonar 7" in capsys.readouterr().err
+    # a curve given is not run: every pair takes its medians
+    given = {"sonar": {"distance": 123.0, "by_27": 5.0}}
+    out = probe.probe([row["T_camera"]], 1.0, progress=False, seeds=(0,), given=given)
+    assert out[0]["medians"]["sonar"] == given["sonar"]
+    assert out[0]["medians"]["active"] == row["medians"]["active"]
+    assert all(label != "sonar" for label, *_ in fit._jobs([(1.0, 1.0)], "model", (0,), ("active", "camera")))
+
+
+def test_the_shipped_experiments_first_three_seeds_are_the_fits_own_row(load_script):
+    """The camera-T probe's ``--shipped`` row is the fit's loss over the shipped experiments'
+    cached episodes: cut to the fit's seeds, it is the fit's own pipeline row at the paper's T
+    (the same episodes, run twice), and over all 10 seeds the rows' medians are the cached ones."""
+    from types import SimpleNamespace
+
+    from litterlab.experiments.our_runs import load_results
+
+    probe = load_script("camera_t_probe")
+    seeds, full = probe.shipped_row()
+    assert seeds == tuple(range(10))
+    n = len(fit.SEEDS)
+    cut = {}
+    for name in probe.SHIPPED:
+        res = load_results(name, progress=False, world=fit.WORLD)
+        eps = {label: res.episodes[label][:n] for label in probe.SHIPPED[name]}
+        cut[name] = SimpleNamespace(experiment=SimpleNamespace(seeds=res.experiment.seeds[:n]), episodes=eps)
+    got_seeds, row = probe.row_of(cut)
+    assert got_seeds == fit.SEEDS
+    t = ll.worlds.get("paper").temperature
+    own = probe.fit_row(t["sonar"])
+    assert own["T_camera"] == t["camera"]
+    for label, m in own["medians"].items():
+        assert row["medians"][label]["distance"] == pytest.approx(m["distance"], abs=1e-3), label
+        assert row["medians"][label]["by_27"] == m["by_27"], label
+    assert row["loss"] == pytest.approx(own["loss"], abs=1e-4)
+    assert full["medians"]["lawnmower"]["distance"] == pytest.approx(58.3, abs=0.05)  # README's results table

@@ -58,6 +58,7 @@ import numpy as np
 
 from .._util.io import atomic_write_text
 from .._version import __version__
+from ..episode.result import EpisodeResult
 from ..mapping.calibrate import Sweep, sweep_path, tables_at
 from ..mapping.sensor_models import SensorModel
 from ..world import worlds
@@ -118,16 +119,24 @@ def _grid_pairs(cameras: tuple[float, ...], sonars: tuple[float, ...]) -> list[t
     return [(tc, ts) for tc in cameras for ts in sonars]
 
 
-def _jobs(pairs: list[tuple[float, float]], measurement: str) -> list[Item]:
+def _jobs(
+    pairs: list[tuple[float, float]],
+    measurement: str,
+    seeds: tuple[int, ...] | None = None,
+    curves: tuple[str, ...] = tuple(CURVES),
+) -> list[Item]:
     """Every episode of one stage at ``pairs``: ``(curve, (T_camera, T_sonar), seed, job)``, each
-    curve once per pair it depends on. Model mode runs the pair's tables
-    (:func:`~litterlab.mapping.calibrate.tables_at`); the pipeline runs the detectors at those T
-    with the tables calibrated at them (the job's ``temperatures``)."""
+    of ``curves`` once per pair it depends on, for each of ``seeds`` (default :data:`SEEDS`).
+    Model mode runs the pair's tables (:func:`~litterlab.mapping.calibrate.tables_at`); the
+    pipeline runs the detectors at those T with the tables calibrated at them (the job's
+    ``temperatures``)."""
     wld = worlds.get(WORLD)
     scene = wld.scene(Scene.paper(SCENE))
     tables: dict[tuple[str, float], SensorModel] = {}
     out = []
-    for label, (planner, sensors, spacing) in CURVES.items():
+    seeds = SEEDS if seeds is None else seeds
+    for label in curves:
+        planner, sensors, spacing = CURVES[label]
         name = wld.planner_for(planner)
         for tc, ts in dict.fromkeys(_pair(label, tc, ts) for tc, ts in pairs):
             temps = tuple((s, t) for s, t in (("camera", tc), ("sonar", ts)) if t is not None)
@@ -140,7 +149,7 @@ def _jobs(pairs: list[tuple[float, float]], measurement: str) -> list[Item]:
                     if (s, t) not in tables:
                         tables[s, t] = tables_at(s, t, world=WORLD)
                 models = {s: tables[s, t] for s, t in temps}
-            for seed in SEEDS:
+            for seed in seeds:
                 job = EpisodeJob.make(
                     scene,
                     name,
@@ -168,9 +177,7 @@ def pipeline_jobs(t_camera: float) -> list[Item]:
 
 
 def _summary(job: EpisodeJob) -> dict:
-    res = job.run()
-    d = res.distance_all_found
-    return {"all": None if not math.isfinite(d) else round(float(d), 4), "by_27": int(found_by([res], 27.0)[0])}
+    return summary_of(job.run())
 
 
 def _median_distance(recs: list[dict]) -> float:
@@ -181,6 +188,19 @@ def _median_distance(recs: list[dict]) -> float:
 
 def _median_count(recs: list[dict]) -> float:
     return count_quartiles([r["by_27"] for r in recs])[1]
+
+
+def summary_of(res: EpisodeResult) -> dict:
+    """One episode as the fit scores it: ``all``, its distance to find every object (None if it
+    never did), and ``by_27``, the objects found by 27 m."""
+    d = res.distance_all_found
+    return {"all": None if not math.isfinite(d) else round(float(d), 4), "by_27": int(found_by([res], 27.0)[0])}
+
+
+def medians_of(recs: list[dict]) -> dict[str, float]:
+    """A curve's medians over its episodes' :func:`summary_of` records: ``distance`` (never =
+    :data:`NEVER`) and ``by_27``."""
+    return {"distance": _median_distance(recs), "by_27": _median_count(recs)}
 
 
 def residuals(m: dict[str, dict[str, float]]) -> dict[str, float]:
@@ -223,18 +243,24 @@ def _stage(
     workers: int,
     progress: bool,
     desc: str,
+    seeds: tuple[int, ...] | None = None,
+    given: dict[str, dict[str, float]] | None = None,
 ) -> dict[str, Any]:
-    """Run one stage's episodes (:func:`_jobs` at ``pairs``) and score its pairs: its table
-    (per-pair medians, residuals and loss), its least-loss row and every pair tied with it."""
-    items = _jobs(pairs, measurement)
+    """Run one stage's episodes (:func:`_jobs` at ``pairs``, for ``seeds``) and score its pairs:
+    its table (per-pair medians, residuals and loss), its least-loss row and every pair tied with
+    it. A curve in ``given`` (label -> its medians, ``distance`` and ``by_27``) is not run: every
+    pair takes those medians for it."""
+    given = given or {}
+    run = tuple(lab for lab in CURVES if lab not in given)
+    items = _jobs(pairs, measurement, seeds, run)
     recs = run_jobs([j for *_, j in items], _summary, store=store, workers=workers, progress=progress, desc=desc)
     by: dict[tuple[str, float | None, float | None], list[dict]] = {}
     for (label, (tc, ts), _seed, _job), rec in zip(items, recs, strict=True):
         by.setdefault((label, tc, ts), []).append(rec)
-    medians = {k: {"distance": _median_distance(v), "by_27": _median_count(v)} for k, v in by.items()}
+    medians = {k: medians_of(v) for k, v in by.items()}
     table: list[dict[str, Any]] = []
     for tc, ts in pairs:
-        m = {lab: medians[(lab, *_pair(lab, tc, ts))] for lab in CURVES}
+        m = {lab: given[lab] if lab in given else medians[(lab, *_pair(lab, tc, ts))] for lab in CURVES}
         r = residuals(m)
         table.append(
             {"T_camera": tc, "T_sonar": ts, "medians": m, "residuals": r, "loss": sum(x * x for x in r.values())}
