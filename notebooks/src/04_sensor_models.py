@@ -253,4 +253,7 @@ figures.show("temperature_fit")
 # The pipeline stage never varied `T_camera`. Run afterwards at `T_sonar = 18`
 # (`scripts/camera_t_probe.py`), `T_camera` 1 and 2 give loss 1.38 (fused too fast, 0.22× the
 # sonar), 5 and 6 give 0.75 (fused 42.3 m against 39.6): the pipeline does not pin `T_camera`
-# between 4 and 6, and the shipped pair stays the declared fit's (README, "The paper's T").
+# between 4 and 6 on three seeds. Over the shipped experiments' ten seeds
+# (`camera_t_probe.py --shipped`) `T_camera` 5 and 4 give the same median in every curve and the
+# same loss, 1.40, and the fit's tie rule keeps the smaller: the shipped pair stands (README, "The
+# paper's T").
