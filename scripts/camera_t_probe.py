@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from litterlab.experiments import our_runs
 from litterlab.experiments import temperature as tf
 from litterlab.experiments.our_runs import Results, load_results
 from litterlab.experiments.runner import JsonLines
@@ -61,15 +62,11 @@ def row_of(results: dict[str, Results]) -> tuple[tuple[int, ...], dict]:
     if len(seeds) != 1:
         raise ValueError(f"the shipped experiments ran different seeds: {sorted(seeds)}")
     t = worlds.get(tf.WORLD).temperature
-    r = tf.residuals(medians)
-    row = {"T_camera": t["camera"], "T_sonar": t["sonar"], "medians": medians, "residuals": r}
-    return seeds.pop(), {**row, "loss": sum(x * x for x in r.values())}
+    return seeds.pop(), tf.scored(t["camera"], t["sonar"], medians)
 
 
 def shipped_row() -> tuple[tuple[int, ...], dict]:
     """:func:`row_of` the shipped caches (read, never recomputed: a stale one is a ``ValueError``)."""
-    from litterlab.experiments import our_runs
-
     results = {}
     for name in SHIPPED:
         exp = our_runs.EXPERIMENTS[tf.WORLD][name]

@@ -217,6 +217,19 @@ def residuals(m: dict[str, dict[str, float]]) -> dict[str, float]:
     }
 
 
+def scored(t_camera: float, t_sonar: float, m: dict[str, dict[str, float]]) -> dict[str, Any]:
+    """One row of a stage's table: the pair, its curves' medians ``m``, their :func:`residuals`
+    and the loss, the sum of their squares."""
+    r = residuals(m)
+    return {
+        "T_camera": t_camera,
+        "T_sonar": t_sonar,
+        "medians": m,
+        "residuals": r,
+        "loss": sum(x * x for x in r.values()),
+    }
+
+
 def fit_key() -> str:
     """The fit's cache key: its settings, the paper world's sweep records at the grids'
     temperatures, the detector weights (the pipeline stage's) and the package version."""
@@ -261,10 +274,7 @@ def _stage(
     table: list[dict[str, Any]] = []
     for tc, ts in pairs:
         m = {lab: given[lab] if lab in given else medians[(lab, *_pair(lab, tc, ts))] for lab in CURVES}
-        r = residuals(m)
-        table.append(
-            {"T_camera": tc, "T_sonar": ts, "medians": m, "residuals": r, "loss": sum(x * x for x in r.values())}
-        )
+        table.append(scored(tc, ts, m))
     best = min(table, key=lambda row: row["loss"])  # the first in grid order: the smallest Ts of a tie
     tied = [[row["T_camera"], row["T_sonar"]] for row in table if row["loss"] <= best["loss"] + 1e-12]
     return {"table": table, "best": best, "tied": tied}
