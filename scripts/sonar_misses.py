@@ -47,9 +47,10 @@ import numpy as np
 from scipy import ndimage
 
 from litterlab.detect import load_detector
+from litterlab.detect import postprocess as pp
 from litterlab.detect.detector import Detector
-from litterlab.detect.evaluate import SIZE_EDGES, best_overlaps, coco_ap, recall_by_size
-from litterlab.detect.instances import MIN_PIXELS, instances_from_logits
+from litterlab.detect.evaluate import SIZE_EDGES, best_overlaps, recall_by_size
+from litterlab.detect.instances import MIN_PIXELS
 from litterlab.detect.train import DEFAULT_SIZES, evaluate, get_dataset, truth_and_logits
 
 
@@ -61,26 +62,6 @@ def litter_over_background(logits: np.ndarray) -> np.ndarray:
     return np.concatenate([lg[:, :1], np.logaddexp(lg[:, 1:2], lg[:, 2:3]), never], axis=1)
 
 
-#: The post-processing grid of ``--postprocess``: the litter probability a cell needs to join a
-#: mask, and the fewest cells an instance keeps (the shipped: argmax of three, MIN_PIXELS 4).
-MASK_LEVELS, MIN_SIZES = (0.5, 0.3, 0.2, 0.1), (2, 3, 4)
-
-
-def postprocess_grid(det: Detector, truths: dict[str, tuple], shape: tuple[int, int]) -> list[dict]:
-    """AP50 and AP per split of ``truths`` (split -> ground truth and logits) for every mask
-    level and smallest instance of :data:`MASK_LEVELS` x :data:`MIN_SIZES`, the shipped masks
-    (``level`` None) first."""
-    rows = []
-    for level, size in [(None, MIN_PIXELS), *itertools.product(MASK_LEVELS, MIN_SIZES)]:
-        row: dict = {"level": level, "min_pixels": size}
-        for split, (gts, logits) in truths.items():
-            dets = [instances_from_logits(x, 1.0, size, det.classes, mask_level=level) for x in logits]
-            c = coco_ap(gts, dets, shape, det.classes)["all"]
-            row[split] = {"AP50": c["AP50"], "AP": c["AP"], "n_det": sum(map(len, dets))}
-        rows.append(row)
-    return rows
-
-
 def postprocess(det: Detector, world: str, frames: int | None) -> dict:
     """Choose the mask level and smallest instance on the validation split by AP50 and read the
     choice on the test split (``--postprocess``); prints the grid, returns it and the choice."""
@@ -88,7 +69,7 @@ def postprocess(det: Detector, world: str, frames: int | None) -> dict:
     for split in ("val", "test"):
         ds = get_dataset("sonar", split, frames or DEFAULT_SIZES[split], progress=True, world=world)
         truths[split], shape = truth_and_logits(det, ds), ds.images.shape[1:3]
-    rows = postprocess_grid(det, truths, shape)
+    rows = pp.grid(det.classes, {s: truths[s] for s in truths}, shape)
     print(f"{world} world, sonar, T = 1: mask level and smallest instance, AP50 (AP) on val and test")
     for r in rows:
         name = "shipped (argmax of three)" if r["level"] is None else f"P(litter) > {r['level']:.1f}"
@@ -96,7 +77,7 @@ def postprocess(det: Detector, world: str, frames: int | None) -> dict:
             f"  {name:>26}, >= {r['min_pixels']} cells: "
             + ", ".join(f"{s} {r[s]['AP50']:.3f} ({r[s]['AP']:.3f}), {r[s]['n_det']} det" for s in truths)
         )
-    best = max(rows, key=lambda r: r["val"]["AP50"])
+    best = pp.choose(rows)
     print(
         f"chosen on val: level {best['level']}, >= {best['min_pixels']} cells: val AP50 {best['val']['AP50']:.3f}, "
         f"test AP50 {best['test']['AP50']:.3f} (shipped: test {rows[0]['test']['AP50']:.3f})"

@@ -69,6 +69,32 @@ def test_the_sonar_card_reports_ap50_within_each_reach(tmp_data):
 
 
 @pytest.mark.slow
+def test_train_postprocess_writes_the_validation_choice_into_the_card_and_retabling_keeps_it(tmp_data):
+    """``litterlab train --postprocess`` chooses the sonar's mask level and smallest instance on
+    the validation split by AP50 and the card carries them (the loaded detector follows them);
+    ``--skip-training``, which the retable step runs, keeps that choice; the camera refuses."""
+    from litterlab.detect import postprocess as pp
+    from litterlab.detect.instances import MIN_PIXELS
+    from litterlab.detect.train import train_detector
+
+    sizes = {"train": 8, "val": 8, "test": 8}
+    _det, card = train_detector("sonar", sizes, epochs=1, progress=False, postprocess=True)
+    rows = card["postprocess"]["grid"]
+    best = pp.choose(rows)
+    assert len(rows) == 1 + len(pp.MASK_LEVELS) * len(pp.MIN_SIZES)
+    assert card.get("mask_level") == best["level"]
+    assert card.get("min_pixels", MIN_PIXELS) == best["min_pixels"]
+    back = ll.detect.load_detector("sonar")
+    assert (back.mask_level, back.min_pixels) == (best["level"], best["min_pixels"])
+    _det, again = train_detector("sonar", sizes, progress=False, skip_training=True)
+    assert {k: again.get(k) for k in ("mask_level", "min_pixels", "postprocess")} == {
+        k: card.get(k) for k in ("mask_level", "min_pixels", "postprocess")
+    }
+    with pytest.raises(ValueError, match="litter-only"):
+        train_detector("camera", sizes, epochs=1, progress=False, postprocess=True)
+
+
+@pytest.mark.slow
 def test_calibrate_writes_tables(tmp_data):
     from litterlab.experiments.calibration import calibrate
     from litterlab.mapping.calibrate import Sweep, sweep_path

@@ -234,9 +234,9 @@ def test_the_sonar_misses_script_chooses_post_processing_on_val(load_script, cap
     out = misses.main(["--world", "paper", "--frames", "8", "--weights", str(weights), "--postprocess"])
     grid = out["grid"]
     assert (grid[0]["level"], grid[0]["min_pixels"]) == (None, 4)  # the shipped masks first
-    assert len(grid) == 1 + len(misses.MASK_LEVELS) * len(misses.MIN_SIZES)
+    assert len(grid) == 1 + len(misses.pp.MASK_LEVELS) * len(misses.pp.MIN_SIZES)
     assert out["chosen"]["val"]["AP50"] == max(r["val"]["AP50"] for r in grid)
-    for level in misses.MASK_LEVELS:  # a smaller smallest instance keeps at least as many
+    for level in misses.pp.MASK_LEVELS:  # a smaller smallest instance keeps at least as many
         n = [r["test"]["n_det"] for r in grid if r["level"] == level]
         assert n == sorted(n, reverse=True)
     assert "chosen on val" in capsys.readouterr().out

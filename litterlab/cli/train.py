@@ -22,6 +22,11 @@ def add(sub) -> None:
         action="store_true",
         help="keep the shipped weights; redo only the choice of T, the evaluation and the card",
     )
+    p.add_argument(
+        "--postprocess",
+        action="store_true",
+        help="sonar: choose the mask level and smallest instance on the validation split (AP50), into the card",
+    )
     add_world(p)
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=run)
@@ -44,6 +49,7 @@ def run(args: argparse.Namespace) -> int:
         progress=not args.quiet,
         skip_training=args.skip_training,
         world=args.world,
+        postprocess=args.postprocess,
     )
     m = card["metrics"]
     print(
@@ -51,6 +57,12 @@ def run(args: argparse.Namespace) -> int:
         f"{card['train_minutes']:.1f} min; T = {det.temperature:g} (the world's; by validation Brier score "
         f"{card['temperature_brier']:g})"
     )
+    if "postprocess" in card:
+        level = card.get("mask_level")
+        print(
+            f"  masks: {'the argmax of all classes' if level is None else f'litter probability > {level:g}'}, "
+            f">= {det.min_pixels} cells (chosen on the validation split by AP50)"
+        )
     for t, r in m.items():
         per = ", ".join(
             f"{c} {r['per_class'][c]['AP50']:.3f} (AP25 {r['per_class'][c]['AP25']:.3f})" for c in r["per_class"]

@@ -7,6 +7,8 @@ same interface — instances, each with a mask, a class and a score — and temp
 - :mod:`.instances`: instances from per-pixel logits, eq. (3)'s :func:`softmax`;
 - :mod:`.model`, :mod:`.detector`: the U-Net, :func:`load_detector`, ONNX Runtime inference;
 - :mod:`.train`, :mod:`.evaluate`: training on CPU, temperature choice, AP and PR curves.
+- :mod:`.postprocess`: a litter-only detector's mask level and smallest instance, chosen on
+  the validation split (``litterlab train --postprocess``).
 
 The rule imports numpy only; every other name loads on first use (the detector's and the
 U-Net's load torch), so the map, the episode

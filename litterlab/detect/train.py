@@ -23,6 +23,7 @@ from ..sim.datasets import Dataset, default_path, make_dataset
 from ..world import worlds
 from ..world.sensors import Sonar
 from ..world.worlds import DEFAULT_WORLD, World
+from . import postprocess as pp
 from .detector import IN_CHANNELS, Detector, save_detector
 from .evaluate import (
     SONAR_REACHES,
@@ -35,6 +36,7 @@ from .evaluate import (
     match_litter,
     pr_curve,
 )
+from .instances import MIN_PIXELS
 from .losses import LOSSES, LossRecipe, make_loss
 from .model import UNet, to_input
 from .rules import DETECTION_THRESHOLD
@@ -47,6 +49,8 @@ DEFAULT_SIZES = {"train": 1500, "val": 300, "test": 400}
 #: epochs gave AP50 0.585 against 0.517, its validation loss flat at 0.40-0.41 from epoch 14:
 #: README "Detection").
 DEFAULT_EPOCHS = {"camera": 16, "sonar": 8}
+#: The card entries of a post-processing choice (:mod:`.postprocess`), kept by ``skip_training``.
+POSTPROCESS_KEYS = ("mask_level", "min_pixels", "postprocess")
 #: Temperatures tried when choosing ``T`` (eq. 3).
 TEMPERATURES = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0)
 
@@ -254,6 +258,7 @@ def train_detector(
     max_seconds: float | None = None,
     skip_training: bool = False,
     world: str | World = DEFAULT_WORLD,
+    postprocess: bool = False,
 ) -> tuple[Detector, dict]:
     """The whole recipe behind ``litterlab train``: data, training, evaluation, card, files.
 
@@ -263,8 +268,17 @@ def train_detector(
     test split is evaluated at T = 1 and at the world's T. ``skip_training`` keeps the shipped
     weights (and their recorded training history) and redoes only the evaluation and the card.
     ``epochs=None``: the sensor's :data:`DEFAULT_EPOCHS`.
+
+    ``postprocess`` (a litter-only detector: the sonar's) chooses the mask level and smallest
+    instance on the validation split by AP50 (:mod:`.postprocess`) and writes them into the card
+    (``mask_level``, ``min_pixels``, and the grid under ``postprocess``), which the detector then
+    follows, test evaluation included. Without it a retrained detector takes the default masks,
+    and ``skip_training`` keeps the shipped card's choice.
     """
     wld = worlds.get(world)
+    classes = tuple(wld.classes[sensor])
+    if postprocess:
+        pp.check_litter_only(classes)
     sizes = {**DEFAULT_SIZES, **(sizes or {})}
     epochs = DEFAULT_EPOCHS[sensor] if epochs is None else epochs
     splits = ("val", "test") if skip_training else ("train", "val", "test")
@@ -283,7 +297,18 @@ def train_detector(
             data["train"], data["val"], epochs=epochs, seed=seed, progress=progress, max_seconds=max_seconds
         )
         train_minutes = (time.perf_counter() - t0) / 60
-    det = Detector(sensor, model, 1.0, classes=tuple(wld.classes[sensor]))
+    kept = {k: old.card[k] for k in POSTPROCESS_KEYS if k in old.card} if skip_training and not postprocess else {}
+    det = Detector(sensor, model, 1.0, card=kept, classes=classes)
+    if postprocess:
+        gts, logits = truth_and_logits(det, data["val"])
+        rows = pp.grid(classes, {"val": (gts, logits)}, data["val"].images.shape[1:3])
+        best = pp.choose(rows)
+        kept = {"postprocess": {"chosen_on": "val", "by": "AP50", "grid": rows}}
+        if best["level"] is not None:
+            kept["mask_level"] = best["level"]
+        if best["min_pixels"] != MIN_PIXELS:
+            kept["min_pixels"] = best["min_pixels"]
+        det = Detector(sensor, model, 1.0, card=kept, classes=classes)
     t_best, brier = choose_temperature(det, data["val"])
     det.temperature = float(wld.temperature[sensor])
     ev = evaluate(det, data["test"], tuple(dict.fromkeys((1.0, det.temperature))))
@@ -329,6 +354,7 @@ def train_detector(
         },
         "inference_ms_per_frame": infer_ms,
         "torch": torch.__version__,
+        **kept,
     }
     for r in card["metrics"].values():
         for cls in r["per_class"].values():
