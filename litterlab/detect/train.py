@@ -248,6 +248,31 @@ def sonar_ap50_within(gts, dets, n_rows: int) -> dict[str, dict]:
     return out
 
 
+def _inference_ms(det: Detector, x: np.ndarray, n: int = 20) -> float:
+    """Milliseconds per frame of ``det`` on the frame ``x[0]`` (a warm-up call first), the
+    mean of ``n`` calls."""
+    with torch.inference_mode():
+        det.logits(x)
+        t1 = time.perf_counter()
+        for _ in range(n):
+            det(x[0])
+        return (time.perf_counter() - t1) / n * 1e3
+
+
+def _chosen_masks(det: Detector, val: Dataset) -> dict[str, Any]:
+    """The card entries of the mask level and smallest instance chosen on ``val`` by AP50
+    (:mod:`.postprocess`): ``mask_level`` and ``min_pixels`` where they differ from the
+    defaults, and the grid under ``postprocess``."""
+    rows = pp.grid(det.classes, {"val": truth_and_logits(det, val)}, val.images.shape[1:3])
+    best = pp.choose(rows)
+    out: dict[str, Any] = {"postprocess": {"chosen_on": "val", "by": "AP50", "grid": rows}}
+    if best["level"] is not None:
+        out["mask_level"] = best["level"]
+    if best["min_pixels"] != MIN_PIXELS:
+        out["min_pixels"] = best["min_pixels"]
+    return out
+
+
 def train_detector(
     sensor: str,
     sizes: dict | None = None,
@@ -297,28 +322,15 @@ def train_detector(
             data["train"], data["val"], epochs=epochs, seed=seed, progress=progress, max_seconds=max_seconds
         )
         train_minutes = (time.perf_counter() - t0) / 60
-    kept = {k: old.card[k] for k in POSTPROCESS_KEYS if k in old.card} if skip_training and not postprocess else {}
-    det = Detector(sensor, model, 1.0, card=kept, classes=classes)
     if postprocess:
-        gts, logits = truth_and_logits(det, data["val"])
-        rows = pp.grid(classes, {"val": (gts, logits)}, data["val"].images.shape[1:3])
-        best = pp.choose(rows)
-        kept = {"postprocess": {"chosen_on": "val", "by": "AP50", "grid": rows}}
-        if best["level"] is not None:
-            kept["mask_level"] = best["level"]
-        if best["min_pixels"] != MIN_PIXELS:
-            kept["min_pixels"] = best["min_pixels"]
-        det = Detector(sensor, model, 1.0, card=kept, classes=classes)
+        kept = _chosen_masks(Detector(sensor, model, 1.0, classes=classes), data["val"])
+    else:  # a retrained detector takes the default masks; retabling keeps the card's choice
+        kept = {k: old.card[k] for k in POSTPROCESS_KEYS if k in old.card} if skip_training else {}
+    det = Detector(sensor, model, 1.0, card=kept, classes=classes)
     t_best, brier = choose_temperature(det, data["val"])
     det.temperature = float(wld.temperature[sensor])
     ev = evaluate(det, data["test"], tuple(dict.fromkeys((1.0, det.temperature))))
-    with torch.inference_mode():
-        x = data["test"].images[:1]
-        det.logits(x)
-        t1 = time.perf_counter()
-        for _ in range(20):
-            det(x[0])
-        infer_ms = (time.perf_counter() - t1) / 20 * 1e3
+    infer_ms = _inference_ms(det, data["test"].images[:1])
     card: dict[str, Any] = {
         "sensor": sensor,
         "architecture": f"U-Net widths {list(model.widths)}",
