@@ -23,11 +23,9 @@ that row instead of rerun. About 45 min per T_camera here.
 from __future__ import annotations
 
 import argparse
-import json
 
-from litterlab.experiments import our_runs
 from litterlab.experiments import temperature as tf
-from litterlab.experiments.our_runs import Results, load_results
+from litterlab.experiments.our_runs import Results, current_results
 from litterlab.experiments.runner import JsonLines
 from litterlab.world import worlds
 
@@ -69,10 +67,10 @@ def shipped_row() -> tuple[tuple[int, ...], dict]:
     """:func:`row_of` the shipped caches (read, never recomputed: a stale one is a ``ValueError``)."""
     results = {}
     for name in SHIPPED:
-        exp = our_runs.EXPERIMENTS[tf.WORLD][name]
-        if json.loads(our_runs.cache_path(name, tf.WORLD).read_text())["key"] != our_runs._key(exp):
-            raise ValueError(f"the shipped cache {name} is stale; `litterlab figures --recompute` first")
-        results[name] = load_results(name, progress=False, world=tf.WORLD)
+        res = current_results(name, tf.WORLD)
+        if res is None:
+            raise ValueError(f"the shipped cache {name} is missing or stale; `litterlab figures --recompute` first")
+        results[name] = res
     return row_of(results)
 
 

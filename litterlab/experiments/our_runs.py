@@ -337,6 +337,22 @@ def reusable_episodes(cache: dict) -> dict[str, dict]:
     }
 
 
+def _if_current(exp: Experiment, cache: dict, key: str) -> Results | None:
+    """The results a cache holds if it carries ``key`` (its experiment's :func:`_key`), else None."""
+    if cache.get("key") != key:
+        return None
+    eps = {lab: [EpisodeResult.from_record(r) for r in recs] for lab, recs in cache["episodes"].items()}
+    return Results(exp, eps, cache.get("tables", {}))
+
+
+def current_results(name: str, world: str = DEFAULT_WORLD) -> Results | None:
+    """The cached results of experiment ``name`` in ``world`` if the cache is current (read,
+    never recomputed), else None: missing or computed under other settings."""
+    exp = EXPERIMENTS[worlds.get(world).name][name]
+    path = cache_path(name, world)
+    return _if_current(exp, json.loads(path.read_text()), _key(exp)) if path.is_file() else None
+
+
 def load_results(
     name: str,
     recompute: bool = False,
@@ -363,9 +379,8 @@ def load_results(
     if not recompute and path.is_file():
         try:
             d = json.loads(path.read_text())
-            if d.get("key") == key:
-                eps = {lab: [EpisodeResult.from_record(r) for r in recs] for lab, recs in d["episodes"].items()}
-                return Results(exp, eps, d.get("tables", {}))
+            if (res := _if_current(exp, d, key)) is not None:
+                return res
             reuse = reusable_episodes(d)
             print(
                 f"litterlab: {path.name} was computed under other settings; recomputing the episodes whose jobs "
