@@ -175,13 +175,16 @@ def truth_and_logits(det: Detector, ds: Dataset, batch: int = 32):
     return gts, logits
 
 
-def choose_temperature(det: Detector, val: Dataset, temperatures=TEMPERATURES) -> tuple[float, dict]:
+def choose_temperature(
+    det: Detector, val: Dataset, temperatures=TEMPERATURES, truth: tuple | None = None
+) -> tuple[float, dict]:
     """``T >= 1`` with the lowest Brier score of the instances' class score against being right
     (IoU >= :data:`CALIBRATION_IOU` with an object of that class) on the validation split: the
     confidence the paper's rule thresholds at 0.8 should read as a probability of being right,
     which is what raising T "to degrade the over-confident detections a simulator gives" (paper
-    §III-A) asks for. The same T serves both detection rules."""
-    gts, logits = truth_and_logits(det, val)
+    §III-A) asks for. The same T serves both detection rules. ``truth``: the split's
+    :func:`truth_and_logits` if already at hand, as for :func:`evaluate`."""
+    gts, logits = truth or truth_and_logits(det, val)
     brier: dict[float, float] = {}
     for t in temperatures:
         dets = [det.instances(lg, t) for lg in logits]
@@ -259,11 +262,11 @@ def _inference_ms(det: Detector, x: np.ndarray, n: int = 20) -> float:
         return (time.perf_counter() - t1) / n * 1e3
 
 
-def _chosen_masks(det: Detector, val: Dataset) -> dict[str, Any]:
-    """The card entries of the mask level and smallest instance chosen on ``val`` by AP50
-    (:mod:`.postprocess`): ``mask_level`` and ``min_pixels`` where they differ from the
-    defaults, and the grid under ``postprocess``."""
-    rows = pp.grid(det.classes, {"val": truth_and_logits(det, val)}, val.images.shape[1:3])
+def _chosen_masks(classes: tuple[str, ...], val: Dataset, truth: tuple) -> dict[str, Any]:
+    """The card entries of the mask level and smallest instance chosen on ``val`` (its
+    :func:`truth_and_logits` ``truth``) by AP50 (:mod:`.postprocess`): ``mask_level`` and
+    ``min_pixels`` where they differ from the defaults, and the grid under ``postprocess``."""
+    rows = pp.grid(classes, {"val": truth}, val.images.shape[1:3])
     best = pp.choose(rows)
     out: dict[str, Any] = {"postprocess": {"chosen_on": "val", "by": "AP50", "grid": rows}}
     if best["level"] is not None:
@@ -322,12 +325,14 @@ def train_detector(
             data["train"], data["val"], epochs=epochs, seed=seed, progress=progress, max_seconds=max_seconds
         )
         train_minutes = (time.perf_counter() - t0) / 60
+    # the network runs on the validation split once: its logits do not depend on the card's masks
+    val_truth = truth_and_logits(Detector(sensor, model, 1.0, classes=classes), data["val"])
     if postprocess:
-        kept = _chosen_masks(Detector(sensor, model, 1.0, classes=classes), data["val"])
+        kept = _chosen_masks(classes, data["val"], val_truth)
     else:  # a retrained detector takes the default masks; retabling keeps the card's choice
         kept = {k: old.card[k] for k in POSTPROCESS_KEYS if k in old.card} if skip_training else {}
     det = Detector(sensor, model, 1.0, card=kept, classes=classes)
-    t_best, brier = choose_temperature(det, data["val"])
+    t_best, brier = choose_temperature(det, data["val"], truth=val_truth)
     det.temperature = float(wld.temperature[sensor])
     ev = evaluate(det, data["test"], tuple(dict.fromkeys((1.0, det.temperature))))
     infer_ms = _inference_ms(det, data["test"].images[:1])
