@@ -130,6 +130,23 @@ def test_calibrate_writes_tables(tmp_data):
 
 
 @pytest.mark.slow
+def test_calibrate_runs_in_a_world_whose_rule_is_the_validated_one(tmp_data):
+    """The seabed's rule is ``validated``, which a sweep records as confidences, not detections:
+    the sweep's own reading is then the litter rule's (a full seabed calibration once failed on
+    it with a KeyError, where only ``--from-sweep`` had been run since the rule changed)."""
+    from litterlab.experiments.calibration import calibrate
+    from litterlab.mapping.calibrate import Sweep, sweep_path
+
+    assert ll.worlds.get("seabed").rule == "validated"
+    _copy_weights(tmp_data, "sonar", "seabed")
+    models = calibrate("sonar", seeds=(0,), progress=False, stride=27, world="seabed", val_frames=8)
+    assert set(models) == {"paper", "litter", "validated"}
+    sw = Sweep.load(sweep_path("sonar", "seabed"))
+    assert sw.rule == "litter"
+    assert np.array_equal(sw.at(rule="validated", threshold=0.8).detected, sw.detected)
+
+
+@pytest.mark.slow
 def test_figure_cache_is_atomic_and_recomputed_when_corrupt(tmp_data, monkeypatch, capsys):
     from litterlab.experiments import our_runs as figures
 

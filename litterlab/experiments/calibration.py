@@ -174,7 +174,10 @@ def run_sweeps(
     at = {key: h[:, k] for k, key in enumerate(keys)}
     conf = {t: cc[:, k] for k, t in enumerate(temps)}
     t0 = det.temperature
-    return Sweep(sensor, a[:, 0], a[:, 1], a[:, 2].astype(bool), at[wld.rule, t0], list(seeds), t0, at, wld.rule, conf)
+    # The record's own reading is a fixed rule's: the world's, or where that is the validated rule
+    # (a threshold chosen apart from the sweep) the litter rule it rebins (Sweep.at(rule="validated")).
+    own = wld.rule if wld.rule in FIXED_RULES else "litter"
+    return Sweep(sensor, a[:, 0], a[:, 1], a[:, 2].astype(bool), at[own, t0], list(seeds), t0, at, own, conf)
 
 
 def _overlaps(mask: np.ndarray | None, truth: np.ndarray) -> bool:
