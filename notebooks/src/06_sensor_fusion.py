@@ -138,15 +138,18 @@ for level in ("b_lo", "b_hi"):
 
 # %% [markdown]
 # On the seabed (pipeline mode, under the threshold chosen on its validation split) fused finds
-# all 11 in every seed by a median 51.2 m, the sonar alone by 52.4 m, the camera alone never (9–10
-# of 11): a speed-up of 1.02×, and again the sonar's samples lifted every object. Where the camera
-# does count is the plan: fused flies (35, 24) and then (8, 21) or (8, 24) in all 10 seeds,
-# finishing on that second leg, while the sonar alone turns back to (32, 3) in 3 seeds and takes
-# 74–137 m. And the false finds: the camera alone, sure to 7.5 m under its validated 0.55, makes
-# 2–6 a search on the rocks, fused 0–1.
+# all 11 in every seed by a median 47.5 m, the sonar alone by 64.2 m (all 11 in 8 seeds of 10),
+# the camera alone never (9–10 of 11): a speed-up of 1.35×, and again the sonar's samples lifted
+# every object. Where the camera counts is the plan: fused flies (35, 24) and then (8, 21) or
+# (8, 24) in all 10 seeds, finishing on that second leg at 45.1–48.7 m; the sonar alone does the
+# same in 5 seeds (45.7–48.0 m) and in the other 5 turns back down to (35, 3), once or more
+# (80.4 m, 105.1 m, 147.8 m, and twice not within 150 m). And the false finds: the camera alone,
+# sure to 7.5 m under its validated 0.55, makes 2–6 a search on the rocks, fused 0–2, the sonar
+# alone none.
 #
 # ## The seabed under the paper's 0.8
 #
+# WIP (8-epoch seabed sonar; redo with the new one):
 # The paper fixes 0.8. At the paper's `T` the seabed sonar's litter confidence passes 0.8 on no
 # validation object, so under the paper's rule (here on the litter confidence, the seabed's twins)
 # its table is uninformative everywhere, and the camera's covers 34 % of the validation objects
@@ -164,6 +167,7 @@ for label, eps in sv.items():
     print(f"seabed, litter rule at 0.8, {label:<6}: distance to find all {d} (found {found} of 11)")
 
 # %% [markdown]
+# WIP (8-epoch seabed sonar; redo with the new one):
 # No search finds all 11: the camera alone confirms 10 of 11 in every seed, fused only 4 and the
 # silent sonar none. Fused does worse than the camera alone because eq. (6) as written still
 # scores the silent sonar's 30 m frustum, whose entropy no look can lower, and flies toward it
@@ -213,6 +217,7 @@ for world in ll.worlds.names():
             print(f"{world:<7} {name:<24} {label:<6}: all found at {shown} (found {found} of 11)")
 
 # %% [markdown]
+# WIP (8-epoch seabed sonar; redo with the new one):
 # On the seabed the expected-gain utility, which finishes the 6 m grid's search at 50.9 m
 # (notebook 05), does worse on the 3 m grid than eq. (6) as written: fused never finds all 11 (9–10
 # of 11 in 150 m), the sonar alone all in two seeds of 3 (91.6 and 115.0 m), where eq. (6)

@@ -84,6 +84,7 @@ _ = ax.legend()
 # %% [markdown]
 # In the paper's world alpha changes nothing: the sonar confirms every object in one look within
 # a few metres of the start and leaves nothing in `[b_lo, b_hi]` for the exploitation term to
+# WIP (8-epoch seabed sonar; redo with the new one):
 # weigh. On the seabed it changes nothing either in model mode (6.9 m at every alpha): there too
 # a fresh draw per frame confirms within a metre once the sonar looks (notebook 09 says why the
 # seabed's pipeline is another matter).

@@ -154,6 +154,7 @@ figures.show("random_layouts", world="seabed")
 figures.show("reach_advantage", world="seabed")
 
 # %% [markdown]
+# WIP (8-epoch seabed sonar; redo with the new one):
 # On the seabed (its validated threshold) alpha matters from 500 with both sensors: scene 1 takes
 # 6.9 m below it and 34.9 m from it (the sonar alone 6.9 m at every alpha); at alpha 500 the
 # bounds decide (35–37 m for `b_lo` ≤ 0.7, 6.9 m at (0.8, 0.9) and (0.9, 0.95)). Active search wins
