@@ -144,6 +144,9 @@ def test_calibrate_runs_in_a_world_whose_rule_is_the_validated_one(tmp_data):
     sw = Sweep.load(sweep_path("sonar", "seabed"))
     assert sw.rule == "litter"
     assert np.array_equal(sw.at(rule="validated", threshold=0.8).detected, sw.detected)
+    # and retabling from that record (regenerate.sh's `retable`) reads it the same way
+    again = calibrate("sonar", progress=False, world="seabed", from_sweep=True)
+    assert np.array_equal(again["validated"].tp_table, models["validated"].tp_table)
 
 
 @pytest.mark.slow

@@ -43,6 +43,12 @@ def check_rule(rule: str) -> str:
     return rule
 
 
+def recorded_rule(rule: str) -> str:
+    """The fixed rule whose detections stand for ``rule``'s in a sweep record: ``rule`` itself
+    if fixed; for ``"validated"``, ``"litter"``, whose confidence it thresholds elsewhere."""
+    return rule if check_rule(rule) in FIXED_RULES else "litter"
+
+
 def rule_threshold(rule: str, threshold: float | None = None) -> float:
     """The threshold ``rule`` applies: 0.8 for the fixed rules; ``threshold`` (which it needs) for
     ``"validated"``."""

@@ -42,7 +42,7 @@ import sys
 import numpy as np
 
 from .._util import validate as v
-from ..detect.rules import FIXED_RULES, kept_mask
+from ..detect.rules import FIXED_RULES, kept_mask, recorded_rule
 from ..detect.thresholds import choose_threshold, confidence_image, threshold_at
 from ..mapping.calibrate import SWEEP_TEMPERATURES, Sweep, sweep_path, table_extent, tables_from_sweep
 from ..mapping.observe import mask_lookup, mask_measurements
@@ -174,9 +174,7 @@ def run_sweeps(
     at = {key: h[:, k] for k, key in enumerate(keys)}
     conf = {t: cc[:, k] for k, t in enumerate(temps)}
     t0 = det.temperature
-    # The record's own reading is a fixed rule's: the world's, or where that is the validated rule
-    # (a threshold chosen apart from the sweep) the litter rule it rebins (Sweep.at(rule="validated")).
-    own = wld.rule if wld.rule in FIXED_RULES else "litter"
+    own = recorded_rule(wld.rule)  # the validated rule is recorded as confidences, not detections
     return Sweep(sensor, a[:, 0], a[:, 1], a[:, 2].astype(bool), at[own, t0], list(seeds), t0, at, own, conf)
 
 
@@ -226,7 +224,7 @@ def calibrate(
     t = float(wld.temperature[sensor])
     if from_sweep:
         sweep = Sweep.load(sweep_path(sensor, wld))
-        sweep = dataclasses.replace(sweep.at(t, wld.rule), seeds=list(sweep.seeds))
+        sweep = dataclasses.replace(sweep.at(t, recorded_rule(wld.rule)), seeds=list(sweep.seeds))
         tau = threshold_at(sensor, wld, t)
         if tau is None and sweep.confidence_at:  # none yet, or chosen at another T: choose it again
             tau = choose_threshold(sensor, wld, n=val_frames, save=save, progress=progress)["threshold"]
