@@ -69,7 +69,7 @@ def postprocess(det: Detector, world: str, frames: int | None) -> dict:
     for split in ("val", "test"):
         ds = get_dataset("sonar", split, frames or DEFAULT_SIZES[split], progress=True, world=world)
         truths[split], shape = truth_and_logits(det, ds), ds.images.shape[1:3]
-    rows = pp.grid(det.classes, {s: truths[s] for s in truths}, shape)
+    rows = pp.grid(det.classes, truths, shape)
     print(f"{world} world, sonar, T = 1: mask level and smallest instance, AP50 (AP) on val and test")
     for r in rows:
         name = "shipped (argmax of three)" if r["level"] is None else f"P(litter) > {r['level']:.1f}"

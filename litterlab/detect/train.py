@@ -184,7 +184,7 @@ def choose_temperature(
     which is what raising T "to degrade the over-confident detections a simulator gives" (paper
     §III-A) asks for. The same T serves both detection rules. ``truth``: the split's
     :func:`truth_and_logits` if already at hand, as for :func:`evaluate`."""
-    gts, logits = truth or truth_and_logits(det, val)
+    gts, logits = truth if truth is not None else truth_and_logits(det, val)
     brier: dict[float, float] = {}
     for t in temperatures:
         dets = [det.instances(lg, t) for lg in logits]
