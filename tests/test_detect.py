@@ -12,7 +12,7 @@ from litterlab.detect.evaluate import GroundTruth, ap50_within, average_precisio
 from litterlab.detect.instances import LITTER_ONLY, Instance, litter_foreground  # noqa: E402
 from litterlab.detect.losses import class_weights  # noqa: E402
 from litterlab.detect.model import UNet  # noqa: E402
-from litterlab.detect.train import train_model  # noqa: E402
+from litterlab.detect.train import recipe, train_model  # noqa: E402
 from litterlab.sim.datasets import make_dataset  # noqa: E402
 
 
@@ -259,6 +259,11 @@ def test_shipped_detectors(sensor, world):
     assert det.temperature == ll.worlds.get(world).temperature[sensor]
     assert det.card["sensor"] == sensor
     assert det.card.get("world", "seabed") == world
+    # trained by its world's recipe, so `litterlab train` (and scripts/regenerate.sh) remakes it
+    own = recipe(sensor, world)
+    ran = det.card["training"]
+    assert ran["epochs"] == own["epochs"] or ran["epochs"] - ran["best_epoch"] == 5  # or stopped early
+    assert ("postprocess" in det.card) == own["postprocess"]
     render = functools.partial(ll.sim.render_camera if sensor == "camera" else ll.sim.render_sonar, world=world)
     # an object in clear view, and nothing at all
     cam = ll.Camera.paper()

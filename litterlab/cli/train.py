@@ -12,7 +12,7 @@ def add(sub) -> None:
     # The defaults live in litterlab.detect.train (it loads torch, so --help does not read them).
     p = sub.add_parser("train", help="train a segmenter on the simulator's data (CPU, a few minutes)")
     p.add_argument("--sensor", choices=tuple(SENSORS), required=True)
-    p.add_argument("--epochs", type=int, default=None, help="default: the sensor's own (detect.train.DEFAULT_EPOCHS)")
+    p.add_argument("--epochs", type=int, default=None, help="default: the sensor's in this world (detect.train.recipe)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--n-train", type=int, default=None, help="training frames (default: detect.train.DEFAULT_SIZES)")
     p.add_argument("--n-val", type=int, default=None, help="validation frames (default: DEFAULT_SIZES)")
@@ -24,8 +24,10 @@ def add(sub) -> None:
     )
     p.add_argument(
         "--postprocess",
-        action="store_true",
-        help="sonar: choose the mask level and smallest instance on the validation split (AP50), into the card",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="sonar: choose the mask level and smallest instance on the validation split (AP50), into the card "
+        "(default: the world's recipe, detect.train.recipe; under --skip-training the card's choice is kept)",
     )
     add_world(p)
     p.add_argument("--quiet", action="store_true")

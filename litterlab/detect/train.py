@@ -49,6 +49,11 @@ DEFAULT_SIZES = {"train": 1500, "val": 300, "test": 400}
 #: epochs gave AP50 0.585 against 0.517, its validation loss flat at 0.40-0.41 from epoch 14:
 #: README "Detection").
 DEFAULT_EPOCHS = {"camera": 16, "sonar": 8}
+#: Where a world's recipe departs from :data:`DEFAULT_EPOCHS` and the default masks, keyed by
+#: (sensor, world): the seabed's sonar trains 20 epochs and chooses its mask level and smallest
+#: instance on the validation split (``postprocess``; measured: AP50 0.616 against 0.517 at 8
+#: epochs and the argmax masks, README "What the sonars miss").
+WORLD_RECIPES: dict[tuple[str, str], dict[str, Any]] = {("sonar", "seabed"): {"epochs": 20, "postprocess": True}}
 #: The card entries of a post-processing choice (:mod:`.postprocess`), kept by ``skip_training``.
 POSTPROCESS_KEYS = ("mask_level", "min_pixels", "postprocess")
 #: Temperatures tried when choosing ``T`` (eq. 3).
@@ -276,6 +281,13 @@ def _chosen_masks(classes: tuple[str, ...], val: Dataset, truth: tuple) -> dict[
     return out
 
 
+def recipe(sensor: str, world: str | World = DEFAULT_WORLD) -> dict[str, Any]:
+    """The training recipe of ``sensor`` in ``world``: ``epochs`` and ``postprocess`` (whether
+    the masks are chosen on the validation split), :data:`WORLD_RECIPES` over the defaults."""
+    name = worlds.get(world).name
+    return {"epochs": DEFAULT_EPOCHS[sensor], "postprocess": False, **WORLD_RECIPES.get((sensor, name), {})}
+
+
 def train_detector(
     sensor: str,
     sizes: dict | None = None,
@@ -286,7 +298,7 @@ def train_detector(
     max_seconds: float | None = None,
     skip_training: bool = False,
     world: str | World = DEFAULT_WORLD,
-    postprocess: bool = False,
+    postprocess: bool | None = None,
 ) -> tuple[Detector, dict]:
     """The whole recipe behind ``litterlab train``: data, training, evaluation, card, files.
 
@@ -295,7 +307,8 @@ def train_detector(
     Brier score would choose is recorded in the card beside it (``temperature_brier``), and the
     test split is evaluated at T = 1 and at the world's T. ``skip_training`` keeps the shipped
     weights (and their recorded training history) and redoes only the evaluation and the card.
-    ``epochs=None``: the sensor's :data:`DEFAULT_EPOCHS`.
+    ``epochs=None`` and ``postprocess=None``: the world's :func:`recipe` (``postprocess=None``
+    under ``skip_training``: the shipped card's choice is kept).
 
     ``postprocess`` (a litter-only detector: the sonar's) chooses the mask level and smallest
     instance on the validation split by AP50 (:mod:`.postprocess`) and writes them into the card
@@ -305,10 +318,12 @@ def train_detector(
     """
     wld = worlds.get(world)
     classes = tuple(wld.classes[sensor])
+    own = recipe(sensor, wld)
+    postprocess = (own["postprocess"] and not skip_training) if postprocess is None else postprocess
     if postprocess:
         pp.check_litter_only(classes)
     sizes = {**DEFAULT_SIZES, **(sizes or {})}
-    epochs = DEFAULT_EPOCHS[sensor] if epochs is None else epochs
+    epochs = own["epochs"] if epochs is None else epochs
     splits = ("val", "test") if skip_training else ("train", "val", "test")
     data: dict[str, Dataset] = {
         s: get_dataset(sensor, s, sizes[s], seed=seed, progress=progress, world=wld) for s in splits

@@ -133,6 +133,14 @@ def results_rows(caches: Caches | None = None) -> list[tuple[str, str, str, str]
     return [(q, p, s, m) for (q, s, m), p in zip(ours, paper, strict=True)]
 
 
+def _share_at_fixed(sensor: str, world: str) -> str:
+    """The share of ``world``'s validation objects on which ``sensor``'s litter confidence passes
+    the paper's 0.8 at the world's T (its threshold record, ``litterlab calibrate``), as text."""
+    from ..detect.thresholds import threshold_record
+
+    return f"{100 * threshold_record(sensor, world)['at_0.8']['t']:.0f} %"
+
+
 def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str:
     """``figures/results.md``: the paper's numbers beside ours in each world, from the cached
     experiments (``caches``: one :class:`Caches` per world, or one world's)."""
@@ -163,8 +171,9 @@ def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str
     other = ", ".join(f"the {w} world's in {m} mode" for w, m in modes.items() if m != mode)
     note = (
         f"{mode.capitalize()} mode ({how}){'; ' + other if other else ''}; the paper's planner (eq. 6 as "
-        f"written, `active-paper`), {temps}; {rules} (at the paper's T the seabed sonar passes 0.8 on no "
-        "validation object and the seabed camera's class scores almost nowhere, README). "
+        f"written, `active-paper`), {temps}; {rules} (at the paper's T the seabed sonar's litter confidence "
+        f"passes 0.8 on {_share_at_fixed('sonar', 'seabed')} of its validation objects and the seabed camera's "
+        "class scores almost nowhere, README). "
         f"The paper world: no natural clutter, clear water; the seabed world: natural clutter, coastal water, "
         f"its own detectors and tables. Episodes capped at {MAX_DISTANCE:.0f} m; written by `litterlab figures` "
         "from `data/worlds/WORLD/results/`."

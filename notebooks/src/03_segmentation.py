@@ -106,16 +106,17 @@ for world in ("paper", "seabed"):
     print(f"{world:<6} sonar: AP50 {m['AP50']:.3f} over the fan; within {within}")
 
 # %% [markdown]
-# In the paper's world the sonar keeps its AP50 at every reach. On the seabed it falls from 0.82
-# within 8 m to 0.52 over the whole fan: the seabed's target (AP50 ≥ 0.6) is missed at the far
-# ranges. Not because the echo has faded there: litter's brightest cell reads a median 173–190
-# of 255 at every range, against 24–50 on bare seafloor at the same ranges beyond 12 m
-# (`scripts/sonar_misses.py`, README "Detection"). From 12 m on a 0.5 m object is a few cells,
-# the size of a rock's echo, and the seabed's network, trained among rocks, leaves most such
-# blobs alone: on the paper world's bare frames it still overlaps only 21 % of the objects at
-# 24–30 m, where the paper world's network overlaps 82 % (and, run on the seabed's frames, 83 %
-# of the litter along with thousands of rocks). Training it 20 epochs instead of 8 gave 0.585
-# and left the far ranges where they were.
+# In the paper's world the sonar keeps its AP50 at every reach. On the seabed it falls from 0.85
+# within 12 m to 0.62 over the whole fan, just over the seabed's target (AP50 ≥ 0.6), which its
+# world's recipe reaches by training 20 epochs and choosing on the validation split where a
+# cell joins a mask (the network's litter probability above 0.2) and how small an instance may
+# be (2 cells). The detector it replaced, 8 epochs and the plain argmax masks, reached 0.52, and
+# not because the echo fades: litter's brightest cell reads a median 173–190 of 255 at every
+# range, against 24–50 on bare seafloor at the same ranges beyond 12 m (`scripts/sonar_misses.py`,
+# README "Detection"). From 12 m on a 0.5 m object is a few cells, the size of a rock's echo,
+# and a network trained among rocks leaves many such blobs alone; the longer training and the
+# looser masks together keep more of them (AP50 0.74 within 20 m, against 0.63), at the price of
+# more rocks taken for litter (74 % of the kept detections on litter, against 84 %).
 
 # %% [markdown]
 # ## The paper's detection figures

@@ -129,33 +129,35 @@ figures.show("active_vs_lawnmower", world="seabed")
 
 # %% [markdown]
 # On the seabed (pipeline mode; its own detectors at the paper's `T`, under the threshold chosen
-# per sensor on its validation split: at this `T` its sonar passes the paper's 0.8 on no
-# validation object) both strategies find all 11 in every seed, and the finding splits in two. Active
-# search is ahead early — 9 objects against the lawnmower's 7 by 27 m — but the lawnmower
-# finishes first, by a median 55.0 m against 76.0 m. The episodes' waypoints say why: in 8 seeds
-# of 10 eq. (6) as written flies to (35, 24), then 24 m back down to (35, 0), a leg that finds
-# nothing, and only then across to (11, 24) or (5, 24), where the last cubes of the cluster at
-# (8.5–11.3, 18.6–21.2) are confirmed at 65–80 m. After the first leg the map is nearly resolved
-# (the best view is worth 614, against 34 803 from the start), and the far corner (35, 0) beats
-# (11, 24) by 3 % (614 against 596): eq. (6) has no travel cost, so a 24 m leg wins on a near-tie
-# of leftovers. By then the sonar's misses from afar, counted as independent, have driven the west
-# cubes and the three east cubes found at 12–13 m to the clamp (b = 0.001). The seed that goes
-# from (35, 24) straight to (5, 24) finishes at 49.7 m.
+# per sensor on its validation split: at this `T` its sonar's litter confidence passes the
+# paper's 0.8 on only 8 % of the validation objects) the finding splits in two. Active search is
+# far ahead early — 10 objects against the lawnmower's 7 by 27 m, in every seed — but the
+# lawnmower finishes first, by a median 49.3 m against 96.1 m. The episodes' waypoints say why:
+# eq. (6) as written flies first to (35, 24), and by 27 m all but one object are found, every
+# seed's last being the cube at (10.5, 21.2). In 3 seeds it then crosses to (11, 24) or (5, 24)
+# and finishes at 47.0–48.7 m; in the other 7 it flies 24 m back down to (35, 0) and up to
+# (35, 24) again, once or twice, before crossing (94.5–144.6 m; seed 2 not within 150 m).
+# Eq. (6) has no travel cost, so a 24 m leg costs it nothing: traced on seed 1, that leg won on a
+# 1 % margin among the leftovers of a nearly resolved map (README, "The seabed world").
 #
-# The paper's fixed 0.8 on the litter confidence (the seabed's twins) leaves its sonar nothing
-# to report at this `T`, and the search is the camera's, which sees 4.5 m in coastal water:
+# The paper's fixed 0.8 on the litter confidence (the seabed's twins) leaves its sonar little to
+# report at this `T`: 8 % of its validation objects pass it, and its table is informative only
+# within 4 m. The search is left mostly to the camera, which sees 4.5 m in coastal water:
 
 # %%
 figures.show("active_vs_lawnmower_litter", world="seabed")
 
 # %% [markdown]
-# Neither strategy finds all 11 within 150 m: active search confirms 4, the lawnmower 3.
+# Active search never finds all 11 within 150 m: it confirms 4 by 27 m and 5–6 in all, shuttling
+# between (35, 24) and (5, 0) (notebook 06 has a like shuttle on the 3 m grid, and what may cause
+# it). The lawnmower finds all 11 in every seed, at 90.3 m [66.9, 90.7], 3 of them by 27 m.
 #
 # A remedy beyond the paper: a utility that counts, per voxel, each sensor's *expected* entropy
-# reduction from one look (`active-gain`), so that voxels no look can resolve count for nothing.
-# On the 6 m grid (3 seeds) it flies (35, 24) and then straight to (11, 24), skipping eq. (6)'s
-# empty leg, and finds all 11 by 50.9 m against the lawnmower's 55.5 m (0.92×; 8–9 against 6–7
-# by 27 m). On the 3 m grid it does worse than eq. (6) (notebook 06):
+# reduction from one look (`active-gain`), so that voxels no look can resolve count for nothing. On
+# the 6 m grid (3 seeds) it flies (35, 24) and then straight to (5, 24) in two seeds, finishing at
+# 48.3 and 46.9 m against the lawnmower's 48.2–50.0 m, and in the third shuttles along the east edge
+# as eq. (6) does and ends with 10 of 11: it does not remove the empty leg. On the 3 m grid it does
+# no better (notebook 06):
 
 # %%
 figures.show("active_vs_lawnmower_gain", world="seabed")

@@ -138,19 +138,22 @@ for level in ("b_lo", "b_hi"):
 
 # %% [markdown]
 # On the seabed (pipeline mode, under the threshold chosen on its validation split) fused finds
-# all 11 in every seed by a median 51.2 m, the sonar alone by 52.4 m, the camera alone never (9–10
-# of 11): a speed-up of 1.02×, and again the sonar's samples lifted every object. Where the camera
-# does count is the plan: fused flies (35, 24) and then (8, 21) or (8, 24) in all 10 seeds,
-# finishing on that second leg, while the sonar alone turns back to (32, 3) in 3 seeds and takes
-# 74–137 m. And the false finds: the camera alone, sure to 7.5 m under its validated 0.55, makes
-# 2–6 a search on the rocks, fused 0–1.
+# all 11 in every seed by a median 47.5 m, the sonar alone by 48.0 m (all 11 in 8 seeds of 10),
+# the camera alone never (9–10 of 11): a speed-up of 1.01× on the median, which hides the spread
+# (fused finishes every seed by 48.7 m, the sonar alone 5), and again the sonar's samples lifted
+# every object. Where the camera counts is the plan: fused flies (35, 24) and then (8, 21) or
+# (8, 24) in all 10 seeds, finishing on that second leg at 45.1–48.7 m; the sonar alone does the
+# same in 5 seeds (45.7–48.0 m) and in the other 5 turns back down to (35, 3), once or more
+# (80.4 m, 105.1 m, 147.8 m, and twice not within 150 m). And the false finds: the camera alone,
+# sure to 7.5 m under its validated 0.55, makes 2–6 a search on the rocks, fused 0–2, the sonar
+# alone none.
 #
 # ## The seabed under the paper's 0.8
 #
-# The paper fixes 0.8. At the paper's `T` the seabed sonar's litter confidence passes 0.8 on no
-# validation object, so under the paper's rule (here on the litter confidence, the seabed's twins)
-# its table is uninformative everywhere, and the camera's covers 34 % of the validation objects
-# instead of 76 %. The same experiment under it:
+# The paper fixes 0.8. At the paper's `T` the seabed sonar's litter confidence passes 0.8 on 8 % of
+# its validation objects, so under the paper's rule (here on the litter confidence, the seabed's
+# twins) its table is informative only within 4 m, and the camera's covers 34 % of the validation
+# objects instead of 76 %. The same experiment under it:
 
 # %%
 figures.show("active_comparison_litter", world="seabed")
@@ -164,11 +167,13 @@ for label, eps in sv.items():
     print(f"seabed, litter rule at 0.8, {label:<6}: distance to find all {d} (found {found} of 11)")
 
 # %% [markdown]
-# No search finds all 11: the camera alone confirms 10 of 11 in every seed, fused only 4 and the
-# silent sonar none. Fused does worse than the camera alone because eq. (6) as written still
-# scores the silent sonar's 30 m frustum, whose entropy no look can lower, and flies toward it
-# (first waypoint (35, 21) against the camera alone's (20, 9)): the oscillation that a sonar table
-# uninformative inside its frustum causes (`../shared/references/sonar-diagnosis.md`).
+# No search finds all 11: the camera alone confirms 10 of 11 in every seed, fused 5–6 and the sonar
+# alone 4. Fused does worse than the camera alone: it flies first toward the sonar's side (first
+# waypoint (35, 21) against the camera alone's (20, 9)) and then back and forth between there and
+# (8, 0)–(8, 3), as the sonar alone does. Eq. (6) as written scores the sonar's whole 30 m frustum,
+# though under 0.8 its table separates t̂ from f̂ by 0.62 only within 4 m and by at most 0.29
+# beyond; not traced here, this looks like the oscillation `../shared/references/sonar-diagnosis.md`
+# measured with hand-set tables.
 #
 # The paper's world has a validated threshold of its own, 0.65 for both sensors (README "Sensor
 # models"): at the paper's `T` the sonar's confidences spread below 0.8, and 0.65 keeps 92 % of
@@ -213,24 +218,25 @@ for world in ll.worlds.names():
             print(f"{world:<7} {name:<24} {label:<6}: all found at {shown} (found {found} of 11)")
 
 # %% [markdown]
-# On the seabed the expected-gain utility, which finishes the 6 m grid's search at 50.9 m
-# (notebook 05), does worse on the 3 m grid than eq. (6) as written: fused never finds all 11 (9–10
-# of 11 in 150 m), the sonar alone all in two seeds of 3 (91.6 and 115.0 m), where eq. (6)
-# finished every seed (fused 51–53 m, the sonar alone 52–137 m); both shuttle among waypoints
-# along the south and east edges. The mechanism (README, "Under the expected-gain utility"): a
-# weak sonar's misses at the edge of its reach, counted as independent twenty frames a second,
-# drive an object's voxels to the clamp (b 0.001), where a look offers no gain, while the
-# exploitation term sends the vehicle back to re-confirm objects already found whose beliefs the
-# same far misses keep knocking down. Counted over whole searches (`scripts/forgetting.py`, 3
-# seeds): on the seabed's 3 m grid a fused search under eq. (6) lets a found object fall back
-# below b_lo 11–17 times and ends with 3–4 of the 11 there; under the gain utility 30–37 times;
-# in the paper's world 3–10 times. The camera alone does worse under it too (9 of 11 on
-# the seabed, with 3–6 false finds; 3–4 in the paper world against 7–8 under eq. 6): with no
-# travel cost every unseen patch offers the camera's short view the same expected gain, and it
-# zigzags across the area on long legs, seeing little on the way. In the paper's world the gain
-# utility helps the sonar alone (35.3–67.8 m against 107.9–148.4 m under eq. 6 on seeds 0–2) and
-# slows fused search (53.4–69.1 m against 22.6–45.5 m). The same comparison in model mode, 10 seeds
-# and all three utilities (`litterlab sweep --preset fusion`):
+# On the seabed the expected-gain utility does not beat eq. (6) as written on the 3 m grid either:
+# fused finishes at 48.3 m, 113.3 m and, in seed 2, not within 150 m (10 of 11), where eq. (6)
+# finished seeds 0–2 at 45.3–48.3 m; the sonar alone at 46.4 and 46.6 m and 10 of 11 in seed 1 (eq.
+# 6: 46.4 m, never, 80.4 m). The slow seeds fly down the east edge to (35, 3), the leg that eq. (6)
+# as written takes in half its sonar-alone seeds. Traced with the seabed's earlier, 8-epoch sonar
+# (README, "Under the expected-gain utility"): a weak sonar's misses at the edge of its reach,
+# counted as independent twenty frames a second, drive an object's voxels to the clamp (b 0.001),
+# where a look offers no gain, while the exploitation term sends the vehicle back to re-confirm
+# objects already found whose beliefs the same far misses keep knocking down. Counted over whole
+# searches with this sonar (`scripts/forgetting.py`, seeds 0–2): on the seabed's 3 m grid a fused
+# search under eq. (6) lets a found object fall back below b_lo 15–22 times and ends with 2–3 of the
+# 11 there; under the gain utility 16–31 times and 2–5; in the paper's world 3–10 times. The camera
+# alone does no better under it (9 of 11 on the seabed, with 3–6 false finds, against 9–10 under eq.
+# 6; 3–4 in the paper world against 7–8): with no travel cost every unseen patch offers the camera's
+# short view the same expected gain, and it zigzags across the area on long legs, seeing little on
+# the way. In the paper's world the gain utility helps the sonar alone (35.3–67.8 m against
+# 107.9–148.4 m under eq. 6 on seeds 0–2) and slows fused search (53.4–69.1 m against 22.6–45.5 m).
+# The same comparison in model mode, 10 seeds and all three utilities (`litterlab sweep --preset
+# fusion`):
 
 # %%
 figures.show("fusion_planners")
@@ -242,8 +248,9 @@ figures.show("fusion_planners", world="seabed")
 # Model mode, with a fresh draw every frame, tells a different story from the pipeline here. In
 # the paper's world fused and the sonar alone tie under eq. (6) (12.9 against 13.2 m, where the
 # pipeline gives 23.3 against 107.9 m), and over informative voxels or with the gain utility fused
-# is 2.56× and 1.74× the sonar alone; on the seabed fused and the sonar alone finish in 6.9–9.8 m
-# under every utility (the pipeline: 51–52 m), and the camera alone never. Independent draws let a
+# is 2.56× and 1.74× the sonar alone; on the seabed fused and the sonar alone finish in 4.9 m
+# under every utility (the pipeline under eq. 6: medians 47.5 and 48.0 m), and the camera alone
+# never. Independent draws let a
 # weak sonar's few hits add up quickly; the pipeline's correlated frames do not.
 #
 # Where the paper's finding holds over the worlds and T, under both fixed rules:

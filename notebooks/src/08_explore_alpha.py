@@ -84,9 +84,11 @@ _ = ax.legend()
 # %% [markdown]
 # In the paper's world alpha changes nothing: the sonar confirms every object in one look within
 # a few metres of the start and leaves nothing in `[b_lo, b_hi]` for the exploitation term to
-# weigh. On the seabed it changes nothing either in model mode (6.9 m at every alpha): there too
-# a fresh draw per frame confirms within a metre once the sonar looks (notebook 09 says why the
-# seabed's pipeline is another matter).
+# weigh. On the seabed, in model mode, it does from a few hundred: 4.9 m up to `α = 50`, 21.2 m
+# at 300 and 34.3–34.5 m at 1000–3000 (notebook 09's sweep finds the step between 200 and 500).
+# Below it a fresh draw per frame confirms within a metre once the sonar looks; above it the
+# term that counts voxels between the bounds outweighs the entropy and steers the search (not
+# traced here; notebook 09 says why the seabed's pipeline is another matter).
 #
 # ## The final map in 3D
 #

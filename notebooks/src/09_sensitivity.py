@@ -155,13 +155,13 @@ figures.show("reach_advantage", world="seabed")
 
 # %% [markdown]
 # On the seabed (its validated threshold) alpha matters from 500 with both sensors: scene 1 takes
-# 6.9 m below it and 34.9 m from it (the sonar alone 6.9 m at every alpha); at alpha 500 the
-# bounds decide (35–37 m for `b_lo` ≤ 0.7, 6.9 m at (0.8, 0.9) and (0.9, 0.95)). Active search wins
-# on 17 of 20 random layouts (one tie; a median 0.4 m against 7.5 m). Against reach, eq. (6) as
-# written never finishes scene 1 with the sonar cut to 6–12 m, the same stall as in the paper's
-# world, and needs 0.14× the lawnmower's distance at the full 30 m (6.9 against 49.3 m). **Model
-# mode flatters the seabed**: the seabed's pipeline — real frames through its detectors — takes
-# 76.0 m on scene 1 under eq. (6), against the lawnmower's 55.0 m (README "Results"), where a fresh
-# draw per frame confirms within a metre what the rendered frames of one object, correlated,
-# confirm later.
-# Read these sweeps as where the planner's settings could matter, and the pipeline as the verdict.
+# 4.8 m below it and 33.0 m from it (the sonar alone 4.9 m at every alpha); at alpha 500 the bounds
+# decide (6.7 m with `b_hi` 0.9 for every `b_lo` to 0.8, 4.8 m at (0.9, 0.95), 32.8–33.0 m
+# otherwise). Active search wins on 14 of 20 random layouts and ties on the other 6 (a median 0.0 m
+# against 18.7 m). Against reach, eq. (6) as written never finishes scene 1 with the sonar cut to
+# 6–12 m, the same stall as in the paper's world, and needs 0.11× the lawnmower's distance at the
+# full 30 m (4.8 against 45.1 m). **Model mode flatters the seabed**: the seabed's pipeline — real
+# frames through its detectors — takes 96.1 m on scene 1 under eq. (6), against the lawnmower's 49.3
+# m (README "Results"), where a fresh draw per frame confirms within a metre what the rendered
+# frames of one object, correlated, confirm later. Read these sweeps as where the planner's settings
+# could matter, and the pipeline as the verdict.
