@@ -222,21 +222,21 @@ for world in ll.worlds.names():
 # fused finishes at 48.3 m, 113.3 m and, in seed 2, not within 150 m (10 of 11), where eq. (6)
 # finished seeds 0–2 at 45.3–48.3 m; the sonar alone at 46.4 and 46.6 m and 10 of 11 in seed 1 (eq.
 # 6: 46.4 m, never, 80.4 m). The slow seeds fly down the east edge to (35, 3), the leg that eq. (6)
-# as written takes in half its sonar-alone seeds. Traced with the seabed's earlier, 8-epoch sonar
-# (README, "Under the expected-gain utility"): a weak sonar's misses at the edge of its reach,
-# counted as independent twenty frames a second, drive an object's voxels to the clamp (b 0.001),
-# where a look offers no gain, while the exploitation term sends the vehicle back to re-confirm
-# objects already found whose beliefs the same far misses keep knocking down. Counted over whole
-# searches with this sonar (`scripts/forgetting.py`, seeds 0–2): on the seabed's 3 m grid a fused
-# search under eq. (6) lets a found object fall back below b_lo 15–22 times and ends with 2–3 of the
-# 11 there; under the gain utility 16–31 times and 2–5; in the paper's world 3–10 times. The camera
-# alone does no better under it (9 of 11 on the seabed, with 3–6 false finds, against 9–10 under eq.
-# 6; 3–4 in the paper world against 7–8): with no travel cost every unseen patch offers the camera's
-# short view the same expected gain, and it zigzags across the area on long legs, seeing little on
-# the way. In the paper's world the gain utility helps the sonar alone (35.3–67.8 m against
-# 107.9–148.4 m under eq. 6 on seeds 0–2) and slows fused search (53.4–69.1 m against 22.6–45.5 m).
-# The same comparison in model mode, 10 seeds and all three utilities (`litterlab sweep --preset
-# fusion`):
+# as written takes in half its sonar-alone seeds. Traced on fused seed 1 (README, "Under the
+# expected-gain utility"): by the end of the first leg the unfound west cube and three found objects
+# sit at the clamp (b 0.001), the map having counted the sonar's misses, twenty frames a second, as
+# independent, and there a look offers no gain; the next choices, the best six within 4 %, head down
+# the east edge toward found cubes the same misses knocked down, and the west cube waits. Counted
+# over whole searches with this sonar (`scripts/forgetting.py`, seeds 0–2): on the seabed's 3 m grid
+# a fused search under eq. (6) lets a found object fall back below b_lo 15–22 times and ends with
+# 2–3 of the 11 there; under the gain utility 16–31 times and 2–5; in the paper's world 3–10 times.
+# The camera alone does no better under it (9 of 11 on the seabed, with 3–6 false finds, against
+# 9–10 under eq. 6; 3–4 in the paper world against 7–8): with no travel cost every unseen patch
+# offers the camera's short view the same expected gain, and it zigzags across the area on long
+# legs, seeing little on the way. In the paper's world the gain utility helps the sonar alone
+# (35.3–67.8 m against 107.9–148.4 m under eq. 6 on seeds 0–2) and slows fused search (53.4–69.1 m
+# against 22.6–45.5 m). The same comparison in model mode, 10 seeds and all three utilities
+# (`litterlab sweep --preset fusion`):
 
 # %%
 figures.show("fusion_planners")
