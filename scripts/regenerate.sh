@@ -9,7 +9,7 @@
 #   (litterlab figures --recompute), the preset sweeps (both worlds), the notebooks and the
 #   figures. Each detector trains by its world's recipe (litterlab.detect.train.recipe: the seabed's
 #   sonar 20 epochs, its masks chosen on validation). Measured on 2 cores (README, "Figures"):
-#   training about 12 min (sonar, 8 epochs; the seabed's, 20, about 30) and 20-45 min (camera, 16)
+#   training about 12 min (sonar, 8 epochs; the seabed's, 20, about 22) and 20-45 min (camera, 16)
 #   per world, calibration 5-8 min per sensor and world, infer-t about
 #   2 h (its pipeline stage 98 min), the experiments one to two hours per world.
 #   Each step logs to logs/regenerate/STEP.log. After a kill, rerun with --from the step that was

@@ -1,4 +1,5 @@
 import functools
+import inspect
 
 import numpy as np
 import pytest
@@ -262,7 +263,8 @@ def test_shipped_detectors(sensor, world):
     # trained by its world's recipe, so `litterlab train` (and scripts/regenerate.sh) remakes it
     own = recipe(sensor, world)
     ran = det.card["training"]
-    assert ran["epochs"] == own["epochs"] or ran["epochs"] - ran["best_epoch"] == 5  # or stopped early
+    patience = inspect.signature(train_model).parameters["patience"].default
+    assert ran["epochs"] == own["epochs"] or ran["epochs"] - ran["best_epoch"] == patience  # or stopped early
     assert ("postprocess" in det.card) == own["postprocess"]
     render = functools.partial(ll.sim.render_camera if sensor == "camera" else ll.sim.render_sonar, world=world)
     # an object in clear view, and nothing at all

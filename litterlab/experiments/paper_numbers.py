@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from ..detect.rules import DETECTION_THRESHOLD, FIXED_RULES
+from ..detect.thresholds import threshold_record
 from ..world import worlds
 from ..world.worlds import DEFAULT_WORLD
 from .caches import Caches
@@ -136,8 +137,6 @@ def results_rows(caches: Caches | None = None) -> list[tuple[str, str, str, str]
 def _share_at_fixed(sensor: str, world: str) -> str:
     """The share of ``world``'s validation objects on which ``sensor``'s litter confidence passes
     the paper's 0.8 at the world's T (its threshold record, ``litterlab calibrate``), as text."""
-    from ..detect.thresholds import threshold_record
-
     return f"{100 * threshold_record(sensor, world)['at_0.8']['t']:.0f} %"
 
 
@@ -233,7 +232,6 @@ def _threshold_note(taus: Mapping[str, dict]) -> str:
 def rule_twins_markdown(caches: Caches) -> list[str]:
     """A world's scene-1 experiments under its own rule and under its twins' (its
     :attr:`~litterlab.world.worlds.World.twin_rule`)."""
-    from ..detect.thresholds import threshold_record
     from .our_runs import rule_twin_name
 
     w = worlds.get(caches.world)
