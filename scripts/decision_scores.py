@@ -168,17 +168,15 @@ def light_sweep_tables(world: str, sensors: tuple[str, ...]) -> dict:
     each sensor (the world's first clutter density there), read at the world's T under its rule
     (a fixed rule; a world whose rule is validated is read under the paper's, as the grid does)."""
     from litterlab.detect.rules import FIXED_RULES
-    from litterlab.experiments.claims import SETTINGS, SweepJob
-    from litterlab.mapping.calibrate import tables_from_sweep
+    from litterlab.experiments.claims import SETTINGS, SweepJob, cell_tables
 
     w = worlds.get(world)
     density = next(d for name, d in SETTINGS if name == w.name)
     rule = w.rule if w.rule in FIXED_RULES else "paper"
-    out = {}
+    per = {s: float(w.temperature[s]) for s in sensors}
+    out = cell_tables({s: SweepJob(w.name, density, s).run() for s in sensors}, per, rule)
     for s in sensors:
-        t = float(w.temperature[s])
-        out[s] = tables_from_sweep(SweepJob(w.name, density, s).run().at(t, rule), t)
-        print(f"{s}: the claims grid's light sweep at T = {t:g}, rule {rule}: {out[s]}")
+        print(f"{s}: the claims grid's light sweep at T = {per[s]:g}, rule {rule}: {out[s]}")
     return out
 
 

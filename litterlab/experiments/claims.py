@@ -124,6 +124,12 @@ def _sweep(job: SweepJob) -> Sweep:
     return job.run()
 
 
+def cell_tables(sweeps: dict[str, Sweep], temperature: dict[str, float], rule: str) -> dict:
+    """A cell's sensor tables: each sensor's light sweep (``sweeps[sensor]``) read at its
+    temperature under ``rule``, binned at that T."""
+    return {s: tables_from_sweep(sweeps[s].at(t, rule), t) for s, t in temperature.items()}
+
+
 def _summary(job: EpisodeJob) -> dict:
     """What the grid keeps of an episode."""
     res = job.run()
@@ -152,7 +158,7 @@ def run_claims(progress: bool = True, workers: int = 1, dask: str | None = None)
             scene = _scene(w, density)
             for t in temps:
                 per = {s: float(wld.temperature[s]) if t == SHIPPED else float(t) for s in ("camera", "sonar")}
-                models = {s: tables_from_sweep(sweeps[w, density, s].at(per[s], rule), per[s]) for s in per}
+                models = cell_tables({s: sweeps[w, density, s] for s in per}, per, rule)
                 for label, planner, sensors, spacing in RUNS:
                     for seed in SEEDS:
                         cell = {"rule": rule, "world": w, "density": density, "temperature": t}
