@@ -253,6 +253,19 @@ def test_a_few_training_steps_lower_the_loss():
     assert hist["train_loss"][-1] < hist["train_loss"][0]
 
 
+def test_training_is_bit_identical_at_one_thread_count_and_leaves_the_count_as_it_was():
+    """The same seed, data and thread count give the same weights bit for bit; the count is in
+    the history (the card's ``training.threads``), and the process gets its own count back."""
+    ds = make_dataset("camera", "train", 8, seed=3, progress=False)
+    val = make_dataset("camera", "val", 4, seed=3, progress=False)
+    torch.set_num_threads(1)
+    runs = [train_model(ds, val, epochs=1, batch=4, progress=False, threads=2) for _ in range(2)]
+    assert torch.get_num_threads() == 1
+    assert all(h["threads"] == 2 for _, h in runs)
+    (a, _), (b, _) = runs
+    assert all(torch.equal(p, q) for p, q in zip(a.state_dict().values(), b.state_dict().values(), strict=True))
+
+
 @pytest.mark.parametrize("world", ["paper", "seabed"])
 @pytest.mark.parametrize("sensor", ["camera", "sonar"])
 def test_shipped_detectors(sensor, world):

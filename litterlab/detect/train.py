@@ -9,10 +9,13 @@ evaluates on the test split and writes ``data/models/SENSOR.pt`` and its card.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
+import os
 import sys
 import time
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -42,6 +45,11 @@ from .model import UNet, to_input
 from .rules import DETECTION_THRESHOLD
 
 DEFAULT_SIZES = {"train": 1500, "val": 300, "test": 400}
+#: Torch threads while training (``LITTERLAB_TRAIN_THREADS``, default every core). Training is
+#: bit-identical for the same seed, data and thread count, across processes; another count sums
+#: its reductions in another order (1 against 2 threads: weights 3e-7 apart after one epoch on
+#: 48 frames), so the count is recorded in the card (``training.threads``).
+TRAIN_THREADS = int(os.environ.get("LITTERLAB_TRAIN_THREADS", str(os.cpu_count() or 1)))
 #: Epochs per sensor: the camera in coastal water was still improving at 8 (validation loss
 #: 0.129, 0.120, 0.116 over epochs 6-8; AP50 0.624 at 8, 0.632 at 16); the sonar keeps 8 (under
 #: its earlier loss 20 epochs gave AP50 0.307 against 0.270; under cross-entropy plus Dice the
@@ -86,6 +94,40 @@ def _head(ds: Dataset, n: int) -> Dataset:
     )
 
 
+@contextlib.contextmanager
+def torch_threads(n: int) -> Iterator[None]:
+    """Run the block with ``n`` torch threads, then restore the count it found (a loaded
+    detector pins inference to :data:`~.detector.INFERENCE_THREADS`)."""
+    before = torch.get_num_threads()
+    torch.set_num_threads(n)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
+
+
+def _epoch(model: UNet, opt, loss_fn, train: Dataset, batch: int, rng: np.random.Generator, bar) -> float:
+    """One pass over ``train`` in shuffled batches, each mirrored port/starboard at random; the
+    mean batch loss."""
+    model.train()
+    order = rng.permutation(len(train))
+    losses = []
+    for k in range(0, len(order), batch):
+        idx = np.sort(order[k : k + batch])
+        x, y = to_input(train.images[idx]), torch.as_tensor(train.label[idx].astype(np.int64))
+        flip = torch.as_tensor(rng.uniform(size=len(idx)) < 0.5)  # mirror port/starboard
+        x[flip], y[flip] = x[flip].flip(-1), y[flip].flip(-1)
+        opt.zero_grad()
+        batch_loss = loss_fn(model(x), y)
+        batch_loss.backward()
+        opt.step()
+        losses.append(batch_loss.item())
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix(loss=f"{np.mean(losses[-20:]):.3f}")
+    return float(np.mean(losses))
+
+
 def train_model(
     train: Dataset,
     val: Dataset,
@@ -97,11 +139,22 @@ def train_model(
     progress: bool = True,
     max_seconds: float | None = None,
     loss: LossRecipe | None = None,
+    threads: int | None = None,
 ) -> tuple[UNet, dict]:
     """Train a U-Net; returns the best-on-validation model and the history.
 
     ``loss``: the recipe (:mod:`.losses`); default the sensor's :data:`~.losses.LOSSES` entry.
+    ``threads``: torch threads while training (default :data:`TRAIN_THREADS`), recorded in the
+    history; the same seed, data and count give the same weights bit for bit.
     """
+    threads = TRAIN_THREADS if threads is None else threads
+    with torch_threads(threads):
+        model, history = _train(train, val, epochs, batch, lr, seed, patience, progress, max_seconds, loss)
+    history["threads"] = threads
+    return model, history
+
+
+def _train(train, val, epochs, batch, lr, seed, patience, progress, max_seconds, loss) -> tuple[UNet, dict]:
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     model = UNet(IN_CHANNELS[train.sensor])
@@ -120,31 +173,16 @@ def train_model(
         bar = tqdm(
             total=epochs * math.ceil(len(train) / batch), desc=f"train {train.sensor}", unit="batch", file=sys.stderr
         )
-    for _epoch in range(epochs):
+    for _ in range(epochs):
         t0 = time.perf_counter()
-        model.train()
-        order = rng.permutation(len(train))
-        losses = []
-        for k in range(0, len(order), batch):
-            idx = np.sort(order[k : k + batch])
-            x, y = to_input(train.images[idx]), torch.as_tensor(train.label[idx].astype(np.int64))
-            flip = torch.as_tensor(rng.uniform(size=len(idx)) < 0.5)  # mirror port/starboard
-            x[flip], y[flip] = x[flip].flip(-1), y[flip].flip(-1)
-            opt.zero_grad()
-            batch_loss = loss_fn(model(x), y)
-            batch_loss.backward()
-            opt.step()
-            losses.append(batch_loss.item())
-            if bar is not None:
-                bar.update(1)
-                bar.set_postfix(loss=f"{np.mean(losses[-20:]):.3f}")
+        mean_loss = _epoch(model, opt, loss_fn, train, batch, rng, bar)
         sched.step()
         model.eval()
         with torch.inference_mode():
             v = float(
                 np.mean([float(loss_fn(model(x_val[k : k + 64]), y_val[k : k + 64])) for k in range(0, len(x_val), 64)])
             )
-        history["train_loss"].append(float(np.mean(losses)))
+        history["train_loss"].append(mean_loss)
         history["val_loss"].append(v)
         history["epoch_s"].append(time.perf_counter() - t0)
         if v < best - 1e-4:
