@@ -1,7 +1,7 @@
 """Which objects the sonar misses, and that their echo is there: recall by ground-truth size.
 
     .venv/bin/python scripts/sonar_misses.py [--world paper|seabed] [--split test|val] [--weights PATH]
-        [--frames N] [--postprocess]
+        [--frames N] [--postprocess [--levels L,...] [--sizes N,...]]
 
 Reads ``world``'s sonar detector (or the network at ``--weights``, e.g. a what-if's) and the split
 (rendered if missing), and prints at T = 1:
@@ -29,7 +29,9 @@ mask levels (a cell joins the mask where the network's litter probability beats 
 or 0.1: ``mask_level`` of :func:`~litterlab.detect.instances.instances_from_logits`, which a
 detector's card can set) and smallest instances (2, 3 or 4 cells; the shipped
 detector drops blobs under 4, ``MIN_PIXELS``), it chooses the pair with the best AP50 on the
-validation split and reads it on the test split, the shipped masks beside them. The small
+validation split and reads it on the test split, the shipped masks beside them (``--levels``
+and ``--sizes`` take another grid, e.g. lower levels where the choice sits at the grid's
+edge; ``litterlab train --postprocess`` keeps the default one). The small
 objects it misses are segmented 1-3 cells large where their ground truth is 4-7 (README "What
 the sonars miss").
 
@@ -62,25 +64,32 @@ def litter_over_background(logits: np.ndarray) -> np.ndarray:
     return np.concatenate([lg[:, :1], np.logaddexp(lg[:, 1:2], lg[:, 2:3]), never], axis=1)
 
 
-def postprocess(det: Detector, world: str, frames: int | None) -> dict:
-    """Choose the mask level and smallest instance on the validation split by AP50 and read the
-    choice on the test split (``--postprocess``); prints the grid, returns it and the choice."""
+def postprocess(
+    det: Detector,
+    world: str,
+    frames: int | None,
+    levels: tuple[float, ...] = pp.MASK_LEVELS,
+    sizes: tuple[int, ...] = pp.MIN_SIZES,
+) -> dict:
+    """Choose the mask level and smallest instance over ``levels`` x ``sizes`` on the
+    validation split by AP50 and read the choice on the test split (``--postprocess``); prints
+    the grid, returns it and the choice."""
     truths, shape = {}, (0, 0)
     for split in ("val", "test"):
         ds = get_dataset("sonar", split, frames or DEFAULT_SIZES[split], progress=True, world=world)
         truths[split], shape = truth_and_logits(det, ds), ds.images.shape[1:3]
-    rows = pp.grid(det.classes, truths, shape)
+    rows = pp.grid(det.classes, truths, shape, levels, sizes)
     print(f"{world} world, sonar, T = 1: mask level and smallest instance, AP50 (AP) on val and test")
     for r in rows:
-        name = "shipped (argmax of three)" if r["level"] is None else f"P(litter) > {r['level']:.1f}"
+        name = "shipped (argmax of three)" if r["level"] is None else f"P(litter) > {r['level']:g}"
         print(
             f"  {name:>26}, >= {r['min_pixels']} cells: "
             + ", ".join(f"{s} {r[s]['AP50']:.3f} ({r[s]['AP']:.3f}), {r[s]['n_det']} det" for s in truths)
         )
     best = pp.choose(rows)
     print(
-        f"chosen on val: level {best['level']}, >= {best['min_pixels']} cells: val AP50 {best['val']['AP50']:.3f}, "
-        f"test AP50 {best['test']['AP50']:.3f} (shipped: test {rows[0]['test']['AP50']:.3f})"
+        f"chosen on val: level {best['level']}, >= {best['min_pixels']} cells: val AP50 {best['val']['AP50']:.4f}, "
+        f"test AP50 {best['test']['AP50']:.4f} (shipped: test {rows[0]['test']['AP50']:.4f})"
     )
     return {"grid": rows, "chosen": best}
 
@@ -173,6 +182,20 @@ def report(det: Detector, ds, label: str, truth: tuple, echoes: np.ndarray) -> l
     return rows
 
 
+def _levels(text: str) -> tuple[float, ...]:
+    out = tuple(float(v) for v in text.split(","))
+    if not all(0.0 < v < 1.0 for v in out):
+        raise argparse.ArgumentTypeError(f"mask levels are litter probabilities in (0, 1), got {text!r}")
+    return out
+
+
+def _sizes(text: str) -> tuple[int, ...]:
+    out = tuple(int(v) for v in text.split(","))
+    if not all(v >= 1 for v in out):
+        raise argparse.ArgumentTypeError(f"smallest instances are cell counts >= 1, got {text!r}")
+    return out
+
+
 def main(argv: list[str] | None = None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--world", default="paper", choices=("paper", "seabed"))
@@ -182,10 +205,12 @@ def main(argv: list[str] | None = None) -> dict:
     ap.add_argument(
         "--postprocess", action="store_true", help="choose mask level and smallest instance on val, read test"
     )
+    ap.add_argument("--levels", type=_levels, default=pp.MASK_LEVELS, help="--postprocess: mask levels, e.g. 0.1,0.05")
+    ap.add_argument("--sizes", type=_sizes, default=pp.MIN_SIZES, help="--postprocess: smallest instances, e.g. 3,4")
     a = ap.parse_args(argv)
     det = load_detector("sonar", temperature=1.0, path=a.weights, world=a.world)
     if a.postprocess:
-        return postprocess(det, a.world, a.frames)
+        return postprocess(det, a.world, a.frames, a.levels, a.sizes)
     ds = get_dataset("sonar", a.split, a.frames or DEFAULT_SIZES[a.split], progress=True, world=a.world)
     print(f"{a.world} world, sonar, {a.split} split ({len(ds)} frames), T = 1")
     gts, logits = truth_and_logits(det, ds)  # the network runs once; both variants read its logits

@@ -241,6 +241,14 @@ def test_the_sonar_misses_script_chooses_post_processing_on_val(load_script, cap
         n = [r["test"]["n_det"] for r in grid if r["level"] == level]
         assert n == sorted(n, reverse=True)
     assert "chosen on val" in capsys.readouterr().out
+    # another grid, where a choice sits at the default grid's edge
+    out = misses.main(
+        ["--frames", "8", "--weights", str(weights), "--postprocess", "--levels", "0.1,0.05", "--sizes", "4"]
+    )
+    assert [(r["level"], r["min_pixels"]) for r in out["grid"]] == [(None, 4), (0.1, 4), (0.05, 4)]
+    assert "P(litter) > 0.05" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        misses.main(["--postprocess", "--levels", "1.5"])
 
 
 def test_a_few_training_steps_lower_the_loss():

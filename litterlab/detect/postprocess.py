@@ -22,12 +22,19 @@ from .instances import LITTER_ONLY, MIN_PIXELS, instances_from_logits
 MASK_LEVELS, MIN_SIZES = (0.5, 0.3, 0.2, 0.1), (2, 3, 4)
 
 
-def grid(classes: tuple[str, ...], truths: dict[str, tuple], shape: tuple[int, int]) -> list[dict[str, Any]]:
+def grid(
+    classes: tuple[str, ...],
+    truths: dict[str, tuple],
+    shape: tuple[int, int],
+    levels: tuple[float, ...] = MASK_LEVELS,
+    sizes: tuple[int, ...] = MIN_SIZES,
+) -> list[dict[str, Any]]:
     """AP50 and AP, and the detections, per split of ``truths`` (split -> ground truth and
     logits at T = 1) for the default masks (``level`` None, :data:`MIN_PIXELS`) and every pair
-    of :data:`MASK_LEVELS` x :data:`MIN_SIZES`, in that order."""
+    of ``levels`` x ``sizes`` (default :data:`MASK_LEVELS` x :data:`MIN_SIZES`, the grid
+    ``litterlab train --postprocess`` chooses from), in that order."""
     rows = []
-    for level, size in [(None, MIN_PIXELS), *itertools.product(MASK_LEVELS, MIN_SIZES)]:
+    for level, size in [(None, MIN_PIXELS), *itertools.product(levels, sizes)]:
         row: dict[str, Any] = {"level": level, "min_pixels": size}
         for split, (gts, logits) in truths.items():
             dets = [instances_from_logits(x, 1.0, size, classes, mask_level=level) for x in logits]
