@@ -61,7 +61,10 @@ for k in range(4):
 # class-weighted cross-entropy, the sonar's plus a soft Dice loss, below), keeps the epoch
 # with the lowest validation loss, evaluates at `T = 1` and at the paper's `T`, and writes
 # `data/worlds/paper/models/camera.pt` with a JSON card. This notebook loads the shipped
-# weights; set `RETRAIN = True` to train again (it overwrites them).
+# weights; set `RETRAIN = True` to train again (it overwrites them). Training is bit-identical
+# for the same seed, frames and torch thread count (`LITTERLAB_TRAIN_THREADS`, default every
+# core, recorded in the card as `training.threads`); another count sums in another order, and
+# the weights drift apart from the first epoch on.
 
 # %%
 RETRAIN = False
