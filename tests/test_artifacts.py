@@ -56,6 +56,25 @@ def test_train_writes_weights_and_card(tmp_data):
 
 
 @pytest.mark.slow
+def test_train_out_writes_a_what_if_beside_the_shipped_detector(tmp_data, capsys):
+    """``litterlab train --out PATH.pt`` writes the weights and card there, loadable by path,
+    and leaves the world's detector files alone; a path that is not ``.pt`` is one error line."""
+    from litterlab.cli import main
+
+    out = tmp_data / "whatif" / "cam.pt"
+    args = ["train", "--sensor", "camera", "--n-train", "8", "--n-val", "8", "--n-test", "8", "--epochs", "1"]
+    assert main([*args, "--out", str(out), "--quiet"]) == 0
+    assert "the shipped camera detector is unchanged" in capsys.readouterr().out
+    assert out.is_file()
+    assert json.loads(out.with_suffix(".json").read_text())["training"]["threads"] >= 1
+    assert not (tmp_data / "worlds" / "paper" / "models").exists()
+    assert not ll.worlds.get("paper").evaluation_path("camera").exists()
+    assert ll.detect.load_detector("camera", path=out).card["dataset"]["sizes"]["train"] == 8
+    assert main([*args, "--out", str(tmp_data / "cam.txt")]) == 2
+    assert "--out must name a .pt file" in capsys.readouterr().err
+
+
+@pytest.mark.slow
 def test_the_sonar_card_reports_ap50_within_each_reach(tmp_data):
     from litterlab.detect.evaluate import SONAR_REACHES
     from litterlab.detect.train import train_detector

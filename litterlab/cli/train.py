@@ -29,6 +29,12 @@ def add(sub) -> None:
         help="sonar: choose the mask level and smallest instance on the validation split (AP50), into the card "
         "(default: the world's recipe, detect.train.recipe; under --skip-training the card's choice is kept)",
     )
+    p.add_argument(
+        "--out",
+        default=None,
+        metavar="PATH.pt",
+        help="write the weights and card here (a what-if) instead of the world's shipped files",
+    )
     add_world(p)
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=run)
@@ -39,6 +45,8 @@ def run(args: argparse.Namespace) -> int:
 
     if args.epochs is not None and not 1 <= args.epochs <= 200:
         raise ValueError(f"--epochs must be in [1, 200], got {args.epochs}")
+    if args.out is not None and not str(args.out).endswith(".pt"):
+        raise ValueError(f"--out must name a .pt file (its card goes beside it as .json), got {args.out!r}")
     sizes = {k: v for k, v in (("train", args.n_train), ("val", args.n_val), ("test", args.n_test)) if v}
     for k, n in sizes.items():
         if not 8 <= n <= 100_000:
@@ -52,8 +60,11 @@ def run(args: argparse.Namespace) -> int:
         skip_training=args.skip_training,
         world=args.world,
         postprocess=args.postprocess,
+        out=args.out,
     )
     m = card["metrics"]
+    if args.out is not None:
+        print(f"wrote {args.out} and its card; the shipped {args.sensor} detector is unchanged")
     print(
         f"{args.sensor} ({args.world} world): trained {card['training']['epochs']} epochs in "
         f"{card['train_minutes']:.1f} min; T = {det.temperature:g} (the world's; by validation Brier score "

@@ -16,6 +16,7 @@ import os
 import sys
 import time
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -337,8 +338,12 @@ def train_detector(
     skip_training: bool = False,
     world: str | World = DEFAULT_WORLD,
     postprocess: bool | None = None,
+    out: str | Path | None = None,
 ) -> tuple[Detector, dict]:
     """The whole recipe behind ``litterlab train``: data, training, evaluation, card, files.
+
+    ``out``: write the weights and card to this ``.pt`` path (a what-if, beside the shipped
+    detector) instead of the world's files; the world's test evaluation is then left alone.
 
     Trains on ``world``'s frames and writes that world's weights. The detector runs at the
     world's T (:attr:`~litterlab.world.worlds.World.temperature`); the T that the validation
@@ -431,6 +436,14 @@ def train_detector(
             cls.pop("precision_at_iou50", None)
     det.card = card
     if save:
-        save_detector(det, world=wld)
-        atomic_write_text(wld.evaluation_path(sensor), json.dumps(ev))
+        _write(det, ev, wld, out)
     return det, card
+
+
+def _write(det: Detector, ev: dict, wld: World, out: str | Path | None) -> None:
+    """The weights and card at ``out``, else the world's, with its test evaluation."""
+    if out is not None:
+        save_detector(det, path=Path(out))
+        return
+    save_detector(det, world=wld)
+    atomic_write_text(wld.evaluation_path(det.sensor), json.dumps(ev))
