@@ -129,6 +129,16 @@ def _epoch(model: UNet, opt, loss_fn, train: Dataset, batch: int, rng: np.random
     return float(np.mean(losses))
 
 
+def _val_loss(model: UNet, loss_fn, x_val: torch.Tensor, y_val: torch.Tensor, batch: int = 64) -> float:
+    """The mean loss over the validation split's batches, the model in eval mode."""
+    model.eval()
+    with torch.inference_mode():
+        losses = [
+            float(loss_fn(model(x_val[k : k + batch]), y_val[k : k + batch])) for k in range(0, len(x_val), batch)
+        ]
+    return float(np.mean(losses))
+
+
 def train_model(
     train: Dataset,
     val: Dataset,
@@ -149,59 +159,49 @@ def train_model(
     history; the same seed, data and count give the same weights bit for bit.
     """
     threads = TRAIN_THREADS if threads is None else threads
-    with torch_threads(threads):
-        model, history = _train(train, val, epochs, batch, lr, seed, patience, progress, max_seconds, loss)
-    history["threads"] = threads
-    return model, history
+    with torch_threads(threads):  # restored after, also on an error
+        torch.manual_seed(seed)
+        rng = np.random.default_rng(seed)
+        model = UNet(IN_CHANNELS[train.sensor])
+        opt = torch.optim.Adam(model.parameters(), lr=lr)
+        sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=max(epochs, 1))
+        recipe = LOSSES[train.sensor] if loss is None else loss
+        loss_fn = make_loss(recipe, train.label)
+        x_val, y_val = to_input(val.images), torch.as_tensor(val.label.astype(np.int64))
+        history: dict[str, Any] = {"train_loss": [], "val_loss": [], "epoch_s": [], "loss": recipe.describe()}
+        best, best_state, bad = math.inf, None, 0
+        t_start = time.perf_counter()
+        bar = None
+        if progress:
+            from tqdm.auto import tqdm
 
-
-def _train(train, val, epochs, batch, lr, seed, patience, progress, max_seconds, loss) -> tuple[UNet, dict]:
-    torch.manual_seed(seed)
-    rng = np.random.default_rng(seed)
-    model = UNet(IN_CHANNELS[train.sensor])
-    opt = torch.optim.Adam(model.parameters(), lr=lr)
-    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=max(epochs, 1))
-    recipe = LOSSES[train.sensor] if loss is None else loss
-    loss_fn = make_loss(recipe, train.label)
-    x_val, y_val = to_input(val.images), torch.as_tensor(val.label.astype(np.int64))
-    history: dict[str, Any] = {"train_loss": [], "val_loss": [], "epoch_s": [], "loss": recipe.describe()}
-    best, best_state, bad = math.inf, None, 0
-    t_start = time.perf_counter()
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(
-            total=epochs * math.ceil(len(train) / batch), desc=f"train {train.sensor}", unit="batch", file=sys.stderr
-        )
-    for _ in range(epochs):
-        t0 = time.perf_counter()
-        mean_loss = _epoch(model, opt, loss_fn, train, batch, rng, bar)
-        sched.step()
-        model.eval()
-        with torch.inference_mode():
-            v = float(
-                np.mean([float(loss_fn(model(x_val[k : k + 64]), y_val[k : k + 64])) for k in range(0, len(x_val), 64)])
-            )
-        history["train_loss"].append(mean_loss)
-        history["val_loss"].append(v)
-        history["epoch_s"].append(time.perf_counter() - t0)
-        if v < best - 1e-4:
-            best, bad = v, 0
-            best_state = {k: t.clone() for k, t in model.state_dict().items()}
-        else:
-            bad += 1
-            if bad >= patience:
+            total = epochs * math.ceil(len(train) / batch)
+            bar = tqdm(total=total, desc=f"train {train.sensor}", unit="batch", file=sys.stderr)
+        for _ in range(epochs):
+            t0 = time.perf_counter()
+            mean_loss = _epoch(model, opt, loss_fn, train, batch, rng, bar)
+            sched.step()
+            v = _val_loss(model, loss_fn, x_val, y_val)
+            history["train_loss"].append(mean_loss)
+            history["val_loss"].append(v)
+            history["epoch_s"].append(time.perf_counter() - t0)
+            if v < best - 1e-4:
+                best, bad = v, 0
+                best_state = {k: t.clone() for k, t in model.state_dict().items()}
+            else:
+                bad += 1
+                if bad >= patience:
+                    break
+            if max_seconds is not None and time.perf_counter() - t_start > max_seconds:
                 break
-        if max_seconds is not None and time.perf_counter() - t_start > max_seconds:
-            break
-    if bar is not None:
-        bar.close()
-    if best_state is not None:
-        model.load_state_dict(best_state)
-    history["epochs"] = len(history["val_loss"])
-    history["best_epoch"] = int(np.argmin(history["val_loss"])) + 1
-    history["train_s"] = time.perf_counter() - t_start
+        if bar is not None:
+            bar.close()
+        if best_state is not None:
+            model.load_state_dict(best_state)
+        history["epochs"] = len(history["val_loss"])
+        history["best_epoch"] = int(np.argmin(history["val_loss"])) + 1
+        history["train_s"] = time.perf_counter() - t_start
+    history["threads"] = threads
     return model.eval(), history
 
 
