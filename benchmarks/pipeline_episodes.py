@@ -58,8 +58,8 @@ def main(n_seeds: int = 3) -> None:
     write_readme_table(out)
 
 
-def write_readme_table(out: dict) -> None:
-    """Put the results table into README.md between its pipeline-table markers."""
+def markdown_table(out: dict) -> str:
+    """The README's table of one run (``pipeline_episodes.json``): model against pipeline mode."""
 
     def fmt(rows, key):
         vals = [r[key] for r in rows]
@@ -77,12 +77,19 @@ def write_readme_table(out: dict) -> None:
             f"| {name} | {fmt(m, 'distance_all_found')} | {fmt(p, 'distance_all_found')} | "
             f"{', '.join(str(r['n_found']) for r in p)} of 11 | {fmt(p, 'wall_s')} |"
         )
-    readme = Path(__file__).resolve().parent.parent / "README.md"
-    text = readme.read_text()
-    start = "<!-- pipeline-table: written by benchmarks/pipeline_episodes.py -->"
-    end = "<!-- /pipeline-table -->"
-    a, b = text.index(start) + len(start), text.index(end)
-    readme.write_text(text[:a] + "\n" + "\n".join(lines) + "\n" + text[b:])
+    return "\n".join(lines)
+
+
+README = Path(__file__).resolve().parent.parent / "README.md"
+TABLE_START = "<!-- pipeline-table: written by benchmarks/pipeline_episodes.py -->"
+TABLE_END = "<!-- /pipeline-table -->"
+
+
+def write_readme_table(out: dict) -> None:
+    """Put ``markdown_table(out)`` into README.md between its pipeline-table markers."""
+    text = README.read_text()
+    a, b = text.index(TABLE_START) + len(TABLE_START), text.index(TABLE_END)
+    README.write_text(text[:a] + "\n" + markdown_table(out) + "\n" + text[b:])
 
 
 if __name__ == "__main__":

@@ -358,6 +358,56 @@ TARGETS = {  # name: (target, "<=" or ">=")
 }
 
 
+#: What each targeted number measures, and its unit, for the README's table (``markdown_table``).
+LABELS = {
+    "planner_step_ms_3m": ("eq. (6) planner step, 3 m grid (864 candidates)", "ms"),
+    "planner_decision_ms_6m_horizon2": ("non-myopic decision, 6 m grid, horizon 2", "ms"),
+    "planner_decision_ms_6m_horizon3": ("non-myopic decision, 6 m grid, horizon 3", "ms"),
+    "episode_model_s": ("one model-mode active episode, scene 1", "s"),
+    "cli_start_s": ("`litterlab episode --help`", "s"),
+    "update_vs_raw_bound": ("clamped eq. (1) update of 25 000 voxels / the raw `l[idx] += d`", "×"),
+    "update_speedup_vs_octomap": ("the same update, speed-up over pyoctomap's `updateNode`", "×"),
+    "camera_frame_ms": ("camera frame, rendered", "ms"),
+    "sonar_frame_ms": ("sonar frame, rendered through the echo chain", "ms"),
+    "pipeline_frame_ms": ("pipeline sensor sample, both sensors (render, segment, project, update)", "ms"),
+    "survey_x1_search_60m_s": ("survey ×1 (the paper's area): 60 m of model-mode active search", "s"),
+    "survey_x16_vs_x1_s_per_m": ("survey ×16 against ×1, time per metre", "×"),
+    "survey_x16_bytes_per_voxel": ("survey ×16: peak traced memory per voxel", "bytes"),
+    "survey_x64_search_300m_s": ("survey ×64 (264 × 192 m, 3.8 M voxels): 300 m", "s"),
+    "survey_x64_peak_mb": ("survey ×64: peak traced memory", "MB"),
+    "view_query_vs_update_sonar": ("sonar sample: view query / its eq. (1) update", "×"),
+    "pipeline_cli_pair_vs_alone": ("two `litterlab episode --measurement pipeline` side by side / one alone", "×"),
+}
+
+README = Path(__file__).resolve().parent.parent / "README.md"
+TABLE_START = "<!-- bench-table: written by benchmarks/run.py from benchmarks/results.json -->"
+TABLE_END = "<!-- /bench-table -->"
+
+
+def markdown_table(report: dict) -> str:
+    """The targeted numbers of one run, as the README's Markdown table (measure, value, target, met)."""
+    lines = ["| measure | this run | target | met |", "| --- | --- | --- | --- |"]
+    for k, (label, unit) in LABELS.items():
+        e = report["results"][k]
+        sign = "≤" if e["op"] == "<=" else "≥"
+        gap = "" if unit == "×" else " "
+        met = "yes" if e["meets"] else "**no**"
+        lines.append(f"| {label} | {_three(e['value'])}{gap}{unit} | {sign} {e['target']:g}{gap}{unit} | {met} |")
+    return "\n".join(lines)
+
+
+def _three(v: float) -> str:
+    """Three significant digits, trailing zeros kept (13.0, 0.900, 229)."""
+    return f"{v:.{max(0, 2 - math.floor(math.log10(abs(v))))}f}" if v else "0"
+
+
+def write_readme_table(report: dict) -> None:
+    """Put ``markdown_table(report)`` into README.md between its bench-table markers."""
+    text = README.read_text()
+    a, b = text.index(TABLE_START) + len(TABLE_START), text.index(TABLE_END)
+    README.write_text(text[:a] + "\n" + markdown_table(report) + "\n" + text[b:])
+
+
 def main() -> int:
     scene = ll.Scene.paper("scene1")
     results: dict = bench_kernel_load()
@@ -375,6 +425,7 @@ def main() -> int:
     ):
         results.update(part())
     report = {
+        "date": time.strftime("%Y-%m-%d"),
         "machine": {
             "python": platform.python_version(),
             "numpy": np.__version__,
@@ -390,6 +441,7 @@ def main() -> int:
             entry.update(target=target, meets=bool(v <= target if op == "<=" else v >= target), op=op)
         report["results"][k] = entry
     OUT.write_text(json.dumps(report, indent=1) + "\n")
+    write_readme_table(report)
     width = max(map(len, report["results"]))
     for k, e in report["results"].items():
         tgt = f"target {e['op']} {e['target']:g}: {'ok' if e['meets'] else 'MISSED'}" if "target" in e else ""
