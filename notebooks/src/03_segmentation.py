@@ -111,15 +111,18 @@ for world in ("paper", "seabed"):
 # %% [markdown]
 # In the paper's world the sonar keeps its AP50 at every reach. On the seabed it falls from 0.85
 # within 12 m to 0.62 over the whole fan, just over the seabed's target (AP50 ≥ 0.6), which its
-# world's recipe reaches by training 20 epochs and choosing on the validation split where a
-# cell joins a mask (the network's litter probability above 0.2) and how small an instance may
-# be (2 cells). The detector it replaced, 8 epochs and the plain argmax masks, reached 0.52, and
-# not because the echo fades: litter's brightest cell reads a median 173–190 of 255 at every
-# range, against 24–50 on bare seafloor at the same ranges beyond 12 m (`scripts/sonar_misses.py`,
-# README "Detection"). From 12 m on a 0.5 m object is a few cells, the size of a rock's echo,
-# and a network trained among rocks leaves many such blobs alone; the longer training and the
-# looser masks together keep more of them (AP50 0.74 within 20 m, against 0.63), at the price of
-# more rocks taken for litter (74 % of the kept detections on litter, against 84 %).
+# world's recipe reaches by training 20 epochs and choosing on the validation split where a cell
+# joins a mask (the network's litter probability above 0.2) and how small an instance may be
+# (2 cells).
+#
+# The detector it replaced, 8 epochs and the plain argmax masks, reached 0.52, and not because the
+# echo fades: litter's brightest cell reads a median 173–190 of 255 at every range, against 24–50 on
+# bare seafloor at the same ranges beyond 12 m (`scripts/sonar_misses.py`, README "Detection").
+#
+# From 12 m on a 0.5 m object is a few cells, the size of a rock's echo, and a network trained among
+# rocks leaves many such blobs alone; the longer training and the looser masks together keep more of
+# them (AP50 0.74 within 20 m, against 0.63), at the price of more rocks taken for litter (74 % of
+# the kept detections on litter, against 84 %).
 
 # %% [markdown]
 # ## The paper's detection figures

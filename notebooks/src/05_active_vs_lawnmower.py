@@ -114,31 +114,33 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
     print(f"{q:<45} paper {paper:>5} | ours: {single:>8}, median [IQR] {spread}")
 
 # %% [markdown]
-# **In the paper's world the finding holds.** Active search finds all 11 in every seed by a
-# median 23.8 m (paper: 27 m), the lawnmower by 58.3 m (paper: 110 m); by 27 m, 11 against 3
-# (paper: 11 and 4). Active search flies one leg, to (35, 24): the start turn toward it brings the
-# four west cubes, about 20 m off, into the sonar's fan, and they are confirmed at 0–4 m; the
-# spheres and the east cubes follow along the leg. The lawnmower heads east and reaches the west
-# cubes only on its way back, at 55–58 m. At the paper's `T` the sonar is present but weak beyond
-# 4 m (`t̂` 0.1–0.2, notebook 04), so an object takes several looks; what the fit could not give is
-# the paper's slower lawnmower, 110 m (README, "The paper's T"). The same experiment on a real
-# seabed, with that world's own detectors:
+# **In the paper's world the finding holds.** Active search finds all 11 in every seed by a median
+# 23.8 m (paper: 27 m), the lawnmower by 58.3 m (paper: 110 m); by 27 m, 11 against 3 (paper: 11 and
+# 4). Active search flies one leg, to (35, 24): the start turn toward it brings the four west cubes,
+# about 20 m off, into the sonar's fan, and they are confirmed at 0–4 m; the spheres and the east
+# cubes follow along the leg.
+#
+# The lawnmower heads east and reaches the west cubes only on its way back, at 55–58 m. At the
+# paper's `T` the sonar is present but weak beyond 4 m (`t̂` 0.1–0.2, notebook 04), so an object
+# takes several looks; what the fit could not give is the paper's slower lawnmower, 110 m (README,
+# "The paper's T"). The same experiment on a real seabed, with that world's own detectors:
 
 # %%
 figures.show("active_vs_lawnmower", world="seabed")
 
 # %% [markdown]
-# On the seabed (pipeline mode; its own detectors at the paper's `T`, under the threshold chosen
-# per sensor on its validation split: at this `T` its sonar's litter confidence passes the
-# paper's 0.8 on only 8 % of the validation objects) the finding splits in two. Active search is
-# far ahead early — 10 objects against the lawnmower's 7 by 27 m, in every seed — but the
-# lawnmower finishes first, by a median 49.3 m against 96.1 m. The episodes' waypoints say why:
-# eq. (6) as written flies first to (35, 24), and by 27 m all but one object are found, every
-# seed's last being the cube at (10.5, 21.2). In 3 seeds it then crosses to (11, 24) or (5, 24)
-# and finishes at 47.0–48.7 m; in the other 7 it flies 24 m back down to (35, 0) and up to
-# (35, 24) again, once or twice, before crossing (94.5–144.6 m; seed 2 not within 150 m).
-# Eq. (6) has no travel cost, so a 24 m leg costs it nothing: traced on seed 1, that leg won on a
-# 1 % margin among the leftovers of a nearly resolved map (README, "The seabed world").
+# On the seabed (pipeline mode; its own detectors at the paper's `T`, under the threshold chosen per
+# sensor on its validation split: at this `T` its sonar's litter confidence passes the paper's 0.8
+# on only 8 % of the validation objects) the finding splits in two. Active search is far ahead early
+# — 10 objects against the lawnmower's 7 by 27 m, in every seed — but the lawnmower finishes first,
+# by a median 49.3 m against 96.1 m.
+#
+# The episodes' waypoints say why: eq. (6) as written flies first to (35, 24), and by 27 m all but
+# one object are found, every seed's last being the cube at (10.5, 21.2). In 3 seeds it then crosses
+# to (11, 24) or (5, 24) and finishes at 47.0–48.7 m; in the other 7 it flies 24 m back down to
+# (35, 0) and up to (35, 24) again, once or twice, before crossing (94.5–144.6 m; seed 2 not within
+# 150 m). Eq. (6) has no travel cost, so a 24 m leg costs it nothing: traced on seed 1, that leg won
+# on a 1 % margin among the leftovers of a nearly resolved map (README, "The seabed world").
 #
 # The paper's fixed 0.8 on the litter confidence (the seabed's twins) leaves its sonar little to
 # report at this `T`: 8 % of its validation objects pass it, and its table is informative only

@@ -114,17 +114,20 @@ for level in ("b_lo", "b_hi"):
 
 # %% [markdown]
 # Every object of every fused run was lifted past both levels by a sonar sample: the camera never
-# got there first, and adds no evidence the map keeps. It changes the plan. At the first decision
-# the map is the prior everywhere and eq. (6) scores each view by its frustum's entropy: the sonar
-# alone puts (8, 3) ahead of (35, 21) by 6 nats of 36 073, and the camera's frustum, added, tips
-# fused to (35, 21) by 7 (seed 0, `scripts/decision_scores.py --spacing 3 --sensors sonar`). Fused
-# flies that one leg through both east clusters; the sonar alone begins with a 4 m leg, works
-# along the south edge, and confirms the last two objects only on a final leg to (35, 21), at
-# 92–148 m. In the paper's account fusion is about twice as fast because a sonar flags candidates
-# from afar and a camera confirms them up close; here the camera confirms nothing first. The
-# sensors' reach straight ahead side by side, at the paper's `T`: the sonar's `t̂ ≥ 0.5` to 4 m
-# and 0.1–0.2 to 22 m, the camera's to 5 m (above). The same question on a real seabed, with that
-# world's detectors:
+# got there first, and adds no evidence the map keeps. It changes the plan.
+#
+# At the first decision the map is the prior everywhere and eq. (6) scores each view by its
+# frustum's entropy: the sonar alone puts (8, 3) ahead of (35, 21) by 6 nats of 36 073, and the
+# camera's frustum, added, tips fused to (35, 21) by 7 (seed 0, `scripts/decision_scores.py
+# --spacing 3 --sensors sonar`). Fused flies that one leg through both east clusters; the sonar
+# alone begins with a 4 m leg, works along the south edge, and confirms the last two objects only on
+# a final leg to (35, 21), at 92–148 m.
+#
+# In the paper's account fusion is about twice as fast because a sonar flags candidates from afar
+# and a camera confirms them up close; here the camera confirms nothing first. The sensors' reach
+# straight ahead side by side, at the paper's `T`: the sonar's `t̂ ≥ 0.5` to 4 m and 0.1–0.2 to
+# 22 m, the camera's to 5 m (above). The same question on a real seabed, with that world's
+# detectors:
 
 # %%
 figures.show("active_comparison", world="seabed")
@@ -137,16 +140,19 @@ for level in ("b_lo", "b_hi"):
     print(f"seabed, past {level}: " + ", ".join(f"{k} {v}" for k, v in sorted(who.items())))
 
 # %% [markdown]
-# On the seabed (pipeline mode, under the threshold chosen on its validation split) fused finds
-# all 11 in every seed by a median 47.5 m, the sonar alone by 48.0 m (all 11 in 8 seeds of 10),
-# the camera alone never (9–10 of 11): a speed-up of 1.01× on the median, which hides the spread
-# (fused finishes every seed by 48.7 m, the sonar alone 5), and again the sonar's samples lifted
-# every object. Where the camera counts is the plan: fused flies (35, 24) and then (8, 21) or
-# (8, 24) in all 10 seeds, finishing on that second leg at 45.1–48.7 m; the sonar alone does the
-# same in 5 seeds (45.7–48.0 m) and in the other 5 turns back down to (35, 3), once or more
-# (80.4 m, 105.1 m, 147.8 m, and twice not within 150 m). And the false finds: the camera alone,
-# sure to 7.5 m under its validated 0.55, makes 2–6 a search on the rocks, fused 0–2, the sonar
-# alone none.
+# On the seabed (pipeline mode, under the threshold chosen on its validation split) fused finds all
+# 11 in every seed by a median 47.5 m, the sonar alone by 48.0 m (all 11 in 8 seeds of 10), the
+# camera alone never (9–10 of 11): a speed-up of 1.01× on the median, which hides the spread (fused
+# finishes every seed by 48.7 m, the sonar alone 5), and again the sonar's samples lifted every
+# object.
+#
+# Where the camera counts is the plan: fused flies (35, 24) and then (8, 21) or (8, 24) in all 10
+# seeds, finishing on that second leg at 45.1–48.7 m; the sonar alone does the same in 5 seeds
+# (45.7–48.0 m) and in the other 5 turns back down to (35, 3), once or more (80.4 m, 105.1 m,
+# 147.8 m, and twice not within 150 m).
+#
+# And the false finds: the camera alone, sure to 7.5 m under its validated 0.55, makes 2–6 a search
+# on the rocks, fused 0–2, the sonar alone none.
 #
 # ## The seabed under the paper's 0.8
 #
@@ -222,21 +228,27 @@ for world in ll.worlds.names():
 # fused finishes at 48.3 m, 113.3 m and, in seed 2, not within 150 m (10 of 11), where eq. (6)
 # finished seeds 0–2 at 45.3–48.3 m; the sonar alone at 46.4 and 46.6 m and 10 of 11 in seed 1 (eq.
 # 6: 46.4 m, never, 80.4 m). The slow seeds fly down the east edge to (35, 3), the leg that eq. (6)
-# as written takes in half its sonar-alone seeds. Traced on fused seed 1 (README, "Under the
-# expected-gain utility"): by the end of the first leg the unfound west cube and three found objects
-# sit at the clamp (b 0.001), the map having counted the sonar's misses, twenty frames a second, as
-# independent, and there a look offers no gain; the next choices, the best six within 4 %, head down
-# the east edge toward found cubes the same misses knocked down, and the west cube waits. Counted
-# over whole searches with this sonar (`scripts/forgetting.py`, seeds 0–2): on the seabed's 3 m grid
-# a fused search under eq. (6) lets a found object fall back below b_lo 15–22 times and ends with
-# 2–3 of the 11 there; under the gain utility 16–31 times and 2–5; in the paper's world 3–10 times.
+# as written takes in half its sonar-alone seeds.
+#
+# Traced on fused seed 1 (README, "Under the expected-gain utility"): by the end of the first leg
+# the unfound west cube and three found objects sit at the clamp (b 0.001), the map having counted
+# the sonar's misses, twenty frames a second, as independent, and there a look offers no gain; the
+# next choices, the best six within 4 %, head down the east edge toward found cubes the same misses
+# knocked down, and the west cube waits.
+#
+# Counted over whole searches with this sonar (`scripts/forgetting.py`, seeds 0–2): on the seabed's
+# 3 m grid a fused search under eq. (6) lets a found object fall back below b_lo 15–22 times and
+# ends with 2–3 of the 11 there; under the gain utility 16–31 times and 2–5; in the paper's world
+# 3–10 times.
+#
 # The camera alone does no better under it (9 of 11 on the seabed, with 3–6 false finds, against
 # 9–10 under eq. 6; 3–4 in the paper world against 7–8): with no travel cost every unseen patch
 # offers the camera's short view the same expected gain, and it zigzags across the area on long
-# legs, seeing little on the way. In the paper's world the gain utility helps the sonar alone
-# (35.3–67.8 m against 107.9–148.4 m under eq. 6 on seeds 0–2) and slows fused search (53.4–69.1 m
-# against 22.6–45.5 m). The same comparison in model mode, 10 seeds and all three utilities
-# (`litterlab sweep --preset fusion`):
+# legs, seeing little on the way.
+#
+# In the paper's world the gain utility helps the sonar alone (35.3–67.8 m against 107.9–148.4 m
+# under eq. 6 on seeds 0–2) and slows fused search (53.4–69.1 m against 22.6–45.5 m). The same
+# comparison in model mode, 10 seeds and all three utilities (`litterlab sweep --preset fusion`):
 
 # %%
 figures.show("fusion_planners")
