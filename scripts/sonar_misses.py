@@ -1,7 +1,7 @@
 """Which objects the sonar misses, and that their echo is there: recall by ground-truth size.
 
     .venv/bin/python scripts/sonar_misses.py [--world paper|seabed] [--split test|val] [--weights PATH]
-        [--frames N] [--postprocess [--levels L,...] [--sizes N,...]]
+        [--frames N] [--mirror] [--postprocess [--levels L,...] [--sizes N,...]]
 
 Reads ``world``'s sonar detector (or the network at ``--weights``, e.g. a what-if's) and the split
 (rendered if missing), and prints at T = 1:
@@ -35,6 +35,11 @@ edge; ``litterlab train --postprocess`` keeps the default one). The small
 objects it misses are segmented 1-3 cells large where their ground truth is 4-7 (README "What
 the sonars miss").
 
+``--mirror`` averages the network's logits over each frame and its mirror image (the beams
+reversed, port for starboard, and the result reversed back; :func:`mirror_averaged`): the
+test-time counterpart of the left-right flips the detectors train with. Measured, not shipped
+(README "What the sonars miss").
+
 ``--weights data/worlds/paper/models/sonar.pt --world seabed`` runs the paper world's network on
 the seabed's frames (README "Detection": the detectors swapped). A diagnosis, not a setting: the
 shipped detectors, tables and results use the shipped masks.
@@ -64,12 +69,31 @@ def litter_over_background(logits: np.ndarray) -> np.ndarray:
     return np.concatenate([lg[:, :1], np.logaddexp(lg[:, 1:2], lg[:, 2:3]), never], axis=1)
 
 
+def mirror_averaged(det: Detector, images: np.ndarray, logits: np.ndarray | None = None, batch: int = 32) -> np.ndarray:
+    """The network's logits (N, C, H, W) on sonar ``images`` (N, range bins, beams), averaged with
+    its logits on the mirror images (the beams reversed) reversed back (``--mirror``).
+    ``logits``: the network's own on ``images`` if already at hand."""
+    out = []
+    for k in range(0, len(images), batch):
+        x = np.asarray(images[k : k + batch])
+        own = det.logits(x) if logits is None else logits[k : k + batch]
+        out.append(0.5 * (own + det.logits(x[:, :, ::-1].copy())[..., ::-1]))
+    return np.concatenate(out)
+
+
+def _truth(det: Detector, ds, mirror: bool) -> tuple:
+    """The split's ground truth and logits, mirror-averaged if ``mirror``."""
+    gts, logits = truth_and_logits(det, ds)
+    return (gts, mirror_averaged(det, ds.images, logits)) if mirror else (gts, logits)
+
+
 def postprocess(
     det: Detector,
     world: str,
     frames: int | None,
     levels: tuple[float, ...] = pp.MASK_LEVELS,
     sizes: tuple[int, ...] = pp.MIN_SIZES,
+    mirror: bool = False,
 ) -> dict:
     """Choose the mask level and smallest instance over ``levels`` x ``sizes`` on the
     validation split by AP50 and read the choice on the test split (``--postprocess``); prints
@@ -77,9 +101,10 @@ def postprocess(
     truths, shape = {}, (0, 0)
     for split in ("val", "test"):
         ds = get_dataset("sonar", split, frames or DEFAULT_SIZES[split], progress=True, world=world)
-        truths[split], shape = truth_and_logits(det, ds), ds.images.shape[1:3]
+        truths[split], shape = _truth(det, ds, mirror), ds.images.shape[1:3]
     rows = pp.grid(det.classes, truths, shape, levels, sizes)
-    print(f"{world} world, sonar, T = 1: mask level and smallest instance, AP50 (AP) on val and test")
+    how = ", logits mirror-averaged" if mirror else ""
+    print(f"{world} world, sonar, T = 1{how}: mask level and smallest instance, AP50 (AP) on val and test")
     for r in rows:
         name = "shipped (argmax of three)" if r["level"] is None else f"P(litter) > {r['level']:g}"
         print(
@@ -89,7 +114,7 @@ def postprocess(
     best = pp.choose(rows)
     print(
         f"chosen on val: level {best['level']}, >= {best['min_pixels']} cells: val AP50 {best['val']['AP50']:.4f}, "
-        f"test AP50 {best['test']['AP50']:.4f} (shipped: test {rows[0]['test']['AP50']:.4f})"
+        f"test AP50 {best['test']['AP50']:.4f} (the argmax masks: test {rows[0]['test']['AP50']:.4f})"
     )
     return {"grid": rows, "chosen": best}
 
@@ -205,15 +230,17 @@ def main(argv: list[str] | None = None) -> dict:
     ap.add_argument(
         "--postprocess", action="store_true", help="choose mask level and smallest instance on val, read test"
     )
+    ap.add_argument("--mirror", action="store_true", help="average the logits over each frame and its mirror image")
     ap.add_argument("--levels", type=_levels, default=pp.MASK_LEVELS, help="--postprocess: mask levels, e.g. 0.1,0.05")
     ap.add_argument("--sizes", type=_sizes, default=pp.MIN_SIZES, help="--postprocess: smallest instances, e.g. 3,4")
     a = ap.parse_args(argv)
     det = load_detector("sonar", temperature=1.0, path=a.weights, world=a.world)
     if a.postprocess:
-        return postprocess(det, a.world, a.frames, a.levels, a.sizes)
+        return postprocess(det, a.world, a.frames, a.levels, a.sizes, a.mirror)
     ds = get_dataset("sonar", a.split, a.frames or DEFAULT_SIZES[a.split], progress=True, world=a.world)
-    print(f"{a.world} world, sonar, {a.split} split ({len(ds)} frames), T = 1")
-    gts, logits = truth_and_logits(det, ds)  # the network runs once; both variants read its logits
+    how = ", logits mirror-averaged" if a.mirror else ""
+    print(f"{a.world} world, sonar, {a.split} split ({len(ds)} frames), T = 1{how}")
+    gts, logits = _truth(det, ds, a.mirror)  # the network runs once; both variants read its logits
     echoes = object_echoes(ds, gts)
     return {
         "shipped masks": report(det, ds, "shipped masks", (gts, logits), echoes),

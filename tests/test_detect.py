@@ -251,6 +251,25 @@ def test_the_sonar_misses_script_chooses_post_processing_on_val(load_script, cap
         misses.main(["--postprocess", "--levels", "1.5"])
 
 
+def test_mirror_averaged_logits_mirror_with_the_frame(load_script, capsys, tmp_path, monkeypatch):
+    misses = load_script("sonar_misses")
+    det = load_detector("sonar", temperature=1.0, world="paper")
+    rng = np.random.default_rng(0)
+    frames = rng.integers(0, 256, size=(3, 200, 96), dtype=np.uint8)
+    avg = misses.mirror_averaged(det, frames, batch=2)
+    plain = det.logits(frames)
+    assert avg.shape == plain.shape
+    assert not np.allclose(avg, plain)  # the mirror image is not the frame
+    # a frame mirrored port for starboard gets its logits mirrored: the average is equivariant
+    assert np.allclose(misses.mirror_averaged(det, frames[:, :, ::-1].copy()), avg[..., ::-1], atol=1e-5)
+    assert np.array_equal(misses.mirror_averaged(det, frames, logits=plain), avg)
+    weights = ll.worlds.get("paper").weights_path("sonar")
+    monkeypatch.setenv("LITTERLAB_DATA", str(tmp_path))  # its rendered frames stay out of data/
+    out = misses.main(["--frames", "8", "--weights", str(weights), "--postprocess", "--mirror", "--sizes", "4"])
+    assert len(out["grid"]) == 1 + len(misses.pp.MASK_LEVELS)
+    assert "logits mirror-averaged" in capsys.readouterr().out
+
+
 def test_a_few_training_steps_lower_the_loss():
     ds = make_dataset("camera", "train", 12, seed=3, progress=False)
     val = make_dataset("camera", "val", 4, seed=3, progress=False)
