@@ -181,6 +181,22 @@ def test_readme_what_is_here_table_matches_the_tree():
     assert not unlisted, f"subpackages missing from the README table: {unlisted}"
 
 
+def _heading_slug(heading: str) -> str:
+    """GitHub's anchor for a Markdown heading (MyST's ``myst_heading_anchors`` makes the same)."""
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def test_readme_contents_links_name_every_section_and_only_sections():
+    readme = (ROOT / "README.md").read_text()
+    slugs = {_heading_slug(h) for h in re.findall(r"^#{2,3} (.+)$", readme, flags=re.M)}
+    links = re.findall(r"\]\(#([\w-]+)\)", readme)
+    assert links, "the README links to no section"
+    assert not sorted(set(links) - slugs), "README links to sections that do not exist"
+    sections = {_heading_slug(h) for h in re.findall(r"^## (.+)$", readme, flags=re.M)}
+    contents = readme[readme.index("**Contents:**") : readme.index("## Quickstart")]
+    assert set(re.findall(r"\]\(#([\w-]+)\)", contents)) == sections
+
+
 def test_public_names_stay_at_the_top_level():
     for name in ("Scene", "Pose", "Camera", "Sonar", "VoxelMap", "SensorModel", "ActivePlanner", "Lawnmower"):
         assert hasattr(ll, name)
