@@ -1,13 +1,14 @@
-"""What the planner weighed at each decision of one scene-1 search: the best candidates' scores,
+"""What the planner weighed at each decision of one search: the best candidates' scores,
 split into their terms, where the chosen view's value lies, and the best view from chosen spots.
 
-    .venv/bin/python scripts/decision_scores.py [--world paper|seabed] [--seed 0]
+    .venv/bin/python scripts/decision_scores.py [--world paper|seabed] [--scene scene1|scene2|random-SEED] [--seed 0]
         [--measurement pipeline|model] [--planner active-paper|active|active-gain|active-h2]
         [--spacing 6] [--sensors camera,sonar] [--max-distance 64] [--top 6] [--at 11,24 --at 5,24]
         [--light-sweep]
 
 Runs the world's active search on scene 1 (6 m grid, both sensors: as ``scene1_active_vs_lawnmower``
-runs it; ``--spacing 3`` and ``--sensors`` as ``scene1_sensor_sets``) and, after each waypoint
+runs it; ``--spacing 3`` and ``--sensors`` as ``scene1_sensor_sets``; ``--scene random-101`` on a
+held-out layout, as ``held_out_101`` runs it) and, after each waypoint
 choice, prints the ``--top`` candidates by score with its terms: for eq. (6) (``active-paper``,
 ``active``)
 
@@ -28,7 +29,8 @@ The README's traces: the seabed's empty second leg, ``--world seabed --seed 0``;
 ``active-gain`` stall on the 3 m grid, ``--world seabed --planner active-gain --spacing 3
 --max-distance 40``; the horizon-2 lag, ``--world paper --measurement model --planner active-h2
 --max-distance 40``; the claims grid's stall at the paper's T, ``--world paper --measurement model
---light-sweep --max-distance 150``.
+--light-sweep --max-distance 150``; the held-out layouts' corner-to-corner searches, ``--world
+paper --scene random-101 --max-distance 150`` (and ``random-105``).
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from _scene1_search import add_search_args, planner_of, run_scene1, sensors_of
+from _search import add_search_args, planner_of, run_search, sensors_of
 
 from litterlab.mapping.voxelmap import binary_entropy, probability
 from litterlab.planning.beam import sequence_scores
@@ -203,7 +205,7 @@ def main(argv: list[str] | None = None) -> list[dict]:
         ap.error("--light-sweep: the claims grid's tables are read in model mode (--measurement model)")
     models = light_sweep_tables(a.world, sensors) if a.light_sweep else None
     log = DecisionLog(planner, a.top, tuple(a.at))
-    res = run_scene1(a, sensors, planner, a.seed, log, models=models)
+    res = run_search(a, sensors, planner, a.seed, log, models=models)
     print("found at (m):", ", ".join("-" if not np.isfinite(d) else f"{d:.1f}" for d in res.found_at))
     return log.rows
 

@@ -1,7 +1,7 @@
-"""Does the map forget what it found? Per search of scene 1, how often an object, once found
+"""Does the map forget what it found? Per search (scene 1 by default), how often an object, once found
 (some voxel of it past b_hi), falls back below b_lo, and how it ends.
 
-    .venv/bin/python scripts/forgetting.py [--world paper|seabed] [--seeds 0,1,2]
+    .venv/bin/python scripts/forgetting.py [--world paper|seabed] [--scene scene1|scene2|random-SEED] [--seeds 0,1,2]
         [--measurement pipeline|model] [--planner NAME] [--spacing 3] [--sensors camera,sonar]
         [--max-distance 150]
 
@@ -20,7 +20,7 @@ import argparse
 import math
 
 import numpy as np
-from _scene1_search import add_search_args, planner_name, planner_of, run_scene1, sensors_of
+from _search import add_search_args, planner_name, planner_of, run_search, sensors_of
 
 from litterlab.mapping.voxelmap import PAPER_BOUNDS, probability
 
@@ -105,7 +105,7 @@ def main(argv: list[str] | None = None) -> list[dict]:
     rows = []
     for seed in seeds:
         log = ForgetLog(PAPER_BOUNDS)
-        res = run_scene1(a, sensors, planner_of(a), seed, log)
+        res = run_search(a, sensors, planner_of(a), seed, log)
         done = res.distance_all_found if math.isfinite(res.distance_all_found) else None
         row = {"seed": seed, **log.row(), "all_found_at": done}
         rows.append(row)

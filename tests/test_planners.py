@@ -591,6 +591,22 @@ def test_the_decision_scores_script_splits_each_score_into_its_terms(capsys, loa
         ds.main(["--planner", "lawnmower"])
 
 
+def test_the_decision_trace_runs_on_a_held_out_layout_as_its_experiment_does(load_script, capsys):
+    """``--scene random-101``: the held-out layout ``held_out_101`` runs on (the README's trace of
+    why its active search lags), the same scene the experiment builds; a bad name is refused."""
+    from litterlab.experiments.our_runs import EXPERIMENTS, experiment_scene
+
+    trace = load_script("decision_scores")
+    rows = trace.main(["--world", "paper", "--scene", "random-101", "--measurement", "model", "--max-distance", "6"])
+    layout = experiment_scene("random-101")
+    assert layout.objects == EXPERIMENTS["paper"]["held_out_101"].make_scene().objects
+    assert layout.objects != ll.Scene.paper("scene1").objects
+    assert set(rows[0]["unfound"]) <= set(range(len(layout.objects)))
+    assert "decision 1" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        trace.main(["--scene", "random-x"])
+
+
 def test_the_decision_trace_reads_a_horizon_2_planner_by_its_sequences(load_script, capsys):
     """``scripts/decision_scores.py`` (the README's traces): for a horizon-2 planner each decision
     lists the top candidates by their first step with the best sequence from each, and the one

@@ -57,6 +57,14 @@ class Run:
         return make_planner(self.planner_name(world), spacing=self.spacing)
 
 
+def experiment_scene(name: str) -> Scene:
+    """The scene an experiment runs on: ``"scene1"``, ``"scene2"`` (the paper's) or
+    ``"random-SEED"`` (:meth:`~litterlab.world.scene.Scene.random`, as the held-out layouts)."""
+    if name.startswith("random-"):
+        return Scene.random(seed=int(name.removeprefix("random-")))
+    return Scene.paper(name)
+
+
 @dataclass(frozen=True)
 class Experiment:
     """One experiment: curves on a scene, over seeds, in a measurement mode and rule."""
@@ -81,10 +89,8 @@ class Experiment:
     temperatures: tuple[tuple[str, float], ...] = ()
 
     def make_scene(self) -> Scene:
-        """The scene :attr:`scene` names."""
-        if self.scene.startswith("random-"):
-            return Scene.random(seed=int(self.scene.removeprefix("random-")))
-        return Scene.paper(self.scene)
+        """The scene :attr:`scene` names (:func:`experiment_scene`)."""
+        return experiment_scene(self.scene)
 
     def models(self) -> dict[str, SensorModel]:
         """The tables every curve uses: shipped under :attr:`rule`, or at :attr:`temperatures`."""

@@ -1,26 +1,36 @@
-"""What the episode diagnostics share: the options of one scene-1 search and running it.
+"""What the episode diagnostics share: the options of one search and running it.
 
-``scripts/forgetting.py`` and ``scripts/decision_scores.py`` each watch a search of scene 1 with
-an episode observer; this module spells their common options once (``--world``,
+``scripts/forgetting.py`` and ``scripts/decision_scores.py`` each watch a search with an episode
+observer; this module spells their common options once (``--world``, ``--scene``,
 ``--measurement``, ``--planner``, ``--spacing``, ``--sensors``, ``--max-distance``) and runs the
-search as both do. Not a script itself (the leading underscore): the scripts import it from
-their own folder.
+search as both do. ``--scene`` is scene 1 by default, or ``scene2`` or a held-out layout
+``random-SEED``, named as the experiments name them
+(:func:`~litterlab.experiments.our_runs.experiment_scene`). Not a script itself (the leading
+underscore): the scripts import it from their own folder.
 """
 
 from __future__ import annotations
 
 import argparse
+import re
 
 from litterlab.episode import run_episode
+from litterlab.experiments.our_runs import experiment_scene
 from litterlab.planning import make_planner
 from litterlab.world import worlds
-from litterlab.world.scene import Scene
 from litterlab.world.sensors import sensor_names
 
 
+def _scene_name(text: str) -> str:
+    if text in ("scene1", "scene2") or re.fullmatch(r"random-\d+", text):
+        return text
+    raise argparse.ArgumentTypeError(f"scene1, scene2 or random-SEED (a held-out layout: random-101), got {text!r}")
+
+
 def add_search_args(ap: argparse.ArgumentParser, max_distance: float) -> None:
-    """The options of one scene-1 search (module docstring), the seabed world by default."""
+    """The options of one search (module docstring), the seabed world by default."""
     ap.add_argument("--world", default="seabed", choices=worlds.names())
+    ap.add_argument("--scene", type=_scene_name, default="scene1", help="scene1, scene2 or random-SEED")
     ap.add_argument("--measurement", default="pipeline", choices=("pipeline", "model"))
     ap.add_argument("--planner", default=None, help="a planner name (default: the world's)")
     ap.add_argument("--spacing", type=float, default=None, help="candidate grid spacing, m (default: the planner's)")
@@ -46,11 +56,11 @@ def planner_of(a: argparse.Namespace):
     return make_planner(planner_name(a), spacing=a.spacing)
 
 
-def run_scene1(a: argparse.Namespace, sensors: tuple[str, ...], planner, seed: int, observer, models=None):
-    """One search of scene 1 under the options ``a``, watched by ``observer`` (with the tables
+def run_search(a: argparse.Namespace, sensors: tuple[str, ...], planner, seed: int, observer, models=None):
+    """One search of ``--scene`` under the options ``a``, watched by ``observer`` (with the tables
     ``models`` where given, else the world's shipped ones)."""
     return run_episode(
-        Scene.paper("scene1"),
+        experiment_scene(a.scene),
         planner,
         sensors=sensors,
         measurement=a.measurement,
