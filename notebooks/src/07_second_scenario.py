@@ -107,3 +107,13 @@ for r in ll.experiments.held_out_ratios():
 # random-102 and 103, where the lawnmower never finishes, and after it, or never, on 101, 104 and
 # 105; fused trails the better single sensor on 101 and 104, ties it on 102 and 103, and never
 # finishes on 105; the camera alone never finishes any layout.
+#
+# Why, traced on random-101 (`scripts/decision_scores.py --world paper --scene random-101
+# --max-distance 150`, seed 0, which reproduces the cached episode): the first leg passes 3.1 m from
+# the sphere at (25.6, 12.5) with the sphere at the edge of the camera's field, and leaves it at the
+# clamp, b = 0.001, as the sonar's misses pile up. After that leg the corner views tie within 1 %,
+# and eq. (6), with no travel cost, flies the east edge back and forth, never nearer the sphere than
+# 9.4 m. A voxel at the clamp has no entropy left and sits outside [b_lo, b_hi], so eq. (6) gives it
+# no value; a sonar hit at 14.7 m confirms it only at 147.8 m, where the lawnmower took 46.6 m.
+# Random-105 goes the same way, and one sphere is never found. These are scene 1's two mechanisms
+# (notebooks 05 and 06): no travel cost, and a weak sonar's misses counted as independent.
