@@ -46,6 +46,14 @@ def sensors_of(ap: argparse.ArgumentParser, a: argparse.Namespace) -> tuple[str,
         ap.error(f"--sensors {a.sensors!r}: camera, sonar or both")
 
 
+def seeds_of(ap: argparse.ArgumentParser, a: argparse.Namespace) -> list[int]:
+    """``--seeds`` (comma-separated) as integers, or the parser's one-line error (exit 2)."""
+    try:
+        return [int(s) for s in a.seeds.split(",") if s]
+    except ValueError:
+        ap.error(f"--seeds {a.seeds!r}: comma-separated integers")
+
+
 def planner_name(a: argparse.Namespace) -> str:
     """``--planner``, or the world's default planner."""
     return a.planner or worlds.get(a.world).planner

@@ -20,7 +20,7 @@ import argparse
 import math
 
 import numpy as np
-from _search import add_search_args, planner_name, planner_of, run_search, sensors_of
+from _search import add_search_args, planner_name, planner_of, run_search, seeds_of, sensors_of
 
 from litterlab.mapping.voxelmap import PAPER_BOUNDS, probability
 
@@ -97,10 +97,7 @@ def main(argv: list[str] | None = None) -> list[dict]:
     ap.add_argument("--seeds", default="0,1,2", help="comma-separated episode seeds")
     a = ap.parse_args(argv)
     sensors = sensors_of(ap, a)
-    try:
-        seeds = [int(s) for s in a.seeds.split(",") if s]
-    except ValueError:
-        ap.error(f"--seeds {a.seeds!r}: comma-separated integers")
+    seeds = seeds_of(ap, a)
     name = planner_name(a)
     rows = []
     for seed in seeds:

@@ -1,0 +1,94 @@
+"""Does a slower sonar search better? The same search with the sonar sampled at other rates.
+
+    .venv/bin/python scripts/sonar_rate_whatif.py [--world paper|seabed] [--scene scene1|random-SEED]
+        [--planner NAME] [--spacing 3] [--sensors camera,sonar] [--seeds 0,1,2] [--rates 20,5,2]
+        [--max-distance 150] [--measurement pipeline|model] [--workers 2]
+
+The map's update counts every frame's outcome as independent (eq. 1), and the sonar samples at
+20 Hz (paper §IV). A pipeline detector's misses at one geometry repeat frame after frame, so a
+far object the vehicle passes without a hit sinks to the clamp (README, "Held-out random
+layouts" and "Under the expected-gain utility"). Sampling the sonar less often leaves each
+frame's evidence as the tables give it and counts fewer of the correlated frames: if the
+overcounted misses are what holds a search back, a slower sonar should finish sooner. Runs each
+seed at each ``--rates`` (Hz; each must divide the 60 Hz episode clock), the camera at its own
+15 Hz, and prints the distance to find all and how many were found. A diagnosis, not a
+setting: the shipped experiments sample the sonar at the paper's 20 Hz. Writes nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from concurrent.futures import ProcessPoolExecutor
+
+from _search import add_search_args, planner_name, planner_of, run_search, seeds_of, sensors_of
+
+import litterlab.episode.loop as loop
+from litterlab.world.sensors import make_sensor
+
+
+def _sonar_at(rate: float):
+    """:func:`~litterlab.world.sensors.make_sensor` with the sonar sampled at ``rate`` Hz."""
+
+    def make(name: str):
+        sensor = make_sensor(name)
+        if name == "sonar":
+            sensor.rate = rate
+        return sensor
+
+    return make
+
+
+def one(job: tuple[argparse.Namespace, tuple[str, ...], float, int]) -> dict:
+    """One search at one sonar rate: its distance to find all (NaN: never) and objects found."""
+    a, sensors, rate, seed = job
+    loop.make_sensor = _sonar_at(rate)  # this process's episodes sample the sonar at ``rate``
+    res = run_search(a, sensors, planner_of(a), seed, None)
+    return {
+        "rate": rate,
+        "seed": seed,
+        "all_found_at": res.distance_all_found,
+        "found": res.n_found,
+        "objects": len(res.found_at),
+        "samples": dict(res.n_samples),
+    }
+
+
+def _outcome(row: dict) -> str:
+    if math.isfinite(row["all_found_at"]):
+        return f"{row['all_found_at']:.1f} m"
+    return f"never ({row['found']} of {row['objects']})"
+
+
+def _rates(text: str) -> tuple[float, ...]:
+    out = tuple(float(r) for r in text.split(","))
+    if not all(r > 0 and abs(60.0 / r - round(60.0 / r)) < 1e-9 for r in out):
+        raise argparse.ArgumentTypeError(f"rates are Hz that divide the 60 Hz clock (20, 10, 5, 2, 1), got {text!r}")
+    return out
+
+
+def main(argv: list[str] | None = None) -> list[dict]:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_search_args(ap, max_distance=150.0)
+    ap.add_argument("--seeds", default="0,1,2", help="comma-separated episode seeds")
+    ap.add_argument("--rates", type=_rates, default=(20.0, 5.0, 2.0), help="sonar rates, Hz (default 20,5,2)")
+    ap.add_argument("--workers", type=int, default=1, help="processes (default 1)")
+    a = ap.parse_args(argv)
+    sensors, seeds = sensors_of(ap, a), seeds_of(ap, a)
+    jobs = [(a, sensors, r, s) for r in a.rates for s in seeds]
+    if a.workers > 1:
+        with ProcessPoolExecutor(a.workers) as pool:
+            rows = list(pool.map(one, jobs))
+    else:
+        rows = [one(j) for j in jobs]
+        loop.make_sensor = make_sensor
+    name = f"{a.world} {a.scene} {planner_name(a)} {'+'.join(sensors)} ({a.measurement})"
+    for r in a.rates:
+        mine = [x for x in rows if x["rate"] == r]
+        text = ", ".join(_outcome(x) for x in mine)
+        print(f"{name}, sonar at {r:g} Hz, seeds {a.seeds}: all found at {text}")
+    return rows
+
+
+if __name__ == "__main__":
+    main()
