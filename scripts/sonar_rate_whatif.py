@@ -54,6 +54,20 @@ def one(job: tuple[argparse.Namespace, tuple[str, ...], float, int]) -> dict:
     }
 
 
+class _Here:
+    """A pool of one: the jobs run in this process, one after another."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *_exc) -> None:
+        return None
+
+    @staticmethod
+    def map(fn, jobs):
+        return map(fn, jobs)
+
+
 def _outcome(row: dict) -> str:
     if math.isfinite(row["all_found_at"]):
         return f"{row['all_found_at']:.1f} m"
@@ -76,12 +90,12 @@ def main(argv: list[str] | None = None) -> list[dict]:
     a = ap.parse_args(argv)
     sensors, seeds = sensors_of(ap, a), seeds_of(ap, a)
     jobs = [(a, sensors, r, s) for r in a.rates for s in seeds]
-    if a.workers > 1:
-        with ProcessPoolExecutor(a.workers) as pool:
-            rows = list(pool.map(one, jobs))
-    else:
-        rows = [one(j) for j in jobs]
-        loop.make_sensor = make_sensor
+    rows = []
+    with ProcessPoolExecutor(a.workers) if a.workers > 1 else _Here() as pool:
+        for i, row in enumerate(pool.map(one, jobs), 1):  # in order, each as it finishes
+            print(f"[{i}/{len(jobs)}] sonar at {row['rate']:g} Hz, seed {row['seed']}: {_outcome(row)}", flush=True)
+            rows.append(row)
+    loop.make_sensor = make_sensor
     name = f"{a.world} {a.scene} {planner_name(a)} {'+'.join(sensors)} ({a.measurement})"
     for r in a.rates:
         mine = [x for x in rows if x["rate"] == r]
