@@ -123,7 +123,13 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
 # The lawnmower heads east and reaches the west cubes only on its way back, at 55–58 m. At the
 # paper's `T` the sonar is present but weak beyond 4 m (`t̂` 0.1–0.2, notebook 04), so an object
 # takes several looks; what the fit could not give is the paper's slower lawnmower, 110 m (README,
-# "The paper's T"). The same experiment on a real seabed, with that world's own detectors:
+# "The paper's T").
+#
+# How many looks the map counts matters as much. It takes every sonar frame as independent, at the
+# paper's 20 Hz. In a what-if beyond the paper (`scripts/sonar_rate_whatif.py`, 3 seeds; README,
+# "Sampling the sonar less often") the sonar sampled at 5 Hz gives the paper's lawnmower, 111 m, but
+# active search then takes 117 m in two seeds of three. The same experiment on a real seabed, with
+# that world's own detectors:
 
 # %%
 figures.show("active_vs_lawnmower", world="seabed")
