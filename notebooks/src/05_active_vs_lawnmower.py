@@ -127,9 +127,9 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
 #
 # How many looks the map counts matters as much. It takes every sonar frame as independent, at the
 # paper's 20 Hz. In a what-if beyond the paper (`scripts/sonar_rate_whatif.py`, 3 seeds; README,
-# "Sampling the sonar less often") the sonar sampled at 5 Hz gives the paper's lawnmower, 111 m, but
-# active search then takes 117 m in two seeds of three. The same experiment on a real seabed, with
-# that world's own detectors:
+# "Sampling the sonar less often") the sonar sampled at 5 Hz gives the paper's lawnmower, a median
+# 111 m over 10 seeds, and active search a median 46 m, still 0.41× the lawnmower; fused search then
+# trails the sonar alone. The same experiment on a real seabed, with that world's own detectors:
 
 # %%
 figures.show("active_vs_lawnmower", world="seabed")
