@@ -13,6 +13,8 @@ import sys
 import time
 from pathlib import Path
 
+from _readme import write_table
+
 import litterlab as ll
 
 
@@ -55,7 +57,7 @@ def main(n_seeds: int = 3) -> None:
             d = [r["distance_all_found"] for r in out["runs"] if r["strategy"] == name and r["mode"] == mode]
             out[f"median_{name}_{mode}"] = statistics.median(x if x == x else float("inf") for x in d)
     Path(__file__).with_name("pipeline_episodes.json").write_text(json.dumps(out, indent=1) + "\n")
-    write_readme_table(out)
+    write_table(TABLE_START, TABLE_END, markdown_table(out))
 
 
 def markdown_table(out: dict) -> str:
@@ -80,16 +82,8 @@ def markdown_table(out: dict) -> str:
     return "\n".join(lines)
 
 
-README = Path(__file__).resolve().parent.parent / "README.md"
 TABLE_START = "<!-- pipeline-table: written by benchmarks/pipeline_episodes.py -->"
 TABLE_END = "<!-- /pipeline-table -->"
-
-
-def write_readme_table(out: dict) -> None:
-    """Put ``markdown_table(out)`` into README.md between its pipeline-table markers."""
-    text = README.read_text()
-    a, b = text.index(TABLE_START) + len(TABLE_START), text.index(TABLE_END)
-    README.write_text(text[:a] + "\n" + markdown_table(out) + "\n" + text[b:])
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from _readme import write_table
 
 import litterlab as ll
 from litterlab.mapping import LatticeView
@@ -379,7 +380,6 @@ LABELS = {
     "pipeline_cli_pair_vs_alone": ("two `litterlab episode --measurement pipeline` side by side / one alone", "×"),
 }
 
-README = Path(__file__).resolve().parent.parent / "README.md"
 TABLE_START = "<!-- bench-table: written by benchmarks/run.py from benchmarks/results.json -->"
 TABLE_END = "<!-- /bench-table -->"
 
@@ -399,13 +399,6 @@ def markdown_table(report: dict) -> str:
 def _three(v: float) -> str:
     """Three significant digits, trailing zeros kept (13.0, 0.900, 229)."""
     return f"{v:.{max(0, 2 - math.floor(math.log10(abs(v))))}f}" if v else "0"
-
-
-def write_readme_table(report: dict) -> None:
-    """Put ``markdown_table(report)`` into README.md between its bench-table markers."""
-    text = README.read_text()
-    a, b = text.index(TABLE_START) + len(TABLE_START), text.index(TABLE_END)
-    README.write_text(text[:a] + "\n" + markdown_table(report) + "\n" + text[b:])
 
 
 def main() -> int:
@@ -441,7 +434,7 @@ def main() -> int:
             entry.update(target=target, meets=bool(v <= target if op == "<=" else v >= target), op=op)
         report["results"][k] = entry
     OUT.write_text(json.dumps(report, indent=1) + "\n")
-    write_readme_table(report)
+    write_table(TABLE_START, TABLE_END, markdown_table(report))
     width = max(map(len, report["results"]))
     for k, e in report["results"].items():
         tgt = f"target {e['op']} {e['target']:g}: {'ok' if e['meets'] else 'MISSED'}" if "target" in e else ""

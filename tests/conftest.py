@@ -34,19 +34,20 @@ def small():
 
 @pytest.fixture(scope="session")
 def load_script():
-    """``load_script(NAME)``: the module ``scripts/NAME.py``, imported from its file (the
-    scripts are not a package; their folder goes on ``sys.path`` as running one puts it), for
-    tests of what a script computes."""
+    """``load_script(NAME, folder="scripts")``: the module ``FOLDER/NAME.py`` (``scripts/`` or
+    ``benchmarks/``), imported from its file (the scripts are not a package; their folder goes
+    on ``sys.path`` as running one puts it), for tests of what a script computes."""
     import importlib.util
     import sys
     from pathlib import Path
 
-    folder = Path(__file__).resolve().parents[1] / "scripts"
-    if str(folder) not in sys.path:  # as `python scripts/NAME.py` has it: the scripts' shared modules import
-        sys.path.append(str(folder))
+    root = Path(__file__).resolve().parents[1]
 
-    def load(name: str):
-        path = folder / f"{name}.py"
+    def load(name: str, folder: str = "scripts"):
+        where = root / folder
+        if str(where) not in sys.path:  # as `python FOLDER/NAME.py` has it: the shared modules import
+            sys.path.append(str(where))
+        path = where / f"{name}.py"
         spec = importlib.util.spec_from_file_location(name, path)
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
