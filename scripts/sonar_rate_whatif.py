@@ -19,11 +19,11 @@ from __future__ import annotations
 
 import argparse
 import math
-from concurrent.futures import ProcessPoolExecutor
 
 from _search import add_search_args, planner_name, planner_of, run_search, seeds_of, sensors_of
 
 import litterlab.episode.loop as loop
+from litterlab._util.parallel import map_unordered
 from litterlab.world.sensors import make_sensor
 
 
@@ -54,20 +54,6 @@ def one(job: tuple[argparse.Namespace, tuple[str, ...], float, int]) -> dict:
     }
 
 
-class _Here:
-    """A pool of one: the jobs run in this process, one after another."""
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *_exc) -> None:
-        return None
-
-    @staticmethod
-    def map(fn, jobs):
-        return map(fn, jobs)
-
-
 def _outcome(row: dict) -> str:
     if math.isfinite(row["all_found_at"]):
         return f"{row['all_found_at']:.1f} m"
@@ -90,12 +76,12 @@ def main(argv: list[str] | None = None) -> list[dict]:
     a = ap.parse_args(argv)
     sensors, seeds = sensors_of(ap, a), seeds_of(ap, a)
     jobs = [(a, sensors, r, s) for r in a.rates for s in seeds]
-    rows = []
-    with ProcessPoolExecutor(a.workers) if a.workers > 1 else _Here() as pool:
-        for i, row in enumerate(pool.map(one, jobs), 1):  # in order, each as it finishes
-            print(f"[{i}/{len(jobs)}] sonar at {row['rate']:g} Hz, seed {row['seed']}: {_outcome(row)}", flush=True)
-            rows.append(row)
+    done = {}
+    for i, (job, row) in enumerate(map_unordered(one, jobs, a.workers), 1):  # each as it finishes
+        print(f"[{i}/{len(jobs)}] sonar at {row['rate']:g} Hz, seed {row['seed']}: {_outcome(row)}", flush=True)
+        done[job[2:]] = row
     loop.make_sensor = make_sensor
+    rows = [done[job[2:]] for job in jobs]  # in the jobs' order: rate by rate, seed by seed
     name = f"{a.world} {a.scene} {planner_name(a)} {'+'.join(sensors)} ({a.measurement})"
     for r in a.rates:
         mine = [x for x in rows if x["rate"] == r]
