@@ -33,7 +33,9 @@ def test_every_figure_fits_its_canvas_at_a_paper_width(name):
 
 def test_found_figure_shows_the_papers_points_and_its_fusion_claim():
     fig = ll.figures.REGISTRY["active_vs_lawnmower"].draw(progress=False)
-    labels = [t.get_text() for t in fig.axes[1].get_legend().get_texts()]
+    (legend,) = fig.legends  # one legend under the panels, none inside them to cover a curve
+    assert all(ax.get_legend() is None for ax in fig.axes)
+    labels = [t.get_text() for t in legend.get_texts()]
     assert "paper: active" in labels
     assert "paper: lawnmower" in labels
     paper = next(line for line in fig.axes[1].lines if line.get_label() == "paper: lawnmower")

@@ -58,7 +58,7 @@ def _fusion_note(st: dict[str, dict]) -> str:
 
 
 def _found_figure(res: Results, title: str) -> Figure:
-    fig, (a, b, c) = new_figure(3, height=2.7)
+    fig, (a, b, c) = new_figure(3, height=2.95)
     # Show up to where the slowest curve's upper quartile has found everything, and the paper's points.
     stats = found_stats(res.episodes)
     points = PAPER_POINTS.get(twin_of(res.experiment.name), {})  # a twin: the same scene
@@ -72,8 +72,8 @@ def _found_figure(res: Results, title: str) -> Figure:
     for run in res.experiment.runs:
         eps, color, ls = res.episodes[run.label], COLORS[run.label], LINESTYLES[run.label]
         plot_found_vs_distance(a, eps[0], color=color, label=run.label, ls=ls)
-        plot_found_band(b, eps, color=color, label=f"{run.label} (median, IQR)", max_distance=top, ls=ls)
-        plot_found_band(c, eps, color=color, label=run.label, max_distance=t_top, ls=ls, axis="time")
+        plot_found_band(b, eps, color=color, max_distance=top, ls=ls)
+        plot_found_band(c, eps, color=color, max_distance=t_top, ls=ls, axis="time")
     for label, pts in points.items():
         for ax in (a, b):
             dist, count = (list(k) for k in zip(*pts, strict=True))
@@ -88,8 +88,11 @@ def _found_figure(res: Results, title: str) -> Figure:
     c.set_xlim(0, t_top)
     for ax in (a, b, c):
         ax.set_ylim(-0.3, n + 0.5)
-        ax.legend(loc="lower right")
     a.set_ylabel("objects found")
+    # One legend under the panels: inside them it covered curves and the paper's points (the
+    # lawnmower's 4 at 27 m in panel b); the lines mean the same in all three.
+    handles, labels = a.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), frameon=False)
     # The fusion claim across the top: in panel b's title it crowded the medians it speaks of.
     fusion = f"\n{_fusion_note(stats)}" if "fused" in stats else ""
     fig.suptitle(f"{title}\n({_source_note(res)}){fusion}")
