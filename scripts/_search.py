@@ -2,23 +2,31 @@
 
 ``scripts/forgetting.py`` and ``scripts/decision_scores.py`` each watch a search with an episode
 observer; this module spells their common options once (``--world``, ``--scene``,
-``--measurement``, ``--planner``, ``--spacing``, ``--sensors``, ``--max-distance``) and runs the
-search as both do. ``--scene`` is scene 1 by default, or ``scene2`` or a held-out layout
+``--measurement``, ``--planner``, ``--spacing``, ``--sensors``, ``--max-distance``,
+``--sonar-rate``) and runs the search as both do. ``--scene`` is scene 1 by default, or ``scene2`` or a held-out layout
 ``random-SEED``, named as the experiments name them
 (:func:`~litterlab.experiments.our_runs.experiment_scene`). Not a script itself (the leading
 underscore): the scripts import it from their own folder.
+
+``--sonar-rate`` samples the sonar at another rate than the paper's 20 Hz (a what-if:
+``scripts/sonar_rate_whatif.py``). ``run_episode`` builds its sensors by name, so
+:func:`sonar_at` swaps the episode loop's sensor factory for the one search and puts it back.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import re
+from collections.abc import Iterator
 
+import litterlab.episode.loop as loop
 from litterlab.episode import run_episode
+from litterlab.episode.motion import ticks
 from litterlab.experiments.our_runs import experiment_scene
 from litterlab.planning import make_planner
 from litterlab.world import worlds
-from litterlab.world.sensors import sensor_names
+from litterlab.world.sensors import make_sensor, sensor_names
 
 
 def _scene_name(text: str) -> str:
@@ -27,8 +35,43 @@ def _scene_name(text: str) -> str:
     raise argparse.ArgumentTypeError(f"scene1, scene2 or random-SEED (a held-out layout: random-101), got {text!r}")
 
 
-def add_search_args(ap: argparse.ArgumentParser, max_distance: float) -> None:
-    """The options of one search (module docstring), the seabed world by default."""
+def sonar_rate(text: str) -> float:
+    """A sonar rate in Hz that divides the episode clock, or argparse's one-line error."""
+    try:
+        rate = float(text)
+        if not rate > 0:
+            raise ValueError
+        ticks(rate)  # a whole number of clock ticks between samples
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"a rate in Hz that divides the 60 Hz clock (20, 10, 5, 2, 1), got {text!r}"
+        ) from None
+    return rate
+
+
+@contextlib.contextmanager
+def sonar_at(rate: float | None) -> Iterator[None]:
+    """Within the block, episodes sample the sonar at ``rate`` Hz (``None``: as built, 20 Hz)."""
+    if rate is None:
+        yield
+        return
+
+    def make(name: str):
+        sensor = make_sensor(name)
+        if name == "sonar":
+            sensor.rate = rate
+        return sensor
+
+    loop.make_sensor = make
+    try:
+        yield
+    finally:
+        loop.make_sensor = make_sensor
+
+
+def add_search_args(ap: argparse.ArgumentParser, max_distance: float, rate: bool = True) -> None:
+    """The options of one search (module docstring), the seabed world by default; ``--sonar-rate``
+    unless ``rate`` is false (a script that sets the rate itself)."""
     ap.add_argument("--world", default="seabed", choices=worlds.names())
     ap.add_argument("--scene", type=_scene_name, default="scene1", help="scene1, scene2 or random-SEED")
     ap.add_argument("--measurement", default="pipeline", choices=("pipeline", "model"))
@@ -36,6 +79,9 @@ def add_search_args(ap: argparse.ArgumentParser, max_distance: float) -> None:
     ap.add_argument("--spacing", type=float, default=None, help="candidate grid spacing, m (default: the planner's)")
     ap.add_argument("--sensors", default="camera,sonar", help="comma-separated (default camera,sonar)")
     ap.add_argument("--max-distance", type=float, default=max_distance)
+    if rate:
+        help_ = "sample the sonar at this rate, Hz (default: the paper's 20)"
+        ap.add_argument("--sonar-rate", type=sonar_rate, default=None, help=help_)
 
 
 def sensors_of(ap: argparse.ArgumentParser, a: argparse.Namespace) -> tuple[str, ...]:
@@ -66,16 +112,17 @@ def planner_of(a: argparse.Namespace):
 
 def run_search(a: argparse.Namespace, sensors: tuple[str, ...], planner, seed: int, observer, models=None):
     """One search of ``--scene`` under the options ``a``, watched by ``observer`` (with the tables
-    ``models`` where given, else the world's shipped ones)."""
-    return run_episode(
-        experiment_scene(a.scene),
-        planner,
-        sensors=sensors,
-        measurement=a.measurement,
-        seed=seed,
-        observer=observer,
-        world=a.world,
-        max_distance=a.max_distance,
-        keep_map=False,
-        models=models,
-    )
+    ``models`` where given, else the world's shipped ones), the sonar at ``--sonar-rate``."""
+    with sonar_at(getattr(a, "sonar_rate", None)):
+        return run_episode(
+            experiment_scene(a.scene),
+            planner,
+            sensors=sensors,
+            measurement=a.measurement,
+            seed=seed,
+            observer=observer,
+            world=a.world,
+            max_distance=a.max_distance,
+            keep_map=False,
+            models=models,
+        )

@@ -4,7 +4,7 @@ split into their terms, where the chosen view's value lies, and the best view fr
     .venv/bin/python scripts/decision_scores.py [--world paper|seabed] [--scene scene1|scene2|random-SEED] [--seed 0]
         [--measurement pipeline|model] [--planner active-paper|active|active-gain|active-h2]
         [--spacing 6] [--sensors camera,sonar] [--max-distance 64] [--top 6] [--at 11,24 --at 5,24]
-        [--light-sweep]
+        [--light-sweep] [--sonar-rate 20]
 
 Runs the world's active search on scene 1 (6 m grid, both sensors: as ``scene1_active_vs_lawnmower``
 runs it; ``--spacing 3`` and ``--sensors`` as ``scene1_sensor_sets``; ``--scene random-101`` on a
@@ -15,15 +15,15 @@ choice, prints the ``--top`` candidates by score with its terms: for eq. (6) (``
     score = sum over the view of [ h(b_i) + alpha I(b_lo <= b_i <= b_hi) ]   (eq. 6)
 
 as its two sums, for ``active-gain`` the exploitation sum and each sensor's expected entropy
-reduction over its own informative view. Then the chosen view's value split by where it lies
-(on or next to litter, on clutter, elsewhere), the belief of each object not yet found (its
-voxels' largest b), and, for each ``--at x,y``, the best heading from there. A planner of
-horizon 2 or more (``active-h2``) is scored by the best sequence starting at each candidate
-(:func:`~litterlab.planning.beam.sequence_scores`): each of the top candidates by its first step
-also shows that sequence total, and the chosen one its rank by the first step. ``--light-sweep``
-runs on the tables the ``claims_map`` grid learns from its light sweeps
-(:class:`~litterlab.experiments.claims.SweepJob`, the world's first clutter setting there) at the
-world's T under its rule, in model mode, instead of the shipped ones. Writes nothing.
+reduction over its own informative view. Then the chosen view's value split by where it lies (on or
+next to litter, on clutter, elsewhere), the belief of each object the map does not hold past b_hi
+now (its voxels' largest b; one found and since forgotten included), and, for each ``--at x,y``,
+the best heading from there. A planner of horizon 2 or more (``active-h2``) is scored by the best
+sequence starting at each candidate (:func:`~litterlab.planning.beam.sequence_scores`): each of the
+top candidates by its first step also shows that sequence total, and the chosen one its rank by the
+first step. ``--light-sweep`` runs on the tables the ``claims_map`` grid learns from its light
+sweeps (:class:`~litterlab.experiments.claims.SweepJob`, the world's first clutter setting there)
+at the world's T under its rule, in model mode, instead of the shipped ones. Writes nothing.
 
 The README's traces: the seabed's empty second leg, ``--world seabed --seed 0``; the
 ``active-gain`` stall on the 3 m grid, ``--world seabed --planner active-gain --spacing 3
@@ -150,9 +150,8 @@ class DecisionLog:
         for j in np.flatnonzero(~found):
             row["unfound"][int(j)] = float(top[j])
         if row["unfound"]:
-            print(
-                "   not found yet (object: largest b): " + ", ".join(f"{j}: {v:.3f}" for j, v in row["unfound"].items())
-            )
+            beliefs = ", ".join(f"{j}: {v:.3f}" for j, v in row["unfound"].items())
+            print(f"   not past b_hi on the map now, found and forgotten ones included (object: largest b): {beliefs}")
         for x, y in self.at:
             here = np.flatnonzero((np.abs(c[:, 0] - x) < 1e-6) & (np.abs(c[:, 1] - y) < 1e-6))
             if here.size:

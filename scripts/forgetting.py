@@ -3,7 +3,7 @@
 
     .venv/bin/python scripts/forgetting.py [--world paper|seabed] [--scene scene1|scene2|random-SEED] [--seeds 0,1,2]
         [--measurement pipeline|model] [--planner NAME] [--spacing 3] [--sensors camera,sonar]
-        [--max-distance 150]
+        [--max-distance 150] [--sonar-rate 20]
 
 The record counts an object found when it first passes b_hi and keeps it found; the belief does
 not keep it. Each frame's miss multiplies a voxel's odds by (1 - t_hat) / (1 - f_hat), and a

@@ -20,30 +20,15 @@ from __future__ import annotations
 import argparse
 import math
 
-from _search import add_search_args, planner_name, planner_of, run_search, seeds_of, sensors_of
+from _search import add_search_args, planner_name, planner_of, run_search, seeds_of, sensors_of, sonar_rate
 
-import litterlab.episode.loop as loop
 from litterlab._util.parallel import map_unordered
-from litterlab.world.sensors import make_sensor
-
-
-def _sonar_at(rate: float):
-    """:func:`~litterlab.world.sensors.make_sensor` with the sonar sampled at ``rate`` Hz."""
-
-    def make(name: str):
-        sensor = make_sensor(name)
-        if name == "sonar":
-            sensor.rate = rate
-        return sensor
-
-    return make
 
 
 def one(job: tuple[argparse.Namespace, tuple[str, ...], float, int]) -> dict:
     """One search at one sonar rate: its distance to find all (NaN: never) and objects found."""
     a, sensors, rate, seed = job
-    loop.make_sensor = _sonar_at(rate)  # this process's episodes sample the sonar at ``rate``
-    res = run_search(a, sensors, planner_of(a), seed, None)
+    res = run_search(argparse.Namespace(**{**vars(a), "sonar_rate": rate}), sensors, planner_of(a), seed, None)
     return {
         "rate": rate,
         "seed": seed,
@@ -61,15 +46,12 @@ def _outcome(row: dict) -> str:
 
 
 def _rates(text: str) -> tuple[float, ...]:
-    out = tuple(float(r) for r in text.split(","))
-    if not all(r > 0 and abs(60.0 / r - round(60.0 / r)) < 1e-9 for r in out):
-        raise argparse.ArgumentTypeError(f"rates are Hz that divide the 60 Hz clock (20, 10, 5, 2, 1), got {text!r}")
-    return out
+    return tuple(sonar_rate(r) for r in text.split(","))
 
 
 def main(argv: list[str] | None = None) -> list[dict]:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    add_search_args(ap, max_distance=150.0)
+    add_search_args(ap, max_distance=150.0, rate=False)  # --rates sets it
     ap.add_argument("--seeds", default="0,1,2", help="comma-separated episode seeds")
     ap.add_argument("--rates", type=_rates, default=(20.0, 5.0, 2.0), help="sonar rates, Hz (default 20,5,2)")
     ap.add_argument("--workers", type=int, default=1, help="processes (default 1)")
@@ -80,7 +62,6 @@ def main(argv: list[str] | None = None) -> list[dict]:
     for i, (job, row) in enumerate(map_unordered(one, jobs, a.workers), 1):  # each as it finishes
         print(f"[{i}/{len(jobs)}] sonar at {row['rate']:g} Hz, seed {row['seed']}: {_outcome(row)}", flush=True)
         done[job[2:]] = row
-    loop.make_sensor = make_sensor
     rows = [done[job[2:]] for job in jobs]  # in the jobs' order: rate by rate, seed by seed
     name = f"{a.world} {a.scene} {planner_name(a)} {'+'.join(sensors)} ({a.measurement})"
     for r in a.rates:

@@ -1,3 +1,4 @@
+import itertools
 import math
 
 import numpy as np
@@ -335,3 +336,34 @@ def test_the_forgetting_script_counts_a_found_object_falling_below_b_lo(load_scr
     assert "totals:" in capsys.readouterr().out
     with pytest.raises(SystemExit):
         fg.main(["--seeds", "a,b"])
+
+
+def test_the_object_evidence_trace_accounts_for_every_change_of_an_objects_log_odds(load_script, capsys, small_dict):
+    """``scripts/object_evidence.py`` (the README's trace of the sphere the 5 Hz search finds
+    last): the changes it books per leg and sensor add up to the object's log-odds at the end,
+    legs start where the last one ended, and in pipeline mode a camera frame that shows the
+    object is segmented and kept at most as often; an object the scene lacks is refused."""
+    ev_mod = load_script("object_evidence")
+    args = ["--world", "paper", "--measurement", "model", "--sensors", "camera", "--max-distance", "50"]
+    out = ev_mod.main([*args, "--object", "8"])
+    assert len(out) >= 2  # the camera alone searches on past its first leg
+    total = sum(s["up"] + s["down"] for d in out for s in d["sensors"].values())
+    assert total == pytest.approx(out[-1]["logodds"][1], abs=1e-9)
+    assert out[0]["logodds"][0] == 0.0
+    for before, after in itertools.pairwise(out):
+        assert after["logodds"][0] == pytest.approx(before["logodds"][1], abs=1e-9)
+    assert all(lo >= -6.91 and hi <= 6.91 for *_, lo, hi in (d["logodds"] for d in out))
+    assert "object 8, a cube" in capsys.readouterr().out
+    assert all(d["camera_frames"] is None for d in out)  # model mode renders no frame
+    far = {"class": "sphere", "center": [36.0, 22.0], "size": 0.5}  # not found in 12 m: the search goes on
+    small_dict["objects"] = [{"class": "cube", "center": [13.0, 1.0], "size": 0.6}, far]  # the cube ahead
+    ev = ev_mod.Evidence()
+    res = ll.run_episode(
+        ll.Scene.from_dict(small_dict), ll.Lawnmower(), measurement="pipeline", max_distance=12.0, observer=ev
+    )
+    (cam,) = {d["leg"]: d["camera_frames"] for d in ev_mod.legs(ev, 0) if d["camera_frames"]}.values()
+    assert 0 < cam["kept"] <= cam["segmented"] <= cam["shown"]  # a near-ideal camera at T = 1 keeps some
+    assert all(0 <= s <= 1 for s in cam["scores"])
+    assert res.found_at[0] < 12.0  # and the cube is found
+    with pytest.raises(SystemExit):
+        ev_mod.main(["--object", "11"])  # scene 1 has objects 0-10

@@ -129,7 +129,14 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
 # paper's 20 Hz. In a what-if beyond the paper (`scripts/sonar_rate_whatif.py`, 3 seeds; README,
 # "Sampling the sonar less often") the sonar sampled at 5 Hz gives the paper's lawnmower, a median
 # 111 m over 10 seeds, and active search a median 46 m, still 0.41× the lawnmower; fused search then
-# trails the sonar alone. The same experiment on a real seabed, with that world's own detectors:
+# trails the sonar alone. Its two slowest seeds, 117 m, lose one sphere the same way
+# (`scripts/object_evidence.py`): the camera segments it in most frames of the first leg, at scores
+# of 0.47–0.80 under its `T` = 4, and the paper's 0.8 keeps none. Its table expects a detection at
+# 3 m, so each frame counts a miss, and at 15 Hz those outvote the 5 Hz sonar's hits and take the
+# sphere to b = 0.001, where eq. (6) gives it no value. Two later legs pass it with none kept; the
+# fourth finds it, from two frames at 0.80.
+#
+# The same experiment on a real seabed, with that world's own detectors:
 
 # %%
 figures.show("active_vs_lawnmower", world="seabed")
