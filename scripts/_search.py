@@ -110,9 +110,12 @@ def planner_of(a: argparse.Namespace):
     return make_planner(planner_name(a), spacing=a.spacing)
 
 
-def run_search(a: argparse.Namespace, sensors: tuple[str, ...], planner, seed: int, observer, models=None):
+def run_search(
+    a: argparse.Namespace, sensors: tuple[str, ...], planner, seed: int, observer, models=None, detectors=None
+):
     """One search of ``--scene`` under the options ``a``, watched by ``observer`` (with the tables
-    ``models`` where given, else the world's shipped ones), the sonar at ``--sonar-rate``."""
+    ``models`` and the pipeline's ``detectors`` where given, else the world's shipped ones), the
+    sonar at ``--sonar-rate``."""
     with sonar_at(getattr(a, "sonar_rate", None)):
         return run_episode(
             experiment_scene(a.scene),
@@ -125,4 +128,5 @@ def run_search(a: argparse.Namespace, sensors: tuple[str, ...], planner, seed: i
             max_distance=a.max_distance,
             keep_map=False,
             models=models,
+            detectors=detectors,
         )

@@ -3,7 +3,7 @@ sensor, and in pipeline mode what the camera's network made of the frames that s
 
     .venv/bin/python scripts/object_evidence.py [--world paper|seabed] [--scene scene1|scene2|random-SEED]
         [--seed 0] [--object J] [--measurement pipeline|model] [--planner NAME] [--spacing 6]
-        [--sensors camera,sonar] [--max-distance 150] [--sonar-rate 20]
+        [--sensors camera,sonar] [--max-distance 150] [--sonar-rate 20] [--all] [--t-camera T]
 
 Runs the world's search (as ``scripts/decision_scores.py`` does) and follows object ``J`` (an
 index into ``scene.objects``; by default the one found last, or one never found). After every
@@ -18,7 +18,14 @@ prints, for each sensor, how many samples moved ``l`` and by how much up and dow
 range of distance to the object; in pipeline mode, for the camera, in how many frames the object
 is in the image, in how many the network segmented it (its largest instance score there) and in
 how many the rule kept it (the paper's: score at least 0.8). Then ``l`` at the leg's start and end
-and its extremes. A diagnosis: it writes nothing.
+and its extremes.
+
+``--all`` prints instead one line per object over the whole search: where it was found, the
+camera frames that showed it (how near), segmented it (the scores' range and median) and kept it.
+``--t-camera T`` runs the camera's detector at temperature T with the tables its shipped sweep
+record gives at T (:func:`~litterlab.mapping.calibrate.tables_at`; T one of the recorded
+:data:`~litterlab.mapping.calibrate.SWEEP_TEMPERATURES`), instead of the world's: a what-if beyond
+the shipped fit. A diagnosis: it writes nothing.
 """
 
 from __future__ import annotations
@@ -31,6 +38,8 @@ import numpy as np
 from _search import add_search_args, planner_of, run_search, sensors_of
 
 from litterlab.experiments.our_runs import experiment_scene
+from litterlab.mapping import SensorModel
+from litterlab.mapping.calibrate import SWEEP_TEMPERATURES
 
 
 class Evidence:
@@ -155,18 +164,71 @@ def report(ev: Evidence, j: int, found_at: float) -> list[dict]:
     return out
 
 
+def per_object(ev: Evidence, found_at: np.ndarray) -> list[dict]:
+    """Per object over the whole search (``--all``): its find, and the camera frames that showed,
+    segmented and kept it (pipeline mode; none in model mode)."""
+    frames = [r for r in ev.rows if "shown" in r]
+    out = []
+    for j, o in enumerate(ev.scene.objects):
+        shown = [r for r in frames if r["shown"][j] > 0]
+        scores = [float(r["score"][j]) for r in shown if np.isfinite(r["score"][j])]
+        out.append(
+            {
+                "object": j,
+                "cls": o.cls,
+                "found_at": float(found_at[j]),
+                "shown": len(shown),
+                "nearest": min((float(r["range"][j]) for r in shown), default=math.nan),
+                "scores": scores,
+                "kept": sum(int(r["kept"][j] > 0) for r in shown),
+            }
+        )
+    for d in out:
+        when = f"found at {d['found_at']:.1f} m" if math.isfinite(d["found_at"]) else "never found"
+        seen = f", from {d['nearest']:.1f} m" if d["shown"] else ""
+        scores = f" at {_span(d['scores'], 2)} (median {np.median(d['scores']):.2f})" if d["scores"] else ""
+        print(
+            f"object {d['object']} ({d['cls']}): {when}; camera frames: shown in {d['shown']}{seen}, "
+            f"segmented in {len(d['scores'])}{scores}, kept in {d['kept']}"
+        )
+    return out
+
+
+def _at_temperature(a: argparse.Namespace, sensors: tuple[str, ...]) -> tuple[dict | None, dict | None]:
+    """``--t-camera``: the camera's tables and detector at that temperature (else the world's)."""
+    if a.t_camera is None:
+        return None, None
+    from litterlab.detect import load_detector
+    from litterlab.mapping.calibrate import tables_at
+
+    models = {"camera": tables_at("camera", a.t_camera, world=a.world)}
+    if "sonar" in sensors:
+        models["sonar"] = SensorModel.load("sonar", world=a.world)
+    return models, {"camera": load_detector("camera", temperature=a.t_camera, world=a.world)}
+
+
 def main(argv: list[str] | None = None) -> list[dict]:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_search_args(ap, max_distance=150.0)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--object", type=int, default=None, help="object index (default: the last found)")
+    ap.add_argument("--all", action="store_true", help="one line per object over the whole search")
+    ap.add_argument("--t-camera", type=float, default=None, help="the camera's detector and tables at this T")
     a = ap.parse_args(argv)
     sensors = sensors_of(ap, a)
+    if a.t_camera is not None and (a.measurement != "pipeline" or "camera" not in sensors):
+        ap.error("--t-camera needs --measurement pipeline and the camera among --sensors")
+    if a.t_camera is not None and not any(abs(a.t_camera - t) < 1e-9 for t in SWEEP_TEMPERATURES):
+        held = ", ".join(f"{t:g}" for t in SWEEP_TEMPERATURES)
+        ap.error(f"--t-camera {a.t_camera:g}: the sweep records hold T = {held}")
     n = len(experiment_scene(a.scene).objects)
     if a.object is not None and not 0 <= a.object < n:
         ap.error(f"--object {a.object}: the scene has objects 0-{n - 1}")
     ev = Evidence()
-    res = run_search(a, sensors, planner_of(a), a.seed, ev)
+    models, detectors = _at_temperature(a, sensors)
+    res = run_search(a, sensors, planner_of(a), a.seed, ev, models=models, detectors=detectors)
+    if a.all:
+        return per_object(ev, res.found_at)
     j = a.object if a.object is not None else int(np.argmax(np.nan_to_num(res.found_at, nan=np.inf)))
     return report(ev, j, float(res.found_at[j]))
 

@@ -1,3 +1,4 @@
+import argparse
 import itertools
 import math
 
@@ -367,3 +368,31 @@ def test_the_object_evidence_trace_accounts_for_every_change_of_an_objects_log_o
     assert res.found_at[0] < 12.0  # and the cube is found
     with pytest.raises(SystemExit):
         ev_mod.main(["--object", "11"])  # scene 1 has objects 0-10
+
+
+def test_the_object_evidence_trace_lists_every_object_and_runs_the_camera_at_another_t(load_script, capsys):
+    """``--all``: one line per object, its find as the search recorded it, no camera frames in
+    model mode. ``--t-camera T``: the camera's detector at T with the tables its sweep record
+    gives at T (at the world's own T, the shipped tables); refused off the recorded T, in model
+    mode, or without the camera."""
+    from litterlab.mapping.calibrate import tables_at
+
+    ev_mod = load_script("object_evidence")
+    out = ev_mod.main(["--world", "paper", "--measurement", "model", "--max-distance", "30", "--all"])
+    assert [d["object"] for d in out] == list(range(11))
+    assert all(d["shown"] == 0 and d["kept"] == 0 for d in out)
+    assert sum(math.isfinite(d["found_at"]) for d in out) == capsys.readouterr().out.count("found at")
+    a = argparse.Namespace(t_camera=1.0, world="paper")
+    models, detectors = ev_mod._at_temperature(a, ("camera", "sonar"))
+    assert np.array_equal(models["camera"].flat_tp, tables_at("camera", 1.0, world="paper").flat_tp)
+    assert np.array_equal(models["sonar"].flat_tp, ll.SensorModel.load("sonar", world="paper").flat_tp)
+    assert detectors["camera"].temperature == 1.0
+    shipped = ll.SensorModel.load("camera", world="paper")
+    assert np.array_equal(tables_at("camera", 4.0, world="paper").flat_tp, shipped.flat_tp)  # the world's T
+    for bad in (
+        ["--t-camera", "1.7"],
+        ["--t-camera", "1", "--measurement", "model"],
+        ["--t-camera", "1", "--sensors", "sonar"],
+    ):
+        with pytest.raises(SystemExit):
+            ev_mod.main(bad)

@@ -95,8 +95,14 @@ for q, paper, single, spread in ll.experiments.results_rows()[4:9]:
 # **Here the paper's finding appears, and more, for a reason the paper does not give.** Fused
 # finds all 11 in every seed by a median 23.3 m, the sonar alone by 107.9 m — fused 0.22× the
 # sonar alone, a speed-up of 4.6× against the paper's 2× — and the camera alone never within 150 m
-# (7–8 of 11): eq. (6) as written flies the camera alone on long legs between far-apart
-# waypoints, and in clear water it sees about 8 m.
+# (7–8 of 11).
+#
+# The camera alone does not fail for want of looks (`scripts/object_evidence.py --sensors camera
+# --spacing 3 --all`; README, "Why the camera alone never finishes"). In every seed it misses cubes
+# 2 and 3 and sphere 5, which its path shows in 253–495 frames each, from as near as 2.9–5.8 m, and
+# the network segments with the right class. At the paper's `T` = 4 their scores stay under 0.8
+# (medians 0.69–0.73), so the paper's rule keeps none, while their neighbours cross it in 23–112
+# frames. With the camera at `T` = 1 (a what-if) the same search finds 10 of 11.
 #
 # ## Why fusion helps, or does not: who lifted each object
 #
