@@ -111,9 +111,12 @@ for r in ll.experiments.held_out_ratios():
 # Why, traced on random-101 (`scripts/decision_scores.py --world paper --scene random-101
 # --max-distance 150`, seed 0, which reproduces the cached episode): the first leg passes 3.1 m from
 # the sphere at (25.6, 12.5) with the sphere at the edge of the camera's field, and leaves it at the
-# clamp, b = 0.001, as the sonar's misses pile up. After that leg the corner views tie within 1 %,
+# clamp, b = 0.001, as the sonar's misses pile up. The camera segments it in 118 frames, at scores
+# of 0.38–0.78 under its `T` = 4, and the paper's 0.8 keeps none (`scripts/object_evidence.py`;
+# notebook 06 meets the same line with the camera alone). After that leg the corner views tie within 1 %,
 # and eq. (6), with no travel cost, flies the east edge back and forth, never nearer the sphere than
 # 9.4 m. A voxel at the clamp has no entropy left and sits outside [b_lo, b_hi], so eq. (6) gives it
 # no value; a sonar hit at 14.7 m confirms it only at 147.8 m, where the lawnmower took 46.6 m.
-# Random-105 goes the same way, and one sphere is never found. These are scene 1's two mechanisms
-# (notebooks 05 and 06): no travel cost, and a weak sonar's misses counted as independent.
+# Random-105 goes the same way, and one sphere is never found. These are mechanisms scene 1 shows
+# too (notebooks 05 and 06): no travel cost, and a detector's misses at one geometry counted as
+# independent.
