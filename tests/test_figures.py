@@ -5,6 +5,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pytest
 
 import litterlab as ll
@@ -107,3 +108,31 @@ def test_each_worlds_figure_folder_holds_what_make_figures_draws_there_and_nothi
         have = {p.name for p in folder.iterdir() if p.is_file()}
         assert have - drawn - extra == set(), f"{folder}: not drawn by `litterlab figures --world {name}`"
         assert drawn - have == set(), f"{folder}: missing; `litterlab figures --world {name}` draws them"
+
+
+def test_caches_take_keywords_and_a_real_recompute_flag():
+    """``Caches("seabed")`` would read as ``recompute="seabed"`` and rerun (and rewrite) every
+    cache it draws: it is refused, as is any recompute that is not a bool."""
+    from litterlab.experiments import Caches
+
+    with pytest.raises(TypeError):
+        Caches("seabed")
+    with pytest.raises(TypeError, match="recompute must be True or False"):
+        Caches(recompute="seabed")
+    assert Caches(world="seabed").recompute is False
+
+
+def test_planner_curves_name_a_planner_whose_curve_lies_under_another():
+    """``planner_found_curves``: where two planners' medians coincide (in the shipped preset,
+    ``active-gain`` over ``active``), the one drawn on top says which it hides."""
+    fig = ll.figures.REGISTRY["planner_found_curves"].draw(progress=False)
+    try:
+        labels = [t.get_text() for t in fig.axes[-1].get_legend().get_texts()]
+        lines = {ln.get_label(): ln.get_ydata() for ln in fig.axes[-1].lines}
+        for label in labels:
+            if " (same as " in label:
+                _, other = label.split(" (same as ")
+                assert np.array_equal(lines[label], lines[other.rstrip(")")])
+        assert "active-gain (same as active)" in labels
+    finally:
+        plt.close(fig)

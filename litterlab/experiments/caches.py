@@ -19,7 +19,7 @@ from .our_runs import Results, load_results
 from .presets import preset_rows
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Caches:
     """Cached results for one drawing run.
 
@@ -45,6 +45,10 @@ class Caches:
     _memo: dict[tuple[str, str], Any] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
+        # Keywords only, and a real bool: a positional ``Caches("seabed")`` would mean
+        # ``recompute="seabed"``, rerunning everything it draws and rewriting the shipped caches.
+        if not isinstance(self.recompute, bool):
+            raise TypeError(f"recompute must be True or False, got {self.recompute!r} (the world is world=...)")
         self.workers = v.positive_int("workers", self.workers, 1, 256)
 
     def _once(self, kind: str, name: str, load: Callable[[], Any]) -> Any:

@@ -210,10 +210,15 @@ def fig_planner_curves(caches: Caches) -> Figure:
     fig, axes = new_figure(len(reaches), height=2.7, sharey=True)
     colors = dict(zip(planners, plt_colors(len(planners)), strict=True))
     for ax, reach in zip(axes, reaches, strict=True):
+        drawn: dict[str, np.ndarray] = {}
         for p in planners:
             q = curves[p, reach, "scene1"]
             ls = "--" if p == "lawnmower" else "-"
-            ax.step(grid, q[1], where="post", color=colors[p], ls=ls, lw=1.5, label=p)
+            # A median drawn exactly over an earlier one hides it: the legend names the hidden one.
+            twin = next((o for o, m in drawn.items() if np.array_equal(m, q[1])), None)
+            drawn[p] = q[1]
+            label = p if twin is None else f"{p} (same as {twin})"
+            ax.step(grid, q[1], where="post", color=colors[p], ls=ls, lw=1.5, label=label)
             ax.fill_between(grid, q[0], q[2], step="post", color=colors[p], alpha=0.12, lw=0)
         ax.set(xlabel="distance travelled (m)", title=f"sonar reach {reach:g} m", xlim=(0, 100))
     axes[0].set_ylabel("objects found (median, IQR)")
