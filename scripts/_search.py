@@ -29,7 +29,8 @@ from litterlab.world import worlds
 from litterlab.world.sensors import make_sensor, sensor_names
 
 
-def _scene_name(text: str) -> str:
+def scene_name(text: str) -> str:
+    """``--scene``: scene1, scene2 or a held-out layout random-SEED, or argparse's one-line error."""
     if text in ("scene1", "scene2") or re.fullmatch(r"random-\d+", text):
         return text
     raise argparse.ArgumentTypeError(f"scene1, scene2 or random-SEED (a held-out layout: random-101), got {text!r}")
@@ -73,7 +74,7 @@ def add_search_args(ap: argparse.ArgumentParser, max_distance: float, rate: bool
     """The options of one search (module docstring), the seabed world by default; ``--sonar-rate``
     unless ``rate`` is false (a script that sets the rate itself)."""
     ap.add_argument("--world", default="seabed", choices=worlds.names())
-    ap.add_argument("--scene", type=_scene_name, default="scene1", help="scene1, scene2 or random-SEED")
+    ap.add_argument("--scene", type=scene_name, default="scene1", help="scene1, scene2 or random-SEED")
     ap.add_argument("--measurement", default="pipeline", choices=("pipeline", "model"))
     ap.add_argument("--planner", default=None, help="a planner name (default: the world's)")
     ap.add_argument("--spacing", type=float, default=None, help="candidate grid spacing, m (default: the planner's)")

@@ -396,3 +396,25 @@ def test_the_object_evidence_trace_lists_every_object_and_runs_the_camera_at_ano
     ):
         with pytest.raises(SystemExit):
             ev_mod.main(bad)
+
+
+def test_the_object_views_probe_shows_every_object_from_each_side(load_script, capsys):
+    """``scripts/object_views.py`` (the README's colour probe of the camera's T = 4 line): from
+    4 m on each of four sides the object fills part of the frame, its colour is the one its index
+    picks, and a score is reported per view; bad lists and objects are refused."""
+    from litterlab.sim.camera import CUBE_COLOURS, SPHERE_COLOURS
+
+    probe = load_script("object_views")
+    rows = probe.main(["--objects", "2,4", "--distances", "4"])
+    assert [r["object"] for r in rows] == [2, 4]
+    assert rows[0]["albedo"] == pytest.approx(CUBE_COLOURS[2].tolist())
+    assert rows[1]["albedo"] == pytest.approx(SPHERE_COLOURS[0].tolist())
+    for r in rows:
+        assert [v["side"] for v in r["views"]] == list(probe.SIDES)
+        assert all(v["pixels"] > 0 for v in r["views"])
+        assert 0 <= r["kept"] <= len(r["views"])
+        assert all(math.isnan(v["score"]) or 0 <= v["score"] <= 1 for v in r["views"])
+    assert "object 4 (sphere" in capsys.readouterr().out
+    for bad in (["--objects", "11"], ["--distances", "a"], ["--distances", "-1"]):
+        with pytest.raises(SystemExit):
+            probe.main(bad)
