@@ -5,50 +5,28 @@ detector's score on frames rendered from a few distances on four sides, with the
         [--distances 3,4,5,6] [--objects 0,2] [--t-camera T] [--seed 0]
 
 A search shows each object from the views its path happens to take (``scripts/object_evidence.py``
-counts them). This fixes the views instead: the camera at the scene's depth, ``d`` m from the
-object's centre to the west, south, east and north, heading at it, for each ``--distances`` d. Per
-view it renders one frame (noise ``--seed``), runs the camera's detector (at the world's T, or at
-``--t-camera``) and takes the largest score of an instance over the object's pixels. Per object it
-prints its class and albedo colour (picked per object from its index,
-:data:`~litterlab.sim.camera.CUBE_COLOURS` and :data:`~litterlab.sim.camera.SPHERE_COLOURS`), its
-pixels in the first view, the scores' median and largest, and in how many views the score reaches
-the paper's 0.8. A diagnosis: it writes nothing.
+counts them). This fixes the views instead
+(:func:`~litterlab.experiments.detection.object_view_scores`): the camera at the scene's depth,
+``d`` m from the object's centre to the west, south, east and north, heading at it, for each
+``--distances`` d, one frame per view (noise ``--seed``), the camera's detector at the world's T
+or at ``--t-camera``. Per object it prints its class and albedo colour (picked per object from its
+index, :data:`~litterlab.sim.camera.CUBE_COLOURS` and :data:`~litterlab.sim.camera.SPHERE_COLOURS`),
+its pixels in the first view, the scores' median and largest, and in how many views the score
+reaches the paper's 0.8. A diagnosis: it writes nothing.
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 
 import numpy as np
 from _search import scene_name
 
-from litterlab import sim
 from litterlab.detect import load_detector
 from litterlab.detect.rules import DETECTION_THRESHOLD
+from litterlab.experiments.detection import object_view_scores
 from litterlab.experiments.our_runs import experiment_scene
-from litterlab.sim.camera import object_albedo
 from litterlab.world import worlds
-from litterlab.world.sensors import Pose, make_sensor
-
-SIDES = (0.0, 90.0, 180.0, 270.0)  # headings (deg from +x): the camera west, south, east, north of it
-
-
-def view_scores(scene, j: int, distances, detector, world: str, seed: int = 0) -> list[dict]:
-    """Object ``j`` of ``scene`` from ``d`` m on each side (heading at it), for each ``d``: its
-    pixels and the largest instance score over them (NaN where nothing is segmented there)."""
-    camera = make_sensor("camera")
-    cx, cy = scene.objects[j].center[:2]
-    out = []
-    for d in distances:
-        for side in SIDES:
-            a = math.radians(side)
-            pose = Pose(cx - d * math.cos(a), cy - d * math.sin(a), scene.depth, a)
-            frame = sim.render_camera(scene, pose, seed=seed, camera=camera, world=world)
-            px = frame.instance == j
-            scores = [inst.score for inst in detector(frame.image) if (inst.mask & px).any()]
-            out.append({"distance": d, "side": side, "pixels": int(px.sum()), "score": max(scores, default=math.nan)})
-    return out
 
 
 def _floats(text: str) -> list[float]:
@@ -75,19 +53,15 @@ def main(argv: list[str] | None = None) -> list[dict]:
     if not all(0 <= j < len(scene.objects) for j in chosen):
         ap.error(f"--objects: the scene has objects 0-{len(scene.objects) - 1}")
     detector = load_detector("camera", temperature=a.t_camera, world=a.world)
-    albedo = object_albedo(scene)
-    rows = []
-    for j in chosen:
-        views = view_scores(scene, j, distances, detector, a.world, a.seed)
-        s = np.array([v["score"] for v in views])
-        kept = int(np.sum(s >= DETECTION_THRESHOLD))
-        row = {"object": j, "cls": scene.objects[j].cls, "albedo": albedo[j].tolist(), "views": views, "kept": kept}
-        rows.append(row)
-        colour = "(" + ", ".join(f"{c:.2f}" for c in albedo[j]) + ")"
+    rows = object_view_scores(scene, detector, distances, a.world, a.seed, objects=chosen)
+    for row in rows:
+        s = np.array([v["score"] for v in row["views"]])
+        colour = "(" + ", ".join(f"{c:.2f}" for c in row["albedo"]) + ")"
         med, top = (f"{np.nanmedian(s):.2f}", f"{np.nanmax(s):.2f}") if np.isfinite(s).any() else ("-", "-")
         print(
-            f"object {j} ({row['cls']}, albedo {colour}): {views[0]['pixels']} px at {distances[0]:g} m; "
-            f"score median {med}, largest {top}; >= {DETECTION_THRESHOLD:g} in {kept} of {len(views)} views"
+            f"object {row['object']} ({row['cls']}, albedo {colour}): {row['views'][0]['pixels']} px at "
+            f"{distances[0]:g} m; score median {med}, largest {top}; >= {DETECTION_THRESHOLD:g} in "
+            f"{row['passed']} of {len(row['views'])} views"
         )
     return rows
 

@@ -402,17 +402,22 @@ def test_the_object_views_probe_shows_every_object_from_each_side(load_script, c
     """``scripts/object_views.py`` (the README's colour probe of the camera's T = 4 line): from
     4 m on each of four sides the object fills part of the frame, its colour is the one its index
     picks, and a score is reported per view; bad lists and objects are refused."""
+    from litterlab.detect import load_detector
+    from litterlab.experiments.detection import VIEW_SIDES
     from litterlab.sim.camera import CUBE_COLOURS, SPHERE_COLOURS
 
     probe = load_script("object_views")
     rows = probe.main(["--objects", "2,4", "--distances", "4"])
     assert [r["object"] for r in rows] == [2, 4]
+    assert rows == ll.experiments.object_view_scores(
+        ll.Scene.paper("scene1"), load_detector("camera", world="paper"), (4.0,), objects=[2, 4]
+    )
     assert rows[0]["albedo"] == pytest.approx(CUBE_COLOURS[2].tolist())
     assert rows[1]["albedo"] == pytest.approx(SPHERE_COLOURS[0].tolist())
     for r in rows:
-        assert [v["side"] for v in r["views"]] == list(probe.SIDES)
+        assert [v["side"] for v in r["views"]] == list(VIEW_SIDES)
         assert all(v["pixels"] > 0 for v in r["views"])
-        assert 0 <= r["kept"] <= len(r["views"])
+        assert 0 <= r["passed"] <= len(r["views"])
         assert all(math.isnan(v["score"]) or 0 <= v["score"] <= 1 for v in r["views"])
     assert "object 4 (sphere" in capsys.readouterr().out
     for bad in (["--objects", "11"], ["--distances", "a"], ["--distances", "-1"]):

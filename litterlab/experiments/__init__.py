@@ -16,7 +16,8 @@ caches, all through one runner. Computation only; :mod:`litterlab.viz` draws.
 - :mod:`.temperature`: the paper's T, inferred once on scene 1.
 - :mod:`.calibration`: the §III-B sweeps that record what the tables are estimated from
   (``litterlab calibrate``).
-- :mod:`.detection`: the detectors' cached test-split evaluation.
+- :mod:`.detection`: the detectors' cached test-split evaluation, and :func:`object_view_scores`
+  (every object through the camera from the same views).
 - :mod:`.stats`: the one convention for "never", quartiles and ratios.
 - :mod:`.settings`: :data:`MAX_DISTANCE`, :data:`N_SEEDS`, the held-out layouts and their seeds.
 
@@ -40,6 +41,7 @@ from .._util.lazy import lazy_names
 if TYPE_CHECKING:
     from .caches import Caches
     from .compare import STRATEGIES, Row, compare, ratio_table, summarise
+    from .detection import object_view_scores
     from .episodes import EpisodeJob
     from .held_out import LayoutRatios, held_out_ratios
     from .our_runs import EXPERIMENTS, Experiment, Results, Run, load_results, run_experiment
@@ -53,6 +55,7 @@ if TYPE_CHECKING:
 _LAZY = {
     ".caches": ("Caches",),
     ".compare": ("STRATEGIES", "Row", "compare", "ratio_table", "summarise"),
+    ".detection": ("object_view_scores",),
     ".episodes": ("EpisodeJob",),
     ".held_out": ("LayoutRatios", "held_out_ratios"),
     ".our_runs": ("EXPERIMENTS", "Experiment", "Results", "Run", "load_results", "run_experiment"),
@@ -92,6 +95,7 @@ __all__ = [
     "held_out_ratios",
     "job_key",
     "load_results",
+    "object_view_scores",
     "preset_path",
     "preset_rows",
     "quartiles",

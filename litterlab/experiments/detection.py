@@ -1,4 +1,6 @@
-"""The detectors' test-split evaluation behind the paper's Figs. 2-4, cached as JSON."""
+"""The detectors' test-split evaluation behind the paper's Figs. 2-4, cached as JSON, and
+:func:`object_view_scores`: every object of a scene through the camera's detector from the same
+views."""
 
 from __future__ import annotations
 
@@ -190,3 +192,49 @@ def _rule_stats(
             "on_floor": float(fa_floor[w].mean()) if w.any() else 0.0,
         },
     }
+
+
+#: Headings (degrees from +x) of :func:`object_view_scores`' views: the camera west, south, east
+#: and north of the object, looking at it.
+VIEW_SIDES = (0.0, 90.0, 180.0, 270.0)
+
+
+def object_view_scores(
+    scene, detector, distances=(3.0, 4.0, 5.0, 6.0), world: str = DEFAULT_WORLD, seed: int = 0, objects=None
+) -> list[dict]:
+    """Every object of ``scene`` (or the indices ``objects``, each rendered among the others)
+    through the camera ``detector`` from the same views: the camera
+    at the scene's depth ``d`` m from the object's centre on each of :data:`VIEW_SIDES`, heading
+    at it, for each ``d`` in ``distances``; one rendered frame per view (noise ``seed``).
+
+    A search shows each object from the views its path happens to take; fixed views tell what
+    belongs to the object. Returns per object its index, class, albedo (the simulator's colour,
+    picked from the index), the views (``distance``, ``side``, ``pixels`` of the object, ``score``:
+    the largest instance score over its pixels, NaN where nothing is segmented) and ``passed``,
+    how many views reach the paper's 0.8.
+    """
+    import math
+
+    from .. import sim
+    from ..detect.rules import DETECTION_THRESHOLD
+    from ..sim.camera import object_albedo
+    from ..world.sensors import Camera, Pose
+
+    camera = Camera.paper()  # the paper's camera, as make_sensor("camera") builds it
+    albedo = object_albedo(scene)
+    out = []
+    for j in range(len(scene.objects)) if objects is None else objects:
+        obj = scene.objects[j]
+        cx, cy = obj.center[:2]
+        views = []
+        for d in distances:
+            for side in VIEW_SIDES:
+                a = math.radians(side)
+                pose = Pose(cx - d * math.cos(a), cy - d * math.sin(a), scene.depth, a)
+                frame = sim.render_camera(scene, pose, seed=seed, camera=camera, world=world)
+                px = frame.instance == j
+                best = max((i.score for i in detector(frame.image) if (i.mask & px).any()), default=math.nan)
+                views.append({"distance": d, "side": side, "pixels": int(px.sum()), "score": best})
+        passed = sum(v["score"] >= DETECTION_THRESHOLD for v in views)
+        out.append({"object": j, "cls": obj.cls, "albedo": albedo[j].tolist(), "views": views, "passed": passed})
+    return out

@@ -321,3 +321,29 @@ def show(T=1.0):
 
 
 _ = widgets.interact(show, T=widgets.FloatSlider(value=dets["sonar"].temperature, min=1.0, max=24.0, step=1.0))
+
+# %% [markdown]
+# ## Which objects pass 0.8 at the paper's `T`
+#
+# At `T = 4` the camera's confidences crowd the 0.8 line, so which objects pass it is not left to
+# chance frame by frame: it belongs to the object. Here every object of scene 1 is seen through the
+# camera from the same eight views (3 and 5 m away, on four sides, looking at it). The simulator
+# picks each object's colour from its index:
+
+# %%
+views = ll.experiments.object_view_scores(ll.Scene.paper("scene1"), dets["camera"], distances=(3.0, 5.0))
+for row in views:
+    s = np.array([v["score"] for v in row["views"]])
+    colour = ", ".join(f"{c:.2f}" for c in row["albedo"])
+    print(
+        f"object {row['object']:>2} {row['cls']:<6} albedo ({colour}): median score {np.nanmedian(s):.2f}, "
+        f"largest {np.nanmax(s):.2f}, >= 0.8 in {row['passed']} of {len(s)} views"
+    )
+
+# %% [markdown]
+# The yellow cubes, the white sphere and the cyan one stay under 0.8 from every view, and the
+# paper's rule never keeps them. Size and depth are not the reason: spheres 4 and 5 fill the same
+# pixels at the same depth. A search with the camera alone misses cube 2 and sphere 5 in every
+# seed and sphere 7 in most, however often it passes them, and green cube 3, which passes only from
+# views that search does not take (notebook 06; README, "Why the camera alone never finishes"). At
+# `T = 1` all of them score near 1.
