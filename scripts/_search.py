@@ -1,12 +1,14 @@
 """What the episode diagnostics share: the options of one search and running it.
 
-``scripts/forgetting.py`` and ``scripts/decision_scores.py`` each watch a search with an episode
-observer; this module spells their common options once (``--world``, ``--scene``,
+``scripts/forgetting.py``, ``scripts/decision_scores.py`` and ``scripts/object_evidence.py``
+each watch a search with an episode observer (``scripts/sonar_rate_whatif.py`` runs them
+unwatched); this module spells their common options once (``--world``, ``--scene``,
 ``--measurement``, ``--planner``, ``--spacing``, ``--sensors``, ``--max-distance``,
-``--sonar-rate``) and runs the search as both do. ``--scene`` is scene 1 by default, or ``scene2`` or a held-out layout
-``random-SEED``, named as the experiments name them
-(:func:`~litterlab.experiments.our_runs.experiment_scene`). Not a script itself (the leading
-underscore): the scripts import it from their own folder.
+``--sonar-rate``) and runs the search as all of them do. ``--scene`` is scene 1 by default, or
+``scene2`` or a held-out layout ``random-SEED``, named as the experiments name them
+(:func:`~litterlab.experiments.our_runs.experiment_scene`; ``scripts/object_views.py`` reads it
+with :func:`scene_name` too). Not a script itself (the leading underscore): the scripts import it
+from their own folder.
 
 ``--sonar-rate`` samples the sonar at another rate than the paper's 20 Hz (a what-if:
 ``scripts/sonar_rate_whatif.py``). ``run_episode`` builds its sensors by name, so

@@ -39,7 +39,6 @@ from _search import add_search_args, planner_of, run_search, sensors_of
 
 from litterlab.experiments.our_runs import experiment_scene
 from litterlab.mapping import SensorModel
-from litterlab.mapping.calibrate import SWEEP_TEMPERATURES
 
 
 class Evidence:
@@ -103,6 +102,20 @@ def _span(values, digits: int = 1) -> str:
     return f"{min(values):.{digits}f}-{max(values):.{digits}f}"
 
 
+def _camera_frames(rows: list[dict], j: int) -> dict:
+    """Over the samples ``rows``: the camera frames that showed object ``j`` (how many, their
+    distances), its scores in those that segmented it, and how many the rule kept it in."""
+    shown = [r for r in rows if "shown" in r and r["shown"][j] > 0]
+    scores = [float(r["score"][j]) for r in shown if np.isfinite(r["score"][j])]
+    return {
+        "shown": len(shown),
+        "ranges": [float(r["range"][j]) for r in shown],
+        "segmented": len(scores),
+        "scores": scores,
+        "kept": sum(int(r["kept"][j] > 0) for r in shown),
+    }
+
+
 def legs(ev: Evidence, j: int) -> list[dict]:
     """Object ``j``'s evidence per leg: for each sensor the samples that moved its log-odds (how
     many, total raise and lowering, their distances), the camera frames that showed it, and its
@@ -122,16 +135,8 @@ def legs(ev: Evidence, j: int) -> list[dict]:
                 "down": float(steps[steps < 0].sum()),
                 "ranges": [float(r["range"][j]) for r in moved],
             }
-        shown = [r for r in rows if "shown" in r and r["shown"][j] > 0]
-        if shown:
-            scores = [float(r["score"][j]) for r in shown if np.isfinite(r["score"][j])]
-            d["camera_frames"] = {
-                "shown": len(shown),
-                "ranges": [float(r["range"][j]) for r in shown],
-                "segmented": len(scores),
-                "scores": scores,
-                "kept": sum(int(r["kept"][j] > 0) for r in shown),
-            }
+        frames = _camera_frames(rows, j)
+        d["camera_frames"] = frames if frames["shown"] else None
         ls = [float(r["logodds"][j]) for r in rows]
         d["logodds"] = (ls[0] - float(rows[0]["delta"][j]), ls[-1], min(ls), max(ls))
         out.append(d)
@@ -170,17 +175,17 @@ def per_object(ev: Evidence, found_at: np.ndarray) -> list[dict]:
     frames = [r for r in ev.rows if "shown" in r]
     out = []
     for j, o in enumerate(ev.scene.objects):
-        shown = [r for r in frames if r["shown"][j] > 0]
-        scores = [float(r["score"][j]) for r in shown if np.isfinite(r["score"][j])]
+        c = _camera_frames(frames, j)
+        nearest = min(c["ranges"], default=math.nan)
         out.append(
             {
                 "object": j,
                 "cls": o.cls,
                 "found_at": float(found_at[j]),
-                "shown": len(shown),
-                "nearest": min((float(r["range"][j]) for r in shown), default=math.nan),
-                "scores": scores,
-                "kept": sum(int(r["kept"][j] > 0) for r in shown),
+                "shown": c["shown"],
+                "nearest": nearest,
+                "scores": c["scores"],
+                "kept": c["kept"],
             }
         )
     for d in out:
@@ -218,14 +223,14 @@ def main(argv: list[str] | None = None) -> list[dict]:
     sensors = sensors_of(ap, a)
     if a.t_camera is not None and (a.measurement != "pipeline" or "camera" not in sensors):
         ap.error("--t-camera needs --measurement pipeline and the camera among --sensors")
-    if a.t_camera is not None and not any(abs(a.t_camera - t) < 1e-9 for t in SWEEP_TEMPERATURES):
-        held = ", ".join(f"{t:g}" for t in SWEEP_TEMPERATURES)
-        ap.error(f"--t-camera {a.t_camera:g}: the sweep records hold T = {held}")
+    try:  # a T the sweep records do not hold is refused by the sweep itself (Sweep.at)
+        models, detectors = _at_temperature(a, sensors)
+    except ValueError as e:
+        ap.error(f"--t-camera {a.t_camera:g}: {e}")
     n = len(experiment_scene(a.scene).objects)
     if a.object is not None and not 0 <= a.object < n:
         ap.error(f"--object {a.object}: the scene has objects 0-{n - 1}")
     ev = Evidence()
-    models, detectors = _at_temperature(a, sensors)
     res = run_search(a, sensors, planner_of(a), a.seed, ev, models=models, detectors=detectors)
     if a.all:
         return per_object(ev, res.found_at)

@@ -22,15 +22,12 @@ import argparse
 import numpy as np
 from _search import scene_name
 
+from litterlab.cli._common import csv_list
 from litterlab.detect import load_detector
 from litterlab.detect.rules import DETECTION_THRESHOLD
 from litterlab.experiments.detection import object_view_scores
 from litterlab.experiments.our_runs import experiment_scene
 from litterlab.world import worlds
-
-
-def _floats(text: str) -> list[float]:
-    return [float(x) for x in text.split(",") if x.strip()]
 
 
 def main(argv: list[str] | None = None) -> list[dict]:
@@ -44,10 +41,10 @@ def main(argv: list[str] | None = None) -> list[dict]:
     a = ap.parse_args(argv)
     scene = experiment_scene(a.scene)
     try:
-        distances = _floats(a.distances)
-        chosen = [int(x) for x in a.objects.split(",")] if a.objects else list(range(len(scene.objects)))
-    except ValueError:
-        ap.error("--distances and --objects are comma-separated numbers")
+        distances = csv_list(a.distances, float, "distances")
+        chosen = csv_list(a.objects, int, "objects") if a.objects else list(range(len(scene.objects)))
+    except ValueError as e:
+        ap.error(str(e))
     if not distances or min(distances) <= 0:
         ap.error("--distances must be positive")
     if not all(0 <= j < len(scene.objects) for j in chosen):
