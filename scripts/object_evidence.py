@@ -4,6 +4,7 @@ sensor, and in pipeline mode what the camera's network made of the frames that s
     .venv/bin/python scripts/object_evidence.py [--world paper|seabed] [--scene scene1|scene2|random-SEED]
         [--seed 0] [--object J] [--measurement pipeline|model] [--planner NAME] [--spacing 6]
         [--sensors camera,sonar] [--max-distance 150] [--sonar-rate 20] [--all] [--t-camera T]
+        [--camera-weights PATH]
 
 Runs the world's search (as ``scripts/decision_scores.py`` does) and follows object ``J`` (an
 index into ``scene.objects``; by default the one found last, or one never found). After every
@@ -25,7 +26,9 @@ camera frames that showed it (how near), segmented it (the scores' range and med
 ``--t-camera T`` runs the camera's detector at temperature T with the tables its shipped sweep
 record gives at T (:func:`~litterlab.mapping.calibrate.tables_at`; T one of the recorded
 :data:`~litterlab.mapping.calibrate.SWEEP_TEMPERATURES`), instead of the world's: a what-if beyond
-the shipped fit. A diagnosis: it writes nothing.
+the shipped fit. ``--camera-weights PATH`` runs another camera network (a what-if's, such as
+``scripts/colour_whatif.py`` writes) at the world's T, or at ``--t-camera``, judged by the same
+tables. A diagnosis: it writes nothing.
 """
 
 from __future__ import annotations
@@ -200,16 +203,19 @@ def per_object(ev: Evidence, found_at: np.ndarray) -> list[dict]:
 
 
 def _at_temperature(a: argparse.Namespace, sensors: tuple[str, ...]) -> tuple[dict | None, dict | None]:
-    """``--t-camera``: the camera's tables and detector at that temperature (else the world's)."""
-    if a.t_camera is None:
+    """``--t-camera`` and ``--camera-weights``: the camera's tables at that temperature (else the
+    world's) and its detector, from those weights (else the shipped ones) at that temperature."""
+    if a.t_camera is None and a.camera_weights is None:
         return None, None
     from litterlab.detect import load_detector
     from litterlab.mapping.calibrate import tables_at
 
-    models = {"camera": tables_at("camera", a.t_camera, world=a.world)}
-    if "sonar" in sensors:
-        models["sonar"] = SensorModel.load("sonar", world=a.world)
-    return models, {"camera": load_detector("camera", temperature=a.t_camera, world=a.world)}
+    models = None
+    if a.t_camera is not None:
+        models = {"camera": tables_at("camera", a.t_camera, world=a.world)}
+        if "sonar" in sensors:
+            models["sonar"] = SensorModel.load("sonar", world=a.world)
+    return models, {"camera": load_detector("camera", temperature=a.t_camera, path=a.camera_weights, world=a.world)}
 
 
 def main(argv: list[str] | None = None) -> list[dict]:
@@ -219,14 +225,16 @@ def main(argv: list[str] | None = None) -> list[dict]:
     ap.add_argument("--object", type=int, default=None, help="object index (default: the last found)")
     ap.add_argument("--all", action="store_true", help="one line per object over the whole search")
     ap.add_argument("--t-camera", type=float, default=None, help="the camera's detector and tables at this T")
+    ap.add_argument("--camera-weights", default=None, help="another camera network (.pt), judged by the same tables")
     a = ap.parse_args(argv)
     sensors = sensors_of(ap, a)
-    if a.t_camera is not None and (a.measurement != "pipeline" or "camera" not in sensors):
-        ap.error("--t-camera needs --measurement pipeline and the camera among --sensors")
+    for flag, value in (("--t-camera", a.t_camera), ("--camera-weights", a.camera_weights)):
+        if value is not None and (a.measurement != "pipeline" or "camera" not in sensors):
+            ap.error(f"{flag} needs --measurement pipeline and the camera among --sensors")
     try:  # a T the sweep records do not hold is refused by the sweep itself (Sweep.at)
         models, detectors = _at_temperature(a, sensors)
     except ValueError as e:
-        ap.error(f"--t-camera {a.t_camera:g}: {e}")
+        ap.error(str(e))
     n = len(experiment_scene(a.scene).objects)
     if a.object is not None and not 0 <= a.object < n:
         ap.error(f"--object {a.object}: the scene has objects 0-{n - 1}")

@@ -373,8 +373,9 @@ def test_the_object_evidence_trace_accounts_for_every_change_of_an_objects_log_o
 def test_the_object_evidence_trace_lists_every_object_and_runs_the_camera_at_another_t(load_script, capsys):
     """``--all``: one line per object, its find as the search recorded it, no camera frames in
     model mode. ``--t-camera T``: the camera's detector at T with the tables its sweep record
-    gives at T (at the world's own T, the shipped tables); refused off the recorded T, in model
-    mode, or without the camera."""
+    gives at T (at the world's own T, the shipped tables). ``--camera-weights``: that network at
+    the world's T. Refused off the recorded T, for a missing weights file, in model mode, or
+    without the camera."""
     from litterlab.mapping.calibrate import tables_at
 
     ev_mod = load_script("object_evidence")
@@ -382,17 +383,27 @@ def test_the_object_evidence_trace_lists_every_object_and_runs_the_camera_at_ano
     assert [d["object"] for d in out] == list(range(11))
     assert all(d["shown"] == 0 and d["kept"] == 0 for d in out)
     assert sum(math.isfinite(d["found_at"]) for d in out) == capsys.readouterr().out.count("found at")
-    a = argparse.Namespace(t_camera=1.0, world="paper")
+    a = argparse.Namespace(t_camera=1.0, camera_weights=None, world="paper")
     models, detectors = ev_mod._at_temperature(a, ("camera", "sonar"))
     assert np.array_equal(models["camera"].flat_tp, tables_at("camera", 1.0, world="paper").flat_tp)
     assert np.array_equal(models["sonar"].flat_tp, ll.SensorModel.load("sonar", world="paper").flat_tp)
     assert detectors["camera"].temperature == 1.0
     shipped = ll.SensorModel.load("camera", world="paper")
     assert np.array_equal(tables_at("camera", 4.0, world="paper").flat_tp, shipped.flat_tp)  # the world's T
+    # --camera-weights: that network at the world's T, the shipped tables
+    weights = ll.worlds.get("paper").weights_path("camera")
+    a = argparse.Namespace(t_camera=None, camera_weights=str(weights), world="paper")
+    models, detectors = ev_mod._at_temperature(a, ("camera",))
+    assert models is None
+    assert detectors["camera"].temperature == ll.worlds.get("paper").temperature["camera"]
+    img = ll.sim.render_camera(ll.Scene.paper("scene1"), ll.Pose(8.0, 18.6, -18.0, 0.0)).image
+    assert np.array_equal(detectors["camera"].logits(img[None]), ll.detect.load_detector("camera").logits(img[None]))
     for bad in (
         ["--t-camera", "1.7"],
         ["--t-camera", "1", "--measurement", "model"],
         ["--t-camera", "1", "--sensors", "sonar"],
+        ["--camera-weights", "/nonexistent.pt"],
+        ["--camera-weights", str(weights), "--measurement", "model"],
     ):
         with pytest.raises(SystemExit):
             ev_mod.main(bad)
@@ -423,3 +434,42 @@ def test_the_object_views_probe_shows_every_object_from_each_side(load_script, c
     for bad in (["--objects", "11"], ["--distances", "a"], ["--distances", "-1"]):
         with pytest.raises(SystemExit):
             probe.main(bad)
+
+
+@pytest.mark.slow
+def test_the_colour_whatif_balances_colours_and_paints_only_the_asked_objects(load_script, tmp_path):
+    """``scripts/colour_whatif.py`` (the README's test of the camera's colour line): by index the
+    training frames hold the first colour of each class far more often than the fourth; the
+    hashed pick draws each from its class's palette and evens them out; painting restores the
+    simulator's albedo afterwards and changes only the painted objects' pixels; a small what-if
+    network trains and is compared colour by colour."""
+    from litterlab import sim
+    from litterlab.sim import camera as camera_sim
+    from litterlab.world.sensors import Pose
+
+    cw = load_script("colour_whatif")
+    by_index, hashed = cw.colour_counts(300, "paper"), cw.colour_counts(300, "paper", cw.by_hash)
+    assert sum(by_index.values()) == sum(hashed.values())
+    for cls, names in cw.NAMES.items():
+        assert by_index[cls, names[0]] > 3 * by_index[cls, names[3]]
+        assert max(hashed[cls, n] for n in names) < 1.6 * min(hashed[cls, n] for n in names)
+    scene = ll.Scene.paper("scene1")
+    albedo = cw.balanced_albedo(scene)
+    for j, o in enumerate(scene.objects):
+        assert (cw.palette(o.cls) == albedo[j]).all(axis=1).any()
+    shipped = camera_sim.object_albedo
+    pose = Pose(8.0, 18.6, scene.depth, 0.0)  # 1.2 m west of cube 2, heading at it
+    plain = sim.render_camera(scene, pose, seed=0)
+    with cw.albedo_by(cw._painted(shipped, [2], cw.palette("cube")[0])):
+        red = sim.render_camera(scene, pose, seed=0)
+    assert camera_sim.object_albedo is shipped
+    changed = (plain.image != red.image).any(axis=-1)
+    assert changed[plain.instance == 2].mean() > 0.5
+    assert not changed[plain.instance != 2].any()
+    det = cw.train_balanced("paper", {"train": 12, "val": 4}, epochs=1)
+    assert det.card["training"]["epochs"] == 1
+    assert det.temperature == 1.0
+    res = cw.colour_margins(det, "paper", 4.0, distances=(3.0,))
+    assert set(res) == {(c, n) for c, names in cw.NAMES.items() for n in names}
+    assert all(0 <= p <= n for _, p, n in res.values())
+    assert res["cube", "red"][2] == 4 * sum(o.cls == "cube" for o in scene.objects)

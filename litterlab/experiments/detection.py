@@ -1,11 +1,12 @@
 """The detectors' test-split evaluation behind the paper's Figs. 2-4, cached as JSON, and
 :func:`object_view_scores`: every object of a scene through the camera's detector from the same
-views."""
+views (:func:`view_poses`)."""
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -14,6 +15,7 @@ import numpy as np
 
 from .._util.io import atomic_write_text
 from ..world import worlds
+from ..world.sensors import Pose
 from ..world.worlds import DEFAULT_WORLD
 
 
@@ -199,6 +201,19 @@ def _rule_stats(
 VIEW_SIDES = (0.0, 90.0, 180.0, 270.0)
 
 
+def view_poses(scene, j: int, distances) -> list[tuple[float, float, Pose]]:
+    """The fixed views of object ``j`` of ``scene``: for each ``d`` in ``distances`` and each side
+    of :data:`VIEW_SIDES` (degrees), ``(d, side, pose)`` with the camera at the scene's depth ``d`` m
+    from the object's centre on that side, heading at it."""
+    cx, cy = scene.objects[j].center[:2]
+    out = []
+    for d in distances:
+        for side in VIEW_SIDES:
+            a = math.radians(side)
+            out.append((d, side, Pose(cx - d * math.cos(a), cy - d * math.sin(a), scene.depth, a)))
+    return out
+
+
 def object_view_scores(
     scene, detector, distances=(3.0, 4.0, 5.0, 6.0), world: str = DEFAULT_WORLD, seed: int = 0, objects=None
 ) -> list[dict]:
@@ -213,28 +228,22 @@ def object_view_scores(
     the largest instance score over its pixels, NaN where nothing is segmented) and ``passed``,
     how many views reach the paper's 0.8.
     """
-    import math
-
     from .. import sim
     from ..detect.rules import DETECTION_THRESHOLD
     from ..sim.camera import object_albedo
-    from ..world.sensors import Camera, Pose
+    from ..world.sensors import Camera
 
     camera = Camera.paper()  # the paper's camera, as make_sensor("camera") builds it
     albedo = object_albedo(scene)
     out = []
     for j in range(len(scene.objects)) if objects is None else objects:
         obj = scene.objects[j]
-        cx, cy = obj.center[:2]
         views = []
-        for d in distances:
-            for side in VIEW_SIDES:
-                a = math.radians(side)
-                pose = Pose(cx - d * math.cos(a), cy - d * math.sin(a), scene.depth, a)
-                frame = sim.render_camera(scene, pose, seed=seed, camera=camera, world=world)
-                px = frame.instance == j
-                best = max((i.score for i in detector(frame.image) if (i.mask & px).any()), default=math.nan)
-                views.append({"distance": d, "side": side, "pixels": int(px.sum()), "score": best})
+        for d, side, pose in view_poses(scene, j, distances):
+            frame = sim.render_camera(scene, pose, seed=seed, camera=camera, world=world)
+            px = frame.instance == j
+            best = max((i.score for i in detector(frame.image) if (i.mask & px).any()), default=math.nan)
+            views.append({"distance": d, "side": side, "pixels": int(px.sum()), "score": best})
         passed = sum(v["score"] >= DETECTION_THRESHOLD for v in views)
         out.append({"object": j, "cls": obj.cls, "albedo": albedo[j].tolist(), "views": views, "passed": passed})
     return out

@@ -347,3 +347,11 @@ for row in views:
 # seed and sphere 7 in most, however often it passes them, and green cube 3, which passes only from
 # views that search does not take (notebook 06; README, "Why the camera alone never finishes"). At
 # `T = 1` all of them score near 1.
+#
+# Nor is it that the network saw these colours less often. The index-picked colours do make the
+# training frames unbalanced (667 red cubes against 134 green ones), but a network retrained with
+# every colour equally often (`scripts/colour_whatif.py`, about 22 minutes) keeps the same line:
+# the yellow cube and the white sphere still pass 0.8 from none of the views. What the failing
+# colours share is how close they render to the sand. The water has absorbed the red, so every
+# colour differs from the sand only in green and blue, and the four nearest it get the four
+# smallest margins over background.

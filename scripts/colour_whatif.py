@@ -1,0 +1,241 @@
+"""What-if: the camera's network trained on frames whose litter colours do not depend on the
+object's index, beside the shipped one, on the same views.
+
+    .venv/bin/python scripts/colour_whatif.py [--world paper] [--epochs 16] [--frames 1500,300]
+        [--out PATH] [--weights PATH]
+
+The simulator picks each object's albedo from its index in the scene
+(:func:`litterlab.sim.camera.object_albedo`: ``CUBE_COLOURS[j % 4]`` or ``SPHERE_COLOURS[j % 4]``).
+A training frame holds no object in 20 % of draws, one in 40 % and two to five in the rest
+(:mod:`litterlab.sim.datasets`), so the first colour of each class is drawn about five times as
+often as the fourth: in the paper world's 1500 training frames, 667 red cubes against 134 green
+ones, 675 orange spheres against 164 cyan ones (printed). This script renders the same frames
+(the same scenes, poses and noise, ``--frames`` train and validation) with each object's colour
+drawn uniformly from its class's four by a hash of the frame and the index
+(:func:`balanced_albedo`), trains a network on them as ``litterlab train`` trains the shipped one
+(same recipe, seed and epochs), and then puts both networks through the same fixed views:
+every object of scene 1 in each of its class's four colours, at 3-6 m on four sides
+(:func:`litterlab.experiments.detection.object_view_scores`). Per colour it prints the median
+pooled margin of the object's class over background (nats, at T = 1) and in how many views the
+class score passes the paper's 0.8 at the world's camera T, beside how far that colour renders
+from the sand (:func:`sand_contrast`).
+
+The detector goes to ``--out`` (default ``/tmp/camera_colour_whatif.pt``, its card beside it),
+never to ``data/``: nothing shipped changes. ``--weights PATH`` skips the training and compares a
+detector written so before. About 30 minutes on 2 cores at the full frames and 16 epochs
+(README "Why the camera alone never finishes").
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import time
+import zlib
+from collections import Counter
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+
+import litterlab.sim.camera as camera_sim
+from litterlab.cli._common import csv_list
+from litterlab.detect import load_detector
+from litterlab.detect import train as training
+from litterlab.detect.detector import Detector, save_detector
+from litterlab.experiments.detection import object_view_scores, view_poses
+from litterlab.experiments.our_runs import experiment_scene
+from litterlab.sim import render_camera
+from litterlab.sim.datasets import make_dataset, sample
+from litterlab.world import worlds
+from litterlab.world.sensors import Camera
+
+NAMES = {
+    "cube": ("red", "blue", "yellow", "green"),
+    "sphere": ("orange", "white", "pink", "cyan"),
+}
+
+
+def palette(cls: str) -> np.ndarray:
+    """The four albedos the simulator gives objects of class ``cls``."""
+    return camera_sim.CUBE_COLOURS if cls == "cube" else camera_sim.SPHERE_COLOURS
+
+
+def by_index(scene, j: int) -> int:
+    """The simulator's pick: object ``j`` gets its class's colour ``j % 4``."""
+    return j % 4
+
+
+def by_hash(scene, j: int) -> int:
+    """The what-if's pick: a colour drawn uniformly from the four by a hash of the scene's name
+    (one per training frame) and the object's index."""
+    return int(np.random.default_rng([zlib.crc32(scene.name.encode()), j]).integers(4))
+
+
+def balanced_albedo(scene) -> np.ndarray:
+    """:func:`~litterlab.sim.camera.object_albedo` with each object's colour picked by
+    :func:`by_hash`, not by its index."""
+    rows = [palette(o.cls)[by_hash(scene, j)] for j, o in enumerate(scene.objects)]
+    return np.array([*rows, camera_sim.SAND], dtype=np.float32).reshape(-1, 3)
+
+
+@contextlib.contextmanager
+def albedo_by(pick) -> Iterator[None]:
+    """Render the camera with ``pick(scene) -> (n_objects + 1, 3)`` albedos in place of the
+    simulator's, restored afterwards."""
+    shipped = camera_sim.object_albedo
+    camera_sim.object_albedo = pick
+    try:
+        yield
+    finally:
+        camera_sim.object_albedo = shipped
+
+
+def colour_counts(n: int, world: str, pick=by_index) -> Counter:
+    """How many objects of each (class, colour name) ``n`` training frames hold, colours picked by
+    ``pick(scene, j)``."""
+    out: Counter = Counter()
+    for i in range(n):
+        scene = sample("camera", "train", 0, i, world)[0]
+        for j, o in enumerate(scene.objects):
+            out[(o.cls, NAMES[o.cls][pick(scene, j)])] += 1
+    return out
+
+
+def train_balanced(world: str, frames: dict[str, int], epochs: int) -> Detector:
+    """A camera network trained on ``frames`` per split rendered with :func:`balanced_albedo`."""
+    wld = worlds.get(world)
+    with albedo_by(balanced_albedo):
+        data = {s: make_dataset("camera", s, n, seed=0, world=wld) for s, n in frames.items()}
+    t = time.perf_counter()
+    model, history = training.train_model(data["train"], data["val"], epochs=epochs, seed=0, progress=True)
+    det = Detector("camera", model, 1.0, classes=tuple(wld.classes["camera"]))
+    det.card = {
+        "sensor": "camera",
+        "world": wld.name,
+        "what_if": "litter colours drawn by a hash of the frame and index, not by the index",
+        "frames": frames,
+        "training": history,
+        "train_minutes": (time.perf_counter() - t) / 60,
+    }
+    return det
+
+
+def colour_margins(
+    det: Detector, world: str, t: float, distances=(3.0, 4.0, 5.0, 6.0)
+) -> dict[tuple[str, str], tuple[float, int, int]]:
+    """Per (class, colour name): scene 1's objects of that class, all painted that colour (the
+    others keep theirs), from :func:`object_view_scores`'s views at ``distances``: the median
+    pooled margin of the class over background at T = 1 of the best instance on the object, and
+    the views whose class score at ``t`` reaches 0.8, of how many."""
+    scene = experiment_scene("scene1")
+    shipped = camera_sim.object_albedo
+    out = {}
+    for cls in NAMES:
+        js = [j for j, o in enumerate(scene.objects) if o.cls == cls]
+        for k, name in enumerate(NAMES[cls]):
+            at = _at(det, t)
+            with albedo_by(_painted(shipped, js, palette(cls)[k])):
+                rows = object_view_scores(scene, at, distances, world, objects=js)
+            views = [v for r in rows for v in r["views"]]
+            margins = [at.margin_of[v["score"]] for v in views if np.isfinite(v["score"])]
+            passed = sum(r["passed"] for r in rows)
+            out[(cls, name)] = (float(np.median(margins)) if margins else np.nan, passed, len(views))
+    return out
+
+
+def sand_contrast(world: str, distances=(3.0, 4.0, 5.0, 6.0)) -> dict[tuple[str, str], tuple]:
+    """Per (class, colour name): how far the painted objects render from the sand, as
+    :func:`colour_margins` views them: the median over views of the distance (8-bit RGB levels)
+    between the median colour of the object's pixels and that of the floor's in the same frame,
+    and the medians over views of the object's and the floor's median colours (R, G, B levels)."""
+    scene = experiment_scene("scene1")
+    shipped, camera = camera_sim.object_albedo, Camera.paper()
+    out = {}
+    for cls in NAMES:
+        js = [j for j, o in enumerate(scene.objects) if o.cls == cls]
+        for k, name in enumerate(NAMES[cls]):
+            gaps, colours, floors = [], [], []
+            with albedo_by(_painted(shipped, js, palette(cls)[k])):
+                for j in js:
+                    for _, _, pose in view_poses(scene, j, distances):
+                        f = render_camera(scene, pose, seed=0, camera=camera, world=world)
+                        sand = (f.instance < 0) & np.isfinite(f.depth)
+                        colours.append(np.median(f.image[f.instance == j], axis=0))
+                        floors.append(np.median(f.image[sand], axis=0))
+                        gaps.append(float(np.linalg.norm(colours[-1] - floors[-1])))
+            out[(cls, name)] = (float(np.median(gaps)), np.median(colours, axis=0), np.median(floors, axis=0))
+    return out
+
+
+def _painted(shipped, js: list[int], colour: np.ndarray):
+    """``shipped``'s albedos with the objects ``js`` painted ``colour``."""
+
+    def pick(scene) -> np.ndarray:
+        a = shipped(scene).copy()
+        a[js] = colour
+        return a
+
+    return pick
+
+
+class _at:
+    """``det`` at temperature ``t`` as object_view_scores calls it, keeping each instance's
+    pooled margin of its class over background (T = 1) under its score (``margin_of``), so that a
+    view's score (the best instance on the object) gives that instance's margin."""
+
+    def __init__(self, det: Detector, t: float):
+        self.det, self.t, self.margin_of = det, t, {}
+
+    def __call__(self, image):
+        lg = self.det.logits(image)[0]
+        found = self.det.instances(lg, self.t)
+        for i in found:
+            pooled = lg[:, i.mask].mean(axis=1)
+            self.margin_of[i.score] = float(pooled[i.class_id] - pooled[0])
+        return found
+
+
+def main(argv: list[str] | None = None) -> dict:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--world", default="paper", choices=worlds.names())
+    ap.add_argument("--epochs", type=int, default=None, help="training epochs (default the shipped recipe's)")
+    ap.add_argument("--frames", default="1500,300", help="train,val frames (default 1500,300)")
+    ap.add_argument("--out", default="/tmp/camera_colour_whatif.pt")
+    ap.add_argument("--weights", default=None, help="compare this what-if detector instead of training one")
+    a = ap.parse_args(argv)
+    try:
+        n_train, n_val = csv_list(a.frames, int, "frames")
+    except ValueError as e:
+        ap.error(str(e))
+    wld = worlds.get(a.world)
+    epochs = training.recipe("camera", wld)["epochs"] if a.epochs is None else a.epochs
+    for label, pick in (("by index (shipped)", by_index), ("balanced", by_hash)):
+        c = colour_counts(n_train, wld.name, pick)
+        print(f"training objects, colours {label}: " + ", ".join(f"{n} {c[k, n]}" for k in NAMES for n in NAMES[k]))
+    if a.weights is None:
+        det = train_balanced(wld.name, {"train": n_train, "val": n_val}, epochs)
+        save_detector(det, Path(a.out))
+        print(f"what-if detector written to {a.out} ({det.card['train_minutes']:.1f} min of training)")
+    else:
+        det = load_detector("camera", path=a.weights, world=wld.name)
+    t = float(wld.temperature["camera"])
+    shipped = load_detector("camera", world=wld.name)
+    res = {"shipped": colour_margins(shipped, wld.name, t), "balanced": colour_margins(det, wld.name, t)}
+    res["sand"] = sand_contrast(wld.name)
+    floor = next(iter(res["sand"].values()))[2].astype(int)
+    print(
+        f"scene 1's objects painted each colour: their median colour and distance from the sand's {floor} "
+        f"(8-bit RGB), margin over background (T = 1), views >= 0.8 at T = {t:g}"
+    )
+    for key in res["shipped"]:
+        (m0, p0, n), (m1, p1, _) = res["shipped"][key], res["balanced"][key]
+        print(
+            f"  {key[0]:6s} {key[1]:6s}  RGB {res['sand'][key][1].astype(int)}, {res['sand'][key][0]:4.1f} from the "
+            f"sand   shipped {m0:5.2f} nats, {p0:3d}/{n}   balanced {m1:5.2f} nats, {p1:3d}/{n}"
+        )
+    return res
+
+
+if __name__ == "__main__":
+    main()
