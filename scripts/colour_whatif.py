@@ -2,7 +2,7 @@
 object's index, beside the shipped one, on the same views.
 
     .venv/bin/python scripts/colour_whatif.py [--world paper] [--epochs 16] [--frames 1500,300]
-        [--out PATH] [--weights PATH]
+        [--colours hash|index] [--train-seed 0] [--out PATH] [--weights PATH]
 
 The simulator picks each object's albedo from its index in the scene
 (:func:`litterlab.sim.camera.object_albedo`: ``CUBE_COLOURS[j % 4]`` or ``SPHERE_COLOURS[j % 4]``).
@@ -22,7 +22,9 @@ from the sand (:func:`sand_contrast`).
 
 The detector goes to ``--out`` (default ``/tmp/camera_colour_whatif.pt``, its card beside it),
 never to ``data/``: nothing shipped changes. ``--weights PATH`` skips the training and compares a
-detector written so before. About 30 minutes on 2 cores at the full frames and 16 epochs
+detector written so before. ``--colours index --train-seed 1`` is the control: the shipped frames
+and recipe, another seed, so that a retraining's own spread of the margins is measured beside
+what balancing does. About 22 minutes on 2 cores at the full frames and 16 epochs
 (README "Why the camera alone never finishes").
 """
 
@@ -102,18 +104,24 @@ def colour_counts(n: int, world: str, pick=by_index) -> Counter:
     return out
 
 
-def train_balanced(world: str, frames: dict[str, int], epochs: int) -> Detector:
-    """A camera network trained on ``frames`` per split rendered with :func:`balanced_albedo`."""
+def train_whatif(world: str, frames: dict[str, int], epochs: int, colours: str = "hash", seed: int = 0) -> Detector:
+    """A camera network trained (torch seed ``seed``) on ``frames`` per split, their colours
+    picked by :func:`by_hash` (``colours="hash"``, :func:`balanced_albedo`) or by the simulator's
+    index (``"index"``: the shipped frames; with another ``seed``, a control for how far a
+    retraining alone moves the margins)."""
+    if colours not in ("hash", "index"):
+        raise ValueError(f"colours must be 'hash' or 'index', got {colours!r}")
     wld = worlds.get(world)
-    with albedo_by(balanced_albedo):
+    with albedo_by(balanced_albedo if colours == "hash" else camera_sim.object_albedo):
         data = {s: make_dataset("camera", s, n, seed=0, world=wld) for s, n in frames.items()}
     t = time.perf_counter()
-    model, history = training.train_model(data["train"], data["val"], epochs=epochs, seed=0, progress=True)
+    model, history = training.train_model(data["train"], data["val"], epochs=epochs, seed=seed, progress=True)
     det = Detector("camera", model, 1.0, classes=tuple(wld.classes["camera"]))
     det.card = {
         "sensor": "camera",
         "world": wld.name,
-        "what_if": "litter colours drawn by a hash of the frame and index, not by the index",
+        "what_if": f"litter colours picked by {'a hash of the frame and index' if colours == 'hash' else 'index'}",
+        "train_seed": seed,
         "frames": frames,
         "training": history,
         "train_minutes": (time.perf_counter() - t) / 60,
@@ -203,6 +211,8 @@ def main(argv: list[str] | None = None) -> dict:
     ap.add_argument("--frames", default="1500,300", help="train,val frames (default 1500,300)")
     ap.add_argument("--out", default="/tmp/camera_colour_whatif.pt")
     ap.add_argument("--weights", default=None, help="compare this what-if detector instead of training one")
+    ap.add_argument("--colours", default="hash", choices=("hash", "index"), help="how training colours are picked")
+    ap.add_argument("--train-seed", type=int, default=0, help="the training's torch seed (shipped: 0)")
     a = ap.parse_args(argv)
     try:
         n_train, n_val = csv_list(a.frames, int, "frames")
@@ -214,14 +224,14 @@ def main(argv: list[str] | None = None) -> dict:
         c = colour_counts(n_train, wld.name, pick)
         print(f"training objects, colours {label}: " + ", ".join(f"{n} {c[k, n]}" for k in NAMES for n in NAMES[k]))
     if a.weights is None:
-        det = train_balanced(wld.name, {"train": n_train, "val": n_val}, epochs)
+        det = train_whatif(wld.name, {"train": n_train, "val": n_val}, epochs, a.colours, a.train_seed)
         save_detector(det, Path(a.out))
         print(f"what-if detector written to {a.out} ({det.card['train_minutes']:.1f} min of training)")
     else:
         det = load_detector("camera", path=a.weights, world=wld.name)
     t = float(wld.temperature["camera"])
     shipped = load_detector("camera", world=wld.name)
-    res = {"shipped": colour_margins(shipped, wld.name, t), "balanced": colour_margins(det, wld.name, t)}
+    res = {"shipped": colour_margins(shipped, wld.name, t), "what-if": colour_margins(det, wld.name, t)}
     res["sand"] = sand_contrast(wld.name)
     floor = next(iter(res["sand"].values()))[2].astype(int)
     print(
@@ -229,10 +239,10 @@ def main(argv: list[str] | None = None) -> dict:
         f"(8-bit RGB), margin over background (T = 1), views >= 0.8 at T = {t:g}"
     )
     for key in res["shipped"]:
-        (m0, p0, n), (m1, p1, _) = res["shipped"][key], res["balanced"][key]
+        (m0, p0, n), (m1, p1, _) = res["shipped"][key], res["what-if"][key]
         print(
             f"  {key[0]:6s} {key[1]:6s}  RGB {res['sand'][key][1].astype(int)}, {res['sand'][key][0]:4.1f} from the "
-            f"sand   shipped {m0:5.2f} nats, {p0:3d}/{n}   balanced {m1:5.2f} nats, {p1:3d}/{n}"
+            f"sand   shipped {m0:5.2f} nats, {p0:3d}/{n}   what-if {m1:5.2f} nats, {p1:3d}/{n}"
         )
     return res
 

@@ -466,7 +466,9 @@ def test_the_colour_whatif_balances_colours_and_paints_only_the_asked_objects(lo
     changed = (plain.image != red.image).any(axis=-1)
     assert changed[plain.instance == 2].mean() > 0.5
     assert not changed[plain.instance != 2].any()
-    det = cw.train_balanced("paper", {"train": 12, "val": 4}, epochs=1)
+    with pytest.raises(ValueError, match="colours"):
+        cw.train_whatif("paper", {"train": 2, "val": 2}, epochs=1, colours="random")
+    det = cw.train_whatif("paper", {"train": 12, "val": 4}, epochs=1)
     assert det.card["training"]["epochs"] == 1
     assert det.temperature == 1.0
     res = cw.colour_margins(det, "paper", 4.0, distances=(3.0,))

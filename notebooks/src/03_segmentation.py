@@ -348,10 +348,10 @@ for row in views:
 # views that search does not take (notebook 06; README, "Why the camera alone never finishes"). At
 # `T = 1` all of them score near 1.
 #
-# Nor is it that the network saw these colours less often. The index-picked colours do make the
-# training frames unbalanced (667 red cubes against 134 green ones), but a network retrained with
-# every colour equally often (`scripts/colour_whatif.py`, about 22 minutes) keeps the same line:
-# the yellow cube and the white sphere still pass 0.8 from none of the views. What the failing
-# colours share is how close they render to the sand. The water has absorbed the red, so every
-# colour differs from the sand only in green and blue, and the four nearest it get the four
-# smallest margins over background.
+# Nor is it that the network saw these colours less often, and mostly it is not the colours
+# either. The index-picked colours do make the training frames unbalanced (667 red cubes against
+# 134 green ones), but a network retrained with every colour equally often moves the margins less
+# than a second training of the shipped recipe on the same frames does (`scripts/colour_whatif.py`,
+# about 22 minutes a network). That second network passes the white sphere from 13 of 64 views and
+# the cyan one from 46. At `T = 4` the scores sit so near 0.8 that which objects cross it is
+# largely the network's own; only the yellow cube fails from every view in all three networks.
