@@ -104,10 +104,13 @@ for q, paper, single, spread in ll.experiments.results_rows()[4:9]:
 # (medians 0.69–0.73), so the paper's rule keeps none, while their neighbours cross it in 23–112
 # frames. With the camera at `T` = 1 (a what-if) the same search finds 10 of 11.
 #
-# What sets them apart is mostly their colour (`scripts/object_views.py`, every object from the
-# same 16 views): the simulator gives cube 2 yellow, sphere 5 white and sphere 7 cyan, and those
-# never pass 0.8 at `T` = 4 from any of the views, where the red, blue and orange objects pass in
-# 4–11. Green cube 3 passes in 4 of them, none of which its search takes.
+# In this network what sets them apart is their colour (`scripts/object_views.py`, every object
+# from the same 16 views): the simulator gives cube 2 yellow, sphere 5 white and sphere 7 cyan, and
+# those never pass 0.8 at `T` = 4 from any of the views, where the red, blue and orange objects pass
+# in 4–11. Green cube 3 passes in 4 of them, none of which its search takes. The colours' order is
+# the network's own, though: a second training of the same recipe passes the white and cyan spheres
+# from some views, and the camera alone still finds 8 of 11 with it (`scripts/colour_whatif.py`;
+# notebook 03).
 #
 # ## Why fusion helps, or does not: who lifted each object
 #
