@@ -18,7 +18,8 @@ every object of scene 1 in each of its class's four colours, at 3-6 m on four si
 (:func:`litterlab.experiments.detection.object_view_scores`). Per colour it prints the median
 pooled margin of the object's class over background (nats, at T = 1) and in how many views the
 class score passes the paper's 0.8 at the world's camera T, beside how far that colour renders
-from the sand (:func:`sand_contrast`).
+from the sand (:func:`sand_contrast`), and each network's AP50, share of sure true detections
+and share of detections above 0.8 at T on the camera's test split (:func:`test_split`).
 
 The detector goes to ``--out`` (default ``/tmp/camera_colour_whatif.pt``, its card beside it),
 never to ``data/``: nothing shipped changes. ``--weights PATH`` skips the training and compares a
@@ -176,6 +177,16 @@ def sand_contrast(world: str, distances=(3.0, 4.0, 5.0, 6.0)) -> dict[tuple[str,
     return out
 
 
+def test_split(det: Detector, world: str, t: float) -> tuple[float, float, float]:
+    """``det`` on the world's camera test split (the shipped 400 frames, as ``litterlab train``
+    reads or renders them): AP50 (the same at any T), the share of true detections scoring >= 0.9
+    at T = 1, and the share of all detections whose class score reaches 0.8 at ``t``."""
+    test = training.get_dataset("camera", "test", training.DEFAULT_SIZES["test"], seed=0, progress=False, world=world)
+    ev = training.evaluate(det, test, (1.0, t))
+    one, at = ev["1.0"], ev[str(float(t))]
+    return one["coco"]["all"]["AP50"], one["share_tp_above_0.9"], at["share_above_threshold"]
+
+
 def _painted(shipped, js: list[int], colour: np.ndarray):
     """``shipped``'s albedos with the objects ``js`` painted ``colour``."""
 
@@ -233,6 +244,20 @@ def main(argv: list[str] | None = None) -> dict:
     shipped = load_detector("camera", world=wld.name)
     res = {"shipped": colour_margins(shipped, wld.name, t), "what-if": colour_margins(det, wld.name, t)}
     res["sand"] = sand_contrast(wld.name)
+    for name, d in (("shipped", shipped), ("what-if", det)):
+        res[f"{name} test"] = test_split(d, wld.name, t)
+    _print(res, t)
+    return res
+
+
+def _print(res: dict, t: float) -> None:
+    """The comparison :func:`main` computed, as the README quotes it."""
+    for name in ("shipped", "what-if"):
+        ap, sure, kept = res[f"{name} test"]
+        print(
+            f"{name} network on the test split: AP50 {ap:.3f}, true detections >= 0.9 at T = 1: {sure:.1%}, "
+            f"detections >= 0.8 at T = {t:g}: {kept:.1%}"
+        )
     floor = next(iter(res["sand"].values()))[2].astype(int)
     print(
         f"scene 1's objects painted each colour: their median colour and distance from the sand's {floor} "
@@ -244,7 +269,6 @@ def main(argv: list[str] | None = None) -> dict:
             f"  {key[0]:6s} {key[1]:6s}  RGB {res['sand'][key][1].astype(int)}, {res['sand'][key][0]:4.1f} from the "
             f"sand   shipped {m0:5.2f} nats, {p0:3d}/{n}   what-if {m1:5.2f} nats, {p1:3d}/{n}"
         )
-    return res
 
 
 if __name__ == "__main__":

@@ -475,3 +475,10 @@ def test_the_colour_whatif_balances_colours_and_paints_only_the_asked_objects(lo
     assert set(res) == {(c, n) for c, names in cw.NAMES.items() for n in names}
     assert all(0 <= p <= n for _, p, n in res.values())
     assert res["cube", "red"][2] == 4 * sum(o.cls == "cube" for o in scene.objects)
+    # the test-split summary reproduces the shipped card's evaluation
+    shipped_det = ll.detect.load_detector("camera", world="paper")
+    ap, sure, kept = cw.test_split(shipped_det, "paper", 4.0)
+    card = shipped_det.card["metrics"]
+    assert ap == pytest.approx(card["1.0"]["AP50"])
+    assert sure == pytest.approx(card["1.0"]["share_tp_above_0.9"])
+    assert kept == pytest.approx(card["4.0"]["share_above_0.8"])
