@@ -14,12 +14,13 @@ ones, 675 orange spheres against 164 cyan ones (printed). This script renders th
 drawn uniformly from its class's four by a hash of the frame and the index
 (:func:`balanced_albedo`), trains a network on them as ``litterlab train`` trains the shipped one
 (same recipe, seed and epochs), and then puts both networks through the same fixed views:
-every object of scene 1 in each of its class's four colours, at 3-6 m on four sides
-(:func:`litterlab.experiments.detection.object_view_scores`). Per colour it prints the median
-pooled margin of the object's class over background (nats, at T = 1) and in how many views the
-class score passes the paper's 0.8 at the world's camera T, beside how far that colour renders
-from the sand (:func:`sand_contrast`), and each network's AP50, share of sure true detections
-and share of detections above 0.8 at T on the camera's test split (:func:`test_split`).
+every object of scene 1 in each of its class's four colours, at 3-6 m on four sides, as
+:func:`litterlab.experiments.detection.object_view_scores` views them, each view rendered once
+(:func:`painted_views`). Per colour it prints the median pooled margin of the object's class
+over background (nats, at T = 1) and in how many views the class score passes the paper's 0.8 at
+the world's camera T, beside how far that colour renders from the sand, and each network's AP50,
+share of sure true detections and share of detections above 0.8 at T on the camera's test split
+(:func:`test_split`).
 
 The detector goes to ``--out`` (default ``/tmp/camera_colour_whatif.pt``, its card beside it),
 never to ``data/``: nothing shipped changes. ``--weights PATH`` skips the training and compares a
@@ -46,7 +47,8 @@ from litterlab.cli._common import csv_list
 from litterlab.detect import load_detector
 from litterlab.detect import train as training
 from litterlab.detect.detector import Detector, save_detector
-from litterlab.experiments.detection import object_view_scores, view_poses
+from litterlab.detect.rules import DETECTION_THRESHOLD
+from litterlab.experiments.detection import best_on, view_poses
 from litterlab.experiments.our_runs import experiment_scene
 from litterlab.sim import render_camera
 from litterlab.sim.datasets import make_dataset, sample
@@ -130,51 +132,54 @@ def train_whatif(world: str, frames: dict[str, int], epochs: int, colours: str =
     return det
 
 
-def colour_margins(
-    det: Detector, world: str, t: float, distances=(3.0, 4.0, 5.0, 6.0)
-) -> dict[tuple[str, str], tuple[float, int, int]]:
-    """Per (class, colour name): scene 1's objects of that class, all painted that colour (the
-    others keep theirs), from :func:`object_view_scores`'s views at ``distances``: the median
-    pooled margin of the class over background at T = 1 of the best instance on the object, and
-    the views whose class score at ``t`` reaches 0.8, of how many."""
-    scene = experiment_scene("scene1")
-    shipped = camera_sim.object_albedo
-    out = {}
-    for cls in NAMES:
-        js = [j for j, o in enumerate(scene.objects) if o.cls == cls]
-        for k, name in enumerate(NAMES[cls]):
-            at = _at(det, t)
-            with albedo_by(_painted(shipped, js, palette(cls)[k])):
-                rows = object_view_scores(scene, at, distances, world, objects=js)
-            views = [v for r in rows for v in r["views"]]
-            margins = [at.margin_of[v["score"]] for v in views if np.isfinite(v["score"])]
-            passed = sum(r["passed"] for r in rows)
-            out[(cls, name)] = (float(np.median(margins)) if margins else np.nan, passed, len(views))
-    return out
+def painted_views(
+    dets: dict[str, Detector], world: str, t: float, distances=(3.0, 4.0, 5.0, 6.0)
+) -> tuple[dict[str, dict], dict[tuple[str, str], tuple]]:
+    """Scene 1's objects of each class, all painted each of its colours in turn (the others keep
+    theirs), from :func:`~litterlab.experiments.detection.view_poses`' views at ``distances``,
+    each view rendered once as
+    :func:`~litterlab.experiments.detection.object_view_scores` renders it and put through every
+    detector of ``dets``. Returns
 
-
-def sand_contrast(world: str, distances=(3.0, 4.0, 5.0, 6.0)) -> dict[tuple[str, str], tuple]:
-    """Per (class, colour name): how far the painted objects render from the sand, as
-    :func:`colour_margins` views them: the median over views of the distance (8-bit RGB levels)
-    between the median colour of the object's pixels and that of the floor's in the same frame,
-    and the medians over views of the object's and the floor's median colours (R, G, B levels)."""
+    * per detector name, per (class, colour name): the median pooled margin of the class over
+      background at T = 1 of the best instance on the object
+      (:func:`~litterlab.experiments.detection.best_on`), the views whose class score at ``t``
+      reaches 0.8, and how many views;
+    * per (class, colour name), how far the painted objects render from the sand: the median over
+      views of the distance (8-bit RGB levels) between the median colour of the object's pixels
+      and that of the floor's in the same frame, and the medians over views of the object's and
+      the floor's median colours (R, G, B levels).
+    """
     scene = experiment_scene("scene1")
     shipped, camera = camera_sim.object_albedo, Camera.paper()
-    out = {}
+    scores: dict[str, dict] = {name: {} for name in dets}
+    sand = {}
     for cls in NAMES:
         js = [j for j, o in enumerate(scene.objects) if o.cls == cls]
-        for k, name in enumerate(NAMES[cls]):
+        for k, colour in enumerate(NAMES[cls]):
+            margins: dict[str, list[float]] = {name: [] for name in dets}
+            passed = dict.fromkeys(dets, 0)
             gaps, colours, floors = [], [], []
             with albedo_by(_painted(shipped, js, palette(cls)[k])):
                 for j in js:
                     for _, _, pose in view_poses(scene, j, distances):
                         f = render_camera(scene, pose, seed=0, camera=camera, world=world)
-                        sand = (f.instance < 0) & np.isfinite(f.depth)
-                        colours.append(np.median(f.image[f.instance == j], axis=0))
-                        floors.append(np.median(f.image[sand], axis=0))
+                        px = f.instance == j
+                        for name, det in dets.items():
+                            lg = det.logits(f.image)[0]
+                            best = best_on(det.instances(lg, t), px)
+                            if best is not None:
+                                pooled = lg[:, best.mask].mean(axis=1)
+                                margins[name].append(float(pooled[best.class_id] - pooled[0]))
+                                passed[name] += best.score >= DETECTION_THRESHOLD
+                        colours.append(np.median(f.image[px], axis=0))
+                        floors.append(np.median(f.image[(f.instance < 0) & np.isfinite(f.depth)], axis=0))
                         gaps.append(float(np.linalg.norm(colours[-1] - floors[-1])))
-            out[(cls, name)] = (float(np.median(gaps)), np.median(colours, axis=0), np.median(floors, axis=0))
-    return out
+            for name in dets:
+                m = margins[name]
+                scores[name][cls, colour] = (float(np.median(m)) if m else np.nan, int(passed[name]), len(gaps))
+            sand[cls, colour] = (float(np.median(gaps)), np.median(colours, axis=0), np.median(floors, axis=0))
+    return scores, sand
 
 
 def test_split(det: Detector, world: str, t: float) -> tuple[float, float, float]:
@@ -196,23 +201,6 @@ def _painted(shipped, js: list[int], colour: np.ndarray):
         return a
 
     return pick
-
-
-class _at:
-    """``det`` at temperature ``t`` as object_view_scores calls it, keeping each instance's
-    pooled margin of its class over background (T = 1) under its score (``margin_of``), so that a
-    view's score (the best instance on the object) gives that instance's margin."""
-
-    def __init__(self, det: Detector, t: float):
-        self.det, self.t, self.margin_of = det, t, {}
-
-    def __call__(self, image):
-        lg = self.det.logits(image)[0]
-        found = self.det.instances(lg, self.t)
-        for i in found:
-            pooled = lg[:, i.mask].mean(axis=1)
-            self.margin_of[i.score] = float(pooled[i.class_id] - pooled[0])
-        return found
 
 
 def main(argv: list[str] | None = None) -> dict:
@@ -242,8 +230,9 @@ def main(argv: list[str] | None = None) -> dict:
         det = load_detector("camera", path=a.weights, world=wld.name)
     t = float(wld.temperature["camera"])
     shipped = load_detector("camera", world=wld.name)
-    res = {"shipped": colour_margins(shipped, wld.name, t), "what-if": colour_margins(det, wld.name, t)}
-    res["sand"] = sand_contrast(wld.name)
+    dets = {"shipped": shipped, "what-if": det}
+    res, sand = painted_views(dets, wld.name, t)
+    res["sand"] = sand
     for name, d in (("shipped", shipped), ("what-if", det)):
         res[f"{name} test"] = test_split(d, wld.name, t)
     _print(res, t)

@@ -202,7 +202,7 @@ def per_object(ev: Evidence, found_at: np.ndarray) -> list[dict]:
     return out
 
 
-def _at_temperature(a: argparse.Namespace, sensors: tuple[str, ...]) -> tuple[dict | None, dict | None]:
+def _camera_what_if(a: argparse.Namespace, sensors: tuple[str, ...]) -> tuple[dict | None, dict | None]:
     """``--t-camera`` and ``--camera-weights``: the camera's tables at that temperature (else the
     world's) and its detector, from those weights (else the shipped ones) at that temperature."""
     if a.t_camera is None and a.camera_weights is None:
@@ -232,7 +232,7 @@ def main(argv: list[str] | None = None) -> list[dict]:
         if value is not None and (a.measurement != "pipeline" or "camera" not in sensors):
             ap.error(f"{flag} needs --measurement pipeline and the camera among --sensors")
     try:  # a T the sweep records do not hold is refused by the sweep itself (Sweep.at)
-        models, detectors = _at_temperature(a, sensors)
+        models, detectors = _camera_what_if(a, sensors)
     except ValueError as e:
         ap.error(str(e))
     n = len(experiment_scene(a.scene).objects)

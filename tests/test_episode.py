@@ -384,7 +384,7 @@ def test_the_object_evidence_trace_lists_every_object_and_runs_the_camera_at_ano
     assert all(d["shown"] == 0 and d["kept"] == 0 for d in out)
     assert sum(math.isfinite(d["found_at"]) for d in out) == capsys.readouterr().out.count("found at")
     a = argparse.Namespace(t_camera=1.0, camera_weights=None, world="paper")
-    models, detectors = ev_mod._at_temperature(a, ("camera", "sonar"))
+    models, detectors = ev_mod._camera_what_if(a, ("camera", "sonar"))
     assert np.array_equal(models["camera"].flat_tp, tables_at("camera", 1.0, world="paper").flat_tp)
     assert np.array_equal(models["sonar"].flat_tp, ll.SensorModel.load("sonar", world="paper").flat_tp)
     assert detectors["camera"].temperature == 1.0
@@ -393,7 +393,7 @@ def test_the_object_evidence_trace_lists_every_object_and_runs_the_camera_at_ano
     # --camera-weights: that network at the world's T, the shipped tables
     weights = ll.worlds.get("paper").weights_path("camera")
     a = argparse.Namespace(t_camera=None, camera_weights=str(weights), world="paper")
-    models, detectors = ev_mod._at_temperature(a, ("camera",))
+    models, detectors = ev_mod._camera_what_if(a, ("camera",))
     assert models is None
     assert detectors["camera"].temperature == ll.worlds.get("paper").temperature["camera"]
     img = ll.sim.render_camera(ll.Scene.paper("scene1"), ll.Pose(8.0, 18.6, -18.0, 0.0)).image
@@ -471,7 +471,9 @@ def test_the_colour_whatif_balances_colours_and_paints_only_the_asked_objects(lo
     det = cw.train_whatif("paper", {"train": 12, "val": 4}, epochs=1)
     assert det.card["training"]["epochs"] == 1
     assert det.temperature == 1.0
-    res = cw.colour_margins(det, "paper", 4.0, distances=(3.0,))
+    scores, sand = cw.painted_views({"what-if": det}, "paper", 4.0, distances=(3.0,))
+    res = scores["what-if"]
+    assert set(sand) == set(res)
     assert set(res) == {(c, n) for c, names in cw.NAMES.items() for n in names}
     assert all(0 <= p <= n for _, p, n in res.values())
     assert res["cube", "red"][2] == 4 * sum(o.cls == "cube" for o in scene.objects)

@@ -15,7 +15,7 @@ import numpy as np
 
 from .._util.io import atomic_write_text
 from ..world import worlds
-from ..world.sensors import Pose
+from ..world.sensors import Camera, Pose
 from ..world.worlds import DEFAULT_WORLD
 
 
@@ -214,6 +214,12 @@ def view_poses(scene, j: int, distances) -> list[tuple[float, float, Pose]]:
     return out
 
 
+def best_on(instances, px: np.ndarray):
+    """The instance of ``instances`` with the largest score among those overlapping the pixels
+    ``px`` (bool, image-shaped), or None where none does."""
+    return max((i for i in instances if (i.mask & px).any()), key=lambda i: i.score, default=None)
+
+
 def object_view_scores(
     scene, detector, distances=(3.0, 4.0, 5.0, 6.0), world: str = DEFAULT_WORLD, seed: int = 0, objects=None
 ) -> list[dict]:
@@ -231,7 +237,6 @@ def object_view_scores(
     from .. import sim
     from ..detect.rules import DETECTION_THRESHOLD
     from ..sim.camera import object_albedo
-    from ..world.sensors import Camera
 
     camera = Camera.paper()  # the paper's camera, as make_sensor("camera") builds it
     albedo = object_albedo(scene)
@@ -242,8 +247,9 @@ def object_view_scores(
         for d, side, pose in view_poses(scene, j, distances):
             frame = sim.render_camera(scene, pose, seed=seed, camera=camera, world=world)
             px = frame.instance == j
-            best = max((i.score for i in detector(frame.image) if (i.mask & px).any()), default=math.nan)
-            views.append({"distance": d, "side": side, "pixels": int(px.sum()), "score": best})
+            best = best_on(detector(frame.image), px)
+            score = math.nan if best is None else best.score
+            views.append({"distance": d, "side": side, "pixels": int(px.sum()), "score": score})
         passed = sum(v["score"] >= DETECTION_THRESHOLD for v in views)
         out.append({"object": j, "cls": obj.cls, "albedo": albedo[j].tolist(), "views": views, "passed": passed})
     return out
