@@ -92,7 +92,7 @@ def probe(
 
 
 def main(argv: list[str] | None = None) -> list[dict]:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--t-camera", type=_floats, default=[1.0, 2.0, 5.0, 6.0], help="comma-separated T_camera")
     ap.add_argument("--t-sonar", type=float, default=18.0)
     ap.add_argument("--workers", type=int, default=2)

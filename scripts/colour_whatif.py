@@ -204,7 +204,7 @@ def _painted(shipped, js: list[int], colour: np.ndarray):
 
 
 def main(argv: list[str] | None = None) -> dict:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--world", default="paper", choices=worlds.names())
     ap.add_argument("--epochs", type=int, default=None, help="training epochs (default the shipped recipe's)")
     ap.add_argument("--frames", default="1500,300", help="train,val frames (default 1500,300)")

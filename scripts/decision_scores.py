@@ -187,7 +187,7 @@ def _point(text: str) -> tuple[float, float]:
 
 
 def main(argv: list[str] | None = None) -> list[dict]:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     add_search_args(ap, max_distance=64.0)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--top", type=int, default=6)

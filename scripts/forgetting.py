@@ -92,7 +92,7 @@ class ForgetLog:
 
 
 def main(argv: list[str] | None = None) -> list[dict]:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     add_search_args(ap, max_distance=150.0)
     ap.add_argument("--seeds", default="0,1,2", help="comma-separated episode seeds")
     a = ap.parse_args(argv)

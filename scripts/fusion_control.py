@@ -77,7 +77,7 @@ def _seeds(text: str) -> list[int]:
 
 
 def main(argv: list[str] | None = None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--world", default="paper", choices=worlds.names())
     ap.add_argument("--seeds", default="0-9", help="a seed or a range, e.g. 10-19 (default 0-9)")
     ap.add_argument("--measurement", default="pipeline", choices=("pipeline", "model"))

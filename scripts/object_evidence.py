@@ -219,7 +219,7 @@ def _camera_what_if(a: argparse.Namespace, sensors: tuple[str, ...]) -> tuple[di
 
 
 def main(argv: list[str] | None = None) -> list[dict]:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     add_search_args(ap, max_distance=150.0)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--object", type=int, default=None, help="object index (default: the last found)")

@@ -31,7 +31,7 @@ from litterlab.world import worlds
 
 
 def main(argv: list[str] | None = None) -> list[dict]:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--world", default="paper", choices=worlds.names())
     ap.add_argument("--scene", type=scene_name, default="scene1", help="scene1, scene2 or random-SEED")
     ap.add_argument("--distances", default="3,4,5,6", help="comma-separated, m (default 3,4,5,6)")

@@ -69,7 +69,7 @@ def whatif(
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--world", default="paper", choices=("paper", "seabed"))
     ap.add_argument("--weight", type=float, default=5.0, help="litter classes' cross-entropy weight (shipped: 5)")
     ap.add_argument("--dice", action="store_true", help="add a soft Dice loss on the foreground")

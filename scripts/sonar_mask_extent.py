@@ -45,7 +45,7 @@ def summary(ev: dict) -> str:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--world", default="paper", choices=("paper", "seabed"))
     ap.add_argument("--frames", type=int, default=150, help="frames for the extent table (default 150)")
     args = ap.parse_args()

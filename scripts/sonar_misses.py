@@ -222,7 +222,7 @@ def _sizes(text: str) -> tuple[int, ...]:
 
 
 def main(argv: list[str] | None = None) -> dict:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--world", default="paper", choices=("paper", "seabed"))
     ap.add_argument("--split", default="test", choices=("test", "val"))
     ap.add_argument("--weights", default=None, help="another sonar network's file (default the world's)")

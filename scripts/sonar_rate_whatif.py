@@ -50,7 +50,7 @@ def _rates(text: str) -> tuple[float, ...]:
 
 
 def main(argv: list[str] | None = None) -> list[dict]:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     add_search_args(ap, max_distance=150.0, rate=False)  # --rates sets it
     ap.add_argument("--seeds", default="0,1,2", help="comma-separated episode seeds")
     ap.add_argument("--rates", type=_rates, default=(20.0, 5.0, 2.0), help="sonar rates, Hz (default 20,5,2)")

@@ -245,3 +245,19 @@ def test_lazy_packages_load_names_and_submodules_on_first_use():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
+
+
+def test_every_script_help_opens_with_a_whole_sentence():
+    """``scripts/X.py --help`` shows the description its parser is given, evaluated here as the
+    script evaluates it: a whole sentence or question, never a docstring's first line cut short."""
+    checked = 0
+    for path in sorted((ROOT / "scripts").glob("*.py")):
+        tree = ast.parse(path.read_text())
+        doc = ast.get_docstring(tree, clean=False)
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Call) and getattr(node.func, "attr", "") == "ArgumentParser":
+                desc = next(k.value for k in node.keywords if k.arg == "description")
+                text = " ".join(eval(compile(ast.Expression(desc), str(path), "eval"), {"__doc__": doc}).split())
+                assert text.endswith((".", "?")), f"{path.name}: --help says {text!r}"
+                checked += 1
+    assert checked >= 10
