@@ -10,7 +10,7 @@ from ._common import add_world
 
 def add(sub) -> None:
     # The defaults live in litterlab.detect.train (it loads torch, so --help does not read them).
-    p = sub.add_parser("train", help="train a segmenter on the simulator's data (CPU, a few minutes)")
+    p = sub.add_parser("train", help="train a segmenter on the simulator's data (CPU: 12-45 min on 2 cores)")
     p.add_argument("--sensor", choices=tuple(SENSORS), required=True)
     p.add_argument("--epochs", type=int, default=None, help="default: the sensor's in this world (detect.train.recipe)")
     p.add_argument("--seed", type=int, default=0)
