@@ -135,3 +135,21 @@ def test_every_subcommands_choices_come_from_the_packages_constants():
     for cmd in ("episode", "compare", "sweep"):  # one cap for episodes, sweeps and comparisons
         action = next(a for a in subs[cmd]._actions if a.dest == "max_distance")
         assert action.default == MAX_DISTANCE, cmd
+
+
+def test_an_option_alone_overrides_the_worlds_planner_and_a_named_clash_is_refused():
+    """``--utility gain`` without ``--planner`` runs the world's planner (active-paper) with the
+    gain utility, where it once clashed with the default's ``paper`` part; a clash the user names
+    (``--planner active-paper --utility gain``) stays an error."""
+    from litterlab.cli import parser
+    from litterlab.cli.episode import planner
+
+    def built(*argv):
+        return planner(parser().parse_args(["episode", *argv])).describe()
+
+    assert built()["utility"] == "paper"
+    assert built("--utility", "gain")["utility"] == "gain"
+    assert built("--travel", "exp", "--horizon", "2")["utility"] == "paper"
+    assert built("--planner", "active")["utility"] == "informative"
+    with pytest.raises(ValueError, match="already sets"):
+        built("--planner", "active-paper", "--utility", "gain")

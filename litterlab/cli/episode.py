@@ -40,8 +40,9 @@ def add(sub) -> None:
         "--utility",
         choices=UTILITIES,
         default=None,
-        help="phi(w) of eq. (6): every voxel in the frustum (paper), only where the tables are informative (default), "
-        "or each sensor's expected entropy reduction over its informative view (gain)",
+        help="phi(w) of eq. (6): every voxel in the frustum (paper), only where the tables are informative "
+        "(informative), or each sensor's expected entropy reduction over its informative view (gain); default the "
+        "planner's (the world's planner, active-paper: paper)",
     )
     p.add_argument(
         "--travel",
@@ -49,8 +50,14 @@ def add(sub) -> None:
         default=None,
         help="distance-aware utility: gain*exp(-0.05 d) or gain/(d + 5 m); none = eq. (6) (default)",
     )
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--measurement", choices=MEASUREMENTS, default=MEASUREMENTS[0])
+    p.add_argument("--seed", type=int, default=0, help="the episode's seed: sensor noise and detections (default 0)")
+    p.add_argument(
+        "--measurement",
+        choices=MEASUREMENTS,
+        default=MEASUREMENTS[0],
+        help="model: draw detections from the sensor tables; pipeline: render, segment and threshold every "
+        "sample; model-persistent: one draw per object and geometry cell (default model)",
+    )
     p.add_argument(
         "--rule",
         choices=RULES,
@@ -74,19 +81,28 @@ def add(sub) -> None:
 
 
 def planner(args: argparse.Namespace):
-    """The planner named by ``--planner``, with the options given (``None``: not given)."""
-    from ..planning.factory import make_planner
+    """The planner named by ``--planner``, with the options given (``None``: not given).
+
+    Without ``--planner`` the world's planner runs, and an option given yields to no part of its
+    name: ``--utility gain`` alone runs ``active`` with the gain utility, not a clash with
+    ``active-paper``'s ``paper``.
+    """
+    from ..planning.factory import make_planner, planner_kwargs
     from ..world.worlds import get
 
+    given = {"utility": args.utility, "travel": args.travel, "horizon": args.horizon}
+    name = args.planner
+    if name is None:
+        head, *parts = get(getattr(args, "world", "paper")).planner.split("-")
+        keep = [p for p in parts if not any(given[k] is not None for k in planner_kwargs(f"{head}-{p}"))]
+        name = "-".join([head, *keep])
     return make_planner(
-        args.planner or get(getattr(args, "world", "paper")).planner,
+        name,
         alpha=args.alpha,
         bounds=args.bounds,
         spacing=args.spacing,
         n_yaw=args.n_yaw,
-        utility=args.utility,
-        travel=args.travel,
-        horizon=args.horizon,
+        **given,
     )
 
 
