@@ -153,3 +153,22 @@ def test_an_option_alone_overrides_the_worlds_planner_and_a_named_clash_is_refus
     assert built("--planner", "active")["utility"] == "informative"
     with pytest.raises(ValueError, match="already sets"):
         built("--planner", "active-paper", "--utility", "gain")
+
+
+def test_every_option_of_every_subcommand_says_what_it_does():
+    import argparse
+
+    from litterlab.cli import parser
+
+    subs = next(a for a in parser()._actions if a.dest == "command").choices
+    silent = [
+        (cmd, a.option_strings[0])
+        for cmd, p in subs.items()
+        for a in p._actions
+        if not isinstance(a, argparse._HelpAction) and not (a.help or "").strip()
+    ]
+    assert not silent
+    assert len(subs) == 9
+    helps = {a.dest: a.help for a in next(a for a in parser()._actions if a.dest == "command")._choices_actions}
+    for cmd, p in subs.items():  # ``litterlab CMD --help`` opens with the line ``litterlab --help`` gives it
+        assert p.description.lower() == helps[cmd].lower() + ".", cmd

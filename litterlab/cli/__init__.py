@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from . import calibrate, compare, dataset, episode, figures, infer_t, map, sweep, train
 from ._common import Parser
@@ -25,8 +26,19 @@ def parser() -> Parser:
     p = Parser(prog="litterlab", description="Active mapping of underwater litter with camera-sonar fusion.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
     for command in COMMANDS:
-        command.add(sub)
+        command.add(_Described(sub))
     return p
+
+
+class _Described:
+    """The subcommands' ``add_parser``, which also makes a subcommand's one-line help the
+    description its own ``litterlab CMD --help`` opens with."""
+
+    def __init__(self, sub: Any) -> None:
+        self._sub = sub
+
+    def add_parser(self, name: str, *, help: str, **kw: Any) -> Parser:
+        return self._sub.add_parser(name, help=help, description=f"{help[0].upper()}{help[1:]}.", **kw)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

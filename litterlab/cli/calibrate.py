@@ -10,7 +10,7 @@ from ._common import add_world
 
 def add(sub) -> None:
     p = sub.add_parser("calibrate", help="learn a sensor's t_hat/f_hat tables from sweeps (paper III-B)")
-    p.add_argument("--sensor", choices=tuple(SENSORS), required=True)
+    p.add_argument("--sensor", choices=tuple(SENSORS), required=True, help="the sensor whose tables to learn")
     p.add_argument("--seeds", default="0,1,2,3", help="one target-present and one empty sweep per seed and class")
     add_world(p)
     p.add_argument(
@@ -24,7 +24,7 @@ def add(sub) -> None:
         default=None,
         help="validation frames the validated rule's threshold is chosen on (default: the whole split)",
     )
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
 

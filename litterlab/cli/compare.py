@@ -12,16 +12,24 @@ from ._common import add_world
 
 def add(sub) -> None:
     p = sub.add_parser("compare", help="planners side by side over scenes and seeds (model mode)")
-    p.add_argument("--scenes", default="scene1,scene2,random:5", help="comma-separated scene specs")
-    p.add_argument("--strategies", default=",".join(STRATEGIES), help="comma-separated planner names")
-    p.add_argument("--seeds", type=int, default=10)
-    p.add_argument("--sensors", default="camera,sonar")
+    p.add_argument(
+        "--scenes",
+        default="scene1,scene2,random:5",
+        help="comma-separated: scene1, scene2, FILE.json, random:N (default scene1,scene2,random:5)",
+    )
+    p.add_argument(
+        "--strategies",
+        default=",".join(STRATEGIES),
+        help=f"comma-separated planner names (default {','.join(STRATEGIES)})",
+    )
+    p.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 per scene and planner (default 10)")
+    p.add_argument("--sensors", default="camera,sonar", help="comma-separated: camera, sonar (default both)")
     p.add_argument(
         "--max-distance", type=float, default=MAX_DISTANCE, help=f"episode cap in m (default {MAX_DISTANCE:g})"
     )
     p.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
     add_world(p)
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 

@@ -11,10 +11,10 @@ from ._common import add_world
 
 def add(sub) -> None:
     p = sub.add_parser("dataset", help="render a synthetic training set (frames + instance masks)")
-    p.add_argument("--sensor", choices=tuple(SENSORS), required=True)
-    p.add_argument("--split", choices=tuple(SPLITS), required=True)
+    p.add_argument("--sensor", choices=tuple(SENSORS), required=True, help="the sensor whose frames to render")
+    p.add_argument("--split", choices=tuple(SPLITS), required=True, help="which split (each draws its own scenes)")
     p.add_argument("--n", type=int, required=True, help="number of frames")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=0, help="the scenes, poses and noise drawn (default 0)")
     p.add_argument("--out", help="output .npz (default data/datasets/WORLD/SENSOR_SPLIT.npz)")
     add_world(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")

@@ -12,7 +12,7 @@ def add(sub) -> None:
         " (a model-persistent grid, then a pipeline stage where one is set; resumable)",
     )
     p.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
 

@@ -47,7 +47,7 @@ def add(sub) -> None:
     p.add_argument("--out", help="result table (CSV, appended row by row; rerun to resume)")
     p.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
     p.add_argument("--dask", help="run on a Dask cluster: scheduler address, or 'local' for a LocalCluster")
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
 

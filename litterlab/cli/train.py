@@ -11,9 +11,11 @@ from ._common import add_world
 def add(sub) -> None:
     # The defaults live in litterlab.detect.train (it loads torch, so --help does not read them).
     p = sub.add_parser("train", help="train a segmenter on the simulator's data (CPU: 12-45 min on 2 cores)")
-    p.add_argument("--sensor", choices=tuple(SENSORS), required=True)
+    p.add_argument("--sensor", choices=tuple(SENSORS), required=True, help="the sensor whose segmenter to train")
     p.add_argument("--epochs", type=int, default=None, help="default: the sensor's in this world (detect.train.recipe)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--seed", type=int, default=0, help="the splits' frames and the training's torch seed (default 0, as shipped)"
+    )
     p.add_argument("--n-train", type=int, default=None, help="training frames (default: detect.train.DEFAULT_SIZES)")
     p.add_argument("--n-val", type=int, default=None, help="validation frames (default: DEFAULT_SIZES)")
     p.add_argument("--n-test", type=int, default=None, help="test frames (default: DEFAULT_SIZES)")
@@ -36,7 +38,7 @@ def add(sub) -> None:
         help="write the weights and card here (a what-if) instead of the world's shipped files",
     )
     add_world(p)
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
 
