@@ -54,6 +54,14 @@ def test_bad_input_exits_2_without_traceback(args):
     assert out.stderr.startswith("litterlab: error:")
 
 
+@pytest.mark.parametrize(("args", "option"), [(["--n", "0"], "--n"), (["--n", "1", "--seed", "-1"], "--seed")])
+def test_bad_dataset_sizes_name_the_option(tmp_path, args, option):
+    out = run("dataset", "--sensor", "camera", "--split", "val", *args, "--out", str(tmp_path / "d.npz"))
+    assert out.returncode == 2, out
+    assert out.stderr.startswith(f"litterlab: error: {option} must be in")
+    assert not (tmp_path / "d.npz").exists()
+
+
 def test_bad_scene_file_exits_2(tmp_path):
     p = tmp_path / "s.json"
     p.write_text('{"bounds": [[5, 38], [0, 24]], "objects": [{"class": "tyre", "center": [9, 9]}]}')
