@@ -62,7 +62,14 @@ def prose(src: Path) -> Path:
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    step = prose if args[:1] == ["--prose"] else build
-    for arg in args[1:] if step is prose else args:
-        step(Path(arg).resolve())
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--prose", action="store_true", help="take only the markdown cells; keep the stored outputs")
+    ap.add_argument("sources", nargs="+", type=Path, help="paired sources, notebooks/src/NAME.py")
+    a = ap.parse_args()
+    for src in a.sources:
+        if not src.is_file():
+            ap.error(f"no such source: {src}")
+    for src in a.sources:
+        (prose if a.prose else build)(src.resolve())
