@@ -353,5 +353,6 @@ for row in views:
 # 134 green ones), but a network retrained with every colour equally often moves the margins less
 # than a second training of the shipped recipe on the same frames does (`scripts/colour_whatif.py`,
 # about 22 minutes a network). That second network passes the white sphere from 13 of 64 views and
-# the cyan one from 46. At `T = 4` the scores sit so near 0.8 that which objects cross it is
-# largely the network's own; only the yellow cube fails from every view in all three networks.
+# the cyan one from 46; a third passes the yellow cube from 19 of 112. At `T = 4` the scores sit so
+# near 0.8 that which objects cross it is largely the network's own: no colour fails from every
+# view in all four networks tried.

@@ -109,8 +109,8 @@ for q, paper, single, spread in ll.experiments.results_rows()[4:9]:
 # those never pass 0.8 at `T` = 4 from any of the views, where the red, blue and orange objects pass
 # in 4–11. Green cube 3 passes in 4 of them, none of which its search takes. The colours' order is
 # the network's own, though: a second training of the same recipe passes the white and cyan spheres
-# from some views, and the camera alone still finds 8 of 11 with it (`scripts/colour_whatif.py`;
-# notebook 03).
+# from some views, and the camera alone still finds 8 of 11 with it; a third finds 6
+# (`scripts/colour_whatif.py`; notebook 03).
 #
 # ## Why fusion helps, or does not: who lifted each object
 #
