@@ -39,6 +39,9 @@ def drifted() -> list[str]:
 
 
 if __name__ == "__main__":
+    import argparse
+
+    argparse.ArgumentParser(description=__doc__.split("\n\n")[0]).parse_args()
     problems = drifted()
     for line in problems:
         print(line, file=sys.stderr)

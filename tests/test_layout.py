@@ -254,10 +254,14 @@ def test_every_script_help_opens_with_a_whole_sentence():
     for path in sorted((ROOT / "scripts").glob("*.py")):
         tree = ast.parse(path.read_text())
         doc = ast.get_docstring(tree, clean=False)
-        for node in ast.walk(tree):
-            if isinstance(node, ast.Call) and getattr(node.func, "attr", "") == "ArgumentParser":
-                desc = next(k.value for k in node.keywords if k.arg == "description")
-                text = " ".join(eval(compile(ast.Expression(desc), str(path), "eval"), {"__doc__": doc}).split())
-                assert text.endswith((".", "?")), f"{path.name}: --help says {text!r}"
-                checked += 1
-    assert checked >= 10
+        parsers = [
+            n for n in ast.walk(tree) if isinstance(n, ast.Call) and getattr(n.func, "attr", "") == "ArgumentParser"
+        ]
+        # A script run with --help must say what it does, not do it (build the docs, say).
+        assert parsers or path.name.startswith("_"), f"{path.name} has no parser: --help would run it"
+        for node in parsers:
+            desc = next(k.value for k in node.keywords if k.arg == "description")
+            text = " ".join(eval(compile(ast.Expression(desc), str(path), "eval"), {"__doc__": doc}).split())
+            assert text.endswith((".", "?")), f"{path.name}: --help says {text!r}"
+            checked += 1
+    assert checked >= 14
