@@ -37,6 +37,7 @@ LAYERS = (
     "experiments",
     "viz",
     "cli",
+    "__main__",
 )
 
 

@@ -1,0 +1,7 @@
+"""``python -m litterlab``: the ``litterlab`` command (:func:`litterlab.cli.main`)."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())
