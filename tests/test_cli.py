@@ -24,6 +24,7 @@ def test_episode_json(tmp_path, small_dict):
     human = run("episode", "--scene", str(p), "--planner", "lawnmower", "--max-distance", "5")
     assert human.returncode == 0
     assert "lawnmower" in human.stdout
+    assert "model mode" in human.stdout  # the mode decides what a false find means (README)
 
 
 @pytest.mark.parametrize(

@@ -136,9 +136,12 @@ def run(args: argparse.Namespace) -> int:
         if d["distance_all_found"] is None
         else f"all found at {d['distance_all_found']} m ({d['time_all_found']} s)"
     )
+    false = f"{d.get('false_finds', 0)} false finds"
+    if args.measurement == "model" and d.get("false_finds"):
+        false += " (model mode draws each voxel's false alarms frame by frame; README)"
     print(
-        f"{res.planner['planner']} on {args.scene} ({args.world} world): {d['n_found']}/{d['n_objects']} objects, "
-        f"{dist_all}, {d.get('false_finds', 0)} false finds; "
+        f"{res.planner['planner']} on {args.scene} ({args.world} world, {args.measurement} mode): "
+        f"{d['n_found']}/{d['n_objects']} objects, {dist_all}, {false}; "
         f"travelled {d['distance']} m in {d['time']} s, ended: {d['end_reason']} "
         f"(computed in {d['wall_time_s']} s)"
     )
