@@ -9,7 +9,6 @@ objects were found in each mode, and where a pipeline episode's time went.
 
 import json
 import statistics
-import sys
 import time
 from pathlib import Path
 
@@ -87,4 +86,11 @@ TABLE_END = "<!-- /pipeline-table -->"
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 3)
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("n_seeds", nargs="?", type=int, default=3, help="seeds per strategy (default 3)")
+    a = ap.parse_args()
+    if not 1 <= a.n_seeds <= 100:
+        ap.error(f"n_seeds must be in [1, 100], got {a.n_seeds}")
+    main(a.n_seeds)

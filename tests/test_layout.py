@@ -249,10 +249,11 @@ def test_lazy_packages_load_names_and_submodules_on_first_use():
 
 
 def test_every_script_help_opens_with_a_whole_sentence():
-    """``scripts/X.py --help`` shows the description its parser is given, evaluated here as the
-    script evaluates it: a whole sentence or question, never a docstring's first line cut short."""
+    """``scripts/X.py --help`` and ``benchmarks/X.py --help`` show the description the parser is
+    given, evaluated here as the script evaluates it: a whole sentence or question, never a
+    docstring's first line cut short. Every one has a parser, so --help never runs it."""
     checked = 0
-    for path in sorted((ROOT / "scripts").glob("*.py")):
+    for path in sorted([*(ROOT / "scripts").glob("*.py"), *(ROOT / "benchmarks").glob("*.py")]):
         tree = ast.parse(path.read_text())
         doc = ast.get_docstring(tree, clean=False)
         parsers = [
@@ -265,4 +266,4 @@ def test_every_script_help_opens_with_a_whole_sentence():
             text = " ".join(eval(compile(ast.Expression(desc), str(path), "eval"), {"__doc__": doc}).split())
             assert text.endswith((".", "?")), f"{path.name}: --help says {text!r}"
             checked += 1
-    assert checked >= 14
+    assert checked >= 17
