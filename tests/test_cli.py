@@ -94,10 +94,12 @@ def test_compare_small():
     r = json.loads(out.stdout)
     assert {s["strategy"] for s in r["summary"]} == {"active-paper", "active-informative", "lawnmower"}
     ratios = {x["strategy"]: x["ratio"] for x in r["ratios"]}
-    # with the shipped (silent) sonar the lawnmower never finds all: the informative utility
-    # does (ratio 0 by the stats convention), the paper's ties it; neither does worse
+    # model mode, the shipped tables: both active planners find all 11 before the lawnmower
     assert ratios["active-informative"] < 1
     assert all(x <= 1 for x in ratios.values())
+    human = run("compare", "--scenes", "scene1", "--seeds", "1", "--strategies", "lawnmower", "--max-distance", "3")
+    assert human.returncode == 0, human.stderr
+    assert human.stdout.startswith("paper world, model mode"), human.stdout  # what the numbers are
 
 
 def test_episode_on_a_survey_scene_with_a_progress_bar():

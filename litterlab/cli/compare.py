@@ -61,6 +61,11 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"summary": summary, "ratios": ratio_table(summary) if "lawnmower" in names else []}))
         return 0
+    seeds = "seed 0" if args.seeds == 1 else f"seeds 0-{args.seeds - 1}"
+    print(
+        f"{args.world} world, model mode (each z drawn from the tables, no frames rendered), "
+        f"sensors {args.sensors}, {seeds}, episodes capped at {args.max_distance:g} m"
+    )
     print(f"{'scene':<12} {'strategy':<20} {'median m':>9} {'IQR m':>15} {'all found':>10}")
     for s in summary:
         print(
