@@ -27,6 +27,15 @@ def test_episode_json(tmp_path, small_dict):
     assert "model mode" in human.stdout  # the mode decides what a false find means (README)
 
 
+def test_a_model_modes_false_finds_say_where_they_come_from():
+    """Persistent model mode's start turn on scene 1 leaves false finds (80 at 5 m, seed 0) that
+    the pipeline would not: the line says they are the tables' draws."""
+    out = run("episode", "--measurement", "model-persistent", "--max-distance", "5")
+    assert out.returncode == 0, out.stderr
+    assert "(paper world, model-persistent mode)" in out.stdout
+    assert "false finds (model modes draw each floor voxel's false alarms from the tables; README)" in out.stdout
+
+
 @pytest.mark.parametrize(
     "args",
     [

@@ -137,8 +137,8 @@ def run(args: argparse.Namespace) -> int:
         else f"all found at {d['distance_all_found']} m ({d['time_all_found']} s)"
     )
     false = f"{d.get('false_finds', 0)} false finds"
-    if args.measurement == "model" and d.get("false_finds"):
-        false += " (model mode draws each voxel's false alarms frame by frame; README)"
+    if args.measurement != "pipeline" and d.get("false_finds"):
+        false += " (model modes draw each floor voxel's false alarms from the tables; README)"
     print(
         f"{res.planner['planner']} on {args.scene} ({args.world} world, {args.measurement} mode): "
         f"{d['n_found']}/{d['n_objects']} objects, {dist_all}, {false}; "
