@@ -62,14 +62,28 @@ def test_bad_input_exits_2_without_traceback(args):
     assert "Traceback" not in text
     assert len(out.stderr.strip().splitlines()) == 1
     assert out.stderr.startswith("litterlab: error:")
+    assert args[0] in out.stderr  # the option as typed, not the library's parameter (max_distance)
 
 
-@pytest.mark.parametrize(("args", "option"), [(["--n", "0"], "--n"), (["--n", "1", "--seed", "-1"], "--seed")])
-def test_bad_dataset_sizes_name_the_option(tmp_path, args, option):
-    out = run("dataset", "--sensor", "camera", "--split", "val", *args, "--out", str(tmp_path / "d.npz"))
+@pytest.mark.parametrize(
+    ("command", "args", "option"),
+    [
+        (["dataset", "--sensor", "camera", "--split", "val"], ["--n", "0"], "--n"),
+        (["dataset", "--sensor", "camera", "--split", "val"], ["--n", "1", "--seed", "-1"], "--seed"),
+        (["sweep", "--seeds", "1"], ["--workers", "0"], "--workers"),
+        (["sweep", "--seeds", "1"], ["--max-distance", "-1"], "--max-distance"),
+        (["compare", "--seeds", "1"], ["--max-distance", "-1"], "--max-distance"),
+    ],
+)
+def test_a_value_the_library_refuses_names_the_option_and_runs_nothing(tmp_path, command, args, option):
+    """The range is the library's (written once); the line names the option, and it comes before
+    any frame or episode: no progress bar, no output file."""
+    writes = [] if command[0] == "compare" else ["--out", str(tmp_path / "o"), "--quiet"]
+    out = run(*command, *args, *writes)
     assert out.returncode == 2, out
-    assert out.stderr.startswith(f"litterlab: error: {option} must be in")
-    assert not (tmp_path / "d.npz").exists()
+    assert out.stderr.startswith(f"litterlab: error: {option} must be in"), out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists()
 
 
 def test_bad_scene_file_exits_2(tmp_path):

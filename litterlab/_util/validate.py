@@ -50,8 +50,8 @@ def bounds_pair(name: str, value) -> tuple[float, float]:
         lo, hi = value
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be two numbers (b_lo, b_hi), got {value!r}") from None
-    lo = finite(f"{name}[0] (b_lo)", lo, 0.0, 1.0, lo_open=True, hi_open=True)
-    hi = finite(f"{name}[1] (b_hi)", hi, 0.0, 1.0, lo_open=True, hi_open=True)
+    lo = finite(f"{name} b_lo", lo, 0.0, 1.0, lo_open=True, hi_open=True)
+    hi = finite(f"{name} b_hi", hi, 0.0, 1.0, lo_open=True, hi_open=True)
     if not lo < hi:
         raise ValueError(f"{name} must satisfy 0 < b_lo < b_hi < 1, got ({lo:g}, {hi:g})")
     return lo, hi

@@ -38,7 +38,9 @@ class _Described:
         self._sub = sub
 
     def add_parser(self, name: str, *, help: str, **kw: Any) -> Parser:
-        return self._sub.add_parser(name, help=help, description=f"{help[0].upper()}{help[1:]}.", **kw)
+        p = self._sub.add_parser(name, help=help, description=f"{help[0].upper()}{help[1:]}.", **kw)
+        p.set_defaults(parser_=p)  # main names the option in a library's error (Parser.as_option)
+        return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -47,7 +49,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.func(args))
     except ValueError as e:
-        print(f"litterlab: error: {e}", file=sys.stderr)
+        print(f"litterlab: error: {args.parser_.as_option(str(e))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("litterlab: interrupted", file=sys.stderr)

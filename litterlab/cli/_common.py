@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 
 
 class Parser(argparse.ArgumentParser):
@@ -11,6 +12,21 @@ class Parser(argparse.ArgumentParser):
 
     def error(self, message: str):
         self.exit(2, f"litterlab: error: {message} (see '{self.prog} --help')\n")
+
+    def as_option(self, message: str) -> str:
+        """``message`` naming the option where it names a parameter behind one.
+
+        The library's checks name their parameters (``max_distance must be in [0, 1e+06]``);
+        where that parameter is this parser's option, the line names the option as the user
+        typed it (``--max-distance must be in ...``), so each range stays written once.
+        """
+        head = re.match(r"[a-z][a-z0-9_]*(?=[ \[])", message)
+        if head is None:
+            return message
+        for action in self._actions:
+            if action.dest == head.group() and action.option_strings:
+                return action.option_strings[-1] + message[head.end() :]
+        return message
 
 
 def floats(text: str, n: int, what: str) -> tuple[float, ...]:

@@ -38,7 +38,10 @@ def run(args: argparse.Namespace) -> int:
     from ..planning.factory import make_planner
     from ..world.specs import resolve_scene
 
-    scenes = [s for spec in args.scenes.split(",") for s in resolve_scene(spec)]
+    try:
+        scenes = [s for spec in args.scenes.split(",") for s in resolve_scene(spec)]
+    except ValueError as e:
+        raise ValueError(f"--scenes: {e}") from None
     names = args.strategies.split(",")
     for n in names:
         try:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 
-from .._util import validate as v
 from ..sim.datasets import SPLITS
 from ..world.sensors import SENSORS
 from ._common import add_world
@@ -25,8 +24,6 @@ def add(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..sim.datasets import default_path, make_dataset
 
-    v.positive_int("--n", args.n, 1, 1_000_000)  # make_dataset's bounds, named as the option
-    v.positive_int("--seed", args.seed, 0, 2**32 - 1)
     ds = make_dataset(args.sensor, args.split, args.n, seed=args.seed, progress=not args.quiet, world=args.world)
     path = ds.save(args.out or default_path(args.sensor, args.split, args.world))
     n_obj = len(ds.objects)

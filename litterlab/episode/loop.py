@@ -33,6 +33,13 @@ MEASUREMENTS = ("model", "pipeline", "model-persistent")
 #: The default cap (m) of an episode, and the one every experiment, sweep, comparison, the
 #: explorer and the CLI use: past the lawnmower's whole 123 m plan of the paper's area.
 MAX_DISTANCE = 150.0
+
+
+def checked_max_distance(max_distance: object) -> float:
+    """``max_distance`` as a float in [0, 1e6] m, or one ``ValueError`` naming it."""
+    return v.finite("max_distance", max_distance, 0.0, 1e6)
+
+
 #: Why an episode ends: the loop's own reasons, and the built-in planners' (``Planner.end_reason``).
 END_REASONS = ("all_found", "max_distance", "plan_complete", "no_gain", "stalled", "max_legs")
 
@@ -130,7 +137,7 @@ def run_episode(
         names,
         {n: (models or {}).get(n) or SensorModel.load(n, rule, wld) for n in names},
         seed,
-        max_distance=v.finite("max_distance", max_distance, 0.0, 1e6),
+        max_distance=checked_max_distance(max_distance),
         max_legs=v.positive_int("max_legs", max_legs, 1, 10**6),
         found_threshold=found_threshold,
         observer=observer,

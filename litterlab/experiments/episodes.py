@@ -21,7 +21,7 @@ from typing import Any
 from .._util.paths import weights_path
 from .._version import __version__
 from ..detect.rules import DEFAULT_RULE
-from ..episode.loop import MAX_DISTANCE, run_episode
+from ..episode.loop import MAX_DISTANCE, checked_max_distance, run_episode
 from ..episode.result import EpisodeResult
 from ..mapping.sensor_models import SensorModel
 from ..planning.base import Planner
@@ -63,6 +63,7 @@ class EpisodeJob:
     ) -> EpisodeJob:
         """The job of ``scene`` and ``planner`` with ``settings`` (the fields), digests filled:
         ``models`` are explicit tables, else the job's own (:meth:`sensor_models`)."""
+        checked_max_distance(settings.get("max_distance", MAX_DISTANCE))  # fail before any episode runs
         job = cls(json.dumps(scene.to_dict()), planner, models=models, **settings)
         tables = job.sensor_models()
         h = hashlib.sha1()

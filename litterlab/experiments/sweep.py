@@ -380,7 +380,7 @@ def sweep(
     read back.
     """
     jobs = expand(spec)
-    workers = v.positive_int("workers", workers or os.cpu_count() or 1, 1, 1024)
+    workers = v.positive_int("workers", os.cpu_count() or 1 if workers is None else workers, 1, 1024)
     store = CsvRows(out)
     run_jobs(jobs, job_fn, key=_job_id, store=store, workers=workers, dask=dask, progress=progress, desc="sweep")
     return [store.rows[j.id] for j in jobs]

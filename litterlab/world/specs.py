@@ -29,15 +29,15 @@ def resolve_scene(spec: str) -> list[Scene]:
         try:
             area, seed = int(parts[1]), int(parts[2]) if len(parts) > 2 else 0
         except (ValueError, IndexError):
-            raise ValueError(f"survey scenes are given as survey:AREA or survey:AREA:SEED, got {spec!r}") from None
+            raise ValueError(f"scene must be survey:AREA or survey:AREA:SEED (integers), got {spec!r}") from None
         return [survey(area, seed)]
     if spec.startswith("random:"):
         try:
             n = int(spec.split(":", 1)[1])
         except ValueError:
-            raise ValueError(f"random scenes are given as random:N, got {spec!r}") from None
+            raise ValueError(f"scene must be random:N (an integer N), got {spec!r}") from None
         if not 1 <= n <= 1000:
-            raise ValueError(f"random:N needs 1 <= N <= 1000, got {n}")
+            raise ValueError(f"scene random:N needs 1 <= N <= 1000, got {n}")
         return [Scene.random(seed=k) for k in range(n)]
     if spec in PAPER_SCENES:
         return [Scene.paper(spec)]
