@@ -21,9 +21,10 @@ work never pays for open3d or torch.
 
 from __future__ import annotations
 
-import importlib
-from types import ModuleType
+import importlib as _importlib
+from types import ModuleType as _ModuleType
 
+from ._util.lazy import public_dir as _public_dir
 from ._version import __version__
 from .episode import EpisodeResult, run_episode
 from .mapping import SensorModel, VoxelMap
@@ -64,9 +65,12 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str) -> ModuleType:
+def __getattr__(name: str) -> _ModuleType:
     if name in _LAZY:
-        module = importlib.import_module(_LAZY[name])
+        module = _importlib.import_module(_LAZY[name])
         globals()[name] = module
         return module
     raise AttributeError(f"module 'litterlab' has no attribute {name!r}")
+
+
+__dir__ = _public_dir(__name__, [*__all__, *_LAZY])  # the lazy subpackages too, before they load

@@ -484,3 +484,8 @@ def test_the_colour_whatif_balances_colours_and_paints_only_the_asked_objects(lo
     assert ap == pytest.approx(card["1.0"]["AP50"])
     assert sure == pytest.approx(card["1.0"]["share_tp_above_0.9"])
     assert kept == pytest.approx(card["4.0"]["share_above_0.8"])
+
+
+def test_a_scene_name_in_place_of_a_scene_is_one_clear_error():
+    with pytest.raises(ValueError, match=r"scene must be a Scene \(Scene.paper\('scene1'\)"):
+        ll.run_episode("scene1", ll.make_planner("active"))

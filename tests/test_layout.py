@@ -243,6 +243,12 @@ def test_lazy_packages_load_names_and_submodules_on_first_use():
         "assert ll.detect.rules.RULES == ('paper', 'litter', 'validated') and 'torch' not in sys.modules\n"
         "try:\n    ll.experiments.nope\nexcept AttributeError:\n    pass\n"
         "else:\n    raise SystemExit('nope resolved')\n"
+        # dir() (a notebook's tab completion) offers the lazy names before they load, and no
+        # import helper of the package's own
+        "assert {'sim', 'detect', 'widgets', 'Scene'} <= set(dir(ll)) and 'importlib' not in dir(ll)\n"
+        "assert {'render_camera', 'render_sonar', 'datasets'} <= set(dir(ll.sim))\n"
+        "assert {'load_detector', 'Detector'} <= set(dir(ll.detect)) and 'TYPE_CHECKING' not in dir(ll.detect)\n"
+        "assert 'open3d' not in sys.modules and 'torch' not in sys.modules\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr

@@ -1,11 +1,13 @@
 """Names of a package that load on first use (PEP 562): the one ``__getattr__`` the lazy
-packages (``litterlab.sim``, ``litterlab.detect``, ``litterlab.experiments``) share."""
+packages (``litterlab.sim``, ``litterlab.detect``, ``litterlab.experiments``) share, and the
+``__dir__`` that lists those names before they load."""
 
 from __future__ import annotations
 
 import importlib
 import importlib.util
-from collections.abc import Callable
+import pkgutil
+from collections.abc import Callable, Iterable
 from typing import Any
 
 
@@ -27,3 +29,13 @@ def lazy_names(package: str, where: dict[str, str]) -> Callable[[str, dict[str, 
         return value
 
     return load
+
+
+def public_dir(package: str, names: Iterable[str]) -> Callable[[], list[str]]:
+    """A module ``__dir__`` for ``package``: its public ``names`` and public submodules, loaded
+    or not, so that ``dir()`` and a notebook's tab completion offer what ``__getattr__`` gives."""
+    spec = importlib.util.find_spec(package)
+    where = spec.submodule_search_locations if spec is not None else None
+    subs = {m.name for m in pkgutil.iter_modules(where or []) if not m.name.startswith("_")}
+    listed = sorted({*names, *subs})
+    return lambda: listed

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from .._util.lazy import lazy_names
+from .._util.lazy import lazy_names, public_dir
 from .rules import (
     DEFAULT_RULE,
     DETECTION_THRESHOLD,
@@ -81,3 +81,6 @@ _load = lazy_names(__name__, _LAZY)
 
 def __getattr__(name: str) -> Any:
     return _load(name, globals())
+
+
+__dir__ = public_dir(__name__, __all__)

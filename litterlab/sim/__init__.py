@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from .._util.lazy import lazy_names
+from .._util.lazy import lazy_names, public_dir
 
 if TYPE_CHECKING:
     from .camera import CameraFrame, render_camera
@@ -49,3 +49,6 @@ _load = lazy_names(__name__, _LAZY)
 
 def __getattr__(name: str) -> Any:
     return _load(name, globals())
+
+
+__dir__ = public_dir(__name__, __all__)
