@@ -487,5 +487,7 @@ def test_the_colour_whatif_balances_colours_and_paints_only_the_asked_objects(lo
 
 
 def test_a_scene_name_in_place_of_a_scene_is_one_clear_error():
-    with pytest.raises(ValueError, match=r"scene must be a Scene \(Scene.paper\('scene1'\)"):
-        ll.run_episode("scene1", ll.make_planner("active"))
+    """The world takes the scene in for the episode and for the renderers alike."""
+    for call in (lambda: ll.run_episode("scene1", ll.make_planner("active")), lambda: ll.worlds.get("seabed").scene(1)):
+        with pytest.raises(ValueError, match=r"scene must be a Scene \(Scene.paper\('scene1'\)"):
+            call()

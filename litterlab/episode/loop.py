@@ -126,9 +126,6 @@ def run_episode(
             f"planner must follow the Planner protocol (name, end_reason, reset, next_waypoint, describe), "
             f"got {type(planner).__name__}"
         )
-    if not isinstance(scene, Scene):
-        got = repr(scene)[:80]
-        raise ValueError(f"scene must be a Scene (Scene.paper('scene1'), Scene.from_json(path), ...), got {got}")
     names = sensor_names(sensors)
     wld = worlds.get(world)
     rule = check_rule(wld.rule if rule is None else rule)

@@ -113,8 +113,11 @@ class World:
         Parameters
         ----------
         scene : Scene
-            Any scene.
+            Any scene; anything else (a scene's name, say) is one ``ValueError`` saying how to get one.
         """
+        if not isinstance(scene, Scene):
+            got = repr(scene)[:80]
+            raise ValueError(f"scene must be a Scene (Scene.paper('scene1'), Scene.from_json(path), ...), got {got}")
         return scene if self.clutter else scene.without_clutter()
 
     def planner_for(self, name: str) -> str:
