@@ -206,3 +206,24 @@ def test_every_option_of_every_subcommand_says_what_it_does():
     helps = {a.dest: a.help for a in next(a for a in parser()._actions if a.dest == "command")._choices_actions}
     for cmd, p in subs.items():  # ``litterlab CMD --help`` opens with the line ``litterlab --help`` gives it
         assert p.description.lower() == helps[cmd].lower() + ".", cmd
+
+
+def test_map_checks_what_it_will_write_before_it_reads_the_recording(tmp_path):
+    """The output's kind and the threshold are checked first: the recording named is not even
+    looked for (replaying one takes seconds)."""
+    missing = str(tmp_path / "none.mcap")
+    out = run("map", "--from", missing, "--out", str(tmp_path / "m.txt"))
+    assert out.returncode == 2
+    assert out.stderr.startswith("litterlab: error: OctoMap files end in .ot"), out.stderr
+    out = run("map", "--from", missing, "--found-threshold", "1.5")
+    assert out.returncode == 2
+    assert "--found-threshold: must be in (0, 1), got 1.5" in out.stderr, out.stderr
+
+
+def test_an_output_folder_that_cannot_be_made_is_one_line(tmp_path):
+    """A folder under a file cannot be made, even by root: one line naming the file, exit 2."""
+    (tmp_path / "a_file").write_text("")
+    where = tmp_path / "a_file" / "figs"
+    out = run("figures", "--world", "paper", "--only", "cam_heatmap", "--out", str(where), timeout=300)
+    assert out.returncode == 2, out.stderr[-300:]
+    assert out.stderr.strip() == f"litterlab: error: cannot write {where / 'cam_heatmap.png'}: Not a directory"

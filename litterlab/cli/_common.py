@@ -40,6 +40,17 @@ def floats(text: str, n: int, what: str) -> tuple[float, ...]:
     return vals
 
 
+def probability(text: str) -> float:
+    """A probability strictly inside (0, 1), or an argparse error."""
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number in (0, 1), got {text!r}") from None
+    if not 0.0 < x < 1.0:  # nan fails this too
+        raise argparse.ArgumentTypeError(f"must be in (0, 1), got {text}")
+    return x
+
+
 def bounds(text: str) -> tuple[float, float]:
     """``--bounds b_lo,b_hi``."""
     lo, hi = floats(text, 2, "--bounds")

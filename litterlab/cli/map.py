@@ -6,6 +6,7 @@ import argparse
 
 from ..mapping.voxelmap import FOUND_THRESHOLD
 from ..record.reader import SOURCES
+from ._common import probability
 
 
 def add(sub) -> None:
@@ -21,7 +22,7 @@ def add(sub) -> None:
     p.add_argument("--scene", help="scene JSON with the known seafloor (default: the recording's)")
     p.add_argument(
         "--found-threshold",
-        type=float,
+        type=probability,
         default=FOUND_THRESHOLD,
         help=f"b above which an object counts as found (default the paper's b_hi, {FOUND_THRESHOLD:g})",
     )
@@ -36,6 +37,10 @@ def run(args: argparse.Namespace) -> int:
     from ..record import map_from_recording
     from ..world.scene import Scene
 
+    if args.out:
+        from ..mapping.export import check_octomap_path
+
+        check_octomap_path(args.out)  # before the recording is read and replayed
     scene = Scene.from_json(args.scene) if args.scene else None
     vmap = map_from_recording(args.source_file, source=args.source, scene=scene)
     b = vmap.b

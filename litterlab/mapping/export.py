@@ -35,6 +35,14 @@ def pointcloud(centers: np.ndarray, b: np.ndarray, threshold: float) -> Any:
     return pc
 
 
+def check_octomap_path(path: str | Path) -> Path:
+    """``path`` if it names an OctoMap file (``.ot`` or ``.bt``), else one ``ValueError``."""
+    path = Path(path)
+    if path.suffix not in (".ot", ".bt"):
+        raise ValueError(f"OctoMap files end in .ot (probabilities) or .bt (binary), got {path.name}")
+    return path
+
+
 def octomap(path: Path, centers: np.ndarray, logodds: np.ndarray, res: float, clamp: tuple[float, float]) -> Path:
     """Write the voxels' log-odds as an OctoMap tree: ``.ot`` (probabilities) or ``.bt`` (binary).
 
@@ -55,8 +63,7 @@ def octomap(path: Path, centers: np.ndarray, logodds: np.ndarray, res: float, cl
 
     from .._util.io import atomic_write
 
-    if path.suffix not in (".ot", ".bt"):
-        raise ValueError(f"OctoMap files end in .ot (probabilities) or .bt (binary), got {path.name}")
+    check_octomap_path(path)
     tree = pyoctomap.OcTree(res)
     tree.setClampingThresMin(clamp[0])
     tree.setClampingThresMax(clamp[1])
