@@ -226,4 +226,29 @@ def test_an_output_folder_that_cannot_be_made_is_one_line(tmp_path):
     where = tmp_path / "a_file" / "figs"
     out = run("figures", "--world", "paper", "--only", "cam_heatmap", "--out", str(where), timeout=300)
     assert out.returncode == 2, out.stderr[-300:]
-    assert out.stderr.strip() == f"litterlab: error: cannot write {where / 'cam_heatmap.png'}: Not a directory"
+    expected = f"litterlab: error: cannot write {where / '{}'}: {tmp_path / 'a_file'} is a file, not a folder"
+    assert out.stderr.strip() == expected.format("cam_heatmap.png")
+    out = run("sweep", "--seeds", "1", "--out", str(where / "s.csv"), "--quiet")  # before any episode
+    assert out.returncode == 2, out.stderr[-300:]
+    assert out.stderr.strip() == expected.format("s.csv")
+
+
+def _strict_json(text: str):
+    """JSON as a strict reader (jq, JavaScript) takes it: no NaN or Infinity."""
+
+    def refuse(constant: str):
+        raise AssertionError(f"{constant} is not JSON")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_json_output_is_strict_json_even_when_nothing_is_found():
+    """A search that never finishes has an infinite median: null in the JSON, never Infinity."""
+    one = ["--scenes", "scene1", "--strategies", "lawnmower", "--seeds", "1", "--max-distance", "1"]
+    out = run("compare", *one, "--json")
+    assert out.returncode == 0, out.stderr[-300:]
+    (row,) = _strict_json(out.stdout)["summary"]
+    assert row["all_found"] == 0
+    assert row["median"] is None
+    out = run("episode", "--max-distance", "1", "--json")
+    assert _strict_json(out.stdout)["distance_all_found"] is None

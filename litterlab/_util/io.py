@@ -11,14 +11,27 @@ from collections.abc import Callable
 from pathlib import Path
 
 
-def atomic_write(path: Path, write: Callable[[Path], object]) -> Path:
-    """Call ``write(tmp_path)`` and move the result onto ``path`` atomically; a folder that cannot
-    be made or written to is one ``ValueError`` naming ``path``."""
+def ensure_folder(path: str | Path) -> Path:
+    """Make ``path``'s folder and those above it; a file where one should be, or a folder that
+    cannot be made, is one ``ValueError`` naming ``path``."""
     path = Path(path)
+    above = next((p for p in path.parents if p.exists()), None)
+    if above is not None and not above.is_dir():
+        raise ValueError(f"cannot write {path}: {above} is a file, not a folder")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ValueError(f"cannot write {path}: {e.strerror or e}") from None
+    return path
+
+
+def atomic_write(path: Path, write: Callable[[Path], object]) -> Path:
+    """Call ``write(tmp_path)`` and move the result onto ``path`` atomically; a folder that cannot
+    be made or written to is one ``ValueError`` naming ``path`` (:func:`ensure_folder`)."""
+    path = ensure_folder(path)
+    try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    except OSError as e:  # where the user asked for it: a folder that cannot be made or written
+    except OSError as e:  # a folder the user named that cannot be written to
         raise ValueError(f"cannot write {path}: {e.strerror or e}") from None
     os.close(fd)
     try:

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import re
+from typing import Any
 
 
 class Parser(argparse.ArgumentParser):
@@ -27,6 +29,22 @@ class Parser(argparse.ArgumentParser):
             if action.dest == head.group() and action.option_strings:
                 return action.option_strings[-1] + message[head.end() :]
         return message
+
+
+def json_line(obj: Any) -> str:
+    """``obj`` as strict JSON on one line: a non-finite number (a search that never finished
+    has an infinite median) is ``null``, as in the episode's own JSON, never ``Infinity``."""
+
+    def strict(x: Any) -> Any:
+        if isinstance(x, float) and not math.isfinite(x):
+            return None
+        if isinstance(x, dict):
+            return {k: strict(v) for k, v in x.items()}
+        if isinstance(x, list | tuple):
+            return [strict(v) for v in x]
+        return x
+
+    return json.dumps(strict(obj), allow_nan=False)
 
 
 def floats(text: str, n: int, what: str) -> tuple[float, ...]:

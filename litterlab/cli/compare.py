@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 from ..episode.loop import MAX_DISTANCE
 from ..experiments.compare import STRATEGIES
-from ._common import add_world
+from ._common import add_world, json_line
 
 
 def add(sub) -> None:
@@ -62,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
     )
     summary = summarise(rows)
     if args.json:
-        print(json.dumps({"summary": summary, "ratios": ratio_table(summary) if "lawnmower" in names else []}))
+        print(json_line({"summary": summary, "ratios": ratio_table(summary) if "lawnmower" in names else []}))
         return 0
     seeds = "seed 0" if args.seeds == 1 else f"seeds 0-{args.seeds - 1}"
     print(

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
 from typing import Any
 
 from ..detect.rules import RULES
 from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
 from ..planning.active import TRAVEL, UTILITIES
-from ._common import add_world, bounds, scene
+from ._common import add_world, bounds, json_line, scene
 
 
 def add(sub) -> None:
@@ -129,7 +128,7 @@ def run(args: argparse.Namespace) -> int:
     )
     d = res.to_dict()
     if args.json:
-        print(json.dumps(d))
+        print(json_line(d))
         return 0
     dist_all = (
         "not all found"

@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from .._util import validate as v
-from .._util.io import atomic_write_text
+from .._util.io import atomic_write_text, ensure_folder
 from ..detect.rules import DEFAULT_RULE, check_rule
 from ..episode.loop import MEASUREMENTS, run_episode
 from ..mapping.sensor_models import SensorModel
@@ -381,7 +381,7 @@ def sweep(
     """
     jobs = expand(spec)
     workers = v.positive_int("workers", os.cpu_count() or 1 if workers is None else workers, 1, 1024)
-    store = CsvRows(out)
+    store = CsvRows(ensure_folder(out))  # before any episode runs
     run_jobs(jobs, job_fn, key=_job_id, store=store, workers=workers, dask=dask, progress=progress, desc="sweep")
     return [store.rows[j.id] for j in jobs]
 
