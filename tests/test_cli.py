@@ -252,3 +252,12 @@ def test_json_output_is_strict_json_even_when_nothing_is_found():
     assert row["median"] is None
     out = run("episode", "--max-distance", "1", "--json")
     assert _strict_json(out.stdout)["distance_all_found"] is None
+
+
+def test_version_from_the_script_and_from_python_m():
+    from litterlab import __version__
+
+    for cmd in ([EXE], [sys.executable, "-m", "litterlab"]):
+        out = subprocess.run([*cmd, "--version"], capture_output=True, text=True, timeout=60)
+        assert out.returncode == 0, out.stderr
+        assert out.stdout.strip() == f"litterlab {__version__}"

@@ -14,6 +14,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
+from .._version import __version__
 from . import calibrate, compare, dataset, episode, figures, infer_t, map, sweep, train
 from ._common import Parser
 
@@ -24,6 +25,7 @@ COMMANDS = (episode, map, compare, figures, dataset, train, sweep, calibrate, in
 def parser() -> Parser:
     """The whole command line's parser."""
     p = Parser(prog="litterlab", description="Active mapping of underwater litter with camera-sonar fusion.")
+    p.add_argument("--version", action="version", version=f"litterlab {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
     for command in COMMANDS:
         command.add(_Described(sub))
