@@ -119,6 +119,30 @@ def test_cli_sweep_writes_a_table_and_rejects_bad_input(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "Traceback" not in err
     assert err.count("litterlab: error:") == 4
+    # a value in a spec is named as the file names it, not as the option of the same name
+    spec.write_text(json.dumps({"alpha": ["x"]}))
+    assert main(["sweep", "--spec", str(spec), "--out", str(out)]) == 2
+    assert capsys.readouterr().err.strip() == f"litterlab: error: {spec}: alpha must be a number, got 'x'"
+
+
+@pytest.mark.parametrize(
+    ("args", "said"),
+    [
+        (["--spec", "S", "--alpha", "7", "--seeds", "2"], "--spec S holds the settings; --alpha, --seeds would be"),
+        (["--preset", "alpha", "--alpha", "7"], "--preset alpha fixes its settings but the world; --alpha would be"),
+        (["--preset", "alpha", "--spec", "S"], "--spec and --preset each name a whole sweep; give one"),
+    ],
+)
+def test_cli_sweep_refuses_a_setting_it_would_ignore(tmp_path, capsys, args, said):
+    """Beside --spec or --preset an option such as --alpha used to be dropped without a word."""
+    spec = tmp_path / "s.json"
+    spec.write_text(json.dumps({"alpha": [5], "seeds": 1, "max_distance": 5}))
+    out = tmp_path / "o.csv"
+    argv = [str(spec) if a == "S" else a for a in args]
+    assert main(["sweep", *argv, "--out", str(out), "--quiet"]) == 2
+    assert capsys.readouterr().err.startswith("litterlab: error: " + said.replace("S", str(spec)))
+    assert not out.exists()
+    assert main(["sweep", "--spec", str(spec), "--world", "paper", "--out", str(out), "--quiet"]) == 0  # the default
 
 
 def test_sensitivity_summaries_on_known_rows():

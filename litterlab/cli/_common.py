@@ -23,12 +23,12 @@ class Parser(argparse.ArgumentParser):
         typed it (``--max-distance must be in ...``), so each range stays written once.
         """
         head = re.match(r"[a-z][a-z0-9_]*(?=[ \[])", message)
-        if head is None:
-            return message
-        for action in self._actions:
-            if action.dest == head.group() and action.option_strings:
-                return action.option_strings[-1] + message[head.end() :]
-        return message
+        option = None if head is None else self.option_of(head.group())
+        return message if head is None or option is None else option + message[head.end() :]
+
+    def option_of(self, dest: str) -> str | None:
+        """The option (``--max-distance``) that sets ``dest`` (``max_distance``), if one does."""
+        return next((a.option_strings[-1] for a in self._actions if a.dest == dest and a.option_strings), None)
 
 
 def json_line(obj: Any) -> str:

@@ -51,6 +51,39 @@ def add(sub) -> None:
     p.set_defaults(func=run)
 
 
+#: The options that set a sweep's settings: a ``--spec`` file or a ``--preset`` gives them instead.
+SETTINGS = (
+    "scene",
+    "planner",
+    "alpha",
+    "bounds",
+    "spacing",
+    "n_yaw",
+    "sensors",
+    "measurement",
+    "rule",
+    "world",
+    "sonar_reach",
+    "seeds",
+    "max_distance",
+)
+
+
+def _refuse_ignored(args: argparse.Namespace) -> None:
+    """One error where a setting given would be ignored: beside ``--spec`` (which holds them
+    all) or ``--preset`` (which fixes all but the world), or the two together."""
+    parser = args.parser_
+    given = [str(parser.option_of(d)) for d in SETTINGS if getattr(args, d) != parser.get_default(d)]
+    if args.spec and args.preset:
+        raise ValueError("--spec and --preset each name a whole sweep; give one")
+    if args.spec and given:
+        raise ValueError(f"--spec {args.spec} holds the settings; {', '.join(given)} would be ignored: put them in it")
+    given = [g for g in given if g != "--world"]
+    if args.preset and given:
+        ignored = ", ".join(given)
+        raise ValueError(f"--preset {args.preset} fixes its settings but the world; {ignored} would be ignored")
+
+
 def _pair(t: str) -> tuple[float, float]:
     lo, hi = t.split(":")
     return float(lo), float(hi)
@@ -63,12 +96,18 @@ def spec_from_args(args: argparse.Namespace):
     from ..experiments.sweep import SweepSpec
 
     if args.spec:
+        from ..experiments.sweep import expand
+
         try:
-            return SweepSpec.from_dict(json.loads(Path(args.spec).read_text()))
+            spec = SweepSpec.from_dict(json.loads(Path(args.spec).read_text()))
+            expand(spec)  # every value checked now, named as the file names it (not as an option)
         except OSError as e:
             raise ValueError(f"cannot read the sweep spec {args.spec}: {e.strerror}") from None
         except json.JSONDecodeError as e:
             raise ValueError(f"{args.spec} is not valid JSON: {e.msg} (line {e.lineno})") from None
+        except ValueError as e:
+            raise ValueError(f"{args.spec}: {e}") from None
+        return spec
     return SweepSpec(
         scene=csv_list(args.scene, str, "scene"),
         planner=csv_list(args.planner, str, "planner"),
@@ -95,6 +134,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.preset and args.preset not in PRESETS:
         raise ValueError(f"unknown preset {args.preset!r}; presets: {', '.join(PRESETS)}")
+    _refuse_ignored(args)
     world = get(csv_list(args.world, str, "world")[0]).name
     if args.preset and args.out:
         # the preset's episodes into a table of one's own (fresh, or resumed), the committed one untouched
