@@ -4,6 +4,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import re
+
 import numpy as np
 import pytest
 
@@ -55,9 +57,28 @@ def test_explorer_controls_drive_it_and_revisits_are_cached(explorer):
 
 
 def test_explorer_reports_bad_bounds_without_raising(explorer):
-    assert explorer.set(b_lo=0.96) is None
+    """Bounds both sliders allow but the search refuses go to the status line."""
+    assert explorer.set(b_lo=0.9, b_hi=0.85) is None
     assert "b_lo < b_hi" in explorer.status.value
-    explorer.set(b_lo=0.7)
+    assert explorer.set(b_lo=0.7, b_hi=0.95) is explorer._cache[Settings()]
+
+
+@pytest.mark.parametrize(
+    ("change", "said"),
+    [
+        ({"alpha": -1.0}, "alpha must be one of [0.0, 1.0,"),
+        ({"spacing": 0.0}, "spacing must be one of [3.0, 6.0, 9.0]"),
+        ({"sonar_reach": 50.0}, "sonar_reach must be in [4, 30]"),  # the slider would clamp it to 30
+        ({"b_lo": 0.96}, "b_lo must be in [0.5, 0.9]"),
+    ],
+)
+def test_a_value_no_control_offers_is_refused_and_changes_nothing(explorer, change, said):
+    """It used to be stored before the control refused it, so every later change failed too."""
+    before = explorer.settings
+    with pytest.raises(ValueError, match=re.escape(said)):
+        explorer.set(**change)
+    assert explorer.settings == before
+    assert explorer.set(alpha=5.0) is explorer._cache[Settings()]  # the explorer still works
 
 
 def test_sonar_reach_truncates_the_tables():

@@ -252,8 +252,16 @@ class Explorer:
         self.result = self._run()
 
     def set(self, **changes) -> EpisodeResult | None:
-        """Change settings as the controls would, and move the controls to match (bad values are
-        reported in the status line and return None)."""
+        """Change settings as the controls would, and move the controls to match.
+
+        A value no control offers (``alpha=-1``, a reach past the slider's end) raises one
+        ``ValueError`` and changes nothing; settings the controls allow but the search refuses
+        (``b_lo`` above ``b_hi``) are reported in the status line and return None.
+        """
+        for name, value in changes.items():
+            offered = _offered(self.controls[name], value) if name in self.controls else None
+            if offered is not None:
+                raise ValueError(f"{name} must be {offered} (the explorer's {name} control), got {value!r}")
         self.settings = replace(self.settings, **changes)
         self._syncing = True
         try:
@@ -296,3 +304,13 @@ class Explorer:
         self.status.value = f"<b>{summary(res)}</b><br>episode {t_ep * 1e3:.0f} ms + redraw {(dt - t_ep) * 1e3:.0f} ms"
         self.result = res
         return res
+
+
+def _offered(control, value) -> str | None:
+    """What ``control`` offers, if ``value`` is not among it (None if it is): a menu's or a
+    selection slider's values, a slider's range (which would silently clamp it)."""
+    if hasattr(control, "options"):
+        values = [v for _, v in control.options]
+        return None if value in values else f"one of {values}"
+    ok = isinstance(value, int | float) and control.min <= value <= control.max
+    return None if ok else f"in [{control.min:g}, {control.max:g}]"
