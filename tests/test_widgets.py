@@ -209,3 +209,25 @@ def test_the_play_control_replays_the_episode_leg_by_leg():
     assert "after leg 1" in ex.view.ax_map.get_title()
     ex.leg.value = n - 1
     assert np.array_equal(np.asarray(ex.view.image.get_array(), dtype=np.float16), np.asarray(res.snapshots[-1]))
+
+
+@pytest.mark.parametrize(
+    ("kw", "said"),
+    [
+        ({"settings": Settings(world="moon")}, "settings.world must be one of ['paper', 'seabed']"),
+        ({"settings": Settings(sonar_reach=50.0)}, "settings.sonar_reach must be in [4, 30]"),
+        ({"scene": 42}, "scene must be scene1, scene2 or a Scene, got 42"),
+    ],
+)
+def test_an_explorer_starts_only_where_its_controls_can_show(kw, said):
+    """A reach of 50 m ran while the slider, clamped, showed 30; a world no menu offers was a
+    TraitError."""
+    with pytest.raises(ValueError, match=re.escape(said)):
+        Explorer(**kw)
+
+
+def test_an_explorer_started_elsewhere_shows_it_on_its_controls():
+    ex = Explorer("scene1", Settings(world="seabed", sonar_reach=12.0, spacing=3.0))
+    assert [ex.controls[k].value for k in ("world", "sonar_reach", "spacing")] == ["seabed", 12.0, 3.0]
+    assert ex.result is not None
+    assert ex.result.world == "seabed"

@@ -184,13 +184,15 @@ class Explorer:
         import ipywidgets as w
 
         self.scene = Scene.paper(scene) if isinstance(scene, str) else scene
+        if not isinstance(self.scene, Scene):
+            raise ValueError(f"scene must be scene1, scene2 or a Scene, got {scene!r}")
         self.settings = settings or Settings()
         self.view = ExplorerView(self.scene, fig)
         self.latencies: list[float] = []
         self.result: EpisodeResult | None = None
         self._cache: dict[Settings, EpisodeResult] = {}  # settings already seen redraw at once
         self._syncing = False
-        s = self.settings
+        s, d = self.settings, Settings()  # the controls start at the defaults, then move to s
         style = {"description_width": "110px"}
         lay = w.Layout(width="340px")
 
@@ -206,27 +208,33 @@ class Explorer:
                 layout=lay,
             ),
             "b_lo": w.FloatSlider(
-                value=s.b_lo, min=0.5, max=0.9, step=0.05, description="b_lo", style=style, layout=lay
+                value=d.b_lo, min=0.5, max=0.9, step=0.05, description="b_lo", style=style, layout=lay
             ),
             "b_hi": w.FloatSlider(
-                value=s.b_hi, min=0.8, max=0.99, step=0.01, description="b_hi", style=style, layout=lay
+                value=d.b_hi, min=0.8, max=0.99, step=0.01, description="b_hi", style=style, layout=lay
             ),
-            "spacing": menu([("3 m", 3.0), ("6 m", 6.0), ("9 m", 9.0)], s.spacing, "grid spacing"),
-            "sensors": menu(list(SENSOR_LABELS.items()), s.sensors, "sensors"),
+            "spacing": menu([("3 m", 3.0), ("6 m", 6.0), ("9 m", 9.0)], d.spacing, "grid spacing"),
+            "sensors": menu(list(SENSOR_LABELS.items()), d.sensors, "sensors"),
             "travel": menu(
                 [("eq. (6)", "none"), ("gain x exp(-0.05 d)", "exp"), ("gain / (d + 5 m)", "relative")],
-                s.travel,
+                d.travel,
                 "travel cost",
             ),
-            "horizon": menu([("1 (eq. 6, myopic)", 1), ("2 waypoints", 2), ("3 waypoints", 3)], s.horizon, "horizon"),
+            "horizon": menu([("1 (eq. 6, myopic)", 1), ("2 waypoints", 2), ("3 waypoints", 3)], d.horizon, "horizon"),
             "sonar_reach": w.FloatSlider(
-                value=s.sonar_reach, min=4.0, max=30.0, step=2.0, description="sonar reach (m)", style=style, layout=lay
+                value=d.sonar_reach, min=4.0, max=30.0, step=2.0, description="sonar reach (m)", style=style, layout=lay
             ),
             "sonar_temperature": menu(
-                [("the paper's", 0.0), *((f"T = {t:g}", t) for t in SWEEP_TEMPERATURES)], s.sonar_temperature, "sonar T"
+                [("the paper's", 0.0), *((f"T = {t:g}", t) for t in SWEEP_TEMPERATURES)], d.sonar_temperature, "sonar T"
             ),
-            "world": menu([(name, name) for name in worlds.names()], s.world, "world"),
+            "world": menu([(name, name) for name in worlds.names()], d.world, "world"),
         }
+        for name, c in self.controls.items():  # s checked as set() checks a change
+            value = getattr(s, name)
+            offered = _offered(c, value)
+            if offered is not None:
+                raise ValueError(f"settings.{name} must be {offered} (the explorer's control), got {value!r}")
+            c.value = value
         self.status = w.HTML()
         for name, c in self.controls.items():
             c.observe(lambda ch, n=name: self._on_control(n, ch["new"]), names="value")
