@@ -487,7 +487,12 @@ def test_the_colour_whatif_balances_colours_and_paints_only_the_asked_objects(lo
 
 
 def test_a_scene_name_in_place_of_a_scene_is_one_clear_error():
-    """The world takes the scene in for the episode and for the renderers alike."""
-    for call in (lambda: ll.run_episode("scene1", ll.make_planner("active")), lambda: ll.worlds.get("seabed").scene(1)):
+    """The world takes the scene in for the episode and the renderers; the map checks it too."""
+    calls = (
+        lambda: ll.run_episode("scene1", ll.make_planner("active")),
+        lambda: ll.worlds.get("seabed").scene(1),
+        lambda: ll.VoxelMap.from_scene("scene1"),
+    )
+    for call in calls:
         with pytest.raises(ValueError, match=r"scene must be a Scene \(Scene.paper\('scene1'\)"):
             call()

@@ -216,7 +216,7 @@ def test_the_play_control_replays_the_episode_leg_by_leg():
     [
         ({"settings": Settings(world="moon")}, "settings.world must be one of ['paper', 'seabed']"),
         ({"settings": Settings(sonar_reach=50.0)}, "settings.sonar_reach must be in [4, 30]"),
-        ({"scene": 42}, "scene must be scene1, scene2 or a Scene, got 42"),
+        ({"scene": 42}, "scene must be a Scene (Scene.paper('scene1'), Scene.from_json(path), ...), got 42"),
     ],
 )
 def test_an_explorer_starts_only_where_its_controls_can_show(kw, said):

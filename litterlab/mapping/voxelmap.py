@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._util import validate as v
-from ..world.scene import BAND_LAYERS, VOXEL_SIZE, Scene, band_cells_inside
+from ..world.scene import BAND_LAYERS, VOXEL_SIZE, Scene, band_cells_inside, check_scene
 
 if TYPE_CHECKING:
     from .sensor_models import SensorModel
@@ -156,7 +156,7 @@ class VoxelMap:
             Probability limits of the log-odds clamp.
         """
         res = v.finite("res", res, 0.01, 10.0)
-        (x0, x1), (y0, y1) = scene.bounds
+        (x0, x1), (y0, y1) = check_scene(scene).bounds
         ix0, iy0 = math.floor(x0 / res + 1e-9), math.floor(y0 / res + 1e-9)
         nx = math.ceil(x1 / res - 1e-9) - ix0
         ny = math.ceil(y1 / res - 1e-9) - iy0

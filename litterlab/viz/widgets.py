@@ -38,7 +38,7 @@ from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import VoxelMap
 from ..planning.factory import make_planner
 from ..world import worlds
-from ..world.scene import Scene
+from ..world.scene import Scene, check_scene
 from ..world.sensors import SENSOR_SETS
 from ..world.worlds import DEFAULT_WORLD
 from . import plots
@@ -183,9 +183,7 @@ class Explorer:
     def __init__(self, scene: Scene | str = "scene1", settings: Settings | None = None, fig=None):
         import ipywidgets as w
 
-        self.scene = Scene.paper(scene) if isinstance(scene, str) else scene
-        if not isinstance(self.scene, Scene):
-            raise ValueError(f"scene must be scene1, scene2 or a Scene, got {scene!r}")
+        self.scene = Scene.paper(scene) if isinstance(scene, str) else check_scene(scene)
         self.settings = settings or Settings()
         self.view = ExplorerView(self.scene, fig)
         self.latencies: list[float] = []

@@ -436,3 +436,12 @@ def _overlapping_pair(objects: list[LitterObject]) -> tuple[int, int] | None:
         return None
     i, j = np.argwhere(hit)[0]
     return int(i), int(j)
+
+
+def check_scene(scene: object) -> Scene:
+    """``scene`` if it is a :class:`Scene`; anything else (a scene's name, say) is one
+    ``ValueError`` saying how to get one."""
+    if not isinstance(scene, Scene):
+        got = repr(scene)[:80]
+        raise ValueError(f"scene must be a Scene (Scene.paper('scene1'), Scene.from_json(path), ...), got {got}")
+    return scene

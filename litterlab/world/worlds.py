@@ -30,7 +30,7 @@ from pathlib import Path
 from types import MappingProxyType
 
 from .._util.paths import data_dir, figures_dir, weights_path, world_dir
-from .scene import Scene
+from .scene import Scene, check_scene
 
 __all__ = [
     "CLASSES",
@@ -115,9 +115,7 @@ class World:
         scene : Scene
             Any scene; anything else (a scene's name, say) is one ``ValueError`` saying how to get one.
         """
-        if not isinstance(scene, Scene):
-            got = repr(scene)[:80]
-            raise ValueError(f"scene must be a Scene (Scene.paper('scene1'), Scene.from_json(path), ...), got {got}")
+        scene = check_scene(scene)
         return scene if self.clutter else scene.without_clutter()
 
     def planner_for(self, name: str) -> str:
