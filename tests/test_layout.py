@@ -164,6 +164,17 @@ def test_modules_are_small_and_subpackages_say_what_they_hold():
         assert ast.get_docstring(ast.parse(init.read_text())), f"{init.relative_to(ROOT)} has no docstring"
 
 
+def test_the_version_is_written_once():
+    """pyproject.toml reads it from litterlab/_version.py; the installed metadata agrees."""
+    import importlib.metadata
+    import tomllib
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    assert "version" in project["project"]["dynamic"]
+    assert "version" not in project["project"]
+    assert importlib.metadata.version("litterlab") == ll.__version__
+
+
 def test_the_package_is_typed():
     assert (PKG / "py.typed").is_file()
 
