@@ -7,7 +7,9 @@ from typing import Any
 
 from ..detect.rules import RULES
 from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
+from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.active import TRAVEL, UTILITIES
+from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ._common import add_world, bounds, json_line, scene
 
 
@@ -25,15 +27,21 @@ def add(sub) -> None:
         "(default: the world's, active-paper: eq. 6 as the paper writes it)",
     )
     p.add_argument("--sensors", default="camera,sonar", help="comma-separated: camera, sonar (default both)")
-    p.add_argument("--alpha", type=float, default=None, help="exploitation weight of eq. (6) (default 5)")
-    p.add_argument("--bounds", type=bounds, default=None, help="exploitation interval b_lo,b_hi (default 0.7,0.95)")
+    lo, hi = PAPER_BOUNDS
+    p.add_argument(
+        "--alpha", type=float, default=None, help=f"exploitation weight of eq. (6) (default {PAPER_ALPHA:g})"
+    )
+    p.add_argument(
+        "--bounds", type=bounds, default=None, help=f"exploitation interval b_lo,b_hi (default {lo:g},{hi:g})"
+    )
     p.add_argument(
         "--spacing",
         type=float,
         default=None,
-        help="waypoint grid (active, default 6 m) or lane spacing (lawnmower, default 12 m)",
+        help=f"waypoint grid (active, default {PAPER_SPACING:g} m) or lane spacing (lawnmower, default "
+        f"{LANE_SPACING:g} m)",
     )
-    p.add_argument("--n-yaw", type=int, default=None, help="yaws per active waypoint (default 8)")
+    p.add_argument("--n-yaw", type=int, default=None, help=f"yaws per active waypoint (default {PAPER_N_YAW})")
     p.add_argument("--horizon", type=int, default=None, help="non-myopic: waypoints per planned sequence (default 1)")
     p.add_argument(
         "--utility",

@@ -9,6 +9,7 @@ from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
 from ..experiments.presets import PRESETS
 from ..experiments.sweep import WORLD_RULE
 from ..mapping.voxelmap import PAPER_BOUNDS
+from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.sensors import SENSOR_SETS
 from ._common import csv_list
 
@@ -23,11 +24,12 @@ def add(sub) -> None:
         default="active",
         help="comma-separated: lawnmower, active[-paper|-informative|-gain][-exp|-relative][-hN], e.g. active-gain",
     )
-    p.add_argument("--alpha", default="5", help="comma-separated alphas (default 5)")
+    p.add_argument("--alpha", default=f"{PAPER_ALPHA:g}", help=f"comma-separated alphas (default {PAPER_ALPHA:g})")
     lo, hi = PAPER_BOUNDS
     p.add_argument("--bounds", default=f"{lo}:{hi}", help=f"comma-separated b_lo:b_hi pairs (default {lo}:{hi})")
-    p.add_argument("--spacing", default="", help="comma-separated grid/lane spacings (default 6 m / 12 m)")
-    p.add_argument("--n-yaw", default="8", help="comma-separated yaw counts (default 8)")
+    grid, lanes = f"{PAPER_SPACING:g} m", f"{LANE_SPACING:g} m"
+    p.add_argument("--spacing", default="", help=f"comma-separated grid/lane spacings (default {grid} / {lanes})")
+    p.add_argument("--n-yaw", default=str(PAPER_N_YAW), help=f"comma-separated yaw counts (default {PAPER_N_YAW})")
     sets = list(SENSOR_SETS)
     p.add_argument("--sensors", default=sets[0], help="comma-separated: " + ", ".join(sets))
     p.add_argument("--measurement", default=MEASUREMENTS[0], help="comma-separated: " + ", ".join(MEASUREMENTS))

@@ -33,6 +33,7 @@ from ..detect.rules import DEFAULT_RULE, check_rule
 from ..episode.loop import MEASUREMENTS, run_episode
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import PAPER_BOUNDS
+from ..planning.base import PAPER_ALPHA, PAPER_N_YAW
 from ..planning.factory import make_planner, planner_kwargs
 from ..world import worlds
 from ..world.scene import PAPER_SCENES, Scene
@@ -79,11 +80,11 @@ class Job:
 
     scene: str
     planner: str = "active"
-    alpha: float = 5.0
+    alpha: float = PAPER_ALPHA
     b_lo: float = PAPER_BOUNDS[0]
     b_hi: float = PAPER_BOUNDS[1]
-    spacing: float | None = None  # None: 6 m grid (active), 12 m lanes (lawnmower)
-    n_yaw: int = 8
+    spacing: float | None = None  # None: the planner's (PAPER_SPACING grid, LANE_SPACING lanes)
+    n_yaw: int = PAPER_N_YAW
     sensors: str = "camera+sonar"
     measurement: str = "model"
     rule: str = DEFAULT_RULE
@@ -107,10 +108,10 @@ class SweepSpec:
 
     scene: list = field(default_factory=lambda: ["scene1"])
     planner: list = field(default_factory=lambda: ["active"])
-    alpha: list = field(default_factory=lambda: [5.0])
+    alpha: list = field(default_factory=lambda: [PAPER_ALPHA])
     bounds: list = field(default_factory=lambda: [PAPER_BOUNDS])
     spacing: list = field(default_factory=lambda: [None])
-    n_yaw: list = field(default_factory=lambda: [8])
+    n_yaw: list = field(default_factory=lambda: [PAPER_N_YAW])
     sensors: list = field(default_factory=lambda: ["camera+sonar"])
     measurement: list = field(default_factory=lambda: ["model"])
     #: Detection rules; :data:`WORLD_RULE` (the default) is each world's own
@@ -192,7 +193,10 @@ def expand(spec: SweepSpec) -> list[Job]:
         # The lawnmower has no alpha, bounds or yaws: one set of its episodes, not one per value.
         active = planner != "lawnmower"
         for alpha, (lo, hi), spacing, n_yaw in itertools.product(
-            alphas if active else [5.0], bounds if active else [PAPER_BOUNDS], spacings, yaws if active else [8]
+            alphas if active else [PAPER_ALPHA],
+            bounds if active else [PAPER_BOUNDS],
+            spacings,
+            yaws if active else [PAPER_N_YAW],
         ):
             for seed in seeds:
                 at = (scene, rule, wld, reach, meas)

@@ -1,6 +1,8 @@
 """Planning: where the UUV looks next.
 
-- :mod:`.base`: the :class:`Planner` protocol and the candidate :func:`waypoint_grid`.
+- :mod:`.base`: the :class:`Planner` protocol, the candidate :func:`waypoint_grid` and the
+  paper's planner settings (:data:`~.base.PAPER_ALPHA`, ``PAPER_SPACING``, ``PAPER_N_YAW``,
+  ``LANE_SPACING``; the bounds are :data:`~litterlab.mapping.voxelmap.PAPER_BOUNDS`).
 - :mod:`.active`: :class:`ActivePlanner`, the paper's eq. (6) next-best-view search.
 - :mod:`.beam`: non-myopic beam search over waypoint sequences (beyond the paper).
 - :mod:`.fov`: every candidate's field of view, run-length encoded (CSR) and cached.
@@ -12,13 +14,17 @@
 
 from ..mapping.voxelmap import PAPER_BOUNDS
 from .active import TRAVEL, UTILITIES, ActivePlanner
-from .base import Planner, waypoint_grid
+from .base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING, Planner, waypoint_grid
 from .factory import PLANNERS, make_planner, planner_kwargs
 from .fov import RunLengthFOV, candidate_fov, clear_fov_cache, encode_runs
 from .lawnmower import Lawnmower
 
 __all__ = [
+    "LANE_SPACING",
+    "PAPER_ALPHA",
     "PAPER_BOUNDS",
+    "PAPER_N_YAW",
+    "PAPER_SPACING",
     "PLANNERS",
     "TRAVEL",
     "UTILITIES",

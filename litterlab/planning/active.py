@@ -23,7 +23,7 @@ from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import PAPER_BOUNDS, VoxelMap, binary_entropy
 from ..world.scene import Scene
 from ..world.sensors import Pose, Sensor
-from .base import waypoint_grid
+from .base import PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING, waypoint_grid
 from .beam import sequence_scores
 from .fov import RunLengthFOV, candidate_fov
 from .incremental import IncrementalScores
@@ -88,10 +88,10 @@ class ActivePlanner:
 
     def __init__(
         self,
-        alpha: float = 5.0,
+        alpha: float = PAPER_ALPHA,
         bounds: tuple[float, float] = PAPER_BOUNDS,
-        spacing: float = 6.0,
-        n_yaw: int = 8,
+        spacing: float = PAPER_SPACING,
+        n_yaw: int = PAPER_N_YAW,
         utility: str = "informative",
         informative_threshold: float = 0.05,
         min_gain: float = 0.01,

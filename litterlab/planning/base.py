@@ -24,6 +24,13 @@ from ..mapping.voxelmap import VoxelMap
 from ..world.scene import Scene
 from ..world.sensors import Pose, Sensor
 
+#: The paper's planner settings (§IV; docs/design.md), one place each: eq. (6)'s exploitation
+#: weight, the active planner's candidate grid (m) and yaws per waypoint, the lawnmower's lanes (m).
+PAPER_ALPHA = 5.0
+PAPER_SPACING = 6.0
+PAPER_N_YAW = 8
+LANE_SPACING = 12.0
+
 
 @runtime_checkable
 class Planner(Protocol):

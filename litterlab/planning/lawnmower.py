@@ -11,6 +11,7 @@ from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import VoxelMap
 from ..world.scene import Scene
 from ..world.sensors import Pose, Sensor
+from .base import LANE_SPACING
 
 
 class Lawnmower:
@@ -28,7 +29,7 @@ class Lawnmower:
     name = "lawnmower"
     end_reason = "plan_complete"
 
-    def __init__(self, spacing: float = 12.0):
+    def __init__(self, spacing: float = LANE_SPACING):
         self.spacing = v.finite("spacing", spacing, 0.2, 1000.0)
         self.waypoints: list[Pose] = []
         self._k = 0

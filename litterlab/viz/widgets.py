@@ -35,7 +35,8 @@ from ..episode.result import EpisodeResult
 from ..experiments.settings import MAX_DISTANCE
 from ..mapping.calibrate import SWEEP_TEMPERATURES, tables_at
 from ..mapping.sensor_models import SensorModel
-from ..mapping.voxelmap import VoxelMap
+from ..mapping.voxelmap import PAPER_BOUNDS, VoxelMap
+from ..planning.base import PAPER_ALPHA, PAPER_SPACING
 from ..planning.factory import make_planner
 from ..world import worlds
 from ..world.scene import Scene, check_scene
@@ -56,10 +57,10 @@ class Settings:
     carry no information beyond), the travel cost and planning horizon of notebook 05's
     planners beyond the paper, and the episode's seed and distance cap (m)."""
 
-    alpha: float = 5.0
-    b_lo: float = 0.7
-    b_hi: float = 0.95
-    spacing: float = 6.0
+    alpha: float = PAPER_ALPHA
+    b_lo: float = PAPER_BOUNDS[0]
+    b_hi: float = PAPER_BOUNDS[1]
+    spacing: float = PAPER_SPACING
     sensors: tuple[str, ...] = ("camera", "sonar")
     sonar_reach: float = 30.0
     #: The sonar detector's temperature: 0 for the shipped tables (at the paper's T, inferred),
