@@ -10,7 +10,7 @@ from ..experiments.presets import PRESETS
 from ..experiments.sweep import WORLD_RULE
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
-from ..world.sensors import SENSOR_SETS
+from ..world.sensors import SENSOR_SETS, SONAR_RANGE
 from ._common import csv_list
 
 
@@ -41,7 +41,11 @@ def add(sub) -> None:
     p.add_argument(
         "--world", default="paper", help="comma-separated worlds: paper, seabed (a preset runs in the first)"
     )
-    p.add_argument("--sonar-reach", default="30", help="comma-separated sonar reaches in m (tables cut beyond)")
+    p.add_argument(
+        "--sonar-reach",
+        default=f"{SONAR_RANGE:g}",
+        help=f"comma-separated sonar reaches in m (tables cut beyond; default {SONAR_RANGE:g}, no cut)",
+    )
     p.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 per setting (default 3)")
     p.add_argument(
         "--max-distance", type=float, default=MAX_DISTANCE, help=f"episode cap in m (default {MAX_DISTANCE:g})"

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from ..planning.factory import PLANNERS
 from ..world import worlds
+from ..world.sensors import SONAR_RANGE
 from ..world.worlds import DEFAULT_WORLD
 from .sweep import SweepSpec, keep_only, sweep
 
@@ -24,7 +25,7 @@ PRESETS: dict[str, SweepSpec] = {
         planner=["active-paper"],
         alpha=[0.0, 2.0, 5.0, 20.0, 50.0, 200.0, 500.0, 2000.0, 10000.0],
         sensors=["camera+sonar", "sonar"],
-        sonar_reach=[30.0],
+        sonar_reach=[SONAR_RANGE],
         seeds=3,
     ),
     "bounds": SweepSpec(
@@ -32,14 +33,16 @@ PRESETS: dict[str, SweepSpec] = {
         planner=["active-paper"],
         alpha=[5.0, 500.0],
         bounds=[(lo, hi) for lo in (0.55, 0.6, 0.7, 0.8, 0.9) for hi in (0.9, 0.95, 0.99) if lo < hi],
-        sonar_reach=[30.0],
+        sonar_reach=[SONAR_RANGE],
         seeds=3,
     ),
-    "layouts": SweepSpec(scene=["random:20"], planner=["active-paper", "lawnmower"], sonar_reach=[30.0], seeds=3),
+    "layouts": SweepSpec(
+        scene=["random:20"], planner=["active-paper", "lawnmower"], sonar_reach=[SONAR_RANGE], seeds=3
+    ),
     "planners": SweepSpec(
         scene=["scene1", "scene2", "random:10"],
         planner=list(PLANNERS),
-        sonar_reach=[30.0],
+        sonar_reach=[SONAR_RANGE],
         seeds=3,
     ),
     # Issue 27 item 9: does fusion beat the better single sensor under each utility? Scene 1 on
@@ -49,13 +52,13 @@ PRESETS: dict[str, SweepSpec] = {
         planner=["active-paper", "active", "active-gain"],
         spacing=[3.0],
         sensors=["camera+sonar", "sonar", "camera"],
-        sonar_reach=[30.0],
+        sonar_reach=[SONAR_RANGE],
         seeds=10,
     ),
     "reach": SweepSpec(
         scene=["scene1", "scene2", "random:5"],
         planner=["active-paper", "lawnmower"],
-        sonar_reach=[6.0, 8.0, 12.0, 16.0, 20.0, 24.0, 30.0],
+        sonar_reach=[6.0, 8.0, 12.0, 16.0, 20.0, 24.0, SONAR_RANGE],
         seeds=3,
     ),
 }

@@ -37,7 +37,7 @@ from ..planning.base import PAPER_ALPHA, PAPER_N_YAW
 from ..planning.factory import make_planner, planner_kwargs
 from ..world import worlds
 from ..world.scene import PAPER_SCENES, Scene
-from ..world.sensors import SENSOR_SETS, SENSORS
+from ..world.sensors import SENSOR_SETS, SENSORS, SONAR_RANGE
 from ..world.specs import resolve_scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import detector_digest
@@ -89,7 +89,7 @@ class Job:
     measurement: str = "model"
     rule: str = DEFAULT_RULE
     world: str = DEFAULT_WORLD
-    sonar_reach: float = 30.0
+    sonar_reach: float = SONAR_RANGE
     seed: int = 0
     max_distance: float = MAX_DISTANCE
     #: Digest of what the episode reads besides its settings: the scene's content and the sensor
@@ -118,7 +118,7 @@ class SweepSpec:
     #: (:attr:`~litterlab.world.worlds.World.rule`: ``paper`` there, ``litter`` on the seabed).
     rule: list = field(default_factory=lambda: [WORLD_RULE])
     world: list = field(default_factory=lambda: [DEFAULT_WORLD])
-    sonar_reach: list = field(default_factory=lambda: [30.0])
+    sonar_reach: list = field(default_factory=lambda: [SONAR_RANGE])
     seeds: int | list = 3
     max_distance: float = MAX_DISTANCE
 

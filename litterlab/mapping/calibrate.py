@@ -26,15 +26,15 @@ import numpy as np
 from .._util.io import atomic_savez, read_npz
 from ..detect.rules import DEFAULT_RULE, DETECTION_THRESHOLD, FIXED_RULES, check_rule, rule_threshold
 from ..world import worlds
-from ..world.sensors import make_sensor
+from ..world.sensors import CAMERA_RANGE, SONAR_RANGE, make_sensor
 from ..world.worlds import DEFAULT_WORLD, World
 from .sensor_models import SensorModel
 
 MIN_SAMPLES = 8
 #: Table bins: range edges (m) and bearing edges (deg) per sensor.
 BINS = {
-    "sonar": (np.arange(0.0, 30.0 + 1e-9, 2.0), np.arange(-60.0, 60.0 + 1e-9, 15.0)),
-    "camera": (np.arange(0.0, 8.0 + 1e-9, 0.5), np.arange(-40.0, 40.0 + 1e-9, 10.0)),
+    "sonar": (np.arange(0.0, SONAR_RANGE + 1e-9, 2.0), np.arange(-60.0, 60.0 + 1e-9, 15.0)),
+    "camera": (np.arange(0.0, CAMERA_RANGE + 1e-9, 0.5), np.arange(-40.0, 40.0 + 1e-9, 10.0)),
 }
 
 

@@ -30,6 +30,7 @@ from .._util import validate as v
 from .._util.io import atomic_savez, read_npz
 from ..detect.rules import FIXED_RULES, check_rule
 from ..world import worlds
+from ..world.sensors import CAMERA_RANGE, SONAR_RANGE
 from ..world.worlds import DEFAULT_WORLD, World
 
 PROB_MIN = 1e-3
@@ -297,11 +298,11 @@ class SensorModel:
             Whose hand-set tables.
         """
         if sensor == "sonar":
-            re = np.arange(0.0, 30.0 + 1e-9, 1.0)
+            re = np.arange(0.0, SONAR_RANGE + 1e-9, 1.0)
             be = np.radians(np.arange(-60.0, 60.0 + 1e-9, 5.0))
             tp_max, fp, full, none, edge_loss = 0.85, 0.02, 6.0, 20.0, 0.5
         elif sensor == "camera":
-            re = np.arange(0.0, 8.0 + 1e-9, 0.5)
+            re = np.arange(0.0, CAMERA_RANGE + 1e-9, 0.5)
             be = np.radians(np.arange(-40.0, 40.0 + 1e-9, 5.0))
             tp_max, fp, full, none, edge_loss = 0.95, 0.01, 3.0, 6.0, 0.3
         else:

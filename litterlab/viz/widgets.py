@@ -40,7 +40,7 @@ from ..planning.base import PAPER_ALPHA, PAPER_SPACING
 from ..planning.factory import make_planner
 from ..world import worlds
 from ..world.scene import Scene, check_scene
-from ..world.sensors import SENSOR_SETS
+from ..world.sensors import SENSOR_SETS, SONAR_RANGE
 from ..world.worlds import DEFAULT_WORLD
 from . import plots
 
@@ -62,7 +62,7 @@ class Settings:
     b_hi: float = PAPER_BOUNDS[1]
     spacing: float = PAPER_SPACING
     sensors: tuple[str, ...] = ("camera", "sonar")
-    sonar_reach: float = 30.0
+    sonar_reach: float = SONAR_RANGE
     #: The sonar detector's temperature: 0 for the shipped tables (at the paper's T, inferred),
     #: else one of the temperatures its sweep frames were scored at (tables rebuilt from the sweep).
     sonar_temperature: float = 0.0
@@ -198,6 +198,9 @@ class Explorer:
         def menu(options, value, description):
             return w.Dropdown(options=options, value=value, description=description, style=style, layout=lay)
 
+        def slider(value, lo, hi, step, label):
+            return w.FloatSlider(value=value, min=lo, max=hi, step=step, description=label, style=style, layout=lay)
+
         self.controls = {
             "alpha": w.SelectionSlider(
                 options=[(f"{x:g}", x) for x in sorted({*ALPHAS, s.alpha})],
@@ -206,12 +209,8 @@ class Explorer:
                 style=style,
                 layout=lay,
             ),
-            "b_lo": w.FloatSlider(
-                value=d.b_lo, min=0.5, max=0.9, step=0.05, description="b_lo", style=style, layout=lay
-            ),
-            "b_hi": w.FloatSlider(
-                value=d.b_hi, min=0.8, max=0.99, step=0.01, description="b_hi", style=style, layout=lay
-            ),
+            "b_lo": slider(d.b_lo, 0.5, 0.9, 0.05, "b_lo"),
+            "b_hi": slider(d.b_hi, 0.8, 0.99, 0.01, "b_hi"),
             "spacing": menu([("3 m", 3.0), ("6 m", 6.0), ("9 m", 9.0)], d.spacing, "grid spacing"),
             "sensors": menu(list(SENSOR_LABELS.items()), d.sensors, "sensors"),
             "travel": menu(
@@ -220,9 +219,7 @@ class Explorer:
                 "travel cost",
             ),
             "horizon": menu([("1 (eq. 6, myopic)", 1), ("2 waypoints", 2), ("3 waypoints", 3)], d.horizon, "horizon"),
-            "sonar_reach": w.FloatSlider(
-                value=d.sonar_reach, min=4.0, max=30.0, step=2.0, description="sonar reach (m)", style=style, layout=lay
-            ),
+            "sonar_reach": slider(d.sonar_reach, 4.0, SONAR_RANGE, 2.0, "sonar reach (m)"),
             "sonar_temperature": menu(
                 [("the paper's", 0.0), *((f"T = {t:g}", t) for t in SWEEP_TEMPERATURES)], d.sonar_temperature, "sonar T"
             ),

@@ -23,6 +23,11 @@ from numpy.typing import ArrayLike
 
 from .._util import validate as v
 
+#: The sensors' far range (m), one place each: the paper's sonar sees 30 m ahead, our camera 8 m
+#: (docs/design.md). Table bins, sweeps' "no cut" reach and the explorer's slider follow them.
+SONAR_RANGE = 30.0
+CAMERA_RANGE = 8.0
+
 
 @dataclass(frozen=True)
 class Pose:
@@ -180,7 +185,7 @@ class Camera(Sensor):
         offset=(0.4, 0.0, -0.1),
         pitch: float = math.radians(45),
         min_range: float = 0.1,
-        max_range: float = 8.0,
+        max_range: float = CAMERA_RANGE,
     ):
         super().__init__(rate, offset, pitch, min_range, max_range)
         self.vfov = v.finite("camera.vfov", vfov, 0.0, math.radians(170), lo_open=True)
@@ -270,7 +275,7 @@ class Sonar(Sensor):
         offset=(0.5, 0.0, 0.0),
         pitch: float = math.radians(20),
         min_range: float = 0.5,
-        max_range: float = 30.0,
+        max_range: float = SONAR_RANGE,
         n_ranges: int = 200,
         n_beams: int = 96,
     ):
