@@ -6,6 +6,7 @@ import argparse
 
 from ..episode.loop import MAX_DISTANCE
 from ..experiments.compare import STRATEGIES
+from ..experiments.settings import N_SEEDS
 from ._common import add_world, json_line
 
 
@@ -21,7 +22,7 @@ def add(sub) -> None:
         default=",".join(STRATEGIES),
         help=f"comma-separated planner names (default {','.join(STRATEGIES)})",
     )
-    p.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 per scene and planner (default 10)")
+    p.add_argument("--seeds", type=int, default=N_SEEDS, help=f"seeds 0..N-1 per scene and planner (default {N_SEEDS})")
     p.add_argument("--sensors", default="camera,sonar", help="comma-separated: camera, sonar (default both)")
     p.add_argument(
         "--max-distance", type=float, default=MAX_DISTANCE, help=f"episode cap in m (default {MAX_DISTANCE:g})"

@@ -5,10 +5,10 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ..detect.rules import RULES
+from ..detect.rules import DETECTION_THRESHOLD, RULES
 from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
 from ..mapping.voxelmap import PAPER_BOUNDS
-from ..planning.active import TRAVEL, UTILITIES
+from ..planning.active import TRAVEL, TRAVEL_D0, TRAVEL_LAMBDA, UTILITIES
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ._common import add_world, bounds, json_line, scene
 
@@ -55,7 +55,8 @@ def add(sub) -> None:
         "--travel",
         choices=TRAVEL,
         default=None,
-        help="distance-aware utility: gain*exp(-0.05 d) or gain/(d + 5 m); none = eq. (6) (default)",
+        help=f"distance-aware utility: gain*exp(-{TRAVEL_LAMBDA:g} d) or gain/(d + {TRAVEL_D0:g} m); none = eq. (6) "
+        "(default)",
     )
     p.add_argument("--seed", type=int, default=0, help="the episode's seed: sensor noise and detections (default 0)")
     p.add_argument(
@@ -69,7 +70,8 @@ def add(sub) -> None:
         "--rule",
         choices=RULES,
         default=None,
-        help="what counts as a detection: class score >= 0.8 (paper), litter confidence >= 0.8 (litter), or "
+        help=f"what counts as a detection: class score >= {DETECTION_THRESHOLD:g} (paper), litter confidence >= "
+        f"{DETECTION_THRESHOLD:g} (litter), or "
         "litter confidence >= the threshold chosen on validation (validated); default the world's",
     )
     add_world(p)

@@ -7,7 +7,7 @@ import json
 
 from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
 from ..experiments.presets import PRESETS
-from ..experiments.sweep import WORLD_RULE
+from ..experiments.sweep import WORLD_RULE, SweepSpec
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.sensors import SENSOR_SETS, SONAR_RANGE
@@ -46,7 +46,8 @@ def add(sub) -> None:
         default=f"{SONAR_RANGE:g}",
         help=f"comma-separated sonar reaches in m (tables cut beyond; default {SONAR_RANGE:g}, no cut)",
     )
-    p.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 per setting (default 3)")
+    seeds = SweepSpec().seeds
+    p.add_argument("--seeds", type=int, default=seeds, help=f"seeds 0..N-1 per setting (default {seeds})")
     p.add_argument(
         "--max-distance", type=float, default=MAX_DISTANCE, help=f"episode cap in m (default {MAX_DISTANCE:g})"
     )

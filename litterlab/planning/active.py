@@ -33,6 +33,9 @@ UTILITIES = ("paper", "informative", "gain")
 #: ``"none"`` (the paper), ``"exp"``: gain * exp(-lambda d) (nbvplanner's RRT value),
 #: ``"relative"``: gain / (d + d0) (mav_active_3d_planning's relative gain).
 TRAVEL = ("none", "exp", "relative")
+#: Their defaults: lambda (1/m) of ``"exp"`` and d0 (m) of ``"relative"``.
+TRAVEL_LAMBDA = 0.05
+TRAVEL_D0 = 5.0
 
 
 class ActivePlanner:
@@ -96,8 +99,8 @@ class ActivePlanner:
         informative_threshold: float = 0.05,
         min_gain: float = 0.01,
         travel: str = "none",
-        travel_lambda: float = 0.05,
-        travel_d0: float = 5.0,
+        travel_lambda: float = TRAVEL_LAMBDA,
+        travel_d0: float = TRAVEL_D0,
         horizon: int = 1,
         beam: int = 6,
         incremental: bool = True,
