@@ -2,6 +2,7 @@
 
 import dataclasses
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -72,6 +73,23 @@ def test_train_out_writes_a_what_if_beside_the_shipped_detector(tmp_data, capsys
     assert ll.detect.load_detector("camera", path=out).card["dataset"]["sizes"]["train"] == 8
     assert main([*args, "--out", str(tmp_data / "cam.txt")]) == 2
     assert "--out must name a .pt file" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("kw", "said"),
+    [
+        ({"sensor": "lidar"}, "sensor must be 'camera' or 'sonar', got 'lidar'"),
+        ({"sensor": "camera", "sizes": {"train": 0}}, "n_train must be in [1, 100000], got 0"),
+        ({"sensor": "sonar", "epochs": 0}, "epochs must be in [1, 200], got 0"),
+        ({"sensor": "camera", "out": "cam.pth"}, "out must name a .pt file"),
+    ],
+)
+def test_train_detector_refuses_bad_arguments_before_rendering_a_frame(tmp_data, kw, said):
+    from litterlab.detect.train import train_detector
+
+    with pytest.raises(ValueError, match=re.escape(said)):
+        train_detector(progress=False, **kw)
+    assert not (tmp_data / "datasets").exists()
 
 
 @pytest.mark.slow

@@ -73,17 +73,21 @@ def test_bad_input_exits_2_without_traceback(args):
         (["sweep", "--seeds", "1"], ["--workers", "0"], "--workers"),
         (["sweep", "--seeds", "1"], ["--max-distance", "-1"], "--max-distance"),
         (["compare", "--seeds", "1"], ["--max-distance", "-1"], "--max-distance"),
+        (["train", "--sensor", "camera"], ["--epochs", "0"], "--epochs"),
+        (["train", "--sensor", "camera"], ["--n-val", "0"], "--n-val"),  # 0 once read as 'not given'
+        (["train", "--sensor", "camera"], ["--n-train", "100001"], "--n-train"),
     ],
 )
 def test_a_value_the_library_refuses_names_the_option_and_runs_nothing(tmp_path, command, args, option):
     """The range is the library's (written once); the line names the option, and it comes before
     any frame or episode: no progress bar, no output file."""
-    writes = [] if command[0] == "compare" else ["--out", str(tmp_path / "o"), "--quiet"]
+    out_name = {"compare": None, "train": "o.pt"}.get(command[0], "o")
+    writes = [] if out_name is None else ["--out", str(tmp_path / out_name), "--quiet"]
     out = run(*command, *args, *writes)
     assert out.returncode == 2, out
     assert out.stderr.startswith(f"litterlab: error: {option} must be in"), out.stderr
     assert len(out.stderr.strip().splitlines()) == 1
-    assert not (tmp_path / "o").exists()
+    assert not list(tmp_path.iterdir())
 
 
 def test_bad_scene_file_exits_2(tmp_path):

@@ -45,14 +45,7 @@ def add(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..detect.train import train_detector
 
-    if args.epochs is not None and not 1 <= args.epochs <= 200:
-        raise ValueError(f"--epochs must be in [1, 200], got {args.epochs}")
-    if args.out is not None and not str(args.out).endswith(".pt"):
-        raise ValueError(f"--out must name a .pt file (its card goes beside it as .json), got {args.out!r}")
-    sizes = {k: v for k, v in (("train", args.n_train), ("val", args.n_val), ("test", args.n_test)) if v}
-    for k, n in sizes.items():
-        if not 8 <= n <= 100_000:
-            raise ValueError(f"--n-{k} must be in [8, 100000], got {n}")
+    sizes = {k: n for k, n in (("train", args.n_train), ("val", args.n_val), ("test", args.n_test)) if n is not None}
     det, card = train_detector(
         args.sensor,
         sizes,

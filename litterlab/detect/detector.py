@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike
 
 from .._util import validate as v
 from ..world import worlds
+from ..world.sensors import check_sensor
 from ..world.worlds import DEFAULT_WORLD, World
 from .instances import BOTH_CLASSES, MIN_PIXELS, Instance, instances_from_logits
 from .model import UNet, to_input
@@ -201,8 +202,7 @@ def load_detector(
     ``runtime`` where it runs (:class:`Detector`). A missing, corrupt or mismatched weights file
     raises one ``ValueError`` saying what to do.
     """
-    if sensor not in IN_CHANNELS:
-        raise ValueError(f"sensor must be 'camera' or 'sonar', got {sensor!r}")
+    check_sensor(sensor)
     w = worlds.get(world)
     path = Path(path or w.weights_path(sensor))
     if not path.is_file():

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..world.sensors import Sonar
 from .instances import BOTH_CLASSES, LABELS, LITTER_ID, LITTER_ONLY, MIN_PIXELS, Instance
 
 
@@ -128,6 +129,18 @@ def ap50_within(
     s, tp, n = match_litter(g, d, thr)
     p, r, _ = pr_curve(s, tp, n)
     return average_precision(p, r), n
+
+
+def sonar_ap50_within(gts, dets, n_rows: int) -> dict[str, dict]:
+    """Per far edge of :data:`~litterlab.detect.evaluate.SONAR_REACHES`, a sonar test split's
+    AP50 and object count within that range (``{"12": {"AP50": ..., "n_gt": ...}}``); the rows'
+    ranges are the paper's sonar's (:meth:`Sonar.paper`) over ``n_rows`` range bins."""
+    centres = Sonar(n_ranges=n_rows).ranges
+    out = {}
+    for reach in SONAR_REACHES:
+        ap, n = ap50_within(gts, dets, int(np.searchsorted(centres, reach)))
+        out[f"{reach:g}"] = {"AP50": ap, "n_gt": n}
+    return out
 
 
 #: Ground-truth sizes (cells) at which :func:`recall_by_size` splits a split's objects: the

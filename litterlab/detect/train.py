@@ -22,16 +22,15 @@ from typing import Any
 import numpy as np
 import torch
 
+from .._util import validate as v
 from .._util.io import atomic_write_text
 from ..sim.datasets import Dataset, default_path, make_dataset
 from ..world import worlds
-from ..world.sensors import Sonar
+from ..world.sensors import check_sensor
 from ..world.worlds import DEFAULT_WORLD, World
 from . import postprocess as pp
 from .detector import IN_CHANNELS, Detector, save_detector
 from .evaluate import (
-    SONAR_REACHES,
-    ap50_within,
     average_precision,
     class_ids,
     coco_ap,
@@ -39,6 +38,7 @@ from .evaluate import (
     match,
     match_litter,
     pr_curve,
+    sonar_ap50_within,
 )
 from .instances import MIN_PIXELS
 from .losses import LOSSES, LossRecipe, make_loss
@@ -46,6 +46,8 @@ from .model import UNet, to_input
 from .rules import DETECTION_THRESHOLD
 
 DEFAULT_SIZES = {"train": 1500, "val": 300, "test": 400}
+#: What a training accepts: frames per split, and epochs.
+SPLIT_SIZE_RANGE, EPOCH_RANGE = (1, 100_000), (1, 200)
 #: Torch threads while training (``LITTERLAB_TRAIN_THREADS``, default every core). Training is
 #: bit-identical for the same seed, data and thread count, across processes; another count sums
 #: its reductions in another order (1 against 2 threads: weights 3e-7 apart after one epoch on
@@ -283,18 +285,6 @@ def evaluate(det: Detector, test: Dataset, temperatures: tuple[float, ...], trut
     return out
 
 
-def sonar_ap50_within(gts, dets, n_rows: int) -> dict[str, dict]:
-    """Per far edge of :data:`~litterlab.detect.evaluate.SONAR_REACHES`, a sonar test split's
-    AP50 and object count within that range (``{"12": {"AP50": ..., "n_gt": ...}}``); the rows'
-    ranges are the paper's sonar's (:meth:`Sonar.paper`) over ``n_rows`` range bins."""
-    centres = Sonar(n_ranges=n_rows).ranges
-    out = {}
-    for reach in SONAR_REACHES:
-        ap, n = ap50_within(gts, dets, int(np.searchsorted(centres, reach)))
-        out[f"{reach:g}"] = {"AP50": ap, "n_gt": n}
-    return out
-
-
 def _inference_ms(det: Detector, x: np.ndarray, n: int = 20) -> float:
     """Milliseconds per frame of ``det`` on the frame ``x[0]`` (a warm-up call first), the
     mean of ``n`` calls."""
@@ -360,13 +350,16 @@ def train_detector(
     and ``skip_training`` keeps the shipped card's choice.
     """
     wld = worlds.get(world)
-    classes = tuple(wld.classes[sensor])
+    classes = tuple(wld.classes[check_sensor(sensor)])
     own = recipe(sensor, wld)
+    # every argument checked before the first frame is rendered
+    sizes = {k: v.positive_int(f"n_{k}", n, *SPLIT_SIZE_RANGE) for k, n in {**DEFAULT_SIZES, **(sizes or {})}.items()}
+    epochs = v.positive_int("epochs", own["epochs"] if epochs is None else epochs, *EPOCH_RANGE)
+    if out is not None and Path(out).suffix != ".pt":
+        raise ValueError(f"out must name a .pt file (its card goes beside it as .json), got {str(out)!r}")
     postprocess = (own["postprocess"] and not skip_training) if postprocess is None else postprocess
     if postprocess:
         pp.check_litter_only(classes)
-    sizes = {**DEFAULT_SIZES, **(sizes or {})}
-    epochs = own["epochs"] if epochs is None else epochs
     splits = ("val", "test") if skip_training else ("train", "val", "test")
     data: dict[str, Dataset] = {
         s: get_dataset(sensor, s, sizes[s], seed=seed, progress=progress, world=wld) for s in splits

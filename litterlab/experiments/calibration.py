@@ -50,7 +50,7 @@ from ..mapping.sensor_models import SensorModel, default_path
 from ..world import worlds
 from ..world.clutter import DEFAULT_DENSITY
 from ..world.scene import Scene
-from ..world.sensors import Pose, make_sensor
+from ..world.sensors import Pose, check_sensor, make_sensor
 from ..world.worlds import DEFAULT_WORLD, World
 
 #: Horizontal stand-off distances (m) of the sweeps, per sensor.
@@ -107,8 +107,7 @@ def run_sweeps(
     from ..detect import load_detector
     from ..sim import render_camera, render_sonar
 
-    if sensor not in ("camera", "sonar"):
-        raise ValueError(f"sensor must be 'camera' or 'sonar', got {sensor!r}")
+    check_sensor(sensor)
     wld = worlds.get(world)
     if clutter_density is None:
         clutter_density = DEFAULT_DENSITY if wld.clutter else 0.0

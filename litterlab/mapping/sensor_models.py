@@ -30,7 +30,7 @@ from .._util import validate as v
 from .._util.io import atomic_savez, read_npz
 from ..detect.rules import FIXED_RULES, check_rule
 from ..world import worlds
-from ..world.sensors import CAMERA_RANGE, SONAR_RANGE
+from ..world.sensors import CAMERA_RANGE, SONAR_RANGE, check_sensor
 from ..world.worlds import DEFAULT_WORLD, World
 
 PROB_MIN = 1e-3
@@ -71,8 +71,7 @@ class SensorModel:
         source: str = "analytic",
         meta: dict | None = None,
     ):
-        if sensor not in ("camera", "sonar"):
-            raise ValueError(f"sensor must be 'camera' or 'sonar', got {sensor!r}")
+        check_sensor(sensor)
         if source not in SOURCES:
             raise ValueError(f"source must be one of {SOURCES}, got {source!r}")
         self.sensor, self.source, self.meta = sensor, source, dict(meta or {})
@@ -297,16 +296,14 @@ class SensorModel:
         sensor : {"camera", "sonar"}
             Whose hand-set tables.
         """
-        if sensor == "sonar":
+        if check_sensor(sensor) == "sonar":
             re = np.arange(0.0, SONAR_RANGE + 1e-9, 1.0)
             be = np.radians(np.arange(-60.0, 60.0 + 1e-9, 5.0))
             tp_max, fp, full, none, edge_loss = 0.85, 0.02, 6.0, 20.0, 0.5
-        elif sensor == "camera":
+        else:
             re = np.arange(0.0, CAMERA_RANGE + 1e-9, 0.5)
             be = np.radians(np.arange(-40.0, 40.0 + 1e-9, 5.0))
             tp_max, fp, full, none, edge_loss = 0.95, 0.01, 3.0, 6.0, 0.3
-        else:
-            raise ValueError(f"sensor must be 'camera' or 'sonar', got {sensor!r}")
         rc, bc = (re[:-1] + re[1:]) / 2, (be[:-1] + be[1:]) / 2
         fade = np.clip((none - rc) / (none - full), 0.0, 1.0)
         fade = fade * fade * (3 - 2 * fade)  # smoothstep: no kink at either end

@@ -21,7 +21,7 @@ from .._util.io import atomic_savez, read_npz
 from ..world import worlds
 from ..world.clutter import DEFAULT_DENSITY
 from ..world.scene import Scene
-from ..world.sensors import SENSORS, Camera, Pose, Sonar
+from ..world.sensors import Camera, Pose, Sonar, check_sensor
 from ..world.worlds import DEFAULT_WORLD, World
 
 if TYPE_CHECKING:
@@ -173,8 +173,7 @@ def busiest_sample(
     of them: that is the first argmax over all ``n`` frames. Only if none does are the rest
     rendered too. Same answer as rendering the split and taking the argmax, in a few renders.
     """
-    if sensor not in SENSORS:
-        raise ValueError(f"sensor must be one of {tuple(SENSORS)}, got {sensor!r}")
+    check_sensor(sensor)
     n = v.positive_int("n", n, 1, 1_000_000)
     placed = np.array([len(sample(sensor, split, seed, i, world)[0].objects) for i in range(n)])
     best, best_i, best_f = -1, n, None
@@ -200,8 +199,7 @@ def make_dataset(
     world: str | World = DEFAULT_WORLD,
 ) -> Dataset:
     """Render ``n`` frames of ``sensor`` for ``split`` in ``world``."""
-    if sensor not in SENSORS:
-        raise ValueError(f"sensor must be one of {tuple(SENSORS)}, got {sensor!r}")
+    check_sensor(sensor)
     if split not in SPLITS:
         raise ValueError(f"split must be one of {tuple(SPLITS)}, got {split!r}")
     n = v.positive_int("n", n, 1, 1_000_000)

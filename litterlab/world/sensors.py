@@ -380,6 +380,13 @@ SENSOR_SETS: dict[str, tuple[str, ...]] = {
 }
 
 
+def check_sensor(name: object) -> str:
+    """``name`` if it names a sensor of :data:`SENSORS`, else one ``ValueError``."""
+    if not isinstance(name, str) or name not in SENSORS:
+        raise ValueError(f"sensor must be 'camera' or 'sonar', got {name!r}")
+    return name
+
+
 def make_sensor(name: str) -> Camera | Sonar:
     """The paper's sensor called ``name``.
 
@@ -388,9 +395,7 @@ def make_sensor(name: str) -> Camera | Sonar:
     name : {"camera", "sonar"}
         Which sensor (:data:`SENSORS`).
     """
-    if name not in SENSORS:
-        raise ValueError(f"sensor must be one of {tuple(SENSORS)}, got {name!r}")
-    return SENSORS[name].paper()
+    return SENSORS[check_sensor(name)].paper()
 
 
 def sensor_names(sensors) -> list[str]:
