@@ -131,3 +131,21 @@ def test_a_dask_local_cluster_gives_the_pools_episodes():
         assert np.array_equal(np.array(a["found_at"], float), np.array(b["found_at"], float), equal_nan=True)
         assert a["distance"] == b["distance"]
         assert a["path"] == b["path"]
+
+
+@pytest.mark.slow
+def test_a_dask_local_cluster_starts_beside_another_on_the_dashboards_port():
+    """Dask's default dashboard port taken (another cluster, a notebook's): ours still starts
+    (``dashboard_address=None`` would still bind 8787, dask/distributed#8136)."""
+    import socket
+
+    pytest.importorskip("distributed")
+    with socket.socket() as taken:
+        try:
+            taken.bind(("127.0.0.1", 8787))
+        except OSError:
+            pass  # already taken by something else: the same condition
+        else:
+            taken.listen()
+        items = [_Item(k) for k in range(3)]
+        assert run_jobs(items, _square, workers=1, dask="local", progress=False) == [_square(i) for i in items]

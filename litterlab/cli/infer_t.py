@@ -17,10 +17,10 @@ def add(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..experiments.runner import check_workers
     from ..experiments.temperature import fit_path, infer_temperature
 
-    if not 1 <= args.workers <= 256:
-        raise ValueError(f"--workers must be in [1, 256], got {args.workers}")
+    check_workers(args.workers)  # before the grid's caches are read
     fit = infer_temperature(progress=not args.quiet, workers=args.workers)
     best, model, pipe, grid = fit["best"], fit["model"]["best"], fit["pipeline"], fit["grid"]
     searched = f"the model stage's {len(grid['camera'])} x {len(grid['sonar'])} grid"

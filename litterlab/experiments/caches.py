@@ -11,12 +11,12 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from .._util import validate as v
 from ..world.worlds import DEFAULT_WORLD
 from .claims import load_claims
 from .detection import detection_results, rule_report
 from .our_runs import Results, load_results
 from .presets import preset_rows
+from .runner import check_workers
 
 
 @dataclass(kw_only=True)
@@ -49,7 +49,7 @@ class Caches:
         # ``recompute="seabed"``, rerunning everything it draws and rewriting the shipped caches.
         if not isinstance(self.recompute, bool):
             raise TypeError(f"recompute must be True or False, got {self.recompute!r} (the world is world=...)")
-        self.workers = v.positive_int("workers", self.workers, 1, 256)
+        self.workers = check_workers(self.workers)
 
     def _once(self, kind: str, name: str, load: Callable[[], Any]) -> Any:
         if (kind, name) not in self._memo:

@@ -21,7 +21,6 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .._util import validate as v
 from .._util.io import atomic_write_text
 from .._version import __version__
 from ..detect.rules import DEFAULT_RULE, RULES
@@ -33,7 +32,7 @@ from ..world import worlds
 from ..world.scene import Scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import EpisodeJob, episode_record, sensor_models
-from .runner import JsonLines, job_key, run_jobs
+from .runner import JsonLines, check_workers, job_key, run_jobs
 from .settings import HELD_OUT_LAYOUTS, HELD_OUT_SEEDS, MAX_DISTANCE, N_SEEDS
 
 
@@ -379,7 +378,7 @@ def load_results(
     if name not in EXPERIMENTS[world]:
         raise ValueError(f"unknown experiment {name!r}; experiments: {list(EXPERIMENTS[world])}")
     exp = EXPERIMENTS[world][name]
-    workers = v.positive_int("workers", workers, 1, 256)
+    workers = check_workers(workers)
     path, key = cache_path(name, world), _key(exp)
     reuse: dict[str, dict] = {}
     if not recompute and path.is_file():

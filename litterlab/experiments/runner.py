@@ -36,6 +36,12 @@ J = TypeVar("J")
 R = TypeVar("R")
 
 
+def check_workers(workers: object) -> int:
+    """``workers`` as a count of processes or Dask workers in [1, 1024], or one ``ValueError``
+    (every runner of experiments, sweeps, comparisons and the T fit takes this one range)."""
+    return v.positive_int("workers", workers, 1, 1024)
+
+
 class Store(Protocol):
     """Where a run keeps finished results by job key (:class:`JsonLines`, a sweep's CSV)."""
 
@@ -112,7 +118,7 @@ def run_jobs(
     One progress bar over all the jobs (those already done count from the start). Jobs with the
     same key run once.
     """
-    workers = v.positive_int("workers", workers, 1, 1024)
+    workers = check_workers(workers)
     done: dict[str, Any] = dict(store.done()) if store is not None else {}
     keys = [key(j) for j in jobs]
     todo = list({k: j for k, j in zip(keys, jobs, strict=True) if k not in done}.items())
@@ -165,7 +171,9 @@ def _execute_dask(fn: Callable[[J], R], items: list[J], workers: int, address: s
         raise ValueError("--dask needs dask.distributed: pip install distributed") from None
     cluster = None
     if address == "local":
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        # dashboard on a free port: dashboard_address=None still binds 8787 (dask/distributed#8136),
+        # so a second cluster at once (another sweep, a notebook's) failed "Port 8787 is already in use"
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
         client = Client(cluster)
     else:
         try:

@@ -41,7 +41,7 @@ from ..world.sensors import SENSOR_SETS, SENSORS, SONAR_RANGE
 from ..world.specs import resolve_scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import detector_digest
-from .runner import run_jobs
+from .runner import check_workers, run_jobs
 from .settings import MAX_DISTANCE
 
 #: Columns of the result table, in order.
@@ -384,7 +384,7 @@ def sweep(
     read back.
     """
     jobs = expand(spec)
-    workers = v.positive_int("workers", os.cpu_count() or 1 if workers is None else workers, 1, 1024)
+    workers = check_workers(os.cpu_count() or 1 if workers is None else workers)
     store = CsvRows(ensure_folder(out))  # before any episode runs
     run_jobs(jobs, job_fn, key=_job_id, store=store, workers=workers, dask=dask, progress=progress, desc="sweep")
     return [store.rows[j.id] for j in jobs]
