@@ -25,10 +25,12 @@ def timed_sweep(workers: int, dask: str | None = None) -> float:
 
 
 def dask_startup() -> float:
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
+
+    from litterlab.experiments.runner import local_cluster
 
     t = time.perf_counter()
-    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as c, Client(c):
+    with local_cluster(2) as c, Client(c):  # the cluster a sweep's --dask local starts
         pass
     return time.perf_counter() - t
 

@@ -164,16 +164,26 @@ def execute(
         yield from map_unordered(fn, items, workers)
 
 
+def local_cluster(workers: int) -> Any:
+    """The ``LocalCluster`` that ``dask="local"`` starts: ``workers`` processes of one thread.
+
+    Its dashboard takes a free port: ``dashboard_address=None`` still binds 8787
+    (dask/distributed#8136), so a second cluster at once (another sweep, a notebook's) failed
+    with "Port 8787 is already in use".
+    """
+    from dask.distributed import LocalCluster
+
+    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
+
+
 def _execute_dask(fn: Callable[[J], R], items: list[J], workers: int, address: str) -> Iterator[tuple[J, R]]:
     try:
-        from dask.distributed import Client, LocalCluster, as_completed
+        from dask.distributed import Client, as_completed
     except ImportError:
         raise ValueError("--dask needs dask.distributed: pip install distributed") from None
     cluster = None
     if address == "local":
-        # dashboard on a free port: dashboard_address=None still binds 8787 (dask/distributed#8136),
-        # so a second cluster at once (another sweep, a notebook's) failed "Port 8787 is already in use"
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
+        cluster = local_cluster(workers)
         client = Client(cluster)
     else:
         try:
