@@ -265,3 +265,16 @@ def test_version_from_the_script_and_from_python_m():
         out = subprocess.run([*cmd, "--version"], capture_output=True, text=True, timeout=60)
         assert out.returncode == 0, out.stderr
         assert out.stdout.strip() == f"litterlab {__version__}"
+
+
+@pytest.mark.parametrize(
+    ("args", "said"),
+    [
+        (["--val-frames", "0"], "--val-frames must be in [1, 100000], got 0"),
+        (["--seeds", "0,-1"], "--seeds must be in"),
+    ],
+)
+def test_calibrate_refuses_bad_values_before_any_frame(args, said):
+    out = run("calibrate", "--sensor", "sonar", *args)
+    assert out.returncode == 2
+    assert out.stderr.startswith(f"litterlab: error: {said}"), out.stderr

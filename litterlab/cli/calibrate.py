@@ -36,8 +36,6 @@ def run(args: argparse.Namespace) -> int:
         seeds = tuple(int(x) for x in args.seeds.split(","))
     except ValueError:
         raise ValueError(f"--seeds must be comma-separated integers, got {args.seeds!r}") from None
-    if args.val_frames is not None and args.val_frames < 1:
-        raise ValueError(f"--val-frames must be a positive integer, got {args.val_frames}")
     models = calibrate(
         args.sensor,
         seeds,

@@ -220,7 +220,9 @@ def calibrate(
     world's T (after the T fit), the validated ones at the shipped threshold if it was chosen at
     that T (else it is chosen again, on the validation split)."""
     wld = worlds.get(world)
-    t = float(wld.temperature[sensor])
+    t = float(wld.temperature[check_sensor(sensor)])
+    seeds = tuple(v.positive_int("seeds", s, 0, 2**32 - 1) for s in seeds)  # checked before any frame
+    val_frames = None if val_frames is None else v.positive_int("val_frames", val_frames, 1, 100_000)
     if from_sweep:
         sweep = Sweep.load(sweep_path(sensor, wld))
         sweep = dataclasses.replace(sweep.at(t, recorded_rule(wld.rule)), seeds=list(sweep.seeds))
