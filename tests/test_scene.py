@@ -1,5 +1,6 @@
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -222,3 +223,18 @@ def test_survey_scenes_scale_the_papers_area():
             ll.world.survey(bad)
     with pytest.raises(ValueError, match="survey:AREA"):
         ll.world.resolve_scene("survey:big")
+
+
+@pytest.mark.parametrize(
+    ("kw", "said"),
+    [
+        ({"per_cluster": 3}, "per_cluster must be (min, max), got 3"),
+        ({"cluster_radius": -1}, "cluster_radius must be in [0, 100], got -1"),
+        ({"margin": -1}, "margin must be in [0, 100], got -1"),
+        ({"size": 5}, "size must be in [0.2, 2], got 5"),
+    ],
+)
+def test_random_names_the_argument_it_refuses(kw, said):
+    """These used to surface as a TypeError, an object 'outside the area' or 'lower per_cluster'."""
+    with pytest.raises(ValueError, match=re.escape(said)):
+        ll.Scene.random(0, **kw)

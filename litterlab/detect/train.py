@@ -317,6 +317,14 @@ def recipe(sensor: str, world: str | World = DEFAULT_WORLD) -> dict[str, Any]:
     return {"epochs": DEFAULT_EPOCHS[sensor], "postprocess": False, **WORLD_RECIPES.get((sensor, name), {})}
 
 
+def _checked(sizes: dict | None, epochs: int, out: str | Path | None) -> tuple[dict[str, int], int]:
+    """A training's frames per split (the defaults filled in) and epochs, checked, and its ``out``."""
+    sizes = {k: v.positive_int(f"n_{k}", n, *SPLIT_SIZE_RANGE) for k, n in {**DEFAULT_SIZES, **(sizes or {})}.items()}
+    if out is not None and Path(out).suffix != ".pt":
+        raise ValueError(f"out must name a .pt file (its card goes beside it as .json), got {str(out)!r}")
+    return sizes, v.positive_int("epochs", epochs, *EPOCH_RANGE)
+
+
 def train_detector(
     sensor: str,
     sizes: dict | None = None,
@@ -352,11 +360,7 @@ def train_detector(
     wld = worlds.get(world)
     classes = tuple(wld.classes[check_sensor(sensor)])
     own = recipe(sensor, wld)
-    # every argument checked before the first frame is rendered
-    sizes = {k: v.positive_int(f"n_{k}", n, *SPLIT_SIZE_RANGE) for k, n in {**DEFAULT_SIZES, **(sizes or {})}.items()}
-    epochs = v.positive_int("epochs", own["epochs"] if epochs is None else epochs, *EPOCH_RANGE)
-    if out is not None and Path(out).suffix != ".pt":
-        raise ValueError(f"out must name a .pt file (its card goes beside it as .json), got {str(out)!r}")
+    sizes, epochs = _checked(sizes, own["epochs"] if epochs is None else epochs, out)  # before any frame
     postprocess = (own["postprocess"] and not skip_training) if postprocess is None else postprocess
     if postprocess:
         pp.check_litter_only(classes)

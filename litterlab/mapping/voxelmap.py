@@ -26,7 +26,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._util import validate as v
-from ..world.scene import BAND_LAYERS, VOXEL_SIZE, Scene, band_cells_inside, check_scene
+from ..world.scene import BAND_LAYERS, VOXEL_SIZE, Scene, band_cells_inside
+from ..world.specs import check_scene
 
 if TYPE_CHECKING:
     from .sensor_models import SensorModel

@@ -39,8 +39,9 @@ from ..mapping.voxelmap import PAPER_BOUNDS, VoxelMap
 from ..planning.base import PAPER_ALPHA, PAPER_SPACING
 from ..planning.factory import make_planner
 from ..world import worlds
-from ..world.scene import Scene, check_scene
+from ..world.scene import Scene
 from ..world.sensors import SENSOR_SETS, SONAR_RANGE
+from ..world.specs import check_scene
 from ..world.worlds import DEFAULT_WORLD
 from . import plots
 

@@ -239,9 +239,13 @@ class Scene:
         """
         seed = v.positive_int("seed", seed, 0, 2**32 - 1)
         n_clusters = v.positive_int("n_clusters", n_clusters, 0, 200)
+        if not (isinstance(per_cluster, tuple | list) and len(per_cluster) == 2):
+            raise ValueError(f"per_cluster must be (min, max), got {per_cluster!r}")
         lo_n, hi_n = (v.positive_int("per_cluster", k, 1, 50) for k in per_cluster)
         if lo_n > hi_n:
             raise ValueError(f"per_cluster must be (min, max) with min <= max, got {per_cluster}")
+        cluster_radius, margin = v.finite("cluster_radius", cluster_radius, 0, 100), v.finite("margin", margin, 0, 100)
+        size = v.finite("size", size, *SIZE_RANGE)
         (x0, x1), (y0, y1) = _parse_bounds(bounds)
         rng = np.random.default_rng(seed)
         pad = margin + cluster_radius
@@ -436,12 +440,3 @@ def _overlapping_pair(objects: list[LitterObject]) -> tuple[int, int] | None:
         return None
     i, j = np.argwhere(hit)[0]
     return int(i), int(j)
-
-
-def check_scene(scene: object) -> Scene:
-    """``scene`` if it is a :class:`Scene`; anything else (a scene's name, say) is one
-    ``ValueError`` saying how to get one."""
-    if not isinstance(scene, Scene):
-        got = repr(scene)[:80]
-        raise ValueError(f"scene must be a Scene (Scene.paper('scene1'), Scene.from_json(path), ...), got {got}")
-    return scene

@@ -1,5 +1,6 @@
 """Scenes named by a spec string — ``scene1``, ``scene2``, a JSON file, ``random:N``,
-``survey:AREA[:SEED]`` — as the CLI, sweeps and comparisons take them."""
+``survey:AREA[:SEED]`` — as the CLI, sweeps and comparisons take them, and
+:func:`check_scene`, which the API's entry points take a scene through."""
 
 from __future__ import annotations
 
@@ -42,3 +43,12 @@ def resolve_scene(spec: str) -> list[Scene]:
     if spec in PAPER_SCENES:
         return [Scene.paper(spec)]
     return [Scene.from_json(spec)]
+
+
+def check_scene(scene: object) -> Scene:
+    """``scene`` if it is a :class:`Scene`; anything else (a scene's name, say) is one
+    ``ValueError`` saying how to get one."""
+    if not isinstance(scene, Scene):
+        got = repr(scene)[:80]
+        raise ValueError(f"scene must be a Scene (Scene.paper('scene1'), Scene.from_json(path), ...), got {got}")
+    return scene

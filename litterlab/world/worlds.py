@@ -30,7 +30,8 @@ from pathlib import Path
 from types import MappingProxyType
 
 from .._util.paths import data_dir, figures_dir, weights_path, world_dir
-from .scene import Scene, check_scene
+from .scene import Scene
+from .specs import check_scene
 
 __all__ = [
     "CLASSES",
