@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 
 from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
@@ -58,22 +59,9 @@ def add(sub) -> None:
     p.set_defaults(func=run)
 
 
-#: The options that set a sweep's settings: a ``--spec`` file or a ``--preset`` gives them instead.
-SETTINGS = (
-    "scene",
-    "planner",
-    "alpha",
-    "bounds",
-    "spacing",
-    "n_yaw",
-    "sensors",
-    "measurement",
-    "rule",
-    "world",
-    "sonar_reach",
-    "seeds",
-    "max_distance",
-)
+#: The options that set a sweep's settings, one per field of its spec: a ``--spec`` file or a
+#: ``--preset`` gives them instead.
+SETTINGS = tuple(f.name for f in dataclasses.fields(SweepSpec))
 
 
 def _refuse_ignored(args: argparse.Namespace) -> None:
