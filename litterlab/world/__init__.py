@@ -3,11 +3,13 @@ geometry (pose, mounts, fields of view, projection).
 
 - :mod:`.scene`: :class:`Scene`, :class:`LitterObject`, the JSON format,
   :func:`band_cells_inside` (which voxels of the map an object holds).
-- :mod:`.specs`: :func:`resolve_scene` (scenes named by a spec string), :func:`survey`.
+- :mod:`.specs`: :func:`resolve_scene` (scenes named by a spec string), :func:`survey`,
+  :func:`check_scene` (what every entry point takes a scene through).
 - :mod:`.seafloor`: :class:`Seafloor`, the known height field (relief or bathymetry points).
 - :mod:`.clutter`: :class:`Clutter`, natural boulders, slabs, cobbles and shell patches.
 - :mod:`.sensors`: :class:`Pose`, :class:`Camera`, :class:`Sonar`, :func:`make_sensor`,
-  :data:`SENSOR_SETS`.
+  :func:`check_sensor`, :data:`SENSOR_SETS`, the far ranges :data:`SONAR_RANGE` and
+  :data:`CAMERA_RANGE`.
 - :mod:`.worlds`: the two worlds, ``worlds.get("paper" | "seabed")`` -> ``World`` (``ll.worlds``;
   documented there).
 """
@@ -25,17 +27,31 @@ from .scene import (
     band_cells_inside,
 )
 from .seafloor import Seafloor, load_points
-from .sensors import SENSOR_SETS, SENSORS, Camera, Pose, Sensor, Sonar, make_sensor, sensor_names
-from .specs import resolve_scene, survey
+from .sensors import (
+    CAMERA_RANGE,
+    SENSOR_SETS,
+    SENSORS,
+    SONAR_RANGE,
+    Camera,
+    Pose,
+    Sensor,
+    Sonar,
+    check_sensor,
+    make_sensor,
+    sensor_names,
+)
+from .specs import check_scene, resolve_scene, survey
 from .worlds import World  # noqa: F401  (documented under ll.worlds)
 
 __all__ = [
     "BAND_LAYERS",
+    "CAMERA_RANGE",
     "CLASSES",
     "CLUTTER_KINDS",
     "PAPER_SCENES",
     "SENSORS",
     "SENSOR_SETS",
+    "SONAR_RANGE",
     "VOXEL_SIZE",
     "Camera",
     "Clutter",
@@ -47,6 +63,8 @@ __all__ = [
     "Sensor",
     "Sonar",
     "band_cells_inside",
+    "check_scene",
+    "check_sensor",
     "load_points",
     "make_sensor",
     "resolve_scene",
