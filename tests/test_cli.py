@@ -278,3 +278,14 @@ def test_calibrate_refuses_bad_values_before_any_frame(args, said):
     out = run("calibrate", "--sensor", "sonar", *args)
     assert out.returncode == 2
     assert out.stderr.startswith(f"litterlab: error: {said}"), out.stderr
+
+
+def test_a_scene_files_own_field_is_not_blamed_on_the_option_of_that_name(tmp_path, small_dict):
+    """A scene file's bad ``bounds`` once read '--bounds must span ...' (episode has --bounds, the
+    exploitation interval): the line names the file, and only an option the user set is named."""
+    bad = tmp_path / "s.json"
+    bad.write_text(json.dumps({**small_dict, "bounds": [[38, 5], [0, 24]]}))
+    for extra in ([], ["--bounds", "0.6,0.9"]):
+        out = run("episode", "--scene", str(bad), *extra)
+        assert out.returncode == 2
+        assert out.stderr.startswith(f"litterlab: error: {bad}: bounds must span"), out.stderr

@@ -51,7 +51,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.func(args))
     except ValueError as e:
-        print(f"litterlab: error: {args.parser_.as_option(str(e))}", file=sys.stderr)
+        print(f"litterlab: error: {args.parser_.as_option(str(e), args)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("litterlab: interrupted", file=sys.stderr)

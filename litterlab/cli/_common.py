@@ -15,16 +15,19 @@ class Parser(argparse.ArgumentParser):
     def error(self, message: str):
         self.exit(2, f"litterlab: error: {message} (see '{self.prog} --help')\n")
 
-    def as_option(self, message: str) -> str:
-        """``message`` naming the option where it names a parameter behind one.
+    def as_option(self, message: str, args: argparse.Namespace) -> str:
+        """``message`` naming the option where it names a parameter the user set through one.
 
         The library's checks name their parameters (``max_distance must be in [0, 1e+06]``);
-        where that parameter is this parser's option, the line names the option as the user
-        typed it (``--max-distance must be in ...``), so each range stays written once.
+        where that parameter is an option of this parser that ``args`` gives a value of its own,
+        the line names the option as the user typed it (``--max-distance must be in ...``), so
+        each range stays written once. An option left at its default is not what was refused.
         """
         head = re.match(r"[a-z][a-z0-9_]*(?=[ \[])", message)
         option = None if head is None else self.option_of(head.group())
-        return message if head is None or option is None else option + message[head.end() :]
+        if head is None or option is None or getattr(args, head.group()) == self.get_default(head.group()):
+            return message
+        return option + message[head.end() :]
 
     def option_of(self, dest: str) -> str | None:
         """The option (``--max-distance``) that sets ``dest`` (``max_distance``), if one does."""

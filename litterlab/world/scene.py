@@ -158,7 +158,10 @@ class Scene:
             d = json.loads(path.read_text())
         except (json.JSONDecodeError, UnicodeDecodeError) as e:
             raise ValueError(f"{path} is not valid JSON: {e}") from None
-        return cls.from_dict(d, base_dir=path.parent)
+        try:
+            return cls.from_dict(d, base_dir=path.parent)
+        except ValueError as e:  # which file: a CLI may take several, beside options of like names
+            raise ValueError(f"{path}: {e}") from None
 
     @classmethod
     def from_dict(cls, d: Any, base_dir: Path | None = None) -> Scene:
