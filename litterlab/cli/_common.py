@@ -25,9 +25,13 @@ class Parser(argparse.ArgumentParser):
         """
         head = re.match(r"[a-z][a-z0-9_]*(?=[ \[])", message)
         option = None if head is None else self.option_of(head.group())
-        if head is None or option is None or getattr(args, head.group()) == self.get_default(head.group()):
+        if head is None or option is None or not self.was_set(args, head.group()):
             return message
         return option + message[head.end() :]
+
+    def was_set(self, args: argparse.Namespace, dest: str) -> bool:
+        """Whether ``args`` holds a value of the user's own for ``dest`` (not its default)."""
+        return getattr(args, dest) != self.get_default(dest)
 
     def option_of(self, dest: str) -> str | None:
         """The option (``--max-distance``) that sets ``dest`` (``max_distance``), if one does."""

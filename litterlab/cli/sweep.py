@@ -8,7 +8,7 @@ import json
 
 from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
 from ..experiments.presets import PRESETS
-from ..experiments.sweep import WORLD_RULE, SweepSpec
+from ..experiments.sweep import WORLD_RULE, Job, SweepSpec, expand
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.sensors import SENSOR_SETS, SONAR_RANGE
@@ -68,7 +68,7 @@ def _refuse_ignored(args: argparse.Namespace) -> None:
     """One error where a setting given would be ignored: beside ``--spec`` (which holds them
     all) or ``--preset`` (which fixes all but the world), or the two together."""
     parser = args.parser_
-    given = [str(parser.option_of(d)) for d in SETTINGS if getattr(args, d) != parser.get_default(d)]
+    given = [str(parser.option_of(d)) for d in SETTINGS if parser.was_set(args, d)]
     if args.spec and args.preset:
         raise ValueError("--spec and --preset each name a whole sweep; give one")
     if args.spec and given:
@@ -84,39 +84,36 @@ def _pair(t: str) -> tuple[float, float]:
     return float(lo), float(hi)
 
 
-def spec_from_args(args: argparse.Namespace):
-    """The :class:`~litterlab.experiments.sweep.SweepSpec` that ``--spec`` or the options give."""
+def jobs_from_args(args: argparse.Namespace) -> list[Job]:
+    """The episodes (:func:`~litterlab.experiments.sweep.expand`, every value checked) of the
+    sweep that ``--spec`` or the options give; a bad value in a spec file is named with the file."""
     from pathlib import Path
 
-    from ..experiments.sweep import SweepSpec
-
     if args.spec:
-        from ..experiments.sweep import expand
-
         try:
-            spec = SweepSpec.from_dict(json.loads(Path(args.spec).read_text()))
-            expand(spec)  # every value checked now, named as the file names it (not as an option)
+            return expand(SweepSpec.from_dict(json.loads(Path(args.spec).read_text())))
         except OSError as e:
             raise ValueError(f"cannot read the sweep spec {args.spec}: {e.strerror}") from None
         except json.JSONDecodeError as e:
             raise ValueError(f"{args.spec} is not valid JSON: {e.msg} (line {e.lineno})") from None
         except ValueError as e:
             raise ValueError(f"{args.spec}: {e}") from None
-        return spec
-    return SweepSpec(
-        scene=csv_list(args.scene, str, "scene"),
-        planner=csv_list(args.planner, str, "planner"),
-        alpha=csv_list(args.alpha, float, "alpha"),
-        bounds=csv_list(args.bounds, _pair, "bounds"),
-        spacing=csv_list(args.spacing, float, "spacing") if args.spacing else [None],
-        n_yaw=csv_list(args.n_yaw, int, "n-yaw"),
-        sensors=csv_list(args.sensors, str, "sensors"),
-        measurement=csv_list(args.measurement, str, "measurement"),
-        rule=csv_list(args.rule, str, "rule"),
-        world=csv_list(args.world, str, "world"),
-        sonar_reach=csv_list(args.sonar_reach, float, "sonar-reach"),
-        seeds=args.seeds,
-        max_distance=args.max_distance,
+    return expand(
+        SweepSpec(
+            scene=csv_list(args.scene, str, "scene"),
+            planner=csv_list(args.planner, str, "planner"),
+            alpha=csv_list(args.alpha, float, "alpha"),
+            bounds=csv_list(args.bounds, _pair, "bounds"),
+            spacing=csv_list(args.spacing, float, "spacing") if args.spacing else [None],
+            n_yaw=csv_list(args.n_yaw, int, "n-yaw"),
+            sensors=csv_list(args.sensors, str, "sensors"),
+            measurement=csv_list(args.measurement, str, "measurement"),
+            rule=csv_list(args.rule, str, "rule"),
+            world=csv_list(args.world, str, "world"),
+            sonar_reach=csv_list(args.sonar_reach, float, "sonar-reach"),
+            seeds=args.seeds,
+            max_distance=args.max_distance,
+        )
     )
 
 
@@ -124,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from ..experiments.presets import preset_path, preset_rows, preset_spec
-    from ..experiments.sweep import sweep
+    from ..experiments.sweep import sweep, sweep_jobs
     from ..world.worlds import get
 
     if args.preset and args.preset not in PRESETS:
@@ -140,11 +137,10 @@ def run(args: argparse.Namespace) -> int:
         rows = preset_rows(args.preset, workers=args.workers, progress=not args.quiet, dask=args.dask, world=world)
         out = preset_path(args.preset, world)
     else:
-        spec = spec_from_args(args)
         if not args.out:
             raise ValueError("--out FILE.csv is needed (or --preset NAME, one of " + ", ".join(PRESETS) + ")")
         out = Path(args.out)
-        rows = sweep(spec, out, workers=args.workers, dask=args.dask, progress=not args.quiet)
+        rows = sweep_jobs(jobs_from_args(args), out, workers=args.workers, dask=args.dask, progress=not args.quiet)
     found = sum(r["n_found"] == r["n_objects"] for r in rows)
     print(f"{len(rows)} episodes in {out} ({found} found every object)")
     return 0

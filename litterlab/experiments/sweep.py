@@ -383,8 +383,19 @@ def sweep(
     Returns all rows of the sweep (finished before and now), in the spec's order, typed as they
     read back.
     """
-    jobs = expand(spec)
-    workers = check_workers(os.cpu_count() or 1 if workers is None else workers)
+    return sweep_jobs(expand(spec), out, workers, dask, progress, job_fn)
+
+
+def sweep_jobs(
+    jobs: list[Job],
+    out,
+    workers: int | None = None,
+    dask: str | None = None,
+    progress: bool = True,
+    job_fn: Callable[[Job], dict] = run_job,
+) -> list[dict]:
+    """:func:`sweep` of a spec already expanded (:func:`expand`), for a caller that checked it."""
+    workers = check_workers((os.cpu_count() or 1) if workers is None else workers)
     store = CsvRows(ensure_folder(out))  # before any episode runs
     run_jobs(jobs, job_fn, key=_job_id, store=store, workers=workers, dask=dask, progress=progress, desc="sweep")
     return [store.rows[j.id] for j in jobs]

@@ -36,6 +36,7 @@ from ..experiments.settings import MAX_DISTANCE
 from ..mapping.calibrate import SWEEP_TEMPERATURES, tables_at
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import PAPER_BOUNDS, VoxelMap
+from ..planning.active import TRAVEL_D0, TRAVEL_LAMBDA
 from ..planning.base import PAPER_ALPHA, PAPER_SPACING
 from ..planning.factory import make_planner
 from ..world import worlds
@@ -215,7 +216,11 @@ class Explorer:
             "spacing": menu([("3 m", 3.0), ("6 m", 6.0), ("9 m", 9.0)], d.spacing, "grid spacing"),
             "sensors": menu(list(SENSOR_LABELS.items()), d.sensors, "sensors"),
             "travel": menu(
-                [("eq. (6)", "none"), ("gain x exp(-0.05 d)", "exp"), ("gain / (d + 5 m)", "relative")],
+                [
+                    ("eq. (6)", "none"),
+                    (f"gain x exp(-{TRAVEL_LAMBDA:g} d)", "exp"),
+                    (f"gain / (d + {TRAVEL_D0:g} m)", "relative"),
+                ],
                 d.travel,
                 "travel cost",
             ),
