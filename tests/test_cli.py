@@ -90,6 +90,15 @@ def test_a_value_the_library_refuses_names_the_option_and_runs_nothing(tmp_path,
     assert not list(tmp_path.iterdir())
 
 
+@pytest.mark.parametrize("args", [["--workers", "2"], ["--dask", "local"]])
+def test_figures_refuses_a_recompute_option_without_recompute(tmp_path, args):
+    """Drawing from the caches runs no episode: a worker count there was once taken silently."""
+    out = run("figures", "--only", "cam_heatmap", "--out", str(tmp_path), *args)
+    assert out.returncode == 2, out
+    assert out.stderr.strip() == f"litterlab: error: {args[0]} runs a recompute: give --recompute too"
+    assert not list(tmp_path.iterdir())
+
+
 def test_bad_scene_file_exits_2(tmp_path):
     p = tmp_path / "s.json"
     p.write_text('{"bounds": [[5, 38], [0, 24]], "objects": [{"class": "tyre", "center": [9, 9]}]}')
@@ -134,6 +143,48 @@ def test_episode_on_a_survey_scene_with_a_progress_bar():
     assert out.returncode == 0, out.stderr[-300:]
     assert json.loads(out.stdout)["distance"] == pytest.approx(4.0)
     assert "m/s" in out.stderr or "4.0/4.0" in out.stderr  # tqdm's bar, on stderr
+
+
+class _Stop(Exception):
+    pass
+
+
+@pytest.mark.parametrize(
+    ("args", "bar"),
+    [
+        ([], False),  # model mode: about a second
+        (["--measurement", "pipeline"], True),  # tens of seconds: a bar unless told not to
+        (["--measurement", "pipeline", "--quiet"], False),
+        (["--measurement", "pipeline", "--json"], False),  # as compare --json
+        (["--progress", "--json"], True),
+    ],
+)
+def test_episode_shows_a_bar_where_it_is_slow(monkeypatch, args, bar):
+    from litterlab.cli import main
+    from litterlab.episode import loop
+
+    seen = {}
+
+    def record(*a, **kw):
+        seen.update(kw)
+        raise _Stop
+
+    monkeypatch.setattr(loop, "run_episode", record)
+    with pytest.raises(_Stop):
+        main(["episode", *args])
+    assert seen["progress"] is bar
+
+
+def test_the_bar_follows_the_flight_and_ends_full(small, capsys):
+    import litterlab as ll
+
+    res = ll.run_episode(small, ll.ActivePlanner(), seed=0, progress=True)
+    assert res.end_reason == "all_found"
+    err = capsys.readouterr().err.replace("\r", "\n")
+    shown = {line.split("|")[-1].split("[")[0].strip() for line in err.splitlines() if "|" in line}
+    flown = f"{round(res.distance, 1)}/{round(res.distance, 1)}"
+    assert flown in shown, shown  # full at the distance flown, not at the 150 m cap
+    assert len(shown) >= 3, shown  # and between, not only at the start and at legs' ends
 
 
 def test_help_imports_nothing_heavy():

@@ -29,7 +29,8 @@ def add(sub) -> None:
     )
     p.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
     add_world(p)
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--json", action="store_true", help="print one JSON object (and draw no progress bar)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
 
@@ -55,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
         names,
         seeds=range(args.seeds),
         sensors=args.sensors.split(","),
-        progress=not args.json,
+        progress=not (args.json or args.quiet),
         max_distance=args.max_distance,
         workers=args.workers,
         world=args.world,

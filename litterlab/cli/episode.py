@@ -84,7 +84,13 @@ def add(sub) -> None:
     p.add_argument(
         "--record", help="write the episode to this .mcap file (Foxglove schemas; see litterlab.record.topics)"
     )
-    p.add_argument("--progress", action="store_true", help="a progress bar over the distance (long episodes)")
+    bar = p.add_mutually_exclusive_group()
+    bar.add_argument(
+        "--progress",
+        action="store_true",
+        help="a progress bar over the distance (default: in pipeline mode, unless --json)",
+    )
+    bar.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -133,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
         rule=args.rule,
         world=args.world,
         keep_map=False,
-        progress=args.progress,
+        progress=args.progress or (args.measurement == "pipeline" and not (args.quiet or args.json)),
         **kw,
     )
     d = res.to_dict()

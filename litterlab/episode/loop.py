@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -320,7 +320,8 @@ class _Episode:
 
             desc = f"{self.planner.name} on {self.scene.name}"
             bar = tqdm(total=round(self.max_distance, 1), unit="m", desc=desc, file=sys.stderr)
-        self.sense(pose, self.tick, self.distance)
+        sense = self.sense if bar is None else _with_bar(self.sense, bar, self.found_at)
+        sense(pose, self.tick, self.distance)
         h0 = float(self.vmap.entropy().sum())
         end = "all_found" if self.all_found() else None
         while end is None:
@@ -335,19 +336,18 @@ class _Episode:
                 self.observer.decision(self.tick, wp, _chosen_score(self.planner))
             self.waypoints.append((wp.x, wp.y, wp.yaw))
             pose, self.tick, self.distance, end = fly(
-                pose, wp, self.tick, self.distance, self.max_distance, self.sense, self.all_found
+                pose, wp, self.tick, self.distance, self.max_distance, sense, self.all_found
             )
             self.leg_distance.append(self.distance)
             self.leg_samples.append(len(self.path))
-            if bar is not None:
-                bar.update(round(self.distance, 1) - bar.n)
-                bar.set_postfix(found=f"{int(np.isfinite(self.found_at).sum())}/{self.found_at.size}")
             self.leg_entropy.append(float(self.vmap.entropy().sum()))
             if snapshot_every and len(self.waypoints) % snapshot_every == 0:
                 self.snapshots.append(self.vmap.b.astype(np.float32))
             if end is None and _stalled(self.leg_entropy, self.leg_distance, self.found_at, h0, stall_legs, stall_tol):
                 end = "stalled"
         if bar is not None:
+            if end != "max_distance":  # ended before its cap: the bar ends full, at the distance flown
+                bar.total = bar.n
             bar.close()
         return end
 
@@ -376,6 +376,21 @@ class _Episode:
             false_finds=self.vmap.false_finds(self.found_threshold, self.scene.clutter),
             lifted_by={k: list(v) for k, v in self.lifted_by.items()},
         )
+
+
+def _with_bar(sense: Callable[[Pose, int, float], None], bar: Any, found_at: np.ndarray) -> Callable:
+    """``sense``, moving ``bar`` to each sample's distance and counting the objects found: a
+    pipeline leg takes tens of seconds, so the bar follows the flight, not only the legs' ends
+    (tqdm redraws at most ten times a second)."""
+
+    def sensed(p: Pose, tick: int, dist: float) -> None:
+        sense(p, tick, dist)
+        step = round(dist, 1) - bar.n
+        if step > 0:
+            bar.set_postfix(found=f"{int(np.isfinite(found_at).sum())}/{found_at.size}", refresh=False)
+            bar.update(step)
+
+    return sensed
 
 
 def _chosen_score(planner: Planner) -> float | None:
