@@ -81,6 +81,28 @@ def test_the_map_from_a_model_mode_recording_is_the_live_map(model_run):
     assert np.array_equal(rebuilt.logodds, res.final_map.logodds)
 
 
+def test_a_recording_carries_its_point_cloud_floor(tmp_path, small_dict):
+    """A scene on a bathymetry file maps from its recording wherever the recording goes: the
+    floor's points travel in it (once, the file's exact numbers), and the file is not read."""
+    x, y = np.meshgrid(np.arange(0.0, 30.0), np.arange(-5.0, 25.0))
+    z = -21.0 + 0.3 * np.sin(x / 5.0)
+    np.savetxt(tmp_path / "bathy.xyz", np.c_[x.ravel(), y.ravel(), z.ravel()])
+    (tmp_path / "s.json").write_text(json.dumps({**small_dict, "seafloor": {"points": "bathy.xyz"}}))
+    scene = ll.Scene.from_json(tmp_path / "s.json")
+    path = tmp_path / "run.mcap"
+    res = ll.record.record_episode(path, scene, ll.Lawnmower(), seed=0, max_distance=6.0)
+    (tmp_path / "bathy.xyz").unlink()
+    _, msgs, _ = _read(path)
+    (floor,) = [json.loads(d) for _, d in msgs["/litterlab/seafloor"]]
+    assert floor["source"] == "bathy.xyz"
+    assert np.array_equal(floor["points"], scene.seafloor.points)
+    assert np.array_equal(map_from_recording(path).logodds, res.final_map.logodds)
+
+
+def test_a_procedural_floor_writes_no_points(model_run):
+    assert "/litterlab/seafloor" not in _read(model_run[0])[0]
+
+
 @pytest.mark.slow
 def test_a_pipeline_recording_rebuilds_the_live_map_from_frames_and_from_masks(tmp_path):
     from litterlab.mapping.calibrate import tables_at

@@ -112,6 +112,19 @@ def _world(rec: Recording) -> str:
     return str(eps[0][1].get("world", DEFAULT_WORLD)) if eps else DEFAULT_WORLD
 
 
+def _scene(rec: Recording) -> Scene:
+    """The recorded scene, its floor's points from ``/litterlab/seafloor`` where it carries them
+    (older recordings name only the file, read where the map is made)."""
+    if T.SCENE not in rec.json:
+        raise ValueError(f"{rec.path} has no {T.SCENE} message: give the scene (--scene FILE.json)")
+    floors = rec.json.get(T.SEAFLOOR, [])
+    points = np.asarray(floors[0][1]["points"], dtype=float) if floors else None
+    try:
+        return Scene.from_dict(rec.json[T.SCENE][0][1], points=points)
+    except ValueError as e:
+        raise ValueError(f"{rec.path}'s scene: {e} (give the scene: --scene FILE.json)") from None
+
+
 def map_from_recording(
     path: str | Path,
     source: str = "auto",
@@ -138,9 +151,7 @@ def map_from_recording(
         raise ValueError(f"source must be one of {SOURCES}, got {source!r}")
     rec = read_recording(path, images=source != "positives")
     if scene is None:
-        if T.SCENE not in rec.json:
-            raise ValueError(f"{rec.path} has no {T.SCENE} message: give the scene (--scene FILE.json)")
-        scene = Scene.from_dict(rec.json[T.SCENE][0][1])
+        scene = _scene(rec)
     samples = rec.json.get(T.SAMPLE, [])
     if not samples:
         raise ValueError(f"{rec.path} has no {T.SAMPLE} messages: nothing to map")

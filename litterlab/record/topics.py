@@ -19,6 +19,9 @@ topic                         schema                       what
 ``/planner/waypoint``         foxglove.PoseInFrame         each chosen waypoint
 ``/truth/objects``            foxglove.SceneUpdate         the litter objects (ground truth), once
 ``/litterlab/scene``          JSON                         the scene (its JSON format), once
+``/litterlab/seafloor``       JSON                         a point-cloud floor's points, once (``source``,
+                                                           ``points``: [[x, y, z], ...]), so the recording
+                                                           maps without the scene's ``.xyz``/``.ply``
 ``/litterlab/episode``        JSON                         sensors, mode, seed, the sensor tables
 ``/litterlab/sample``         JSON                         per sensor sample: seq, sensor, exact pose
                                                            ``[x, y, z, yaw]``, voxels in view, and in
@@ -41,6 +44,7 @@ MAP = "/map"
 WAYPOINT = "/planner/waypoint"
 TRUTH = "/truth/objects"
 SCENE = "/litterlab/scene"
+SEAFLOOR = "/litterlab/seafloor"
 EPISODE = "/litterlab/episode"
 SAMPLE = "/litterlab/sample"
 DECISION = "/litterlab/decision"

@@ -121,6 +121,9 @@ class Recorder:
         self.clock_hz = int(settings.get("clock_hz", self.clock_hz))
         self.rule = check_rule(settings.get("rule", self.rule))
         self._log_json(T.SCENE, scene.to_dict(), 0)
+        floor = scene.seafloor
+        if floor.points is not None:  # the file the scene names may not travel with the recording
+            self._log_json(T.SEAFLOOR, {"source": floor.source, "points": floor.points.tolist()}, 0)
         tables = {
             n: {
                 "range_edges": m.range_edges.tolist(),

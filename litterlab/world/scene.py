@@ -164,7 +164,7 @@ class Scene:
             raise ValueError(f"{path}: {e}") from None
 
     @classmethod
-    def from_dict(cls, d: Any, base_dir: Path | None = None) -> Scene:
+    def from_dict(cls, d: Any, base_dir: Path | None = None, points: np.ndarray | None = None) -> Scene:
         """Build and validate a scene from a dict in the JSON format.
 
         Parameters
@@ -173,6 +173,8 @@ class Scene:
             The scene's JSON content (``docs/design.md``, "Scene JSON").
         base_dir : Path, optional
             Where a ``seafloor.points`` file name is relative to.
+        points : (N, 3) array, optional
+            That file's points, where the caller holds them (a recording's ``/litterlab/seafloor``).
         """
         if not isinstance(d, dict):
             raise ValueError(f"a scene must be a JSON object, got {type(d).__name__}")
@@ -181,7 +183,7 @@ class Scene:
         if not isinstance(name, str):
             raise ValueError(f"name must be a string, got {name!r}")
         bounds = _parse_bounds(d["bounds"])
-        floor = Seafloor.from_dict(d.get("seafloor", {"z": -21.0}), base_dir)
+        floor = Seafloor.from_dict(d.get("seafloor", {"z": -21.0}), base_dir, points)
         depth = v.finite("depth", d.get("depth", -18.0), -11_000.0, 0.0)
         objs = d["objects"]
         if not isinstance(objs, list):

@@ -112,7 +112,9 @@ class Seafloor:
         return d
 
     @classmethod
-    def from_dict(cls, d, base_dir: Path | None = None) -> Seafloor:
+    def from_dict(cls, d, base_dir: Path | None = None, points: np.ndarray | None = None) -> Seafloor:
+        """The floor of a scene's ``seafloor`` object; ``points``, where given, are the content of
+        its ``points`` file (a recording carries them), read instead of the file."""
         if not isinstance(d, dict):
             raise ValueError(f"seafloor must be an object, got {type(d).__name__}")
         check_keys("seafloor", d, _FLOOR_KEYS, ())
@@ -120,10 +122,12 @@ class Seafloor:
         if "points" in d:
             if not isinstance(d["points"], str):
                 raise ValueError("seafloor.points must be a file name (.xyz or .ply)")
-            path = Path(d["points"])
-            if not path.is_absolute() and base_dir is not None:
-                path = base_dir / path
-            return cls(points=load_points(path), source=d["points"], clutter=clutter)
+            if points is None:
+                path = Path(d["points"])
+                if not path.is_absolute() and base_dir is not None:
+                    path = base_dir / path
+                points = load_points(path)
+            return cls(points=points, source=d["points"], clutter=clutter)
         return cls(z=d.get("z", -21.0), relief=d.get("relief", 0.0), seed=d.get("seed", 0), clutter=clutter)
 
 
