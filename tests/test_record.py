@@ -93,14 +93,9 @@ def test_a_recording_carries_its_point_cloud_floor(tmp_path, small_dict):
     res = ll.record.record_episode(path, scene, ll.Lawnmower(), seed=0, max_distance=6.0)
     (tmp_path / "bathy.xyz").unlink()
     _, msgs, _ = _read(path)
-    (floor,) = [json.loads(d) for _, d in msgs["/litterlab/seafloor"]]
-    assert floor["source"] == "bathy.xyz"
-    assert np.array_equal(floor["points"], scene.seafloor.points)
+    (recorded,) = [json.loads(d) for _, d in msgs["/litterlab/scene"]]
+    assert np.array_equal(recorded["seafloor"]["points"], scene.seafloor.points)
     assert np.array_equal(map_from_recording(path).logodds, res.final_map.logodds)
-
-
-def test_a_procedural_floor_writes_no_points(model_run):
-    assert "/litterlab/seafloor" not in _read(model_run[0])[0]
 
 
 @pytest.mark.slow

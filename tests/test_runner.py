@@ -2,6 +2,7 @@
 execution giving the same results."""
 
 import dataclasses
+import json
 
 import numpy as np
 import pytest
@@ -149,3 +150,24 @@ def test_a_dask_local_cluster_starts_beside_another_on_the_dashboards_port():
             taken.listen()
         items = [_Item(k) for k in range(3)]
         assert run_jobs(items, _square, workers=1, dask="local", progress=False) == [_square(i) for i in items]
+
+
+def test_an_episode_job_carries_its_point_floor(tmp_path, small_dict, monkeypatch):
+    """A scene on a bathymetry file runs as a job wherever the job goes (another folder, a Dask
+    worker), and another file of the same name is another job: its points are in the key."""
+    from litterlab.experiments.runner import job_key
+
+    def scene_on(wave):
+        x, y = np.meshgrid(np.arange(0.0, 45.0), np.arange(-5.0, 30.0))
+        z = -21 + 0.3 * np.sin(x / wave)
+        np.savetxt(tmp_path / "bathy.xyz", np.c_[x.ravel(), y.ravel(), z.ravel()])
+        (tmp_path / "s.json").write_text(json.dumps({**small_dict, "seafloor": {"points": "bathy.xyz"}}))
+        return ll.Scene.from_json(tmp_path / "s.json")
+
+    scene = scene_on(5.0)
+    job = EpisodeJob.make(scene, "lawnmower", max_distance=4.0)
+    assert job_key(EpisodeJob.make(scene_on(7.0), "lawnmower", max_distance=4.0)) != job_key(job)
+    monkeypatch.chdir(tmp_path.parent)
+    (tmp_path / "bathy.xyz").unlink()
+    live = ll.run_episode(scene, ll.Lawnmower(), seed=0, max_distance=4.0)
+    assert job.run().path.tolist() == live.path.tolist()

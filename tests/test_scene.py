@@ -63,6 +63,26 @@ def test_point_cloud_seafloor(tmp_path, small_dict):
     assert s.objects[0].center[2] == pytest.approx(-21 + 0.14 + 0.25)
 
 
+def test_a_point_floor_travels_inline_where_its_file_does_not(tmp_path, small_dict, monkeypatch):
+    """to_dict(inline_points=True) carries the points themselves (exactly), so the scene rebuilds
+    from another folder; by default the JSON names the file, as written."""
+    x, y = np.meshgrid(np.arange(0.0, 45.0), np.arange(-5.0, 30.0))
+    np.savetxt(tmp_path / "bathy.xyz", np.c_[x.ravel(), y.ravel(), (-21 + 0.3 * np.sin(x / 5)).ravel()])
+    (tmp_path / "s.json").write_text(json.dumps({**small_dict, "seafloor": {"points": "bathy.xyz"}}))
+    s = ll.Scene.from_json(tmp_path / "s.json")
+    assert s.to_dict()["seafloor"] == {"points": "bathy.xyz"}
+    monkeypatch.chdir(tmp_path.parent)
+    with pytest.raises(ValueError, match=r"bathy\.xyz"):
+        ll.Scene.from_dict(s.to_dict())  # relative to a folder this dict does not know
+    again = ll.Scene.from_dict(json.loads(json.dumps(s.to_dict(inline_points=True))))
+    assert np.array_equal(again.seafloor.points, s.seafloor.points)
+    assert again.to_dict(inline_points=True) == s.to_dict(inline_points=True)
+    assert [o.center for o in again.objects] == [o.center for o in s.objects]
+    # a floor of points held in memory has no file to name: its JSON holds the points
+    mem = ll.Scene.from_dict({**small_dict, "seafloor": {"points": s.seafloor.points.tolist()}})
+    assert np.array_equal(ll.Scene.from_dict(mem.to_dict()).seafloor.points, s.seafloor.points)
+
+
 def _with(d, **kw):
     return {**d, **kw}
 
@@ -91,6 +111,10 @@ def _obj(**kw):
         (lambda d: _with(d, depth="deep"), "depth"),
         (lambda d: _with(d, seafloor={"z": -21, "relief": -1}), "relief"),
         (lambda d: _with(d, seafloor={"points": "missing.xyz"}), "not found"),
+        (lambda d: _with(d, seafloor={"points": [[0, 0, -21], [1, 0]]}), r"\[x, y, z\] triples"),
+        (lambda d: _with(d, seafloor={"points": [[0, 0, -21], [1, 0, "a"], [0, 1, -21]]}), "numbers"),
+        (lambda d: _with(d, seafloor={"points": [[0, 0, -21], [1, 0, -21]]}), "N >= 3"),
+        (lambda d: _with(d, seafloor={"points": 3}), "file name"),
         (lambda d: {k: v for k, v in d.items() if k != "objects"}, "objects"),
         (lambda d: [1, 2], "JSON object"),
     ],

@@ -37,7 +37,7 @@ class EpisodeJob:
     """One episode, as the runner keys and runs it (module docstring). Build one with
     :meth:`make`, which fills the digests."""
 
-    scene: str  # the scene's JSON (Scene.to_dict, in its own key order)
+    scene: str  # the scene's JSON (Scene.to_dict, in its own key order; a point floor's points inline)
     planner: str  # a make_planner name
     planner_kw: tuple[tuple[str, Any], ...] = ()  # its overrides (alpha, bounds, spacing, ...)
     sensors: tuple[str, ...] = ("camera", "sonar")
@@ -64,7 +64,7 @@ class EpisodeJob:
         """The job of ``scene`` and ``planner`` with ``settings`` (the fields), digests filled:
         ``models`` are explicit tables, else the job's own (:meth:`sensor_models`)."""
         checked_max_distance(settings.get("max_distance", MAX_DISTANCE))  # fail before any episode runs
-        job = cls(json.dumps(scene.to_dict()), planner, models=models, **settings)
+        job = cls(json.dumps(scene.to_dict(inline_points=True)), planner, models=models, **settings)
         tables = job.sensor_models()
         h = hashlib.sha1()
         for n in sorted(tables):

@@ -223,7 +223,7 @@ def inputs_digest(
 ) -> str:
     """Digest of a job's inputs: the named scene's content, the tables it runs with and, in
     pipeline mode, the detectors (their weights and T: :func:`~.episodes.detector_digest`)."""
-    h = hashlib.sha1(json.dumps(_scene(scene).to_dict(), sort_keys=True).encode())
+    h = hashlib.sha1(json.dumps(_scene(scene).to_dict(inline_points=True), sort_keys=True).encode())
     for m in _models(sonar_reach, rule, world).values():
         h.update(m.flat_tp.tobytes() + m.flat_fp.tobytes())
     if measurement == "pipeline":

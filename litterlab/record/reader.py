@@ -113,14 +113,11 @@ def _world(rec: Recording) -> str:
 
 
 def _scene(rec: Recording) -> Scene:
-    """The recorded scene, its floor's points from ``/litterlab/seafloor`` where it carries them
-    (older recordings name only the file, read where the map is made)."""
+    """The recorded scene (older recordings name a point floor's file, read where the map is made)."""
     if T.SCENE not in rec.json:
         raise ValueError(f"{rec.path} has no {T.SCENE} message: give the scene (--scene FILE.json)")
-    floors = rec.json.get(T.SEAFLOOR, [])
-    points = np.asarray(floors[0][1]["points"], dtype=float) if floors else None
     try:
-        return Scene.from_dict(rec.json[T.SCENE][0][1], points=points)
+        return Scene.from_dict(rec.json[T.SCENE][0][1])
     except ValueError as e:
         raise ValueError(f"{rec.path}'s scene: {e} (give the scene: --scene FILE.json)") from None
 

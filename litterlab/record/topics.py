@@ -18,10 +18,8 @@ topic                         schema                       what
 ``/map``                      foxglove.PointCloud          voxel centres with ``b`` (1 Hz, and at the end)
 ``/planner/waypoint``         foxglove.PoseInFrame         each chosen waypoint
 ``/truth/objects``            foxglove.SceneUpdate         the litter objects (ground truth), once
-``/litterlab/scene``          JSON                         the scene (its JSON format), once
-``/litterlab/seafloor``       JSON                         a point-cloud floor's points, once (``source``,
-                                                           ``points``: [[x, y, z], ...]), so the recording
-                                                           maps without the scene's ``.xyz``/``.ply``
+``/litterlab/scene``          JSON                         the scene (its JSON format; a point floor's
+                                                           points inline, not its file name), once
 ``/litterlab/episode``        JSON                         sensors, mode, seed, the sensor tables
 ``/litterlab/sample``         JSON                         per sensor sample: seq, sensor, exact pose
                                                            ``[x, y, z, yaw]``, voxels in view, and in
@@ -44,7 +42,6 @@ MAP = "/map"
 WAYPOINT = "/planner/waypoint"
 TRUTH = "/truth/objects"
 SCENE = "/litterlab/scene"
-SEAFLOOR = "/litterlab/seafloor"
 EPISODE = "/litterlab/episode"
 SAMPLE = "/litterlab/sample"
 DECISION = "/litterlab/decision"

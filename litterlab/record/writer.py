@@ -120,10 +120,7 @@ class Recorder:
         # The episode's own clock and rule, where it says them (run_episode does).
         self.clock_hz = int(settings.get("clock_hz", self.clock_hz))
         self.rule = check_rule(settings.get("rule", self.rule))
-        self._log_json(T.SCENE, scene.to_dict(), 0)
-        floor = scene.seafloor
-        if floor.points is not None:  # the file the scene names may not travel with the recording
-            self._log_json(T.SEAFLOOR, {"source": floor.source, "points": floor.points.tolist()}, 0)
+        self._log_json(T.SCENE, scene.to_dict(inline_points=True), 0)  # the floor's file stays behind
         tables = {
             n: {
                 "range_edges": m.range_edges.tolist(),

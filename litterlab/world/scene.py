@@ -164,7 +164,7 @@ class Scene:
             raise ValueError(f"{path}: {e}") from None
 
     @classmethod
-    def from_dict(cls, d: Any, base_dir: Path | None = None, points: np.ndarray | None = None) -> Scene:
+    def from_dict(cls, d: Any, base_dir: Path | None = None) -> Scene:
         """Build and validate a scene from a dict in the JSON format.
 
         Parameters
@@ -173,8 +173,6 @@ class Scene:
             The scene's JSON content (``docs/design.md``, "Scene JSON").
         base_dir : Path, optional
             Where a ``seafloor.points`` file name is relative to.
-        points : (N, 3) array, optional
-            That file's points, where the caller holds them (a recording's ``/litterlab/seafloor``).
         """
         if not isinstance(d, dict):
             raise ValueError(f"a scene must be a JSON object, got {type(d).__name__}")
@@ -183,7 +181,7 @@ class Scene:
         if not isinstance(name, str):
             raise ValueError(f"name must be a string, got {name!r}")
         bounds = _parse_bounds(d["bounds"])
-        floor = Seafloor.from_dict(d.get("seafloor", {"z": -21.0}), base_dir, points)
+        floor = Seafloor.from_dict(d.get("seafloor", {"z": -21.0}), base_dir)
         depth = v.finite("depth", d.get("depth", -18.0), -11_000.0, 0.0)
         objs = d["objects"]
         if not isinstance(objs, list):
@@ -313,12 +311,14 @@ class Scene:
         """(n_objects, 3) array of object centres."""
         return np.array([o.center for o in self.objects], dtype=float).reshape(-1, 3)
 
-    def to_dict(self) -> dict:
+    def to_dict(self, inline_points: bool = False) -> dict:
+        """The scene's JSON content; ``inline_points``: a point floor's points, not its file name
+        (:meth:`Seafloor.to_dict`)."""
         return {
             "name": self.name,
             "bounds": [list(self.bounds[0]), list(self.bounds[1])],
             "depth": self.depth,
-            "seafloor": self.seafloor.to_dict(),
+            "seafloor": self.seafloor.to_dict(inline_points),
             "objects": [o.to_dict() for o in self.objects],
         }
 

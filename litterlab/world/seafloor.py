@@ -101,34 +101,45 @@ class Seafloor:
             out[bad] = near(x[bad], y[bad])
         return out
 
-    def to_dict(self) -> dict:
-        d: dict = (
-            {"points": self.source or "<in-memory points>"}
-            if self.points is not None
-            else {"z": self.z, "relief": self.relief, "seed": self.seed}
-        )
+    def to_dict(self, inline_points: bool = False) -> dict:
+        """The ``seafloor`` object of the scene's JSON: a point floor by its file name, or with
+        ``inline_points`` (or points that came from no file) by the points themselves, so that it
+        rebuilds where the file is not: in a recording, a Dask worker, an experiment's job."""
+        d: dict
+        if self.points is None:
+            d = {"z": self.z, "relief": self.relief, "seed": self.seed}
+        else:
+            d = {"points": self.points.tolist() if inline_points or self.source is None else self.source}
         if self.clutter is not None:
             d["clutter"] = self.clutter.to_dict()
         return d
 
     @classmethod
-    def from_dict(cls, d, base_dir: Path | None = None, points: np.ndarray | None = None) -> Seafloor:
-        """The floor of a scene's ``seafloor`` object; ``points``, where given, are the content of
-        its ``points`` file (a recording carries them), read instead of the file."""
+    def from_dict(cls, d, base_dir: Path | None = None) -> Seafloor:
         if not isinstance(d, dict):
             raise ValueError(f"seafloor must be an object, got {type(d).__name__}")
         check_keys("seafloor", d, _FLOOR_KEYS, ())
         clutter = Clutter.from_dict(d["clutter"]) if "clutter" in d else None
         if "points" in d:
+            if isinstance(d["points"], list):  # the points themselves (to_dict(inline_points=True))
+                return cls(points=_points_of(d["points"]), clutter=clutter)
             if not isinstance(d["points"], str):
-                raise ValueError("seafloor.points must be a file name (.xyz or .ply)")
-            if points is None:
-                path = Path(d["points"])
-                if not path.is_absolute() and base_dir is not None:
-                    path = base_dir / path
-                points = load_points(path)
-            return cls(points=points, source=d["points"], clutter=clutter)
+                raise ValueError("seafloor.points must be a file name (.xyz or .ply) or a list of [x, y, z]")
+            path = Path(d["points"])
+            if not path.is_absolute() and base_dir is not None:
+                path = base_dir / path
+            return cls(points=load_points(path), source=d["points"], clutter=clutter)
         return cls(z=d.get("z", -21.0), relief=d.get("relief", 0.0), seed=d.get("seed", 0), clutter=clutter)
+
+
+def _points_of(rows: list) -> np.ndarray:
+    """An inline ``seafloor.points`` list as an (N, 3) array (the constructor checks N and values)."""
+    if not all(isinstance(r, list) and len(r) == 3 for r in rows):
+        raise ValueError("seafloor.points as a list must hold [x, y, z] triples")
+    try:
+        return np.array(rows, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError("seafloor.points as a list must hold numbers") from None
 
 
 def load_points(path: Path) -> np.ndarray:
