@@ -136,3 +136,10 @@ def test_planner_curves_name_a_planner_whose_curve_lies_under_another():
         assert "active-gain (same as active)" in labels
     finally:
         plt.close(fig)
+
+
+def test_an_unknown_figure_name_lists_the_registered_ones():
+    with pytest.raises(KeyError, match=r"unknown figure 'trajectory'; registered: .*trajectories"):
+        ll.figures.REGISTRY["trajectory"]
+    assert ll.figures.REGISTRY.get("trajectory") is None
+    assert "trajectories" in ll.figures.REGISTRY

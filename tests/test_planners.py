@@ -305,6 +305,8 @@ def test_run_episode_honours_the_planner_protocol(small_dict):
     assert res.planner == {"planner": "straight"}
     with pytest.raises(ValueError, match="Planner protocol"):
         ll.run_episode(ll.Scene.from_dict(small_dict), object(), seed=0)
+    with pytest.raises(ValueError, match=r"got str \(ll.make_planner\('active'\) builds one from a name\)"):
+        ll.run_episode(ll.Scene.from_dict(small_dict), "active", seed=0)
 
 
 def test_the_built_in_planners_name_their_own_end():

@@ -219,3 +219,23 @@ def test_false_finds_count_places_past_the_threshold_that_hold_no_litter():
     # both groups on one rock 6 m across: one place a diver is sent to
     rock = SimpleNamespace(center=(23.0, 1.0, scene.depth), size=7.0)
     assert m.false_finds(clutter=[rock]) == 1
+
+
+@pytest.mark.parametrize(
+    ("idx", "tp", "fp", "message"),
+    [
+        ([-1], 0.9, 0.1, r"idx must lie in \[0, "),  # numpy would update the last voxel
+        ([10**9], 0.9, 0.1, r"idx must lie in \[0, "),
+        ([0.0], 0.9, 0.1, "integer indices"),
+        ([0], 1.5, 0.1, r"tp must be probabilities in \[0, 1\], got 1.5"),  # once clipped to 1 - EPS
+        ([0], 0.9, float("nan"), "fp must be probabilities"),
+    ],
+)
+def test_update_refuses_what_no_voxel_or_probability_is(small, idx, tp, fp, message):
+    m = ll.VoxelMap.from_scene(small)
+    before = m.logodds.copy()
+    with pytest.raises(ValueError, match=message):
+        m.update(np.array(idx), np.array([True]), tp, fp)
+    assert np.array_equal(m.logodds, before)
+    m.update(np.array([], dtype=int), np.array([], dtype=bool), np.array([]), np.array([]))  # nothing to do
+    assert np.array_equal(m.logodds, before)

@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from numbers import Integral, Real
 
+import numpy as np
+
 
 def finite(
     name: str, value: object, lo: float = -math.inf, hi: float = math.inf, *, lo_open=False, hi_open=False
@@ -55,3 +57,23 @@ def bounds_pair(name: str, value) -> tuple[float, float]:
     if not lo < hi:
         raise ValueError(f"{name} must satisfy 0 < b_lo < b_hi < 1, got ({lo:g}, {hi:g})")
     return lo, hi
+
+
+def indices(name: str, value: object, size: int) -> np.ndarray:
+    """``value`` as an integer index array into ``size`` elements; negative or past-the-end
+    indices (which numpy would wrap or refuse with its own words) are one ValueError."""
+    ix = np.asarray(value)
+    if ix.size and not np.issubdtype(ix.dtype, np.integer):
+        raise ValueError(f"{name} must be integer indices, got dtype {ix.dtype}")
+    if ix.size and (ix.min() < 0 or ix.max() >= size):
+        raise ValueError(f"{name} must lie in [0, {size - 1}], got {int(ix.min())}..{int(ix.max())}")
+    return ix.astype(np.int64, copy=False)
+
+
+def probabilities(name: str, value: object) -> np.ndarray:
+    """``value`` as a float array of probabilities in [0, 1]; NaN or a value outside is one ValueError."""
+    p = np.asarray(value, dtype=float)
+    if p.size and not ((p >= 0.0) & (p <= 1.0)).all():
+        bad = p[~((p >= 0.0) & (p <= 1.0))].flat[0]
+        raise ValueError(f"{name} must be probabilities in [0, 1], got {float(bad)!r}")
+    return p

@@ -122,9 +122,10 @@ def run_episode(
     if measurement not in MEASUREMENTS:
         raise ValueError(f"measurement must be one of {MEASUREMENTS}, got {measurement!r}")
     if not isinstance(planner, Planner):
+        hint = f" (ll.make_planner({planner!r}) builds one from a name)" if isinstance(planner, str) else ""
         raise ValueError(
             f"planner must follow the Planner protocol (name, end_reason, reset, next_waypoint, describe), "
-            f"got {type(planner).__name__}"
+            f"got {type(planner).__name__}{hint}"
         )
     names = sensor_names(sensors)
     wld = worlds.get(world)

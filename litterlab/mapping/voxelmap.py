@@ -266,7 +266,8 @@ class VoxelMap:
         z : (M,) bool
             Measurements, 1 = "litter seen here".
         tp, fp : (M,) float
-            ``P(z=1 | m=1)`` and ``P(z=1 | m=0)`` for each voxel, clipped to ``[EPS, 1-EPS]``.
+            ``P(z=1 | m=1)`` and ``P(z=1 | m=0)`` for each voxel in [0, 1], clipped to
+            ``[EPS, 1-EPS]``; an index outside the map or a value outside [0, 1] is a ValueError.
 
         Notes
         -----
@@ -281,10 +282,10 @@ class VoxelMap:
         and adds in one compiled pass; ``tests/test_episode.py`` checks they agree with this
         reference.
         """
-        ix = np.asarray(idx)
+        ix = v.indices("idx", idx, self.size)
         zz = np.asarray(z, dtype=bool)
-        t = np.clip(np.asarray(tp, float), EPS, 1 - EPS)
-        f = np.clip(np.asarray(fp, float), EPS, 1 - EPS)
+        t = np.clip(v.probabilities("tp", tp), EPS, 1 - EPS)
+        f = np.clip(v.probabilities("fp", fp), EPS, 1 - EPS)
         if not (ix.shape == zz.shape == np.broadcast(t, f, ix).shape):
             raise ValueError(f"idx, z, tp and fp must have one shape, got {ix.shape}, {zz.shape}, {t.shape}, {f.shape}")
         step = np.where(zz, np.log(t) - np.log(f), np.log1p(-t) - np.log1p(-f))

@@ -37,7 +37,14 @@ class FigureSpec:
         return self.fn(Caches(recompute=recompute, progress=progress, workers=workers, world=world))
 
 
-REGISTRY: dict[str, FigureSpec] = {}
+class _Registry(dict[str, FigureSpec]):
+    """The registered figures by name; an unknown name's KeyError lists the known ones."""
+
+    def __missing__(self, name: str) -> FigureSpec:
+        raise KeyError(f"unknown figure {name!r}; registered: {', '.join(self)}")
+
+
+REGISTRY: dict[str, FigureSpec] = _Registry()
 
 
 def register(name: str, caption: str, worlds: tuple[str, ...] = ("paper", "seabed")) -> Callable[[FigureFn], FigureFn]:
