@@ -53,6 +53,7 @@ def test_a_model_modes_false_finds_say_where_they_come_from():
         ["--max-distance", "inf"],
         ["--scene", "random:x"],
         ["--utility", "best"],
+        ["--alpha", "7", "--planner", "lawnmower"],  # the active planner's option, named as typed
     ],
 )
 def test_bad_input_exits_2_without_traceback(args):

@@ -270,7 +270,7 @@ def test_make_planner_defaults_and_overrides():
         ("active-paper-paper", {}, "repeated part 'paper'"),
         ("active-h9", {}, "'h9'"),
         ("greedy", {}, "planner must be 'lawnmower' or"),
-        ("lawnmower", {"alpha": 5.0}, "takes only spacing"),
+        ("lawnmower", {"alpha": 5.0}, "alpha is not a lawnmower setting: the lawnmower takes only spacing"),
         ("active-paper", {"utility": "informative"}, "already sets"),
         ("active", {"speed": 2.0}, "unknown setting"),
         ("active", {"alpha": -1.0}, "alpha must be in"),

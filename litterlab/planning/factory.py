@@ -88,7 +88,8 @@ def make_planner(name: str, **overrides: Any) -> Planner:
     if name == "lawnmower":
         extra = sorted(set(given) - {"spacing"})
         if extra:
-            raise ValueError(f"the lawnmower takes only spacing, got {extra}")
+            also = f" (nor {', '.join(extra[1:])})" if len(extra) > 1 else ""
+            raise ValueError(f"{extra[0]} is not a lawnmower setting{also}: the lawnmower takes only spacing")
         return Lawnmower(**given)
     kw = planner_kwargs(name)
     clash = sorted(set(kw) & set(given))
