@@ -53,6 +53,8 @@ def test_a_model_modes_false_finds_say_where_they_come_from():
         ["--max-distance", "inf"],
         ["--scene", "random:x"],
         ["--utility", "best"],
+        ["--scene", "scene3"],  # a typo is not a missing file: the line lists what --scene takes
+        ["--scene", "survey:3"],
         ["--alpha", "7", "--planner", "lawnmower"],  # the active planner's option, named as typed
     ],
 )
@@ -341,3 +343,12 @@ def test_a_scene_files_own_field_is_not_blamed_on_the_option_of_that_name(tmp_pa
         out = run("episode", "--scene", str(bad), *extra)
         assert out.returncode == 2
         assert out.stderr.startswith(f"litterlab: error: {bad}: bounds must span"), out.stderr
+
+
+def test_a_scene_typo_says_what_scene_takes():
+    out = run("episode", "--scene", "scene3")
+    assert out.returncode == 2
+    assert "--scene must be scene1, scene2, random:N, survey:AREA[:SEED] or a scene JSON file, got 'scene3'" in (
+        out.stderr
+    )
+    assert "file not found: nope.json" in run("episode", "--scene", "nope.json").stderr  # a file, missing

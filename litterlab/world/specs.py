@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 from .scene import PAPER_BOUNDS_XY, PAPER_SCENES, Scene
 
@@ -31,7 +32,10 @@ def resolve_scene(spec: str) -> list[Scene]:
             area, seed = int(parts[1]), int(parts[2]) if len(parts) > 2 else 0
         except (ValueError, IndexError):
             raise ValueError(f"scene must be survey:AREA or survey:AREA:SEED (integers), got {spec!r}") from None
-        return [survey(area, seed)]
+        try:
+            return [survey(area, seed)]
+        except ValueError as e:
+            raise ValueError(f"scene {spec}: {e}") from None
     if spec.startswith("random:"):
         try:
             n = int(spec.split(":", 1)[1])
@@ -42,6 +46,10 @@ def resolve_scene(spec: str) -> list[Scene]:
         return [Scene.random(seed=k) for k in range(n)]
     if spec in PAPER_SCENES:
         return [Scene.paper(spec)]
+    if not spec.lower().endswith(".json") and not Path(spec).is_file():  # a typo, not a missing file
+        raise ValueError(
+            f"scene must be {', '.join(PAPER_SCENES)}, random:N, survey:AREA[:SEED] or a scene JSON file, got {spec!r}"
+        )
     return [Scene.from_json(spec)]
 
 
