@@ -1,5 +1,6 @@
 """Parameter sweeps: expansion, identical rows however they run, resume, clear errors."""
 
+import csv
 import dataclasses
 import json
 
@@ -334,3 +335,17 @@ def test_a_preset_recomputed_after_its_tables_changed_keeps_only_its_own_rows(tm
     again = presets.preset_rows("alpha", workers=1, progress=False)
     assert [r["job"] for r in again] == [r["job"] for r in rows]
     assert out.read_bytes() == before
+
+
+def test_a_spec_files_scene_is_read_beside_the_spec(tmp_path, small_dict, monkeypatch):
+    """A spec naming "my.json" means the one next to it, from whatever folder the sweep starts."""
+    (tmp_path / "specs").mkdir()
+    (tmp_path / "specs" / "my.json").write_text(json.dumps(small_dict))
+    spec = tmp_path / "specs" / "s.json"
+    spec.write_text(json.dumps({"scene": ["my.json", "scene1"], "seeds": 1, "max_distance": 2}))
+    (tmp_path / "elsewhere").mkdir()
+    monkeypatch.chdir(tmp_path / "elsewhere")
+    assert main(["sweep", "--spec", "../specs/s.json", "--out", "o.csv", "--quiet"]) == 0
+    with open("o.csv") as f:
+        scenes = [r["scene"] for r in csv.DictReader(f)]
+    assert sorted(scenes) == sorted([str((tmp_path / "specs" / "my.json").resolve()), "scene1"])

@@ -91,7 +91,7 @@ def jobs_from_args(args: argparse.Namespace) -> list[Job]:
 
     if args.spec:
         try:
-            return expand(SweepSpec.from_dict(json.loads(Path(args.spec).read_text())))
+            return expand(SweepSpec.from_dict(json.loads(Path(args.spec).read_text()), Path(args.spec).parent))
         except OSError as e:
             raise ValueError(f"cannot read the sweep spec {args.spec}: {e.strerror}") from None
         except json.JSONDecodeError as e:

@@ -123,8 +123,10 @@ class SweepSpec:
     max_distance: float = MAX_DISTANCE
 
     @classmethod
-    def from_dict(cls, d: dict) -> SweepSpec:
-        """A spec from plain data (a JSON file's content); unknown keys are an error."""
+    def from_dict(cls, d: dict, base_dir: Path | None = None) -> SweepSpec:
+        """A spec from plain data (a JSON file's content); unknown keys are an error. With
+        ``base_dir`` (the spec file's folder), a relative scene file is read from there, as a
+        scene's ``seafloor.points`` is read beside the scene, wherever the sweep is started."""
         if not isinstance(d, dict):
             raise ValueError(f"a sweep spec is a JSON object, got {type(d).__name__}")
         known = {f.name for f in fields(cls)}
@@ -133,9 +135,18 @@ class SweepSpec:
             raise ValueError(f"unknown sweep setting(s) {unknown}; known: {sorted(known)}")
         scalar = ("seeds", "max_distance")
         kw: dict[str, Any] = {k: (val if k in scalar or isinstance(val, list) else [val]) for k, val in d.items()}
+        if base_dir is not None and "scene" in kw:
+            kw["scene"] = [_beside(s, base_dir) for s in kw["scene"]]
         spec = cls(**kw)
         expand(spec)  # validates
         return spec
+
+
+def _beside(scene: Any, base_dir: Path) -> Any:
+    """A scene spec with a relative file path made absolute from ``base_dir``; any other as given."""
+    if not isinstance(scene, str) or scene in PAPER_SCENES or scene.startswith(("random:", "survey:")):
+        return scene
+    return scene if Path(scene).is_absolute() else str((base_dir / scene).resolve())
 
 
 def _seeds(seeds) -> list[int]:
@@ -157,7 +168,7 @@ def expand(spec: SweepSpec) -> list[Job]:
     scenes = []
     for s in _nonempty("scene", spec.scene):
         if not isinstance(s, str):
-            raise ValueError(f"scene must be scene1, scene2, a JSON path or random:N, got {s!r}")
+            raise ValueError(f"scene must be scene1, scene2, random:N, survey:AREA[:SEED] or a JSON path, got {s!r}")
         names = [s] if not s.startswith("random:") else [f"random:{k}" for k in range(len(resolve_scene(s)))]
         if s in PAPER_SCENES or s.startswith("random:"):
             scenes += names
