@@ -6,7 +6,7 @@ import argparse
 
 from ..mapping.voxelmap import FOUND_THRESHOLD
 from ..record.reader import SOURCES
-from ._common import probability
+from ._common import probability, scene
 
 
 def add(sub) -> None:
@@ -19,7 +19,9 @@ def add(sub) -> None:
         default=SOURCES[0],
         help="measurements from the frames (detectors run), the kept-detection masks, or model-mode positives",
     )
-    p.add_argument("--scene", help="scene JSON with the known seafloor (default: the recording's)")
+    p.add_argument(
+        "--scene", help="the known seafloor and area: scene1, scene2, a scene JSON, ... (default: the recording's)"
+    )
     p.add_argument(
         "--found-threshold",
         type=probability,
@@ -35,14 +37,13 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from ..record import map_from_recording
-    from ..world.scene import Scene
 
     if args.out:
         from ..mapping.export import check_octomap_path
 
         check_octomap_path(args.out)  # before the recording is read and replayed
-    scene = Scene.from_json(args.scene) if args.scene else None
-    vmap = map_from_recording(args.source_file, source=args.source, scene=scene)
+    known = scene(args.scene) if args.scene else None
+    vmap = map_from_recording(args.source_file, source=args.source, scene=known)
     b = vmap.b
     found = vmap.found(args.found_threshold) if vmap.object_voxels else np.zeros(0, bool)
     print(
