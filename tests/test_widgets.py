@@ -4,6 +4,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import json
 import re
 
 import numpy as np
@@ -217,6 +218,8 @@ def test_the_play_control_replays_the_episode_leg_by_leg():
         ({"settings": Settings(world="moon")}, "settings.world must be one of ['paper', 'seabed']"),
         ({"settings": Settings(sonar_reach=50.0)}, "settings.sonar_reach must be in [4, 30]"),
         ({"scene": 42}, "scene must be a Scene (Scene.paper('scene1'), Scene.from_json(path), ...), got 42"),
+        ({"scene": "scene3"}, "scene must be scene1, scene2, random:N, survey:AREA[:SEED] or a scene JSON file"),
+        ({"scene": "random:2"}, "scene names one scene; 'random:2' gives 2"),
     ],
 )
 def test_an_explorer_starts_only_where_its_controls_can_show(kw, said):
@@ -231,3 +234,11 @@ def test_an_explorer_started_elsewhere_shows_it_on_its_controls():
     assert [ex.controls[k].value for k in ("world", "sonar_reach", "spacing")] == ["seabed", 12.0, 3.0]
     assert ex.result is not None
     assert ex.result.world == "seabed"
+
+
+def test_an_explorer_opens_a_scene_file(tmp_path, small_dict):
+    """A spec as --scene takes it: a scene JSON, not only the paper's two names."""
+    (tmp_path / "my.json").write_text(json.dumps(small_dict))
+    ex = Explorer(str(tmp_path / "my.json"))
+    assert len(ex.scene.objects) == len(small_dict["objects"])
+    assert ex.result is not None

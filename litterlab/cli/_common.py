@@ -92,12 +92,9 @@ def csv_list(text: str, conv, what: str) -> list:
 
 def scene(spec: str):
     """The one scene ``--scene`` names."""
-    from ..world.specs import resolve_scene
+    from ..world.specs import one_scene
 
-    scenes = resolve_scene(spec)
-    if len(scenes) != 1:
-        raise ValueError(f"--scene names one scene; {spec!r} gives {len(scenes)}")
-    return scenes[0]
+    return one_scene(spec)
 
 
 def add_world(p: argparse.ArgumentParser, default: str | None = None, help_extra: str = "") -> None:

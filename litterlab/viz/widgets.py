@@ -42,7 +42,7 @@ from ..planning.factory import make_planner
 from ..world import worlds
 from ..world.scene import Scene
 from ..world.sensors import SENSOR_SETS, SONAR_RANGE
-from ..world.specs import check_scene
+from ..world.specs import check_scene, one_scene
 from ..world.worlds import DEFAULT_WORLD
 from . import plots
 
@@ -181,12 +181,13 @@ class ExplorerView:
 
 
 class Explorer:
-    """Sliders and menus around :func:`explore_episode` and :class:`ExplorerView`."""
+    """Sliders and menus around :func:`explore_episode` and :class:`ExplorerView`, on ``scene``: a
+    :class:`Scene` or a spec as ``--scene`` takes it (``"scene2"``, ``"my.json"``, ``"random:1"``)."""
 
     def __init__(self, scene: Scene | str = "scene1", settings: Settings | None = None, fig=None):
         import ipywidgets as w
 
-        self.scene = Scene.paper(scene) if isinstance(scene, str) else check_scene(scene)
+        self.scene = one_scene(scene) if isinstance(scene, str) else check_scene(scene)  # a name, a JSON file, ...
         self.settings = settings or Settings()
         self.view = ExplorerView(self.scene, fig)
         self.latencies: list[float] = []

@@ -53,6 +53,14 @@ def resolve_scene(spec: str) -> list[Scene]:
     return [Scene.from_json(spec)]
 
 
+def one_scene(spec: str) -> Scene:
+    """The one scene ``spec`` names (:func:`resolve_scene`; ``random:N`` with N > 1 names several)."""
+    scenes = resolve_scene(spec)
+    if len(scenes) != 1:
+        raise ValueError(f"scene names one scene; {spec!r} gives {len(scenes)}")
+    return scenes[0]
+
+
 def check_scene(scene: object) -> Scene:
     """``scene`` if it is a :class:`Scene`; anything else (a scene's name, say) is one
     ``ValueError`` saying how to get one."""
