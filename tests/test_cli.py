@@ -348,7 +348,8 @@ def test_a_scene_files_own_field_is_not_blamed_on_the_option_of_that_name(tmp_pa
 def test_a_scene_typo_says_what_scene_takes():
     out = run("episode", "--scene", "scene3")
     assert out.returncode == 2
-    assert "--scene must be scene1, scene2, random:N, survey:AREA[:SEED] or a scene JSON file, got 'scene3'" in (
-        out.stderr
-    )
+    from litterlab.world import SCENE_SPECS
+
+    assert f"--scene must be {SCENE_SPECS}, got 'scene3'" in out.stderr
+    assert SCENE_SPECS == "scene1, scene2, random:N, random-SEED, survey:AREA[:SEED] or a scene JSON file"
     assert "file not found: nope.json" in run("episode", "--scene", "nope.json").stderr  # a file, missing

@@ -249,6 +249,20 @@ def test_survey_scenes_scale_the_papers_area():
         ll.world.resolve_scene("survey:big")
 
 
+def test_one_layout_by_its_seed_as_results_name_it():
+    """random-101 is the held-out layout of seed 101 (random:N is the first N layouts)."""
+    s = ll.world.one_scene("random-101")
+    assert s.name == "random-101"
+    assert s.to_dict() == ll.Scene.random(seed=101).to_dict()
+    assert [x.name for x in ll.world.resolve_scene("random:2")] == ["random-0", "random-1"]
+    from litterlab.world.specs import names_a_file
+
+    assert names_a_file("random-1.json")
+    assert not any(names_a_file(x) for x in ("random-7", "random:3", "survey:4", "scene2"))
+    with pytest.raises(ValueError, match="names one scene"):
+        ll.world.one_scene("random:2")
+
+
 @pytest.mark.parametrize(
     ("kw", "said"),
     [

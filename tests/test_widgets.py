@@ -218,7 +218,7 @@ def test_the_play_control_replays_the_episode_leg_by_leg():
         ({"settings": Settings(world="moon")}, "settings.world must be one of ['paper', 'seabed']"),
         ({"settings": Settings(sonar_reach=50.0)}, "settings.sonar_reach must be in [4, 30]"),
         ({"scene": 42}, "scene must be a Scene (Scene.paper('scene1'), Scene.from_json(path), ...), got 42"),
-        ({"scene": "scene3"}, "scene must be scene1, scene2, random:N, survey:AREA[:SEED] or a scene JSON file"),
+        ({"scene": "scene3"}, "scene must be scene1, scene2, random:N, random-SEED, survey:AREA[:SEED] or a scene"),
         ({"scene": "random:2"}, "scene names one scene; 'random:2' gives 2"),
     ],
 )

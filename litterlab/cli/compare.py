@@ -7,6 +7,7 @@ import argparse
 from ..episode.loop import MAX_DISTANCE
 from ..experiments.compare import STRATEGIES
 from ..experiments.settings import N_SEEDS
+from ..world.specs import SCENE_SPECS
 from ._common import add_world, json_line
 
 
@@ -15,7 +16,7 @@ def add(sub) -> None:
     p.add_argument(
         "--scenes",
         default="scene1,scene2,random:5",
-        help="comma-separated: scene1, scene2, FILE.json, random:N (default scene1,scene2,random:5)",
+        help=f"comma-separated, each {SCENE_SPECS} (default scene1,scene2,random:5)",
     )
     p.add_argument(
         "--strategies",

@@ -10,6 +10,7 @@ from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.active import TRAVEL, TRAVEL_D0, TRAVEL_LAMBDA, UTILITIES
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
+from ..world.specs import SCENE_SPECS
 from ._common import add_world, bounds, json_line, scene
 
 
@@ -18,7 +19,7 @@ def add(sub) -> None:
     p.add_argument(
         "--scene",
         default="scene1",
-        help="scene1, scene2, a scene JSON file, or survey:AREA[:SEED] (AREA x the paper's area: 4, 16, 64)",
+        help=f"{SCENE_SPECS} (survey: AREA x the paper's area, 4, 16, 64; default scene1)",
     )
     p.add_argument(
         "--planner",

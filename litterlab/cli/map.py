@@ -6,6 +6,7 @@ import argparse
 
 from ..mapping.voxelmap import FOUND_THRESHOLD
 from ..record.reader import SOURCES
+from ..world.specs import SCENE_SPECS
 from ._common import probability, scene
 
 
@@ -19,9 +20,7 @@ def add(sub) -> None:
         default=SOURCES[0],
         help="measurements from the frames (detectors run), the kept-detection masks, or model-mode positives",
     )
-    p.add_argument(
-        "--scene", help="the known seafloor and area: scene1, scene2, a scene JSON, ... (default: the recording's)"
-    )
+    p.add_argument("--scene", help=f"the known seafloor and area: {SCENE_SPECS} (default: the recording's)")
     p.add_argument(
         "--found-threshold",
         type=probability,

@@ -12,6 +12,7 @@ from ..experiments.sweep import WORLD_RULE, Job, SweepSpec, expand
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.sensors import SENSOR_SETS, SONAR_RANGE
+from ..world.specs import SCENE_SPECS
 from ._common import csv_list
 
 
@@ -19,7 +20,7 @@ def add(sub) -> None:
     p = sub.add_parser("sweep", help="parameter sweeps: episodes over a grid of settings, in parallel, resumable")
     p.add_argument("--preset", help="a named sweep behind the sensitivity figures: " + ", ".join(PRESETS))
     p.add_argument("--spec", help="a JSON sweep spec (keys as the options below; lists or single values)")
-    p.add_argument("--scene", default="scene1", help="comma-separated: scene1, scene2, FILE.json, random:N")
+    p.add_argument("--scene", default="scene1", help=f"comma-separated, each {SCENE_SPECS}")
     p.add_argument(
         "--planner",
         default="active",

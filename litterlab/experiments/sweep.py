@@ -1,7 +1,7 @@
 """Parameter sweeps: a grid of settings expanded into episodes, run in parallel, one tidy row each.
 
 A :class:`SweepSpec` lists values per setting — alpha, (b_lo, b_hi), grid spacing, yaws, sensor
-set, planner, scene (``scene1``, ``scene2``, a JSON path or ``random:N``), measurement mode,
+set, planner, scene (``scene1``, ``scene2``, a JSON path, ``random:N`` or ``random-SEED``), measurement mode,
 detection rule (``paper``, ``litter``, ``validated``, or ``world``: each world's own), world
 (``paper``, ``seabed``),
 sonar reach (its calibrated tables cut to that range, :meth:`SensorModel.truncated`) and seeds.
@@ -38,7 +38,7 @@ from ..planning.factory import make_planner, planner_kwargs
 from ..world import worlds
 from ..world.scene import PAPER_SCENES, Scene
 from ..world.sensors import SENSOR_SETS, SENSORS, SONAR_RANGE
-from ..world.specs import resolve_scene
+from ..world.specs import SCENE_SPECS, names_a_file, resolve_scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import detector_digest
 from .runner import check_workers, run_jobs
@@ -144,7 +144,7 @@ class SweepSpec:
 
 def _beside(scene: Any, base_dir: Path) -> Any:
     """A scene spec with a relative file path made absolute from ``base_dir``; any other as given."""
-    if not isinstance(scene, str) or scene in PAPER_SCENES or scene.startswith(("random:", "survey:")):
+    if not isinstance(scene, str) or not names_a_file(scene):
         return scene
     return scene if Path(scene).is_absolute() else str((base_dir / scene).resolve())
 
@@ -168,7 +168,7 @@ def expand(spec: SweepSpec) -> list[Job]:
     scenes = []
     for s in _nonempty("scene", spec.scene):
         if not isinstance(s, str):
-            raise ValueError(f"scene must be scene1, scene2, random:N, survey:AREA[:SEED] or a JSON path, got {s!r}")
+            raise ValueError(f"scene must be {SCENE_SPECS}, got {s!r}")
         names = [s] if not s.startswith("random:") else [f"random:{k}" for k in range(len(resolve_scene(s)))]
         if s in PAPER_SCENES or s.startswith("random:"):
             scenes += names

@@ -3,8 +3,9 @@ geometry (pose, mounts, fields of view, projection).
 
 - :mod:`.scene`: :class:`Scene`, :class:`LitterObject`, the JSON format,
   :func:`band_cells_inside` (which voxels of the map an object holds).
-- :mod:`.specs`: :func:`resolve_scene` (scenes named by a spec string), :func:`survey`,
-  :func:`check_scene` (what every entry point takes a scene through).
+- :mod:`.specs`: :func:`resolve_scene` and :func:`one_scene` (scenes named by a spec string,
+  :data:`SCENE_SPECS`), :func:`survey`, :func:`check_scene` (what every entry point takes a
+  scene through).
 - :mod:`.seafloor`: :class:`Seafloor`, the known height field (relief or bathymetry points).
 - :mod:`.clutter`: :class:`Clutter`, natural boulders, slabs, cobbles and shell patches.
 - :mod:`.sensors`: :class:`Pose`, :class:`Camera`, :class:`Sonar`, :func:`make_sensor`,
@@ -40,7 +41,7 @@ from .sensors import (
     make_sensor,
     sensor_names,
 )
-from .specs import check_scene, resolve_scene, survey
+from .specs import SCENE_SPECS, check_scene, one_scene, resolve_scene, survey
 from .worlds import World  # noqa: F401  (documented under ll.worlds)
 
 __all__ = [
@@ -49,6 +50,7 @@ __all__ = [
     "CLASSES",
     "CLUTTER_KINDS",
     "PAPER_SCENES",
+    "SCENE_SPECS",
     "SENSORS",
     "SENSOR_SETS",
     "SONAR_RANGE",
@@ -67,6 +69,7 @@ __all__ = [
     "check_sensor",
     "load_points",
     "make_sensor",
+    "one_scene",
     "resolve_scene",
     "sensor_names",
     "survey",

@@ -1,13 +1,17 @@
 """Scenes named by a spec string — ``scene1``, ``scene2``, a JSON file, ``random:N``,
-``survey:AREA[:SEED]`` — as the CLI, sweeps and comparisons take them, and
+``random-SEED``, ``survey:AREA[:SEED]`` — as the CLI, sweeps and comparisons take them, and
 :func:`check_scene`, which the API's entry points take a scene through."""
 
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 from .scene import PAPER_BOUNDS_XY, PAPER_SCENES, Scene
+
+#: What a scene spec may be, in words (help texts and messages).
+SCENE_SPECS = "scene1, scene2, random:N, random-SEED, survey:AREA[:SEED] or a scene JSON file"
 
 
 def survey(area: int, seed: int = 0) -> Scene:
@@ -23,9 +27,16 @@ def survey(area: int, seed: int = 0) -> Scene:
     return scene
 
 
+def names_a_file(spec: str) -> bool:
+    """Whether ``spec`` is a scene file's path rather than one of the named forms."""
+    named = spec in PAPER_SCENES or spec.startswith(("random:", "survey:"))
+    return not (named or re.fullmatch(r"random-\d+", spec))
+
+
 def resolve_scene(spec: str) -> list[Scene]:
     """Scenes named by one spec: ``scene1``, ``scene2``, a JSON path, ``random:N`` (the random
-    layouts with seeds 0..N-1), or ``survey:AREA[:SEED]`` (:func:`survey`)."""
+    layouts with seeds 0..N-1), ``random-SEED`` (the one layout of that seed, as results name
+    it: ``random-101``), or ``survey:AREA[:SEED]`` (:func:`survey`)."""
     if spec.startswith("survey:"):
         parts = spec.split(":")
         try:
@@ -44,12 +55,13 @@ def resolve_scene(spec: str) -> list[Scene]:
         if not 1 <= n <= 1000:
             raise ValueError(f"scene random:N needs 1 <= N <= 1000, got {n}")
         return [Scene.random(seed=k) for k in range(n)]
+    one = re.fullmatch(r"random-(\d+)", spec)
+    if one:
+        return [Scene.random(seed=int(one.group(1)))]
     if spec in PAPER_SCENES:
         return [Scene.paper(spec)]
     if not spec.lower().endswith(".json") and not Path(spec).is_file():  # a typo, not a missing file
-        raise ValueError(
-            f"scene must be {', '.join(PAPER_SCENES)}, random:N, survey:AREA[:SEED] or a scene JSON file, got {spec!r}"
-        )
+        raise ValueError(f"scene must be {SCENE_SPECS}, got {spec!r}")
     return [Scene.from_json(spec)]
 
 
