@@ -124,9 +124,16 @@ class SweepSpec:
 
     @classmethod
     def from_dict(cls, d: dict, base_dir: Path | None = None) -> SweepSpec:
-        """A spec from plain data (a JSON file's content); unknown keys are an error. With
-        ``base_dir`` (the spec file's folder), a relative scene file is read from there, as a
-        scene's ``seafloor.points`` is read beside the scene, wherever the sweep is started."""
+        """A spec from plain data (a JSON file's content); unknown keys are an error.
+
+        Parameters
+        ----------
+        d : dict
+            The settings, each a value or a list of values.
+        base_dir : Path, optional
+            The spec file's folder: a relative scene file is read from there (and named by its
+            full path), as a scene's ``seafloor.points`` is read beside the scene.
+        """
         if not isinstance(d, dict):
             raise ValueError(f"a sweep spec is a JSON object, got {type(d).__name__}")
         known = {f.name for f in fields(cls)}

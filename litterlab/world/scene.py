@@ -1,9 +1,8 @@
 """Scenes: a search area, a known seafloor height field and litter objects resting on it.
 
-A scene is plain data. It is read from the scene JSON format (``docs/design.md``), built from a
-dict, generated at random for robustness runs, or taken from the two paper layouts in
-``data/scenes/``. Every constructor validates its input and raises ``ValueError`` naming the
-offending field (``docs/design.md``, "Bad input").
+A scene is plain data: read from the scene JSON format (``docs/design.md``), built from a dict,
+drawn at random, or one of the paper's two layouts (``data/scenes/``). Every constructor checks
+its input and raises ``ValueError`` naming the offending field (``docs/design.md``, "Bad input").
 
 An object must hold at least one voxel centre of the map's band (:func:`band_cells_inside`):
 the "found" rule and model-mode measurements are defined on those voxels. That one function
@@ -39,8 +38,7 @@ SIZE_RANGE = (0.2, 2.0)
 VOXEL_SIZE = 0.2
 #: Voxel layers of the map's band above the known floor (ours: 0.6 m at 0.2 m voxels).
 BAND_LAYERS = 3
-#: Largest search area accepted (m^2): room for a survey 64 times the paper's area (264 x 192 m,
-#: 3.8 M voxels); keeps the voxel band under about 4.5 M voxels.
+#: Largest search area (m^2): a survey 64x the paper's (264 x 192 m, 3.8 M voxels; the band < 4.5 M).
 MAX_AREA = 60_000.0
 #: The paper's search area, the unit of the survey-sized scenes (``survey:AREA``).
 PAPER_BOUNDS_XY = ((5.0, 38.0), (0.0, 24.0))
@@ -312,8 +310,13 @@ class Scene:
         return np.array([o.center for o in self.objects], dtype=float).reshape(-1, 3)
 
     def to_dict(self, inline_points: bool = False) -> dict:
-        """The scene's JSON content; ``inline_points``: a point floor's points, not its file name
-        (:meth:`Seafloor.to_dict`)."""
+        """The scene's JSON content.
+
+        Parameters
+        ----------
+        inline_points : bool
+            A point floor's points, not its file name (:meth:`Seafloor.to_dict`).
+        """
         return {
             "name": self.name,
             "bounds": [list(self.bounds[0]), list(self.bounds[1])],

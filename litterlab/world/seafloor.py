@@ -102,9 +102,15 @@ class Seafloor:
         return out
 
     def to_dict(self, inline_points: bool = False) -> dict:
-        """The ``seafloor`` object of the scene's JSON: a point floor by its file name, or with
-        ``inline_points`` (or points that came from no file) by the points themselves, so that it
-        rebuilds where the file is not: in a recording, a Dask worker, an experiment's job."""
+        """The ``seafloor`` object of the scene's JSON.
+
+        Parameters
+        ----------
+        inline_points : bool
+            A point floor's points themselves rather than its file name (points that came from
+            no file are always inline), so that it rebuilds where the file is not: in a
+            recording, on a Dask worker, in an experiment's job.
+        """
         d: dict
         if self.points is None:
             d = {"z": self.z, "relief": self.relief, "seed": self.seed}

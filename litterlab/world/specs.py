@@ -28,7 +28,13 @@ def survey(area: int, seed: int = 0) -> Scene:
 
 
 def names_a_file(spec: str) -> bool:
-    """Whether ``spec`` is a scene file's path rather than one of the named forms."""
+    """Whether ``spec`` is a scene file's path rather than one of the named forms.
+
+    Parameters
+    ----------
+    spec : str
+        A scene spec.
+    """
     named = spec in PAPER_SCENES or spec.startswith(("random:", "survey:"))
     return not (named or re.fullmatch(r"random-\d+", spec))
 
@@ -66,7 +72,13 @@ def resolve_scene(spec: str) -> list[Scene]:
 
 
 def one_scene(spec: str) -> Scene:
-    """The one scene ``spec`` names (:func:`resolve_scene`; ``random:N`` with N > 1 names several)."""
+    """The one scene ``spec`` names (:func:`resolve_scene`; ``random:N`` with N > 1 names several).
+
+    Parameters
+    ----------
+    spec : str
+        One of :data:`SCENE_SPECS`.
+    """
     scenes = resolve_scene(spec)
     if len(scenes) != 1:
         raise ValueError(f"scene names one scene; {spec!r} gives {len(scenes)}")
