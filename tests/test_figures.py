@@ -143,3 +143,7 @@ def test_an_unknown_figure_name_lists_the_registered_ones():
         ll.figures.REGISTRY["trajectory"]
     assert ll.figures.REGISTRY.get("trajectory") is None
     assert "trajectories" in ll.figures.REGISTRY
+    with pytest.raises(ValueError, match=r"unknown figure\(s\) nope, foo \(litterlab figures --list names them all\)"):
+        ll.figures.make_figures(["nope", "cam_heatmap", "foo"])
+    with pytest.raises(ValueError, match="unknown figure 'nope'; registered: active_vs_lawnmower, "):
+        ll.figures.show("nope")

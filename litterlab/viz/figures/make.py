@@ -44,7 +44,7 @@ def make_figures(
     names = only if only else list(REGISTRY)
     unknown = [n for n in names if n not in REGISTRY]
     if unknown:
-        raise ValueError(f"unknown figure(s) {unknown}; registered: {list(REGISTRY)}")
+        raise ValueError(f"unknown figure(s) {', '.join(unknown)} (litterlab figures --list names them all)")
     chosen = worlds.names() if world is None else (worlds.get(world).name,)
     caches = {w: Caches(recompute=recompute, progress=progress, workers=workers, dask=dask, world=w) for w in chosen}
     written = []

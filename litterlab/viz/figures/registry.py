@@ -67,5 +67,5 @@ def show(name: str, world: str = DEFAULT_WORLD) -> None:
     embed the same image twice).
     """
     if name not in REGISTRY:
-        raise ValueError(f"unknown figure {name!r}; registered: {list(REGISTRY)}")
+        raise ValueError(f"unknown figure {name!r}; registered: {', '.join(REGISTRY)}")
     REGISTRY[name].draw(recompute=False, progress=False, world=world)
