@@ -178,6 +178,9 @@ def test_the_cli_records_and_maps_to_octomap(tmp_path):
     b = subprocess.run([*cli, "map", "--from", str(rec), "--out", str(ot)], capture_output=True, text=True, timeout=120)
     assert b.returncode == 0, b.stderr[-300:]
     assert ot.read_bytes().startswith(b"# Octomap OcTree file")
-    named = subprocess.run([*cli, "map", "--from", str(rec), "--scene", "scene1"], capture_output=True, text=True)
+    assert "mapping run.mcap" in b.stderr  # the replay's progress bar
+    quiet = [*cli, "map", "--from", str(rec), "--scene", "scene1", "--quiet"]
+    named = subprocess.run(quiet, capture_output=True, text=True, timeout=120)
     assert named.returncode == 0, named.stderr[-300:]  # --scene takes a name, as episode's does
+    assert named.stderr == ""
     assert named.stdout.splitlines()[0].split(": ", 1)[1] == b.stdout.splitlines()[0].split(": ", 1)[1]

@@ -27,6 +27,7 @@ def add(sub) -> None:
         default=FOUND_THRESHOLD,
         help=f"b above which an object counts as found (default the paper's b_hi, {FOUND_THRESHOLD:g})",
     )
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
 
@@ -42,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
 
         check_octomap_path(args.out)  # before the recording is read and replayed
     known = scene(args.scene) if args.scene else None
-    vmap = map_from_recording(args.source_file, source=args.source, scene=known)
+    vmap = map_from_recording(args.source_file, source=args.source, scene=known, progress=not args.quiet)
     b = vmap.b
     found = vmap.found(args.found_threshold) if vmap.object_voxels else np.zeros(0, bool)
     print(

@@ -12,6 +12,7 @@ from __future__ import annotations
 import io
 import json
 import struct
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -128,6 +129,7 @@ def map_from_recording(
     scene: Scene | None = None,
     models: dict[str, SensorModel] | None = None,
     detectors: dict | None = None,
+    progress: bool = False,
 ) -> VoxelMap:
     """Rebuild the map of a recording (module docstring).
 
@@ -143,6 +145,9 @@ def map_from_recording(
         Sensor tables; default the recording's, else its world's shipped ones.
     detectors : dict, optional
         ``{sensor: Detector}`` for ``"frames"``; default the recording's world's detectors.
+    progress : bool
+        A progress bar over the samples (on stderr): replaying frames runs the detectors on
+        each, about as long as the pipeline episode took.
     """
     if source not in SOURCES:
         raise ValueError(f"source must be one of {SOURCES}, got {source!r}")
@@ -158,7 +163,12 @@ def map_from_recording(
     centers = vmap.centers
     meas: dict[str, SensorUpdate] = {}
     dets = dict(detectors or {})
-    for log_time, s in sorted(samples, key=lambda ts: ts[1]["seq"]):
+    replay = sorted(samples, key=lambda ts: ts[1]["seq"])
+    if progress:
+        from tqdm.auto import tqdm
+
+        replay = tqdm(replay, desc=f"mapping {rec.path.name}", unit="sample", file=sys.stderr)
+    for log_time, s in replay:
         name = s["sensor"]
         if name not in meas:
             table = models.get(name) or SensorModel.load(name, world=_world(rec))
