@@ -184,3 +184,14 @@ def test_the_cli_records_and_maps_to_octomap(tmp_path):
     assert named.returncode == 0, named.stderr[-300:]  # --scene takes a name, as episode's does
     assert named.stderr == ""
     assert named.stdout.splitlines()[0].split(": ", 1)[1] == b.stdout.splitlines()[0].split(": ", 1)[1]
+
+
+def test_a_recording_makes_its_folder_or_says_what_is_in_the_way(tmp_path, small_dict):
+    """As every other writer: --record runs/today/x.mcap once said 'its folder does not exist'."""
+    scene = ll.Scene.from_dict(small_dict)
+    deep = tmp_path / "runs" / "today" / "x.mcap"
+    ll.record.record_episode(deep, scene, ll.Lawnmower(), seed=0, max_distance=1.0)
+    assert deep.stat().st_size > 0
+    (tmp_path / "afile").write_text("")
+    with pytest.raises(ValueError, match="afile is a file, not a folder"):
+        ll.record.Recorder(tmp_path / "afile" / "x.mcap")

@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from .._util.io import ensure_folder
 from ..detect.rules import DEFAULT_RULE, check_rule
 from ..episode.loop import run_episode
 from ..episode.motion import CLOCK_HZ
@@ -59,8 +60,7 @@ class Recorder:
         path = Path(path)
         if path.suffix != ".mcap":
             raise ValueError(f"a recording is an .mcap file, got {path.name}")
-        if not path.parent.is_dir():
-            raise ValueError(f"cannot write {path}: its folder does not exist")
+        ensure_folder(path)  # made, as every writer's is; a file in the way is one line
         self.path, self.clock_hz, self.M = path, clock_hz, M
         self.rule = check_rule(rule)
         self.ctx = foxglove.Context()
