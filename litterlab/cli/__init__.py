@@ -40,7 +40,8 @@ class _Described:
         self._sub = sub
 
     def add_parser(self, name: str, *, help: str, **kw: Any) -> Parser:
-        p = self._sub.add_parser(name, help=help, description=f"{help[0].upper()}{help[1:]}.", **kw)
+        kw.setdefault("description", f"{help[0].upper()}{help[1:]}.")
+        p = self._sub.add_parser(name, help=help, **kw)
         p.set_defaults(parser_=p)  # main names the option in a library's error (Parser.as_option)
         return p
 

@@ -9,9 +9,18 @@ from ._common import add_world
 
 
 def add(sub) -> None:
-    p = sub.add_parser("calibrate", help="learn a sensor's t_hat/f_hat tables from sweeps (paper III-B)")
+    p = sub.add_parser(
+        "calibrate",
+        help="learn a sensor's t_hat/f_hat tables from sweeps (paper III-B)",
+        description="Learn a sensor's t_hat/f_hat tables from sweeps (paper III-B) and write them over the world's "
+        "shipped ones (data/worlds/WORLD/sensor_models/, results/): git restores those.",
+    )
     p.add_argument("--sensor", choices=tuple(SENSORS), required=True, help="the sensor whose tables to learn")
-    p.add_argument("--seeds", default="0,1,2,3", help="one target-present and one empty sweep per seed and class")
+    p.add_argument(
+        "--seeds",
+        default="0,1,2,3",
+        help="one target-present and one empty sweep per seed and class (default 0,1,2,3, as shipped)",
+    )
     add_world(p)
     p.add_argument(
         "--from-sweep",
