@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from ..experiments.calibration import CALIBRATION_SEEDS
 from ..world.sensors import SENSORS
 from ._common import add_world
 
@@ -18,8 +19,8 @@ def add(sub) -> None:
     p.add_argument("--sensor", choices=tuple(SENSORS), required=True, help="the sensor whose tables to learn")
     p.add_argument(
         "--seeds",
-        default="0,1,2,3",
-        help="one target-present and one empty sweep per seed and class (default 0,1,2,3, as shipped)",
+        default=",".join(map(str, CALIBRATION_SEEDS)),
+        help="one target-present and one empty sweep per seed and class (default %(default)s, as shipped)",
     )
     add_world(p)
     p.add_argument(

@@ -56,6 +56,8 @@ from ..world.worlds import DEFAULT_WORLD, World
 #: Horizontal stand-off distances (m) of the sweeps, per sensor.
 STANDOFF = {"sonar": np.arange(1.0, 29.5, 1.0), "camera": np.arange(0.5, 8.01, 0.25)}
 TARGET_XY = (0.0, 0.0)
+#: The sweeps' seeds behind the shipped tables: one target-present and one empty sweep each.
+CALIBRATION_SEEDS = (0, 1, 2, 3)
 DEPTH, FLOOR = -18.0, -21.0
 
 
@@ -90,7 +92,7 @@ def sweep_poses(
 
 def run_sweeps(
     sensor: str,
-    seeds=(0, 1, 2, 3),
+    seeds=CALIBRATION_SEEDS,
     detector=None,
     progress: bool = True,
     stride: int = 1,
@@ -202,7 +204,7 @@ def background_points(sensor, scene: Scene, pose: Pose, seed: int, n: int = N_BA
 
 def calibrate(
     sensor: str,
-    seeds=(0, 1, 2, 3),
+    seeds=CALIBRATION_SEEDS,
     progress: bool = True,
     save: bool = True,
     stride: int = 1,
