@@ -83,6 +83,22 @@ def test_a_point_floor_travels_inline_where_its_file_does_not(tmp_path, small_di
     assert np.array_equal(ll.Scene.from_dict(mem.to_dict()).seafloor.points, s.seafloor.points)
 
 
+def test_a_scene_saved_elsewhere_still_finds_its_bathymetry(tmp_path, small_dict):
+    """to_json names the points' file from the folder it writes to: an edited copy saved in
+    another folder once named 'bathy.xyz' there, where there is none."""
+    (tmp_path / "a").mkdir()
+    x, y = np.meshgrid(np.arange(0.0, 45.0), np.arange(-5.0, 30.0))
+    np.savetxt(tmp_path / "a" / "bathy.xyz", np.c_[x.ravel(), y.ravel(), (-21 + 0.01 * x).ravel()])
+    (tmp_path / "a" / "s.json").write_text(json.dumps({**small_dict, "seafloor": {"points": "bathy.xyz"}}))
+    s = ll.Scene.from_json(tmp_path / "a" / "s.json")
+    s.to_json(tmp_path / "b" / "copy.json")
+    assert json.loads((tmp_path / "b" / "copy.json").read_text())["seafloor"] == {"points": "../a/bathy.xyz"}
+    again = ll.Scene.from_json(tmp_path / "b" / "copy.json")
+    assert np.array_equal(again.seafloor.points, s.seafloor.points)
+    s.to_json(tmp_path / "a" / "same.json")  # beside it: the name as written
+    assert json.loads((tmp_path / "a" / "same.json").read_text())["seafloor"] == {"points": "bathy.xyz"}
+
+
 def _with(d, **kw):
     return {**d, **kw}
 

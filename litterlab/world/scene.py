@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._util import validate as v
+from .._util.io import atomic_write_text
 from .._util.paths import data_dir
 from ._keys import check_keys
 from .clutter import ClutterItem
@@ -326,9 +327,8 @@ class Scene:
         }
 
     def to_json(self, path: str | Path) -> None:
-        from .._util.io import atomic_write_text
-
-        atomic_write_text(Path(path), json.dumps(self.to_dict(), indent=1))
+        d = {**self.to_dict(), "seafloor": self.seafloor.to_dict(base_dir=Path(path).parent)}  # its file from there
+        atomic_write_text(Path(path), json.dumps(d, indent=1))
 
     def __repr__(self) -> str:
         counts = {c: sum(o.cls == c for o in self.objects) for c in CLASSES}

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
@@ -51,6 +52,8 @@ class Seafloor:
         self.relief = v.finite("seafloor.relief", relief, 0.0, 5.0)
         self.seed = v.positive_int("seafloor.seed", seed, 0, 2**32 - 1)
         self.source = source
+        #: The points' file, resolved, where they came from one (a scene written elsewhere names it from there).
+        self.path: Path | None = None
         self.clutter = clutter
         self.points: np.ndarray | None = None
         self._interp: tuple[Any, Any] | None = None
@@ -101,7 +104,7 @@ class Seafloor:
             out[bad] = near(x[bad], y[bad])
         return out
 
-    def to_dict(self, inline_points: bool = False) -> dict:
+    def to_dict(self, inline_points: bool = False, base_dir: str | Path | None = None) -> dict:
         """The ``seafloor`` object of the scene's JSON.
 
         Parameters
@@ -110,12 +113,19 @@ class Seafloor:
             A point floor's points themselves rather than its file name (points that came from
             no file are always inline), so that it rebuilds where the file is not: in a
             recording, on a Dask worker, in an experiment's job.
+        base_dir : str or Path, optional
+            The folder of the JSON being written: the points' file is named relative to it
+            (default: as the scene it came from named it).
         """
         d: dict
         if self.points is None:
             d = {"z": self.z, "relief": self.relief, "seed": self.seed}
+        elif inline_points or self.source is None:
+            d = {"points": self.points.tolist()}
+        elif base_dir is not None and self.path is not None:
+            d = {"points": os.path.relpath(self.path, Path(base_dir).resolve())}
         else:
-            d = {"points": self.points.tolist() if inline_points or self.source is None else self.source}
+            d = {"points": self.source}
         if self.clutter is not None:
             d["clutter"] = self.clutter.to_dict()
         return d
@@ -134,7 +144,9 @@ class Seafloor:
             path = Path(d["points"])
             if not path.is_absolute() and base_dir is not None:
                 path = base_dir / path
-            return cls(points=load_points(path), source=d["points"], clutter=clutter)
+            floor = cls(points=load_points(path), source=d["points"], clutter=clutter)
+            floor.path = path.resolve()
+            return floor
         return cls(z=d.get("z", -21.0), relief=d.get("relief", 0.0), seed=d.get("seed", 0), clutter=clutter)
 
 
