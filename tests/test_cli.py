@@ -102,6 +102,16 @@ def test_figures_refuses_a_recompute_option_without_recompute(tmp_path, args):
     assert not list(tmp_path.iterdir())
 
 
+@pytest.mark.parametrize(("out", "said"), [("ds.txt", "a dataset is an .npz file"), ("afile/ds.npz", "is a file, not")])
+def test_dataset_checks_its_out_before_rendering(tmp_path, out, said):
+    (tmp_path / "afile").write_text("")
+    r = run("dataset", "--sensor", "camera", "--split", "val", "--n", "2", "--out", str(tmp_path / out))
+    assert r.returncode == 2, r
+    assert said in r.stderr
+    assert "frame/s" not in r.stderr  # no progress bar: nothing was rendered
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
+
+
 def test_bad_scene_file_exits_2(tmp_path):
     p = tmp_path / "s.json"
     p.write_text('{"bounds": [[5, 38], [0, 24]], "objects": [{"class": "tyre", "center": [9, 9]}]}')

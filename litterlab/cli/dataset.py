@@ -22,8 +22,13 @@ def add(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from .._util.io import ensure_folder
     from ..sim.datasets import default_path, make_dataset
 
+    if args.out:  # before the frames are rendered (minutes for a training split)
+        if not args.out.endswith(".npz"):
+            raise ValueError(f"--out: a dataset is an .npz file, got {args.out}")
+        ensure_folder(args.out)
     ds = make_dataset(args.sensor, args.split, args.n, seed=args.seed, progress=not args.quiet, world=args.world)
     path = ds.save(args.out or default_path(args.sensor, args.split, args.world))
     n_obj = len(ds.objects)
