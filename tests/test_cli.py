@@ -102,13 +102,20 @@ def test_figures_refuses_a_recompute_option_without_recompute(tmp_path, args):
     assert not list(tmp_path.iterdir())
 
 
-@pytest.mark.parametrize(("out", "said"), [("ds.txt", "a dataset is an .npz file"), ("afile/ds.npz", "is a file, not")])
-def test_dataset_checks_its_out_before_rendering(tmp_path, out, said):
+@pytest.mark.parametrize(
+    ("command", "out", "said"),
+    [
+        (["dataset", "--split", "val", "--n", "2"], "ds.txt", "a dataset is an .npz file"),
+        (["dataset", "--split", "val", "--n", "2"], "afile/ds.npz", "is a file, not"),
+        (["train", "--n-train", "2", "--epochs", "1"], "afile/w.pt", "is a file, not"),  # once after training
+    ],
+)
+def test_a_slow_command_checks_its_out_before_it_starts(tmp_path, command, out, said):
     (tmp_path / "afile").write_text("")
-    r = run("dataset", "--sensor", "camera", "--split", "val", "--n", "2", "--out", str(tmp_path / out))
+    r = run(*command, "--sensor", "camera", "--out", str(tmp_path / out))
     assert r.returncode == 2, r
     assert said in r.stderr
-    assert "frame/s" not in r.stderr  # no progress bar: nothing was rendered
+    assert "/s" not in r.stderr  # no progress bar: nothing was rendered or trained
     assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
 
 

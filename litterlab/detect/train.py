@@ -23,7 +23,7 @@ import numpy as np
 import torch
 
 from .._util import validate as v
-from .._util.io import atomic_write_text
+from .._util.io import atomic_write_text, ensure_folder
 from ..sim.datasets import Dataset, default_path, make_dataset
 from ..world import worlds
 from ..world.sensors import check_sensor
@@ -322,6 +322,8 @@ def _checked(sizes: dict | None, epochs: int, out: str | Path | None) -> tuple[d
     sizes = {k: v.positive_int(f"n_{k}", n, *SPLIT_SIZE_RANGE) for k, n in {**DEFAULT_SIZES, **(sizes or {})}.items()}
     if out is not None and Path(out).suffix != ".pt":
         raise ValueError(f"out must name a .pt file (its card goes beside it as .json), got {str(out)!r}")
+    if out is not None:
+        ensure_folder(out)  # made now, or refused before minutes of training
     return sizes, v.positive_int("epochs", epochs, *EPOCH_RANGE)
 
 
