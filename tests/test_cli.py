@@ -84,7 +84,7 @@ def test_bad_input_exits_2_without_traceback(args):
 def test_a_value_the_library_refuses_names_the_option_and_runs_nothing(tmp_path, command, args, option):
     """The range is the library's (written once); the line names the option, and it comes before
     any frame or episode: no progress bar, no output file."""
-    out_name = {"compare": None, "train": "o.pt"}.get(command[0], "o")
+    out_name = {"compare": None, "train": "o.pt", "dataset": "o.npz"}.get(command[0], "o")
     writes = [] if out_name is None else ["--out", str(tmp_path / out_name), "--quiet"]
     out = run(*command, *args, *writes)
     assert out.returncode == 2, out
@@ -280,7 +280,7 @@ def test_every_option_of_every_subcommand_says_what_it_does():
     assert len(subs) == 9
     helps = {a.dest: a.help for a in next(a for a in parser()._actions if a.dest == "command")._choices_actions}
     for cmd, p in subs.items():  # ``litterlab CMD --help`` opens with the line ``litterlab --help`` gives it
-        assert p.description.lower() == helps[cmd].lower() + ".", cmd
+        assert p.description.lower().startswith(helps[cmd].lower()), cmd  # then, for calibrate, where it writes
 
 
 def test_map_checks_what_it_will_write_before_it_reads_the_recording(tmp_path):
