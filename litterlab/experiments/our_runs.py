@@ -30,6 +30,7 @@ from ..planning.base import Planner
 from ..planning.factory import make_planner
 from ..world import worlds
 from ..world.scene import Scene
+from ..world.specs import one_scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import EpisodeJob, episode_record, sensor_models
 from .runner import JsonLines, check_workers, job_key, run_jobs
@@ -58,10 +59,9 @@ class Run:
 
 def experiment_scene(name: str) -> Scene:
     """The scene an experiment runs on: ``"scene1"``, ``"scene2"`` (the paper's) or
-    ``"random-SEED"`` (:meth:`~litterlab.world.scene.Scene.random`, as the held-out layouts)."""
-    if name.startswith("random-"):
-        return Scene.random(seed=int(name.removeprefix("random-")))
-    return Scene.paper(name)
+    ``"random-SEED"`` (:meth:`~litterlab.world.scene.Scene.random`, as the held-out layouts): the
+    spec as ``--scene`` reads it (:func:`~litterlab.world.specs.one_scene`)."""
+    return one_scene(name)
 
 
 @dataclass(frozen=True)
