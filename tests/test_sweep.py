@@ -349,3 +349,19 @@ def test_a_spec_files_scene_is_read_beside_the_spec(tmp_path, small_dict, monkey
     with open("o.csv") as f:
         scenes = [r["scene"] for r in csv.DictReader(f)]
     assert sorted(scenes) == sorted([str((tmp_path / "specs" / "my.json").resolve()), "scene1"])
+
+
+def test_a_spec_files_episodes_are_expanded_once(monkeypatch):
+    """from_dict checks every value by expanding; the CLI's --spec wants the episodes too and
+    once expanded them a second time (0.1-0.5 s on the presets' specs)."""
+    from litterlab.experiments import sweep as sw
+
+    d = {"alpha": [0, 5], "scene": "scene2", "seeds": [4, 7]}
+    calls = []
+    real = sw.expand
+    monkeypatch.setattr(sw, "expand", lambda spec: calls.append(spec) or real(spec))
+    jobs = sw.expand_dict(d)
+    assert len(calls) == 1
+    assert jobs == real(SweepSpec.from_dict(d))
+    with pytest.raises(ValueError, match="unknown sweep setting"):
+        sw.expand_dict({"alfa": 3})

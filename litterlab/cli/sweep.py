@@ -8,7 +8,7 @@ import json
 
 from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
 from ..experiments.presets import PRESETS
-from ..experiments.sweep import WORLD_RULE, Job, SweepSpec, expand
+from ..experiments.sweep import WORLD_RULE, Job, SweepSpec, expand, expand_dict
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.sensors import SENSOR_SETS, SONAR_RANGE
@@ -92,7 +92,7 @@ def jobs_from_args(args: argparse.Namespace) -> list[Job]:
 
     if args.spec:
         try:
-            return expand(SweepSpec.from_dict(json.loads(Path(args.spec).read_text()), Path(args.spec).parent))
+            return expand_dict(json.loads(Path(args.spec).read_text()), Path(args.spec).parent)
         except OSError as e:
             raise ValueError(f"cannot read the sweep spec {args.spec}: {e.strerror}") from None
         except json.JSONDecodeError as e:

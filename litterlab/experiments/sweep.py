@@ -124,7 +124,8 @@ class SweepSpec:
 
     @classmethod
     def from_dict(cls, d: dict, base_dir: Path | None = None) -> SweepSpec:
-        """A spec from plain data (a JSON file's content); unknown keys are an error.
+        """A spec from plain data (a JSON file's content), every value checked (:func:`expand`);
+        unknown keys are an error. :func:`expand_dict` gives its episodes, expanding once.
 
         Parameters
         ----------
@@ -134,6 +135,13 @@ class SweepSpec:
             The spec file's folder: a relative scene file is read from there (and named by its
             full path), as a scene's ``seafloor.points`` is read beside the scene.
         """
+        spec = cls._parse(d, base_dir)
+        expand(spec)  # validates
+        return spec
+
+    @classmethod
+    def _parse(cls, d: dict, base_dir: Path | None) -> SweepSpec:
+        """:meth:`from_dict` before its values are checked."""
         if not isinstance(d, dict):
             raise ValueError(f"a sweep spec is a JSON object, got {type(d).__name__}")
         known = {f.name for f in fields(cls)}
@@ -144,9 +152,21 @@ class SweepSpec:
         kw: dict[str, Any] = {k: (val if k in scalar or isinstance(val, list) else [val]) for k, val in d.items()}
         if base_dir is not None and "scene" in kw:
             kw["scene"] = [_beside(s, base_dir) for s in kw["scene"]]
-        spec = cls(**kw)
-        expand(spec)  # validates
-        return spec
+        return cls(**kw)
+
+
+def expand_dict(d: dict, base_dir: Path | None = None) -> list[Job]:
+    """Every episode of a spec's plain data, ``expand(SweepSpec.from_dict(d, base_dir))`` with
+    the expansion (and its checks) done once, not twice.
+
+    Parameters
+    ----------
+    d : dict
+        The settings, each a value or a list of values.
+    base_dir : Path, optional
+        The spec file's folder (:meth:`SweepSpec.from_dict`).
+    """
+    return expand(SweepSpec._parse(d, base_dir))
 
 
 def _beside(scene: Any, base_dir: Path) -> Any:
