@@ -73,7 +73,7 @@ def indices(name: str, value: object, size: int) -> np.ndarray:
 def probabilities(name: str, value: object) -> np.ndarray:
     """``value`` as a float array of probabilities in [0, 1]; NaN or a value outside is one ValueError."""
     p = np.asarray(value, dtype=float)
-    if p.size and not ((p >= 0.0) & (p <= 1.0)).all():
-        bad = p[~((p >= 0.0) & (p <= 1.0))].flat[0]
-        raise ValueError(f"{name} must be probabilities in [0, 1], got {float(bad)!r}")
+    outside = ~((p >= 0.0) & (p <= 1.0))  # NaN compares False: outside
+    if outside.any():
+        raise ValueError(f"{name} must be probabilities in [0, 1], got {float(p[outside].flat[0])!r}")
     return p

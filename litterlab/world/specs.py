@@ -12,6 +12,7 @@ from .scene import PAPER_BOUNDS_XY, PAPER_SCENES, Scene
 
 #: What a scene spec may be, in words (help texts and messages).
 SCENE_SPECS = "scene1, scene2, random:N, random-SEED, survey:AREA[:SEED] or a scene JSON file"
+_ONE_LAYOUT = re.compile(r"random-(\d+)")  # random-SEED: one random layout, as results name it
 
 
 def survey(area: int, seed: int = 0) -> Scene:
@@ -36,7 +37,7 @@ def names_a_file(spec: str) -> bool:
         A scene spec.
     """
     named = spec in PAPER_SCENES or spec.startswith(("random:", "survey:"))
-    return not (named or re.fullmatch(r"random-\d+", spec))
+    return not (named or _ONE_LAYOUT.fullmatch(spec))
 
 
 def resolve_scene(spec: str) -> list[Scene]:
@@ -61,7 +62,7 @@ def resolve_scene(spec: str) -> list[Scene]:
         if not 1 <= n <= 1000:
             raise ValueError(f"scene random:N needs 1 <= N <= 1000, got {n}")
         return [Scene.random(seed=k) for k in range(n)]
-    one = re.fullmatch(r"random-(\d+)", spec)
+    one = _ONE_LAYOUT.fullmatch(spec)
     if one:
         return [Scene.random(seed=int(one.group(1)))]
     if spec in PAPER_SCENES:

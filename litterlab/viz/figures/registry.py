@@ -41,10 +41,14 @@ class _Registry(dict[str, FigureSpec]):
     """The registered figures by name; an unknown name's KeyError lists the known ones."""
 
     def __missing__(self, name: str) -> FigureSpec:
-        raise KeyError(f"unknown figure {name!r}; registered: {', '.join(self)}")
+        raise KeyError(self.unknown(name))
+
+    def unknown(self, name: str) -> str:
+        """What an unknown figure name is told."""
+        return f"unknown figure {name!r}; registered: {', '.join(self)}"
 
 
-REGISTRY: dict[str, FigureSpec] = _Registry()
+REGISTRY: _Registry = _Registry()
 
 
 def register(name: str, caption: str, worlds: tuple[str, ...] = ("paper", "seabed")) -> Callable[[FigureFn], FigureFn]:
@@ -67,5 +71,5 @@ def show(name: str, world: str = DEFAULT_WORLD) -> None:
     embed the same image twice).
     """
     if name not in REGISTRY:
-        raise ValueError(f"unknown figure {name!r}; registered: {', '.join(REGISTRY)}")
+        raise ValueError(REGISTRY.unknown(name))
     REGISTRY[name].draw(recompute=False, progress=False, world=world)
