@@ -11,24 +11,21 @@ with :func:`scene_name` too). Not a script itself (the leading underscore): the 
 from their own folder.
 
 ``--sonar-rate`` samples the sonar at another rate than the paper's 20 Hz (a what-if:
-``scripts/sonar_rate_whatif.py``). ``run_episode`` builds its sensors by name, so
-:func:`sonar_at` swaps the episode loop's sensor factory for the one search and puts it back.
+``scripts/sonar_rate_whatif.py``), through ``run_episode(rates=...)``: ``litterlab episode
+--rates sonar=5`` runs one such search from the command line.
 """
 
 from __future__ import annotations
 
 import argparse
-import contextlib
 import re
-from collections.abc import Iterator
 
-import litterlab.episode.loop as loop
 from litterlab.episode import run_episode
 from litterlab.episode.motion import ticks
 from litterlab.experiments.our_runs import experiment_scene
 from litterlab.planning import make_planner
 from litterlab.world import worlds
-from litterlab.world.sensors import make_sensor, sensor_names
+from litterlab.world.sensors import sensor_names
 
 
 def scene_name(text: str) -> str:
@@ -50,26 +47,6 @@ def sonar_rate(text: str) -> float:
             f"a rate in Hz that divides the 60 Hz clock (20, 10, 5, 2, 1), got {text!r}"
         ) from None
     return rate
-
-
-@contextlib.contextmanager
-def sonar_at(rate: float | None) -> Iterator[None]:
-    """Within the block, episodes sample the sonar at ``rate`` Hz (``None``: as built, 20 Hz)."""
-    if rate is None:
-        yield
-        return
-
-    def make(name: str):
-        sensor = make_sensor(name)
-        if name == "sonar":
-            sensor.rate = rate
-        return sensor
-
-    loop.make_sensor = make
-    try:
-        yield
-    finally:
-        loop.make_sensor = make_sensor
 
 
 def add_search_args(ap: argparse.ArgumentParser, max_distance: float, rate: bool = True) -> None:
@@ -119,17 +96,18 @@ def run_search(
     """One search of ``--scene`` under the options ``a``, watched by ``observer`` (with the tables
     ``models`` and the pipeline's ``detectors`` where given, else the world's shipped ones), the
     sonar at ``--sonar-rate``."""
-    with sonar_at(getattr(a, "sonar_rate", None)):
-        return run_episode(
-            experiment_scene(a.scene),
-            planner,
-            sensors=sensors,
-            measurement=a.measurement,
-            seed=seed,
-            observer=observer,
-            world=a.world,
-            max_distance=a.max_distance,
-            keep_map=False,
-            models=models,
-            detectors=detectors,
-        )
+    rate = getattr(a, "sonar_rate", None)
+    return run_episode(
+        experiment_scene(a.scene),
+        planner,
+        sensors=sensors,
+        measurement=a.measurement,
+        seed=seed,
+        observer=observer,
+        world=a.world,
+        max_distance=a.max_distance,
+        keep_map=False,
+        models=models,
+        detectors=detectors,
+        rates={"sonar": rate} if rate is not None and "sonar" in sensors else None,
+    )

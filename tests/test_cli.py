@@ -27,6 +27,20 @@ def test_episode_json(tmp_path, small_dict):
     assert "model mode" in human.stdout  # the mode decides what a false find means (README)
 
 
+def test_episode_samples_a_sensor_at_another_rate(small_dict, tmp_path):
+    """``--rates sonar=5``: a quarter of the sonar's samples over the same leg, in the JSON and in
+    the line."""
+    p = tmp_path / "s.json"
+    p.write_text(json.dumps({**small_dict, "objects": []}))
+    base = ("episode", "--scene", str(p), "--planner", "lawnmower", "--max-distance", "10")
+    paper, slow = (json.loads(run(*base, *extra, "--json").stdout) for extra in ((), ("--rates", "sonar=5")))
+    assert "rates_hz" not in paper
+    assert slow["rates_hz"] == {"camera": 15.0, "sonar": 5.0}
+    assert slow["n_samples"]["sonar"] == pytest.approx(paper["n_samples"]["sonar"] / 4, abs=1)
+    assert slow["n_samples"]["camera"] == paper["n_samples"]["camera"]
+    assert "(paper world, model mode, sonar at 5 Hz)" in run(*base, "--rates", "sonar=5").stdout
+
+
 def test_a_model_modes_false_finds_say_where_they_come_from():
     """Persistent model mode's start turn on scene 1 leaves false finds (80 at 5 m, seed 0) that
     the pipeline would not: the line says they are the tables' draws."""
@@ -56,6 +70,10 @@ def test_a_model_modes_false_finds_say_where_they_come_from():
         ["--scene", "scene3"],  # a typo is not a missing file: the line lists what --scene takes
         ["--scene", "survey:3"],
         ["--alpha", "7", "--planner", "lawnmower"],  # the active planner's option, named as typed
+        ["--rates", "sonar=7"],  # off the 60 Hz clock
+        ["--rates", "sonar"],
+        ["--rates", "sonr=5"],
+        ["--rates", "sonar=5", "--sensors", "camera"],
     ],
 )
 def test_bad_input_exits_2_without_traceback(args):

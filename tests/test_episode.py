@@ -63,6 +63,40 @@ def test_sensor_rates_and_order(small_dict):
     only = ll.run_episode(empty, ll.Lawnmower(), sensors=("sonar",), seed=0, max_distance=20.0)
     assert list(only.n_samples) == ["sonar"]
     assert only.n_samples["sonar"] == n["sonar"]
+    assert res.rates is None
+    assert "rates_hz" not in res.to_dict()
+
+
+def test_a_sensor_sampled_at_another_rate(small_dict):
+    """``rates``: the sonar at 5 Hz fires a quarter as often over the same leg, the camera as
+    before, and the result, its JSON and its cache record say so."""
+    small_dict["objects"] = []
+    empty = ll.Scene.from_dict(small_dict)
+    paper = ll.run_episode(empty, ll.Lawnmower(), seed=0, max_distance=20.0)
+    slow = ll.run_episode(empty, ll.Lawnmower(), seed=0, max_distance=20.0, rates={"sonar": 5})
+    assert slow.n_samples["sonar"] == pytest.approx(paper.n_samples["sonar"] / 4, abs=1)
+    assert slow.n_samples["camera"] == paper.n_samples["camera"]
+    assert slow.rates == {"camera": 15.0, "sonar": 5.0}
+    assert slow.to_dict()["rates_hz"] == slow.rates
+    assert ll.EpisodeResult.from_record(slow.to_record()).rates == slow.rates
+    same = ll.run_episode(empty, ll.Lawnmower(), seed=0, max_distance=20.0, rates={"sonar": 20})
+    assert same.n_samples == paper.n_samples
+
+
+@pytest.mark.parametrize(
+    ("rates", "msg"),
+    [
+        ({"sonar": 7}, r"rates\['sonar'\] = 7 Hz must divide the 60 Hz clock \(1, 2, 3, 4, 5, 6, 10, 12, 15"),
+        ({"sonar": 0}, r"rates\['sonar'\] must be in \(0, 60\]"),
+        ({"sonar": 120}, r"rates\['sonar'\] must be in \(0, 60\]"),
+        ({"sonar": "fast"}, r"rates\['sonar'\] must be a number"),
+        ({"camera": 5}, r"rates names camera, not a sensor of this episode \(sonar\)"),
+        ([("sonar", 5)], r"rates must be a dict \{sensor: Hz\}, got list"),
+    ],
+)
+def test_a_rate_off_the_clock_or_for_no_sensor_is_refused(small, rates, msg):
+    with pytest.raises(ValueError, match=msg):
+        ll.run_episode(small, ll.Lawnmower(), sensors=("sonar",), rates=rates)
 
 
 def test_max_distance_is_respected(scene1):

@@ -612,52 +612,38 @@ def test_the_decision_trace_runs_on_a_held_out_layout_as_its_experiment_does(loa
 
 def test_the_sonar_rate_whatif_samples_the_sonar_at_each_rate_and_leaves_the_camera(load_script, capsys):
     """``scripts/sonar_rate_whatif.py``: the same search with the sonar at 20 and 2 Hz samples it
-    about ten times less often over the same leg, the camera as often, and restores the sensors."""
-    import litterlab.episode.loop as loop
-    from litterlab.world.sensors import make_sensor
-
+    about ten times less often over the same leg, the camera as often."""
     whatif = load_script("sonar_rate_whatif")
     args = ["--world", "paper", "--measurement", "model", "--seeds", "0", "--rates", "20,2", "--max-distance", "5"]
     rows = whatif.main(args)
     fast, slow = (next(r for r in rows if r["rate"] == hz) for hz in (20.0, 2.0))
     assert fast["samples"]["sonar"] == pytest.approx(10 * slow["samples"]["sonar"], rel=0.15)
     assert fast["samples"]["camera"] == pytest.approx(slow["samples"]["camera"], rel=0.05)
-    assert loop.make_sensor is make_sensor
     assert "sonar at 2 Hz" in capsys.readouterr().out
     with pytest.raises(SystemExit):
         whatif.main(["--rates", "7"])  # 60 Hz / 7 is no whole number of ticks
 
 
-def test_the_traces_sample_the_sonar_at_sonar_rate_and_put_the_factory_back(load_script, capsys):
-    """``--sonar-rate`` of the traces (``scripts/_search.py``): the forgetting trace's search at
-    2 Hz samples the sonar about a tenth as often as at 20 Hz; the episode loop's sensor factory
-    is back after the search, and after one that raised; a rate off the 60 Hz clock is refused."""
-    import litterlab.episode.loop as loop
-    from litterlab.world.sensors import make_sensor
-
+def test_the_traces_sample_the_sonar_at_sonar_rate_through_run_episode(load_script, capsys):
+    """``--sonar-rate`` of the traces (``scripts/_search.py``) is ``run_episode(rates=...)``: the
+    forgetting trace's search at 2 Hz samples the sonar about a tenth as often as at 20 Hz and
+    records the rate; a camera-only search takes the option and ignores it; a rate off the 60 Hz
+    clock is refused."""
     search = load_script("_search")
     forget = load_script("forgetting")
     base = ["--world", "paper", "--measurement", "model", "--seeds", "0", "--max-distance", "5"]
-    samples = {}
+    res = {}
     for hz in ("20", "2"):
         ap = argparse.ArgumentParser()
         search.add_search_args(ap, max_distance=5.0)
         a = ap.parse_args(["--world", "paper", "--measurement", "model", "--max-distance", "5", "--sonar-rate", hz])
-        samples[hz] = search.run_search(a, ("camera", "sonar"), search.planner_of(a), 0, None).n_samples
-        assert loop.make_sensor is make_sensor
-    assert samples["20"]["sonar"] == pytest.approx(10 * samples["2"]["sonar"], rel=0.15)
-    assert samples["20"]["camera"] == samples["2"]["camera"]
-    with search.sonar_at(5.0):
-        assert loop.make_sensor("sonar").rate == 5.0
-        assert loop.make_sensor("camera").rate == make_sensor("camera").rate
-
-    def failing():
-        with search.sonar_at(5.0):
-            raise RuntimeError
-
-    with pytest.raises(RuntimeError):
-        failing()
-    assert loop.make_sensor is make_sensor
+        res[hz] = search.run_search(a, ("camera", "sonar"), search.planner_of(a), 0, None)
+    assert res["20"].n_samples["sonar"] == pytest.approx(10 * res["2"].n_samples["sonar"], rel=0.15)
+    assert res["20"].n_samples["camera"] == res["2"].n_samples["camera"]
+    assert res["2"].rates == {"camera": 15.0, "sonar": 2.0}
+    camera = search.run_search(a, ("camera",), search.planner_of(a), 0, None)
+    assert camera.rates is None
+    assert set(camera.n_samples) == {"camera"}
     forget.main([*base, "--sonar-rate", "5"])
     assert "seed 0" in capsys.readouterr().out
     with pytest.raises(SystemExit):

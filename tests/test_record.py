@@ -195,3 +195,16 @@ def test_a_recording_makes_its_folder_or_says_what_is_in_the_way(tmp_path, small
     (tmp_path / "afile").write_text("")
     with pytest.raises(ValueError, match="afile is a file, not a folder"):
         ll.record.Recorder(tmp_path / "afile" / "x.mcap")
+
+
+def test_a_recording_says_the_rates_its_sensors_ran_at(tmp_path, small_dict):
+    """``rates``: the episode's settings on ``/litterlab/episode`` carry them, the samples are as
+    many as the result counts, and the map rebuilds voxel for voxel."""
+    path = tmp_path / "slow.mcap"
+    scene = ll.Scene.from_dict(small_dict)
+    res = ll.record.record_episode(path, scene, ll.Lawnmower(), seed=0, max_distance=6.0, rates={"sonar": 5})
+    _, msgs, _ = _read(path)
+    (episode,) = [json.loads(d) for _, d in msgs["/litterlab/episode"]]
+    assert episode["rates_hz"] == {"camera": 15.0, "sonar": 5.0} == res.rates
+    assert len(msgs["/litterlab/sample"]) == sum(res.n_samples.values())
+    assert np.array_equal(map_from_recording(path).logodds, res.final_map.logodds)

@@ -82,6 +82,23 @@ def bounds(text: str) -> tuple[float, float]:
     return lo, hi
 
 
+def rates(text: str) -> dict[str, float]:
+    """``--rates sonar=5[,camera=15]``: ``{sensor: Hz}``, or an argparse error (the library checks
+    the names and that each rate divides the clock)."""
+    out: dict[str, float] = {}
+    for item in (t for t in text.split(",") if t):
+        name, eq, hz = item.partition("=")
+        try:
+            out[name.strip()] = float(hz)
+        except ValueError:
+            eq = ""
+        if not eq:
+            raise argparse.ArgumentTypeError(f"must be SENSOR=HZ pairs (sonar=5,camera=15), got {text!r}")
+    if not out:
+        raise argparse.ArgumentTypeError(f"must be SENSOR=HZ pairs (sonar=5,camera=15), got {text!r}")
+    return out
+
+
 def csv_list(text: str, conv, what: str) -> list:
     """A comma-separated list, each item read by ``conv``; one clear error naming ``--what``."""
     try:

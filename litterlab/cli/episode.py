@@ -11,7 +11,7 @@ from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.active import TRAVEL, TRAVEL_D0, TRAVEL_LAMBDA, UTILITIES
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.specs import SCENE_SPECS
-from ._common import add_world, bounds, json_line, scene
+from ._common import add_world, bounds, json_line, rates, scene
 
 
 def add(sub) -> None:
@@ -28,37 +28,15 @@ def add(sub) -> None:
         "(default: the world's, active-paper: eq. 6 as the paper writes it)",
     )
     p.add_argument("--sensors", default="camera,sonar", help="comma-separated: camera, sonar (default both)")
-    lo, hi = PAPER_BOUNDS
     p.add_argument(
-        "--alpha", type=float, default=None, help=f"exploitation weight of eq. (6) (default {PAPER_ALPHA:g})"
-    )
-    p.add_argument(
-        "--bounds", type=bounds, default=None, help=f"exploitation interval b_lo,b_hi (default {lo:g},{hi:g})"
-    )
-    p.add_argument(
-        "--spacing",
-        type=float,
+        "--rates",
+        type=rates,
         default=None,
-        help=f"waypoint grid (active, default {PAPER_SPACING:g} m) or lane spacing (lawnmower, default "
-        f"{LANE_SPACING:g} m)",
+        metavar="SENSOR=HZ[,...]",
+        help="sample a sensor at another rate, SENSOR=HZ pairs such as sonar=5 (a what-if beyond the paper; a rate "
+        "divides the 60 Hz clock; default the paper's, camera 15 Hz, sonar 20 Hz)",
     )
-    p.add_argument("--n-yaw", type=int, default=None, help=f"yaws per active waypoint (default {PAPER_N_YAW})")
-    p.add_argument("--horizon", type=int, default=None, help="non-myopic: waypoints per planned sequence (default 1)")
-    p.add_argument(
-        "--utility",
-        choices=UTILITIES,
-        default=None,
-        help="phi(w) of eq. (6): every voxel in the frustum (paper), only where the tables are informative "
-        "(informative), or each sensor's expected entropy reduction over its informative view (gain); default the "
-        "planner's (the world's planner, active-paper: paper)",
-    )
-    p.add_argument(
-        "--travel",
-        choices=TRAVEL,
-        default=None,
-        help=f"distance-aware utility: gain*exp(-{TRAVEL_LAMBDA:g} d) or gain/(d + {TRAVEL_D0:g} m); none = eq. (6) "
-        "(default)",
-    )
+    _planner_options(p)
     p.add_argument("--seed", type=int, default=0, help="the episode's seed: sensor noise and detections (default 0)")
     p.add_argument(
         "--measurement",
@@ -94,6 +72,41 @@ def add(sub) -> None:
     bar.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
+
+
+def _planner_options(p: argparse.ArgumentParser) -> None:
+    """The active planner's and the lawnmower's options (``--alpha`` to ``--travel``)."""
+    lo, hi = PAPER_BOUNDS
+    p.add_argument(
+        "--alpha", type=float, default=None, help=f"exploitation weight of eq. (6) (default {PAPER_ALPHA:g})"
+    )
+    p.add_argument(
+        "--bounds", type=bounds, default=None, help=f"exploitation interval b_lo,b_hi (default {lo:g},{hi:g})"
+    )
+    p.add_argument(
+        "--spacing",
+        type=float,
+        default=None,
+        help=f"waypoint grid (active, default {PAPER_SPACING:g} m) or lane spacing (lawnmower, default "
+        f"{LANE_SPACING:g} m)",
+    )
+    p.add_argument("--n-yaw", type=int, default=None, help=f"yaws per active waypoint (default {PAPER_N_YAW})")
+    p.add_argument("--horizon", type=int, default=None, help="non-myopic: waypoints per planned sequence (default 1)")
+    p.add_argument(
+        "--utility",
+        choices=UTILITIES,
+        default=None,
+        help="phi(w) of eq. (6): every voxel in the frustum (paper), only where the tables are informative "
+        "(informative), or each sensor's expected entropy reduction over its informative view (gain); default the "
+        "planner's (the world's planner, active-paper: paper)",
+    )
+    p.add_argument(
+        "--travel",
+        choices=TRAVEL,
+        default=None,
+        help=f"distance-aware utility: gain*exp(-{TRAVEL_LAMBDA:g} d) or gain/(d + {TRAVEL_D0:g} m); none = eq. (6) "
+        "(default)",
+    )
 
 
 def planner(args: argparse.Namespace):
@@ -139,6 +152,7 @@ def run(args: argparse.Namespace) -> int:
         max_distance=args.max_distance,
         rule=args.rule,
         world=args.world,
+        rates=args.rates,
         keep_map=False,
         progress=args.progress or (args.measurement == "pipeline" and not (args.quiet or args.json)),
         **kw,
@@ -155,8 +169,9 @@ def run(args: argparse.Namespace) -> int:
     false = f"{d.get('false_finds', 0)} false finds"
     if args.measurement != "pipeline" and d.get("false_finds"):
         false += " (model modes draw each floor voxel's false alarms from the tables; README)"
+    at = "".join(f", {n} at {hz:g} Hz" for n, hz in (args.rates or {}).items())
     print(
-        f"{res.planner['planner']} on {args.scene} ({args.world} world, {args.measurement} mode): "
+        f"{res.planner['planner']} on {args.scene} ({args.world} world, {args.measurement} mode{at}): "
         f"{d['n_found']}/{d['n_objects']} objects, {dist_all}, {false}; "
         f"travelled {d['distance']} m in {d['time']} s, ended: {d['end_reason']} "
         f"(computed in {d['wall_time_s']} s)"

@@ -30,6 +30,8 @@ from .observer import EpisodeObserver
 from .result import EpisodeResult
 
 MEASUREMENTS = ("model", "pipeline", "model-persistent")
+#: The rates (Hz) a sensor can be sampled at: those that divide the episode clock.
+CLOCK_DIVISORS = ", ".join(str(k) for k in range(1, CLOCK_HZ + 1) if CLOCK_HZ % k == 0)
 #: The default cap (m) of an episode, and the one every experiment, sweep, comparison, the
 #: explorer and the CLI use: past the lawnmower's whole 123 m plan of the paper's area.
 MAX_DISTANCE = 150.0
@@ -64,6 +66,7 @@ def run_episode(
     progress: bool = False,
     rule: str | None = None,
     world: str | World = DEFAULT_WORLD,
+    rates: dict[str, float] | None = None,
 ) -> EpisodeResult:
     """Run one search episode.
 
@@ -117,6 +120,11 @@ def run_episode(
     world : str or World
         What the sensors meet (:mod:`litterlab.world.worlds`): the scene's natural clutter or
         none, the water, the detectors and tables. Default the paper's world.
+    rates : dict, optional
+        ``{sensor: Hz}``: sample a sensor at another rate than the paper's (camera 15 Hz, sonar
+        20 Hz; beyond the paper, a what-if: the map counts every frame as independent evidence,
+        README "Results"). A rate must divide the 60 Hz clock (:data:`CLOCK_DIVISORS`). The
+        result, and a recording's settings, record the rates (``rates``).
     """
     t_wall = time.perf_counter()
     if measurement not in MEASUREMENTS:
@@ -142,6 +150,7 @@ def run_episode(
         max_legs=v.positive_int("max_legs", max_legs, 1, 10**6),
         found_threshold=found_threshold,
         observer=observer,
+        rates=rates,
     )
     ep.measure = make_measurements(
         measurement, ep.sensors, ep.models, ep.view, ep.vmap, scene, detectors, rule, ep.timing, wld
@@ -155,6 +164,7 @@ def run_episode(
             "world": wld.name,
             "seed": seed,
             "planner": planner.describe(),
+            **({"rates_hz": {n: ep.sensors[n].rate for n in ep.names}} if rates else {}),
         }
         in_order: dict[str, Sensor] = {n: ep.sensors[n] for n in ep.order}
         observer.start(scene, in_order, {n: ep.models[n] for n in ep.order}, {**settings, "clock_hz": CLOCK_HZ})
@@ -164,7 +174,31 @@ def run_episode(
         ep.timing["record"] = observer.seconds
     res = ep.result(end, measurement, keep_map, time.perf_counter() - t_wall)
     res.world, res.rule = wld.name, rule
+    res.rates = {n: ep.sensors[n].rate for n in ep.names} if rates else None  # as the recording says
     return res
+
+
+def _sensors_at(names: Sequence[str], rates: dict[str, float] | None = None) -> dict[str, Sensor]:
+    """The paper's sensors called ``names``, each sampled at ``rates[name]`` Hz where given (a
+    rate that divides the episode clock; a name the episode does not use is refused)."""
+    if rates is not None and not isinstance(rates, dict):
+        raise ValueError(f"rates must be a dict {{sensor: Hz}}, got {type(rates).__name__}")
+    rates = dict(rates or {})
+    stray = [n for n in rates if n not in names]
+    if stray:
+        raise ValueError(f"rates names {', '.join(map(str, stray))}, not a sensor of this episode ({', '.join(names)})")
+    sensors: dict[str, Sensor] = {}
+    for n in names:
+        sensors[n] = s = make_sensor(n)
+        if n in rates:
+            s.rate = v.finite(f"rates[{n!r}]", rates[n], 0.0, CLOCK_HZ, lo_open=True)
+            try:
+                ticks(s.rate)  # a whole number of clock ticks between samples
+            except ValueError:
+                raise ValueError(
+                    f"rates[{n!r}] = {s.rate:g} Hz must divide the {CLOCK_HZ} Hz clock ({CLOCK_DIVISORS})"
+                ) from None
+    return sensors
 
 
 def make_measurements(
@@ -240,10 +274,11 @@ class _Episode:
         max_legs: int,
         found_threshold: float | None,
         observer: EpisodeObserver | None,
+        rates: dict[str, float] | None = None,
     ):
         self.scene, self.planner, self.names, self.seed = scene, planner, tuple(names), seed
         self.max_distance, self.max_legs, self.observer = max_distance, max_legs, observer
-        self.sensors: dict[str, Sensor] = {n: make_sensor(n) for n in self.names}
+        self.sensors: dict[str, Sensor] = _sensors_at(self.names, rates)
         self.models = {n: models[n] for n in self.names}
         # Sonar first in every cycle (paper §III-C): its posterior is the camera's prior.
         self.order = [n for n in ("sonar", "camera") if n in self.names]

@@ -65,6 +65,9 @@ class EpisodeResult:
     rule : str, optional
         The detection rule its measurements followed (:data:`~litterlab.detect.rules.RULES`);
         None for records written before the episode named it.
+    rates : dict, optional
+        ``{sensor: Hz}`` where the episode was told to sample at other rates than the paper's
+        (``run_episode(rates=...)``); None: the paper's rates.
     """
 
     found_at: np.ndarray
@@ -95,6 +98,7 @@ class EpisodeResult:
     lifted_by: dict[str, list[str | None]] = field(default_factory=dict)
     world: str | None = None
     rule: str | None = None
+    rates: dict[str, float] | None = None
 
     def __post_init__(self) -> None:
         if self.found_at_time.size != self.found_at.size:
@@ -157,6 +161,7 @@ class EpisodeResult:
             "planner": self.planner,
             "sensors": list(self.sensors),
             "measurement": self.measurement,
+            **({"rates_hz": dict(self.rates)} if self.rates else {}),
             **({"world": self.world} if self.world is not None else {}),
             **({"rule": self.rule} if self.rule is not None else {}),
             "seed": self.seed,
@@ -220,4 +225,5 @@ class EpisodeResult:
             lifted_by={k: list(v) for k, v in rec.get("lifted_by", {}).items()},
             world=rec.get("world"),
             rule=rec.get("rule"),
+            rates=rec.get("rates_hz"),
         )
