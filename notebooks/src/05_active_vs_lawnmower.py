@@ -126,7 +126,8 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
 # "The paper's T").
 #
 # How many looks the map counts matters as much. It takes every sonar frame as independent, at the
-# paper's 20 Hz. In a what-if beyond the paper (`scripts/sonar_rate_whatif.py`, 3 seeds; README,
+# paper's 20 Hz. In a what-if beyond the paper (`run_episode(..., rates={"sonar": 5})`, or
+# `litterlab episode --rates sonar=5`; `scripts/sonar_rate_whatif.py` runs the seeds; README,
 # "Sampling the sonar less often") the sonar sampled at 5 Hz gives the paper's lawnmower, a median
 # 111 m over 10 seeds, and active search a median 46 m, still 0.41× the lawnmower; fused search then
 # trails the sonar alone. Its two slowest seeds, 117 m, lose one sphere the same way
