@@ -25,6 +25,10 @@ def test_episode_json(tmp_path, small_dict):
     assert human.returncode == 0
     assert "lawnmower" in human.stdout
     assert "model mode" in human.stdout  # the mode decides what a false find means (README)
+    # the line names the planner as --planner takes it: eq. (6) as written is not the default active
+    for given, named in (((), "active-paper on"), (("--planner", "active"), "active on")):
+        line = run("episode", "--scene", str(p), *given, "--max-distance", "3").stdout
+        assert line.startswith(named), line
 
 
 def test_episode_samples_a_sensor_at_another_rate(small_dict, tmp_path):

@@ -256,6 +256,31 @@ def test_make_planner_reads_the_name_grammar(name, want):
     assert {k: d[k] for k in want} == want
 
 
+@pytest.mark.parametrize(
+    ("name", "named"),
+    [
+        *((n, n) for n in ll.planning.PLANNERS),
+        ("active-informative", "active"),  # the default utility goes unnamed
+        ("active-relative-h3-gain", None),  # gain plans one waypoint ahead: refused, see below
+        ("active-exp-paper-h2", "active-paper-h2-exp"),  # parts in one order: utility, horizon, travel
+    ],
+)
+def test_a_planners_name_from_its_description_builds_the_same_kind(name, named):
+    """``planner_name``: every planner describes itself as ``active`` or ``lawnmower``; its name
+    in the grammar tells eq. (6) as written from the informative default, and builds it again."""
+    from litterlab.planning import planner_name
+
+    if named is None:
+        with pytest.raises(ValueError, match="horizon must be 1"):
+            ll.make_planner(name)
+        return
+    kw = {"spacing": 3.0} if name == "lawnmower" else {"spacing": 3.0, "alpha": 50.0}
+    d = ll.make_planner(name, **kw).describe()
+    assert planner_name(d) == named
+    assert ll.make_planner(named, **kw).describe() == d
+    assert planner_name({"planner": "spiral", "turns": 3}) == "spiral"  # anyone's own planner
+
+
 def test_make_planner_defaults_and_overrides():
     assert ll.make_planner("lawnmower").describe() == {"planner": "lawnmower", "spacing": 12.0}
     assert ll.make_planner("lawnmower", spacing=None).describe()["spacing"] == 12.0  # None: the default

@@ -137,6 +137,7 @@ def planner(args: argparse.Namespace):
 
 def run(args: argparse.Namespace) -> int:
     from ..episode.loop import run_episode
+    from ..planning.factory import planner_name
 
     kw: dict[str, Any] = {}
     if args.record:
@@ -171,7 +172,7 @@ def run(args: argparse.Namespace) -> int:
         false += " (model modes draw each floor voxel's false alarms from the tables; README)"
     at = "".join(f", {n} at {hz:g} Hz" for n, hz in (args.rates or {}).items())
     print(
-        f"{res.planner['planner']} on {args.scene} ({args.world} world, {args.measurement} mode{at}): "
+        f"{planner_name(res.planner)} on {args.scene} ({args.world} world, {args.measurement} mode{at}): "
         f"{d['n_found']}/{d['n_objects']} objects, {dist_all}, {false}; "
         f"travelled {d['distance']} m in {d['time']} s, ended: {d['end_reason']} "
         f"(computed in {d['wall_time_s']} s)"

@@ -9,13 +9,14 @@
 - :mod:`.incremental`: eq. (6) kept up to date between decisions, bit for bit the full rescoring.
 - :mod:`._kernels` (private): the compiled union of the sensors' views into runs.
 - :mod:`.lawnmower`: :class:`Lawnmower`, the coverage pattern it is compared with.
-- :mod:`.factory`: :func:`make_planner`, planners from names such as ``active-h3-relative``.
+- :mod:`.factory`: :func:`make_planner`, planners from names such as ``active-h3-relative``, and
+  :func:`planner_name`, a planner's name from its ``describe()``.
 """
 
 from ..mapping.voxelmap import PAPER_BOUNDS
 from .active import TRAVEL, UTILITIES, ActivePlanner
 from .base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING, Planner, waypoint_grid
-from .factory import PLANNERS, make_planner, planner_kwargs
+from .factory import PLANNERS, make_planner, planner_kwargs, planner_name
 from .fov import RunLengthFOV, candidate_fov, clear_fov_cache, encode_runs
 from .lawnmower import Lawnmower
 
@@ -37,5 +38,6 @@ __all__ = [
     "encode_runs",
     "make_planner",
     "planner_kwargs",
+    "planner_name",
     "waypoint_grid",
 ]

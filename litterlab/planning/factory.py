@@ -65,6 +65,33 @@ def planner_kwargs(name: str) -> dict[str, Any]:
     return kw
 
 
+def planner_name(description: dict) -> str:
+    """The name in the grammar (module docstring) of the planner a ``describe()`` describes: the
+    name :func:`make_planner` builds that kind of planner from (its alpha, bounds, spacing and
+    yaws aside). Every active planner describes itself as ``"active"``; this tells eq. (6) as
+    written (``active-paper``) from the informative default (``active``).
+
+    Parameters
+    ----------
+    description : dict
+        A planner's ``describe()``; one that is no :class:`ActivePlanner`'s is named by its
+        ``"planner"`` entry.
+
+    >>> planner_name(make_planner("active-relative-h3-paper").describe())
+    'active-paper-h3-relative'
+    """
+    name = str(description.get("planner"))
+    if name != "active":
+        return name
+    default = inspect.signature(ActivePlanner).parameters["utility"].default
+    utility = description.get("utility", default)
+    parts = [name, *([utility] if utility != default else [])]
+    horizon = int(description.get("horizon", 1))
+    parts += [f"h{horizon}"] if horizon > 1 else []
+    parts += [description["travel"]] if description.get("travel", "none") != "none" else []
+    return "-".join(parts)
+
+
 def make_planner(name: str, **overrides: Any) -> Planner:
     """A planner from its name and keyword overrides (module docstring).
 
