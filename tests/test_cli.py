@@ -242,7 +242,8 @@ def test_help_imports_nothing_heavy():
 def test_every_subcommands_choices_come_from_the_packages_constants():
     from litterlab.cli import parser
     from litterlab.detect.rules import RULES
-    from litterlab.episode.loop import MAX_DISTANCE, MEASUREMENTS
+    from litterlab.episode.loop import MAX_DISTANCE
+    from litterlab.episode.measurement import MEASUREMENTS
     from litterlab.planning.active import TRAVEL, UTILITIES
     from litterlab.record.reader import SOURCES
     from litterlab.sim.datasets import SPLITS

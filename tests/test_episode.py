@@ -148,6 +148,15 @@ def test_pipeline_episode_finds_an_object_ahead(small_dict):
     assert np.median(b[seen & ~res.final_map.occupied]) < 0.5
 
 
+class _CameraDetector:
+    """Callable on a frame, of the camera: no sonar's detector."""
+
+    sensor = "camera"
+
+    def __call__(self, image):
+        return []
+
+
 @pytest.mark.parametrize(
     ("kw", "msg"),
     [
@@ -157,6 +166,8 @@ def test_pipeline_episode_finds_an_object_ahead(small_dict):
         ({"seed": -1}, "seed"),
         ({"max_distance": float("nan")}, "max_distance"),
         ({"start": (5, 0, float("inf"))}, "start"),
+        ({"measurement": "pipeline", "detectors": {"sonar": 3}}, r"detectors\['sonar'\] must be the sonar's detector"),
+        ({"measurement": "pipeline", "detectors": {"sonar": _CameraDetector()}}, "got the camera's detector"),
     ],
 )
 def test_bad_episode_arguments(small, kw, msg):

@@ -94,6 +94,30 @@ def test_corrupt_files_are_one_clear_error(tmp_path, content):
         SensorModel.load(tmp_path / "absent.npz")
 
 
+@pytest.mark.parametrize("name", ["lidar", "Sonar", 3])
+def test_a_name_that_is_no_sensor_and_no_file_says_what_load_takes(name):
+    with pytest.raises(ValueError, match=r"name_or_path must be 'camera', 'sonar' or a tables \.npz file, got"):
+        SensorModel.load(name)
+
+
+def test_an_episodes_tables_are_checked_where_given_and_shipped_elsewhere():
+    """``models_for``: a given entry must be a SensorModel of its own sensor (None: the shipped
+    one); the sensors not given get the world's tables."""
+    from litterlab.mapping.sensor_models import models_for
+
+    own = SensorModel.analytic("sonar")
+    got = models_for(("camera", "sonar"), {"sonar": own})
+    assert got["sonar"] is own
+    assert got["camera"].source == SensorModel.load("camera").source
+    assert models_for(("sonar",), {"sonar": None})["sonar"].source == SensorModel.load("sonar").source
+    with pytest.raises(ValueError, match=r"models\['sonar'\] holds the camera's tables"):
+        models_for(("sonar",), {"sonar": SensorModel.analytic("camera")})
+    with pytest.raises(ValueError, match=r"models\['sonar'\] must be a SensorModel .*got 3"):
+        ll.run_episode(ll.Scene.paper("scene1"), ll.Lawnmower(), models={"sonar": 3})
+    with pytest.raises(ValueError, match="models must be a dict"):
+        models_for(("sonar",), [own])
+
+
 def test_bins_finite_matches_bin_index():
     m = ll.SensorModel.load("sonar")
     rng = np.random.default_rng(1)

@@ -6,7 +6,8 @@ import argparse
 from typing import Any
 
 from ..detect.rules import DETECTION_THRESHOLD, RULES
-from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
+from ..episode.loop import MAX_DISTANCE
+from ..episode.measurement import MEASUREMENTS
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.active import TRAVEL, TRAVEL_D0, TRAVEL_LAMBDA, UTILITIES
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING

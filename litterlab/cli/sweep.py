@@ -6,7 +6,8 @@ import argparse
 import dataclasses
 import json
 
-from ..episode.loop import MAX_DISTANCE, MEASUREMENTS
+from ..episode.loop import MAX_DISTANCE
+from ..episode.measurement import MEASUREMENTS
 from ..experiments.presets import PRESETS
 from ..experiments.sweep import WORLD_RULE, Job, SweepSpec, expand, expand_dict
 from ..mapping.voxelmap import PAPER_BOUNDS

@@ -15,21 +15,20 @@ from typing import Any
 import numpy as np
 
 from .._util import validate as v
-from ..detect.rules import DEFAULT_RULE, check_rule
+from ..detect.rules import check_rule
 from ..mapping.lattice import LatticeView
-from ..mapping.sensor_models import SensorModel
+from ..mapping.sensor_models import SensorModel, models_for
 from ..mapping.voxelmap import PAPER_BOUNDS, VoxelMap
 from ..planning.base import Planner
 from ..world import worlds
 from ..world.scene import Scene
 from ..world.sensors import Pose, Sensor, make_sensor, sensor_names
 from ..world.worlds import DEFAULT_WORLD, World
-from .measurement import Measurement, ModelMeasurement, PersistentModelMeasurement, PipelineMeasurement
+from .measurement import MEASUREMENTS, Measurement, make_measurements
 from .motion import CLOCK_HZ, START, fly, ticks
 from .observer import EpisodeObserver
 from .result import EpisodeResult
 
-MEASUREMENTS = ("model", "pipeline", "model-persistent")
 #: The rates (Hz) a sensor can be sampled at: those that divide the episode clock.
 CLOCK_DIVISORS = ", ".join(str(k) for k in range(1, CLOCK_HZ + 1) if CLOCK_HZ % k == 0)
 #: The default cap (m) of an episode, and the one every experiment, sweep, comparison, the
@@ -144,7 +143,7 @@ def run_episode(
         scene,
         planner,
         names,
-        {n: (models or {}).get(n) or SensorModel.load(n, rule, wld) for n in names},
+        models_for(names, models, rule, wld),
         seed,
         max_distance=checked_max_distance(max_distance),
         max_legs=v.positive_int("max_legs", max_legs, 1, 10**6),
@@ -199,63 +198,6 @@ def _sensors_at(names: Sequence[str], rates: dict[str, float] | None = None) -> 
                     f"rates[{n!r}] = {s.rate:g} Hz must divide the {CLOCK_HZ} Hz clock ({CLOCK_DIVISORS})"
                 ) from None
     return sensors
-
-
-def make_measurements(
-    measurement: str,
-    sensors: dict[str, Sensor],
-    models: dict[str, SensorModel],
-    view: LatticeView,
-    vmap: VoxelMap,
-    scene: Scene,
-    detectors: dict[str, Any] | None = None,
-    rule: str = DEFAULT_RULE,
-    timing: dict[str, float] | None = None,
-    world: str | World = DEFAULT_WORLD,
-) -> dict[str, Measurement]:
-    """The measurement factory: one :class:`~.measurement.Measurement` per sensor in the mode
-    ``measurement`` names (``"pipeline"`` loads the shipped detectors unless ``detectors`` holds
-    them, and adds its stages' seconds to ``timing``).
-
-    Parameters
-    ----------
-    measurement : {"model", "pipeline", "model-persistent"}
-        The mode.
-    sensors : dict
-        ``{name: Sensor}``.
-    models : dict
-        ``{name: SensorModel}``.
-    view : LatticeView
-        Field-of-view queries on ``vmap``.
-    vmap : VoxelMap
-        The map the samples update.
-    scene : Scene
-        What the pipeline renders.
-    detectors : dict, optional
-        ``{name: Detector}`` for the pipeline; default the shipped ones.
-    rule : {"paper", "litter"}
-        What counts as a detection.
-    timing : dict, optional
-        Where the pipeline adds its stages' seconds.
-    world : str or World
-        Whose detectors are loaded and in which world frames are rendered.
-    """
-    if measurement == "model":
-        return {n: ModelMeasurement(s, models[n], view, vmap) for n, s in sensors.items()}
-    if measurement == "model-persistent":
-        return {n: PersistentModelMeasurement(s, models[n], view, vmap) for n, s in sensors.items()}
-    if measurement != "pipeline":
-        raise ValueError(f"measurement must be one of {MEASUREMENTS}, got {measurement!r}")
-    from ..detect import load_detector
-
-    timing = {} if timing is None else timing
-    wld = worlds.get(world)
-    return {
-        n: PipelineMeasurement(
-            s, models[n], view, vmap, scene, (detectors or {}).get(n) or load_detector(n, world=wld), timing, rule, wld
-        )
-        for n, s in sensors.items()
-    }
 
 
 class _Episode:

@@ -8,6 +8,8 @@
 * :class:`PipelineMeasurement` (``"pipeline"``): the paper's loop: render the frame with the
   simulator, segment it with the trained detector, and set ``z_i = 1`` for voxels whose centres
   project inside a kept mask (paper §III-B).
+
+:func:`make_measurements` builds one per sensor in the mode an episode names.
 """
 
 from __future__ import annotations
@@ -27,6 +29,9 @@ from ..world import worlds
 from ..world.scene import Scene
 from ..world.sensors import Camera, Pose, Sensor, Sonar
 from ..world.worlds import DEFAULT_WORLD, World
+
+#: The measurement modes (module docstring), the default first.
+MEASUREMENTS = ("model", "pipeline", "model-persistent")
 
 
 class Measurement(SensorUpdate, ABC):
@@ -219,3 +224,64 @@ class PipelineMeasurement(Measurement):
         for k, dt in (("render", t1 - t0), ("segment", t2 - t1), ("project", t3 - t2 + t_view), ("update", t4 - t3)):
             self.timing[k] += dt
         return idx.size
+
+
+def make_measurements(
+    measurement: str,
+    sensors: dict[str, Sensor],
+    models: dict[str, SensorModel],
+    view: LatticeView,
+    vmap: VoxelMap,
+    scene: Scene,
+    detectors: dict[str, Any] | None = None,
+    rule: str = DEFAULT_RULE,
+    timing: dict[str, float] | None = None,
+    world: str | World = DEFAULT_WORLD,
+) -> dict[str, Measurement]:
+    """The measurement factory: one :class:`~.measurement.Measurement` per sensor in the mode
+    ``measurement`` names (``"pipeline"`` loads the shipped detectors unless ``detectors`` holds
+    them, and adds its stages' seconds to ``timing``).
+
+    Parameters
+    ----------
+    measurement : {"model", "pipeline", "model-persistent"}
+        The mode.
+    sensors : dict
+        ``{name: Sensor}``.
+    models : dict
+        ``{name: SensorModel}``.
+    view : LatticeView
+        Field-of-view queries on ``vmap``.
+    vmap : VoxelMap
+        The map the samples update.
+    scene : Scene
+        What the pipeline renders.
+    detectors : dict, optional
+        ``{name: Detector}`` for the pipeline; default the shipped ones.
+    rule : {"paper", "litter"}
+        What counts as a detection.
+    timing : dict, optional
+        Where the pipeline adds its stages' seconds.
+    world : str or World
+        Whose detectors are loaded and in which world frames are rendered.
+    """
+    if measurement == "model":
+        return {n: ModelMeasurement(s, models[n], view, vmap) for n, s in sensors.items()}
+    if measurement == "model-persistent":
+        return {n: PersistentModelMeasurement(s, models[n], view, vmap) for n, s in sensors.items()}
+    if measurement != "pipeline":
+        raise ValueError(f"measurement must be one of {MEASUREMENTS}, got {measurement!r}")
+    from ..detect import load_detector
+
+    for n, d in (detectors or {}).items():  # a detector: called on a frame, of its own sensor
+        if d is not None and (not callable(d) or getattr(d, "sensor", n) != n):
+            what = f"the {d.sensor}'s detector" if callable(d) else repr(d)
+            raise ValueError(f"detectors[{n!r}] must be the {n}'s detector (load_detector({n!r})), got {what}")
+    timing = {} if timing is None else timing
+    wld = worlds.get(world)
+    return {
+        n: PipelineMeasurement(
+            s, models[n], view, vmap, scene, (detectors or {}).get(n) or load_detector(n, world=wld), timing, rule, wld
+        )
+        for n, s in sensors.items()
+    }

@@ -30,7 +30,8 @@ from typing import Any
 from .._util import validate as v
 from .._util.io import atomic_write_text, ensure_folder
 from ..detect.rules import DEFAULT_RULE, check_rule
-from ..episode.loop import MEASUREMENTS, run_episode
+from ..episode.loop import run_episode
+from ..episode.measurement import MEASUREMENTS
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.base import PAPER_ALPHA, PAPER_N_YAW

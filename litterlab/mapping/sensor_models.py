@@ -264,6 +264,8 @@ class SensorModel:
                     f"--sensor {name_or_path} --world {worlds.get(world).name}`"
                 )
             return cls.from_file(path) if path.is_file() else cls.analytic(str(name_or_path))
+        if not isinstance(name_or_path, str | Path) or not (Path(name_or_path).suffix or Path(name_or_path).exists()):
+            raise ValueError(f"name_or_path must be 'camera', 'sonar' or a tables .npz file, got {name_or_path!r}")
         return cls.from_file(name_or_path)
 
     @classmethod
@@ -329,6 +331,36 @@ def default_path(sensor: str, rule: str | None = None, world: str | World = DEFA
     """Where ``world``'s calibrated tables of ``sensor`` under ``rule`` (default the world's) are
     shipped: ``data/worlds/WORLD/sensor_models/SENSOR_RULE.npz``."""
     return worlds.get(world).tables_path(sensor, None if rule is None else check_rule(rule))
+
+
+def models_for(
+    names, models: dict | None = None, rule: str | None = None, world: str | World = DEFAULT_WORLD
+) -> dict[str, SensorModel]:
+    """The tables an episode of the sensors ``names`` runs with: ``models``' where it holds one,
+    else ``world``'s shipped ones under ``rule`` (:meth:`SensorModel.load`). A given entry must be
+    a :class:`SensorModel` of the sensor it is filed under, or one ``ValueError`` says which is not.
+
+    Parameters
+    ----------
+    names : sequence of str
+        The episode's sensors.
+    models : dict, optional
+        ``{sensor: SensorModel}``, some or all of them (``None``: the shipped ones).
+    rule : str, optional
+        The detection rule whose shipped tables fill the rest; default the world's.
+    world : str or World
+        Whose shipped tables.
+    """
+    if models is not None and not isinstance(models, dict):
+        raise ValueError(f"models must be a dict {{sensor: SensorModel}}, got {type(models).__name__}")
+    for n, m in (models or {}).items():
+        if m is None:  # None: the shipped ones, as an override of None means the default elsewhere
+            continue
+        if not isinstance(m, SensorModel):
+            raise ValueError(f"models[{n!r}] must be a SensorModel (SensorModel.load({n!r}), ...), got {m!r}")
+        if m.sensor != n:
+            raise ValueError(f"models[{n!r}] holds the {m.sensor}'s tables")
+    return {n: (models or {}).get(n) or SensorModel.load(n, rule, world) for n in names}
 
 
 def _edges(name, e) -> np.ndarray:
