@@ -77,6 +77,8 @@ def planner_name(description: dict) -> str:
         A planner's ``describe()``; one that is no :class:`ActivePlanner`'s is named by its
         ``"planner"`` entry.
 
+    Examples
+    --------
     >>> planner_name(make_planner("active-relative-h3-paper").describe())
     'active-paper-h3-relative'
     """
