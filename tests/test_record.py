@@ -81,6 +81,14 @@ def test_the_map_from_a_model_mode_recording_is_the_live_map(model_run):
     assert np.array_equal(rebuilt.logodds, res.final_map.logodds)
 
 
+def test_tables_given_to_a_replay_are_checked_and_none_keeps_the_recordings(model_run):
+    path, res = model_run
+    kept = map_from_recording(path, models={"sonar": None, "camera": None})  # None: the recording's
+    assert np.array_equal(kept.logodds, res.final_map.logodds)
+    with pytest.raises(ValueError, match=r"models\['sonar'\] holds the camera's tables"):
+        map_from_recording(path, models={"sonar": ll.SensorModel.analytic("camera")})
+
+
 def test_a_recording_carries_its_point_cloud_floor(tmp_path, small_dict):
     """A scene on a bathymetry file maps from its recording wherever the recording goes: the
     floor's points travel in it (once, the file's exact numbers), and the file is not read."""

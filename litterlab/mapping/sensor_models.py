@@ -333,12 +333,31 @@ def default_path(sensor: str, rule: str | None = None, world: str | World = DEFA
     return worlds.get(world).tables_path(sensor, None if rule is None else check_rule(rule))
 
 
+def checked_models(models: dict | None) -> dict[str, SensorModel]:
+    """``models`` (``{sensor: SensorModel}``, or None) with each entry checked: a
+    :class:`SensorModel` of the sensor it is filed under, or one ``ValueError`` naming the entry.
+    Entries of ``None`` (the default tables) are dropped.
+
+    Parameters
+    ----------
+    models : dict, optional
+        Tables given by a caller, some sensors' or all.
+    """
+    if models is not None and not isinstance(models, dict):
+        raise ValueError(f"models must be a dict {{sensor: SensorModel}}, got {type(models).__name__}")
+    for n, m in (models or {}).items():
+        if m is not None and not isinstance(m, SensorModel):
+            raise ValueError(f"models[{n!r}] must be a SensorModel (SensorModel.load({n!r}), ...), got {m!r}")
+        if m is not None and m.sensor != n:
+            raise ValueError(f"models[{n!r}] holds the {m.sensor}'s tables")
+    return {n: m for n, m in (models or {}).items() if m is not None}
+
+
 def models_for(
     names, models: dict | None = None, rule: str | None = None, world: str | World = DEFAULT_WORLD
 ) -> dict[str, SensorModel]:
-    """The tables an episode of the sensors ``names`` runs with: ``models``' where it holds one,
-    else ``world``'s shipped ones under ``rule`` (:meth:`SensorModel.load`). A given entry must be
-    a :class:`SensorModel` of the sensor it is filed under, or one ``ValueError`` says which is not.
+    """The tables an episode of the sensors ``names`` runs with: ``models``' where it holds one
+    (:func:`checked_models`), else ``world``'s shipped ones under ``rule`` (:meth:`SensorModel.load`).
 
     Parameters
     ----------
@@ -351,16 +370,8 @@ def models_for(
     world : str or World
         Whose shipped tables.
     """
-    if models is not None and not isinstance(models, dict):
-        raise ValueError(f"models must be a dict {{sensor: SensorModel}}, got {type(models).__name__}")
-    for n, m in (models or {}).items():
-        if m is None:  # None: the shipped ones, as an override of None means the default elsewhere
-            continue
-        if not isinstance(m, SensorModel):
-            raise ValueError(f"models[{n!r}] must be a SensorModel (SensorModel.load({n!r}), ...), got {m!r}")
-        if m.sensor != n:
-            raise ValueError(f"models[{n!r}] holds the {m.sensor}'s tables")
-    return {n: (models or {}).get(n) or SensorModel.load(n, rule, world) for n in names}
+    given = checked_models(models)
+    return {n: given[n] if n in given else SensorModel.load(n, rule, world) for n in names}
 
 
 def _edges(name, e) -> np.ndarray:

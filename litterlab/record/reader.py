@@ -22,7 +22,7 @@ import numpy as np
 from ..detect.rules import DEFAULT_RULE, kept_mask
 from ..mapping.lattice import LatticeView
 from ..mapping.observe import SensorUpdate, mask_measurements
-from ..mapping.sensor_models import SensorModel
+from ..mapping.sensor_models import SensorModel, checked_models
 from ..mapping.voxelmap import VoxelMap
 from ..world.scene import Scene
 from ..world.sensors import Pose, make_sensor
@@ -157,7 +157,7 @@ def map_from_recording(
     samples = rec.json.get(T.SAMPLE, [])
     if not samples:
         raise ValueError(f"{rec.path} has no {T.SAMPLE} messages: nothing to map")
-    models = {**_tables(rec), **(models or {})}
+    models = {**_tables(rec), **checked_models(models)}
     vmap = VoxelMap.from_scene(scene)
     view = LatticeView(vmap)
     centers = vmap.centers
