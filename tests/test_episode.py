@@ -166,6 +166,7 @@ class _CameraDetector:
         ({"seed": -1}, "seed"),
         ({"max_distance": float("nan")}, "max_distance"),
         ({"start": (5, 0, float("inf"))}, "start"),
+        ({"start": (5, 0)}, r"start must be \(x, y, yaw\), got \(5, 0\)"),
         ({"measurement": "pipeline", "detectors": {"sonar": 3}}, r"detectors\['sonar'\] must be the sonar's detector"),
         ({"measurement": "pipeline", "detectors": {"sonar": _CameraDetector()}}, "got the camera's detector"),
     ],

@@ -61,6 +61,19 @@ def test_empty_scene_has_no_instances():
         assert (f.label == 0).all()
 
 
+@pytest.mark.parametrize("render", [ll.sim.render_camera, ll.sim.render_sonar])
+def test_a_pose_may_be_given_as_its_numbers(render):
+    """``(x, y, z, yaw)`` renders the frame the Pose does; anything else is one clear error."""
+    s = scene_with(("cube", 10.0, 15.0, 0.5))
+    a, b = render(s, POSE, seed=3), render(s, (5.0, 15.0, -18.0, 0.0), seed=3)
+    assert np.array_equal(a.image, b.image)
+    assert np.array_equal(a.instance, b.instance)
+    with pytest.raises(ValueError, match=r"pose must be a Pose or \(x, y, z\[, yaw\]\), got \(5, 15\)"):
+        render(s, (5, 15))
+    with pytest.raises(ValueError, match="pose.yaw must be finite"):
+        render(s, (5, 15, -18, float("nan")))
+
+
 def test_sonar_frame_layout():
     f = ll.sim.render_sonar(scene_with(("cube", 15.0, 15.0, 0.5)), POSE, seed=0)
     son = ll.Sonar.paper()

@@ -154,6 +154,8 @@ def run_episode(
     ep.measure = make_measurements(
         measurement, ep.sensors, ep.models, ep.view, ep.vmap, scene, detectors, rule, ep.timing, wld
     )
+    if isinstance(start, str) or not hasattr(start, "__len__") or len(start) != 3:
+        raise ValueError(f"start must be (x, y, yaw), got {start!r}")
     sx, sy, syaw = (v.finite(f"start[{i}]", c) for i, c in enumerate(start))
     planner.reset(scene, ep.vmap, ep.sensors, ep.models)
     if observer is not None:

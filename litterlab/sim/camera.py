@@ -162,7 +162,8 @@ def render_camera(
     Parameters
     ----------
     scene, pose
-        The scene and the UUV's pose (the camera sits at its mount on the UUV).
+        The scene and the UUV's pose, a :class:`Pose` or ``(x, y, z[, yaw])`` (the camera sits at
+        its mount on the UUV).
     seed : int
         Seeds the sensor noise: same seed, same image.
     turbidity : float
@@ -178,7 +179,7 @@ def render_camera(
     """
     cam = camera or Camera.paper()
     wld = worlds.get(world)
-    scene = wld.scene(scene)
+    scene, pose = wld.scene(scene), Pose.of(pose)
     turbidity = v.finite("turbidity", turbidity, 0.0, 20.0)
     c = wld.beam_attenuation if beam_attenuation is None else beam_attenuation
     c = v.finite("beam_attenuation", c, 0.0, 20.0, lo_open=True)

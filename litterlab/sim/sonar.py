@@ -101,7 +101,8 @@ def render_sonar(
     Parameters
     ----------
     scene, pose
-        The scene and the UUV's pose (the sonar sits at its mount on the UUV).
+        The scene and the UUV's pose, a :class:`Pose` or ``(x, y, z[, yaw])`` (the sonar sits at
+        its mount on the UUV).
     seed : int
         Seeds the ray jitter, speckle and noise: same seed, same frame.
     sonar : Sonar, optional
@@ -115,7 +116,7 @@ def render_sonar(
     """
     son = sonar or Sonar.paper()
     wld = worlds.get(world)
-    scene = wld.scene(scene)
+    scene, pose = wld.scene(scene), Pose.of(pose)
     physics = physics_for(wld) if physics is None else physics
     seed = v.positive_int("seed", seed, 0, 2**63 - 1)
     rng = np.random.default_rng(seed)

@@ -50,6 +50,21 @@ class Pose:
         for name in ("x", "y", "z", "yaw"):
             object.__setattr__(self, name, v.finite(f"pose.{name}", getattr(self, name)))
 
+    @classmethod
+    def of(cls, pose: object) -> Pose:
+        """``pose`` as a :class:`Pose`: one already, or a sequence ``(x, y, z[, yaw])``.
+
+        Parameters
+        ----------
+        pose : Pose or sequence of float
+            The pose, or its numbers.
+        """
+        if isinstance(pose, cls):
+            return pose
+        if isinstance(pose, str) or not hasattr(pose, "__len__") or len(pose) not in (3, 4):
+            raise ValueError(f"pose must be a Pose or (x, y, z[, yaw]), got {pose!r}")
+        return cls(*pose)
+
 
 class Sensor:
     """Common geometry of a sensor rigidly mounted on the UUV (the paper's ``q_s = T_s q``).
