@@ -70,7 +70,7 @@ def test_a_pose_may_be_given_as_its_numbers(render):
     assert np.array_equal(a.instance, b.instance)
     with pytest.raises(ValueError, match=r"pose must be a Pose or \(x, y, z\[, yaw\]\), got \(5, 15\)"):
         render(s, (5, 15))
-    with pytest.raises(ValueError, match="pose.yaw must be finite"):
+    with pytest.raises(ValueError, match=r"pose\.yaw must be finite"):
         render(s, (5, 15, -18, float("nan")))
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,7 +62,7 @@ class Pose:
         """
         if isinstance(pose, cls):
             return pose
-        if isinstance(pose, str) or not hasattr(pose, "__len__") or len(pose) not in (3, 4):
+        if isinstance(pose, str) or not isinstance(pose, Sequence | np.ndarray) or len(pose) not in (3, 4):
             raise ValueError(f"pose must be a Pose or (x, y, z[, yaw]), got {pose!r}")
         return cls(*pose)
 
