@@ -178,6 +178,36 @@ def test_compare_small():
     human = run("compare", "--scenes", "scene1", "--seeds", "1", "--strategies", "lawnmower", "--max-distance", "3")
     assert human.returncode == 0, human.stderr
     assert human.stdout.startswith("paper world, model mode"), human.stdout  # what the numbers are
+    # a ratio of medians where one is never says so: 1 by the convention reads as a tie
+    base = ("compare", "--scenes", "scene1", "--seeds", "1", "--strategies", "lawnmower,active-paper")
+    assert "active-paper         neither finds all" in run(*base, "--max-distance", "3").stdout
+    assert "0.00 (only the lawnmower never finds all)" in run(*base, "--max-distance", "30").stdout
+
+
+def test_compare_runs_each_world_under_its_own_rule_unless_told():
+    """``compare --world seabed`` once ran the seabed under the paper's rule, at which its sonar
+    keeps nothing; it now follows the world's own (validated), as ``episode`` and ``sweep`` do,
+    and ``--rule`` and ``--measurement`` set them, named in the header."""
+    import litterlab as ll
+    from litterlab.experiments import compare
+
+    scene = ll.Scene.paper("scene1")
+    kw = {"seeds": [0], "progress": False, "max_distance": 6.0, "world": "seabed"}
+
+    def outcome(rows):
+        return [(r.n_found, r.distance, r.end_reason) for r in rows]
+
+    own = compare([scene], ["active-paper"], **kw)
+    assert outcome(own) == outcome(compare([scene], ["active-paper"], rule="validated", **kw))
+    assert own[0].n_found == 11  # the seabed sonar under its validated threshold
+    assert compare([scene], ["active-paper"], rule="paper", **kw)[0].n_found < 11
+    base = ("compare", "--scenes", "scene1", "--seeds", "1", "--strategies", "lawnmower", "--max-distance", "1")
+    head = run(*base, "--world", "seabed").stdout.splitlines()[0]
+    assert head.startswith("seabed world, model mode"), head
+    assert "rule validated" in head
+    head = run(*base, "--rule", "litter", "--measurement", "model-persistent").stdout.splitlines()[0]
+    assert head.startswith("paper world, persistent model mode"), head
+    assert "rule litter" in head
 
 
 def test_episode_on_a_survey_scene_with_a_progress_bar():

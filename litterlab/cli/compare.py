@@ -1,10 +1,13 @@
-"""``litterlab compare``: planners side by side over scenes and seeds (model mode)."""
+"""``litterlab compare``: planners side by side over scenes and seeds (model mode by default)."""
 
 from __future__ import annotations
 
 import argparse
+import math
 
+from ..detect.rules import RULES
 from ..episode.loop import MAX_DISTANCE
+from ..episode.measurement import MEASUREMENTS
 from ..experiments.compare import STRATEGIES
 from ..experiments.settings import N_SEEDS
 from ..world.specs import SCENE_SPECS
@@ -12,7 +15,7 @@ from ._common import add_world, json_line
 
 
 def add(sub) -> None:
-    p = sub.add_parser("compare", help="planners side by side over scenes and seeds (model mode)")
+    p = sub.add_parser("compare", help="planners side by side over scenes and seeds (model mode by default)")
     p.add_argument(
         "--scenes",
         default="scene1,scene2,random:5",
@@ -28,6 +31,16 @@ def add(sub) -> None:
     p.add_argument(
         "--max-distance", type=float, default=MAX_DISTANCE, help=f"episode cap in m (default {MAX_DISTANCE:g})"
     )
+    p.add_argument(
+        "--measurement",
+        choices=MEASUREMENTS,
+        default=MEASUREMENTS[0],
+        help="model (default), model-persistent, or pipeline: every sample rendered and segmented (tens of seconds "
+        "an episode here)",
+    )
+    p.add_argument(
+        "--rule", choices=RULES, default=None, help="what counts as a detection (episode --rule); default the world's"
+    )
     p.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
     add_world(p)
     p.add_argument("--json", action="store_true", help="print one JSON object (and draw no progress bar)")
@@ -39,6 +52,7 @@ def run(args: argparse.Namespace) -> int:
     from ..experiments.compare import compare, ratio_table, summarise
     from ..planning.factory import make_planner
     from ..world.specs import resolve_scene
+    from ..world.worlds import get
 
     try:
         scenes = [s for spec in args.scenes.split(",") for s in resolve_scene(spec)]
@@ -61,15 +75,23 @@ def run(args: argparse.Namespace) -> int:
         max_distance=args.max_distance,
         workers=args.workers,
         world=args.world,
+        rule=args.rule,
+        measurement=args.measurement,
     )
     summary = summarise(rows)
     if args.json:
         print(json_line({"summary": summary, "ratios": ratio_table(summary) if "lawnmower" in names else []}))
         return 0
     seeds = "seed 0" if args.seeds == 1 else f"seeds 0-{args.seeds - 1}"
+    how = {
+        "model": "model mode (each z drawn from the tables, no frames rendered)",
+        "model-persistent": "persistent model mode (one draw per object or floor voxel and table cell)",
+        "pipeline": "pipeline mode (every sample rendered, segmented and thresholded)",
+    }[args.measurement]
+    rule = args.rule or get(args.world).rule
     print(
-        f"{args.world} world, model mode (each z drawn from the tables, no frames rendered), "
-        f"sensors {args.sensors}, {seeds}, episodes capped at {args.max_distance:g} m"
+        f"{args.world} world, {how}, rule {rule}, sensors {args.sensors}, {seeds}, episodes capped at "
+        f"{args.max_distance:g} m"
     )
     print(f"{'scene':<12} {'strategy':<20} {'median m':>9} {'IQR m':>15} {'all found':>10}")
     for s in summary:
@@ -79,6 +101,18 @@ def run(args: argparse.Namespace) -> int:
         )
     if "lawnmower" in names:
         print("\nmedian distance to find all, relative to the lawnmower:")
+        base = {s["scene"]: s["median"] for s in summary if s["strategy"] == "lawnmower"}
         for r in ratio_table(summary):
-            print(f"  {r['scene']:<12} {r['strategy']:<20} {r['ratio']:.2f}")
+            print(f"  {r['scene']:<12} {r['strategy']:<20} {_ratio_text(r['ratio'], r['median'], base[r['scene']])}")
     return 0
+
+
+def _ratio_text(x: float, median: float, base: float) -> str:
+    """A ratio as the line reads it: the number, and what it means where a median is never."""
+    if math.isinf(median) and math.isinf(base):
+        return "neither finds all"
+    if math.isinf(base):
+        return "0.00 (only the lawnmower never finds all)"
+    if math.isinf(median):
+        return "inf (only this strategy never finds all)"
+    return f"{x:.2f}"

@@ -11,8 +11,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from ..detect.rules import DEFAULT_RULE
+from ..detect.rules import check_rule
 from ..planning.factory import make_planner
+from ..world import worlds
 from ..world.scene import Scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import EpisodeJob, sensor_models
@@ -50,16 +51,18 @@ def compare(
     """Run every strategy (a planner name) on every scene with every seed through the runner
     (:func:`~.runner.run_jobs`; model mode unless ``settings`` say otherwise: they are
     :class:`~.episodes.EpisodeJob` fields such as ``measurement``, ``rule``, ``world``,
-    ``max_distance``)."""
+    ``max_distance``). Without a ``rule`` each episode follows its world's own, as
+    ``run_episode`` and a sweep's ``--rule world`` do (the seabed's validated threshold)."""
     for name in strategies:
         make_planner(name)  # a bad name fails before any episode
     items = [(s, name, seed) for s in scenes for name in strategies for seed in seeds]
+    world = worlds.get(settings.get("world", DEFAULT_WORLD)).name
+    settings = {**settings, "world": world, "rule": check_rule(settings.get("rule") or worlds.get(world).rule)}
     # The tables once for every episode: those given, and for the other sensors the ones each
     # episode would load under its rule and temperatures (as run_episode fills them in).
     given = dict(settings.pop("models", None) or {})
     missing = tuple(n for n in sensors if n not in given)
-    rule, temperatures = settings.get("rule", DEFAULT_RULE), settings.get("temperatures", ())
-    world = settings.get("world", DEFAULT_WORLD)
+    rule, temperatures = settings["rule"], settings.get("temperatures", ())
     models = {**sensor_models(rule, temperatures, missing, world), **given} if missing else given
     jobs = [EpisodeJob.make(s, name, models, sensors=tuple(sensors), seed=seed, **settings) for s, name, seed in items]
     results = run_jobs(jobs, _row, workers=workers, dask=dask, progress=progress)

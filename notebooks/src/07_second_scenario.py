@@ -38,7 +38,8 @@ for q, _paper, single, spread in ll.experiments.results_rows()[9:11]:
 #
 # `Scene.random(seed)` scatters clusters of cubes and spheres over the paper's area. In
 # persistent model mode (notebook 04: the tables, with a detector's persistence; fast), 2
-# layouts × 2 seeds, the paper's planner against the lawnmower, in both worlds (about 30 s;
+# layouts × 2 seeds, the paper's planner against the lawnmower, in both worlds, each under its own
+# detection rule (the seabed's validated threshold; about 40 s;
 # notebook 09 reads 20 layouts × 3 seeds per world from the committed `layouts` preset):
 
 # %%
@@ -67,11 +68,13 @@ fig, ax = plt.subplots(figsize=(6, 3), layout="constrained", dpi=72)
 width = 0.38
 for k, (key, table) in enumerate(ratios.items()):
     x = np.arange(len(table)) + (k - 0.5) * width
-    shown = np.minimum([r["ratio"] for r in table], 2.0)  # inf (only active never finishes) drawn at 2
-    ax.bar(x, shown, width, label=f"{key} world")
+    r = np.array([row["ratio"] for row in table])
+    ax.bar(x, np.minimum(r, 2.0), width, label=f"{key} world")  # inf (only active never finishes) drawn at 2
+    for xi in x[r == 0]:  # 0: only the lawnmower never finishes, a bar of no height
+        ax.text(xi, 0.02, "lawn-\nmower\nnever", ha="center", va="bottom", fontsize=7)
 ax.axhline(1.0, color="k", lw=0.8, ls="--")
 ax.set_xticks(np.arange(len(layouts)), [f"random {k}" for k in range(len(layouts))])
-ax.set(ylabel="active / lawnmower\n(distance to find all)", title="below 1: active search wins; 2: never")
+ax.set(ylabel="active / lawnmower\n(distance to find all)", title="below 1: active search wins; 2: active never")
 _ = ax.legend(fontsize=8)
 
 # %% [markdown]
