@@ -171,3 +171,16 @@ def test_an_episode_job_carries_its_point_floor(tmp_path, small_dict, monkeypatc
     (tmp_path / "bathy.xyz").unlink()
     live = ll.run_episode(scene, ll.Lawnmower(), seed=0, max_distance=4.0)
     assert job.run().path.tolist() == live.path.tolist()
+
+
+def test_an_episode_job_without_a_rule_takes_its_worlds_own():
+    """``EpisodeJob.make`` with no rule (or None) keys and runs under the world's rule, as
+    ``run_episode`` does: the same key as the rule named, so no shipped cache moves."""
+    scene = ll.Scene.paper("scene1")
+    for world in ll.worlds.names():
+        own = ll.worlds.get(world).rule
+        made = EpisodeJob.make(scene, "lawnmower", world=world)
+        assert made.rule == own
+        assert job_key(made) == job_key(EpisodeJob.make(scene, "lawnmower", world=world, rule=own))
+        assert EpisodeJob.make(scene, "lawnmower", world=world, rule=None).rule == own
+    assert EpisodeJob.make(scene, "lawnmower", world="seabed", rule="paper").rule == "paper"

@@ -62,8 +62,11 @@ class EpisodeJob:
         cls, scene: Scene, planner: str, models: dict[str, SensorModel] | None = None, **settings: Any
     ) -> EpisodeJob:
         """The job of ``scene`` and ``planner`` with ``settings`` (the fields), digests filled:
-        ``models`` are explicit tables, else the job's own (:meth:`sensor_models`)."""
+        ``models`` are explicit tables, else the job's own (:meth:`sensor_models`). Without a
+        ``rule`` (or with ``None``) the job follows its world's own, as ``run_episode`` does."""
         checked_max_distance(settings.get("max_distance", MAX_DISTANCE))  # fail before any episode runs
+        if settings.get("rule") is None:
+            settings["rule"] = worlds.get(settings.get("world", DEFAULT_WORLD)).rule
         job = cls(json.dumps(scene.to_dict(inline_points=True)), planner, models=models, **settings)
         tables = job.sensor_models()
         h = hashlib.sha1()
