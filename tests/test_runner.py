@@ -184,3 +184,26 @@ def test_an_episode_job_without_a_rule_takes_its_worlds_own():
         assert job_key(made) == job_key(EpisodeJob.make(scene, "lawnmower", world=world, rule=own))
         assert EpisodeJob.make(scene, "lawnmower", world=world, rule=None).rule == own
     assert EpisodeJob.make(scene, "lawnmower", world="seabed", rule="paper").rule == "paper"
+
+
+def test_compare_reads_names_counts_and_specs_as_the_cli_does():
+    """``compare("scene1", "lawnmower,active-paper", seeds=2, sensors="camera,sonar")`` runs the
+    episodes of the listed forms (a string was once taken letter by letter); bad input is one
+    ``ValueError`` before any episode."""
+    from litterlab.experiments import compare
+
+    kw = {"progress": False, "max_distance": 8.0}
+    short = compare("scene1", "lawnmower,active-paper", seeds=2, sensors="camera,sonar", **kw)
+    listed = compare([ll.Scene.paper("scene1")], ["lawnmower", "active-paper"], seeds=range(2), **kw)
+    assert [(r.strategy, r.seed, r.n_found, r.distance) for r in short] == [
+        (r.strategy, r.seed, r.n_found, r.distance) for r in listed
+    ]
+    assert len(compare("random:2", "lawnmower", seeds=1, **kw)) == 2
+    for bad, said in (
+        ({"scenes": "scene3"}, "scene must be scene1, scene2"),
+        ({"scenes": [3]}, "scene must be a Scene"),
+        ({"scenes": "scene1", "seeds": 0}, r"seeds must be in \[1, 10000\]"),
+        ({"scenes": "scene1", "sensors": "lidar"}, "sensors must be"),
+    ):
+        with pytest.raises(ValueError, match=said):
+            compare(**bad, **kw)

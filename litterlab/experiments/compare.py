@@ -9,12 +9,16 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from numbers import Integral
 from typing import Any
 
+from .._util import validate as v
 from ..detect.rules import check_rule
 from ..planning.factory import make_planner
 from ..world import worlds
 from ..world.scene import Scene
+from ..world.sensors import sensor_names
+from ..world.specs import check_scene, resolve_scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import EpisodeJob, sensor_models
 from .runner import run_jobs
@@ -39,10 +43,10 @@ class Row:
 
 
 def compare(
-    scenes: Sequence[Scene],
-    strategies: Sequence[str] = STRATEGIES,
-    seeds: Sequence[int] = range(10),
-    sensors: Sequence[str] = ("camera", "sonar"),
+    scenes: Scene | str | Sequence[Scene | str],
+    strategies: str | Sequence[str] = STRATEGIES,
+    seeds: int | Sequence[int] = range(10),
+    sensors: str | Sequence[str] = ("camera", "sonar"),
     progress: bool = True,
     workers: int = 1,
     dask: str | None = None,
@@ -52,7 +56,12 @@ def compare(
     (:func:`~.runner.run_jobs`; model mode unless ``settings`` say otherwise: they are
     :class:`~.episodes.EpisodeJob` fields such as ``measurement``, ``rule``, ``world``,
     ``max_distance``). Without a ``rule`` each episode follows its world's own, as
-    ``run_episode`` and a sweep's ``--rule world`` do (the seabed's validated threshold)."""
+    ``run_episode`` and a sweep's ``--rule world`` do (the seabed's validated threshold).
+
+    As ``litterlab compare`` reads them, ``scenes`` may be one scene or scene spec
+    (``"scene1,random:3"``, :data:`~litterlab.world.specs.SCENE_SPECS`) or a list of either,
+    ``strategies`` and ``sensors`` comma-separated names, and ``seeds`` a count N (seeds 0..N-1)."""
+    scenes, strategies, seeds, sensors = _read(scenes, strategies, seeds, sensors)
     for name in strategies:
         make_planner(name)  # a bad name fails before any episode
     items = [(s, name, seed) for s in scenes for name in strategies for seed in seeds]
@@ -67,6 +76,18 @@ def compare(
     jobs = [EpisodeJob.make(s, name, models, sensors=tuple(sensors), seed=seed, **settings) for s, name, seed in items]
     results = run_jobs(jobs, _row, workers=workers, dask=dask, progress=progress)
     return [Row(scene.name, name, seed, **res) for (scene, name, seed), res in zip(items, results, strict=True)]
+
+
+def _read(scenes, strategies, seeds, sensors) -> tuple[list[Scene], list[str], list[int], tuple[str, ...]]:
+    """:func:`compare`'s arguments in the forms it runs: scenes, planner names, seeds, sensors."""
+    given = [scenes] if isinstance(scenes, Scene | str) else list(scenes)
+    out: list[Scene] = []
+    for sc in given:
+        out += [s for spec in sc.split(",") for s in resolve_scene(spec)] if isinstance(sc, str) else [check_scene(sc)]
+    names = [n for n in strategies.split(",") if n] if isinstance(strategies, str) else list(strategies)
+    if isinstance(seeds, Integral) and not isinstance(seeds, bool):
+        seeds = range(v.positive_int("seeds", seeds, 1, 10_000))
+    return out, names, [v.positive_int("seed", k, 0, 2**63 - 1) for k in seeds], tuple(sensor_names(sensors))
 
 
 def _row(job: EpisodeJob) -> dict:
