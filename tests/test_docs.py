@@ -30,3 +30,24 @@ def test_the_equation_table_names_the_lines_that_compute_each_equation():
             cls = r["name"].split(".")[0]
             assert any(re.match(rf"class {cls}\b", ln) for ln in lines[: k - 1]), r["name"]
     assert not wrong, "docs/design.md's equation table is stale:\n" + "\n".join(wrong)
+
+
+def test_the_readmes_python_examples_run_in_order():
+    """Every ```python block of the README, run top to bottom in one namespace as a reader pastes
+    them: the names they use are the package's, and the values they promise are there."""
+    import pytest
+
+    pytest.importorskip("torch")
+    pytest.importorskip("open3d")
+    import numpy as np
+
+    text = (ROOT / "README.md").read_text()
+    blocks = re.findall(r"^```python\n(.*?)^```", text, flags=re.S | re.M)
+    assert len(blocks) >= 3
+    ns: dict = {}
+    for block in blocks:
+        exec(compile(block, "README.md", "exec"), ns)
+    assert ns["res"].planner["utility"] == "paper"  # the first example is eq. (6) as written
+    assert ns["res"].found_at.shape == (11,)
+    assert np.isfinite(ns["res"].found_at).all()
+    assert ns["f"].image.shape == (200, 96)
