@@ -265,6 +265,30 @@ def test_lazy_packages_load_names_and_submodules_on_first_use():
     assert out.returncode == 0, out.stderr
 
 
+def test_no_lazy_name_is_also_a_submodule_of_its_package():
+    """A lazy package's name that is also one of its submodules is whichever was imported first:
+    importing ``litterlab.experiments.compare`` (as ``litterlab compare`` did) made
+    ``ll.experiments.compare`` the module in place of the function. Checked in a fresh process
+    that imports every submodule first, and statically for every lazy package."""
+    import importlib
+    import pkgutil
+    import subprocess
+    import sys
+
+    for pkg in ("litterlab.sim", "litterlab.detect", "litterlab.experiments"):
+        module = importlib.import_module(pkg)
+        subs = {m.name for m in pkgutil.iter_modules(module.__path__)}
+        assert not set(module.__all__) & subs, f"{pkg}: names that are also submodules"
+    code = (
+        "import importlib, pkgutil, litterlab as ll, litterlab.experiments as e\n"
+        "for m in pkgutil.iter_modules(e.__path__):\n"
+        "    importlib.import_module('litterlab.experiments.' + m.name)\n"
+        "assert callable(ll.experiments.compare) and not isinstance(ll.experiments.compare, type(e))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+
+
 def test_every_script_help_opens_with_a_whole_sentence():
     """``scripts/X.py --help`` and ``benchmarks/X.py --help`` show the description the parser is
     given, evaluated here as the script evaluates it: a whole sentence or question, never a

@@ -8,7 +8,7 @@ import math
 from ..detect.rules import RULES
 from ..episode.loop import MAX_DISTANCE
 from ..episode.measurement import MEASUREMENTS
-from ..experiments.compare import STRATEGIES
+from ..experiments.comparison import STRATEGIES
 from ..experiments.settings import N_SEEDS
 from ..world.specs import SCENE_SPECS
 from ._common import add_world, json_line
@@ -49,7 +49,7 @@ def add(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..experiments.compare import compare, ratio_table, summarise
+    from ..experiments.comparison import compare, ratio_table, summarise
     from ..planning.factory import make_planner
     from ..world.specs import resolve_scene
     from ..world.worlds import get

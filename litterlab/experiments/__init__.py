@@ -8,7 +8,9 @@ caches, all through one runner. Computation only; :mod:`litterlab.viz` draws.
   cached results.
 - :mod:`.paper_numbers`: the paper's own numbers, beside ours (``figures/results.md``).
 - :mod:`.caches`: :class:`Caches`, one drawing run's view of every cached result.
-- :mod:`.compare`: planners side by side over scenes and seeds (``litterlab compare``).
+- :mod:`.comparison`: :func:`compare`, planners side by side over scenes and seeds
+  (``litterlab compare``). (Not ``compare.py``: a submodule of a function's name would shadow
+  the function once imported.)
 - :mod:`.sweep` and :mod:`.presets`: grids of settings as resumable CSV tables (``litterlab sweep``).
 - :mod:`.sensitivity`: summaries of the preset sweeps.
 - :mod:`.claims`: where the paper's findings hold, over clutter density x temperature.
@@ -40,7 +42,7 @@ from .._util.lazy import lazy_names, public_dir
 
 if TYPE_CHECKING:
     from .caches import Caches
-    from .compare import STRATEGIES, Row, compare, ratio_table, summarise
+    from .comparison import STRATEGIES, Row, compare, ratio_table, summarise
     from .detection import object_view_scores
     from .episodes import EpisodeJob
     from .held_out import LayoutRatios, held_out_ratios
@@ -54,7 +56,7 @@ if TYPE_CHECKING:
 
 _LAZY = {
     ".caches": ("Caches",),
-    ".compare": ("STRATEGIES", "Row", "compare", "ratio_table", "summarise"),
+    ".comparison": ("STRATEGIES", "Row", "compare", "ratio_table", "summarise"),
     ".detection": ("object_view_scores",),
     ".episodes": ("EpisodeJob",),
     ".held_out": ("LayoutRatios", "held_out_ratios"),
