@@ -243,10 +243,17 @@ def test_committed_notebooks_show_no_stray_reprs():
     assert not stray, "end these cells on ';' or assign the value: " + "; ".join(stray)
 
 
-def test_lazy_packages_load_names_and_submodules_on_first_use():
+def _in_a_fresh_python(code: str) -> None:
+    """Run ``code`` in a fresh interpreter (nothing of the package imported yet); fail with its
+    stderr."""
     import subprocess
     import sys
 
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+
+
+def test_lazy_packages_load_names_and_submodules_on_first_use():
     code = (
         "import sys, litterlab as ll\n"
         "assert 'open3d' not in sys.modules and 'torch' not in sys.modules\n"
@@ -261,8 +268,7 @@ def test_lazy_packages_load_names_and_submodules_on_first_use():
         "assert {'load_detector', 'Detector'} <= set(dir(ll.detect)) and 'TYPE_CHECKING' not in dir(ll.detect)\n"
         "assert 'open3d' not in sys.modules and 'torch' not in sys.modules\n"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
-    assert out.returncode == 0, out.stderr
+    _in_a_fresh_python(code)
 
 
 def test_no_lazy_name_is_also_a_submodule_of_its_package():
@@ -272,8 +278,6 @@ def test_no_lazy_name_is_also_a_submodule_of_its_package():
     that imports every submodule first, and statically for every lazy package."""
     import importlib
     import pkgutil
-    import subprocess
-    import sys
 
     for pkg in ("litterlab.sim", "litterlab.detect", "litterlab.experiments"):
         module = importlib.import_module(pkg)
@@ -285,8 +289,7 @@ def test_no_lazy_name_is_also_a_submodule_of_its_package():
         "    importlib.import_module('litterlab.experiments.' + m.name)\n"
         "assert callable(ll.experiments.compare) and not isinstance(ll.experiments.compare, type(e))\n"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
-    assert out.returncode == 0, out.stderr
+    _in_a_fresh_python(code)
 
 
 def test_every_script_help_opens_with_a_whole_sentence():
