@@ -310,25 +310,25 @@ class Scene:
         """(n_objects, 3) array of object centres."""
         return np.array([o.center for o in self.objects], dtype=float).reshape(-1, 3)
 
-    def to_dict(self, inline_points: bool = False) -> dict:
+    def to_dict(self, inline_points: bool = False, base_dir: str | Path | None = None) -> dict:
         """The scene's JSON content.
 
         Parameters
         ----------
-        inline_points : bool
-            A point floor's points, not its file name (:meth:`Seafloor.to_dict`).
+        inline_points, base_dir
+            A point floor's points rather than its file name, and the folder of the JSON being
+            written, which names that file from there (:meth:`Seafloor.to_dict`).
         """
         return {
             "name": self.name,
             "bounds": [list(self.bounds[0]), list(self.bounds[1])],
             "depth": self.depth,
-            "seafloor": self.seafloor.to_dict(inline_points),
+            "seafloor": self.seafloor.to_dict(inline_points, base_dir),
             "objects": [o.to_dict() for o in self.objects],
         }
 
     def to_json(self, path: str | Path) -> None:
-        d = {**self.to_dict(), "seafloor": self.seafloor.to_dict(base_dir=Path(path).parent)}  # its file from there
-        atomic_write_text(Path(path), json.dumps(d, indent=1))
+        atomic_write_text(Path(path), json.dumps(self.to_dict(base_dir=Path(path).parent), indent=1))
 
     def __repr__(self) -> str:
         counts = {c: sum(o.cls == c for o in self.objects) for c in CLASSES}
