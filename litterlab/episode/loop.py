@@ -138,6 +138,9 @@ def run_episode(
     wld = worlds.get(world)
     rule = check_rule(wld.rule if rule is None else rule)
     seed = v.positive_int("seed", seed, 0, 2**63 - 1)
+    if isinstance(start, str) or not hasattr(start, "__len__") or len(start) != 3:
+        raise ValueError(f"start must be (x, y, yaw), got {start!r}")
+    sx, sy, syaw = (v.finite(f"start[{i}]", c) for i, c in enumerate(start))
     scene = wld.scene(scene)
     ep = _Episode(
         scene,
@@ -154,9 +157,7 @@ def run_episode(
     ep.measure = make_measurements(
         measurement, ep.sensors, ep.models, ep.view, ep.vmap, scene, detectors, rule, ep.timing, wld
     )
-    if isinstance(start, str) or not hasattr(start, "__len__") or len(start) != 3:
-        raise ValueError(f"start must be (x, y, yaw), got {start!r}")
-    sx, sy, syaw = (v.finite(f"start[{i}]", c) for i, c in enumerate(start))
+    rates_hz = {n: ep.sensors[n].rate for n in ep.names} if rates else None  # the result and recording say them
     planner.reset(scene, ep.vmap, ep.sensors, ep.models)
     if observer is not None:
         settings = {
@@ -165,7 +166,7 @@ def run_episode(
             "world": wld.name,
             "seed": seed,
             "planner": planner.describe(),
-            **({"rates_hz": {n: ep.sensors[n].rate for n in ep.names}} if rates else {}),
+            **({"rates_hz": rates_hz} if rates_hz else {}),
         }
         in_order: dict[str, Sensor] = {n: ep.sensors[n] for n in ep.order}
         observer.start(scene, in_order, {n: ep.models[n] for n in ep.order}, {**settings, "clock_hz": CLOCK_HZ})
@@ -175,7 +176,7 @@ def run_episode(
         ep.timing["record"] = observer.seconds
     res = ep.result(end, measurement, keep_map, time.perf_counter() - t_wall)
     res.world, res.rule = wld.name, rule
-    res.rates = {n: ep.sensors[n].rate for n in ep.names} if rates else None  # as the recording says
+    res.rates = rates_hz
     return res
 
 
