@@ -64,12 +64,10 @@ def run(args: argparse.Namespace) -> int:
             make_planner(n)
         except ValueError as e:
             raise ValueError(f"--strategies: {e}") from None
-    if not 1 <= args.seeds <= 10_000:
-        raise ValueError(f"--seeds must be in [1, 10000], got {args.seeds}")
     rows = compare(
         scenes,
         names,
-        seeds=range(args.seeds),
+        seeds=args.seeds,  # a count, checked by compare (the line names --seeds: Parser.as_option)
         sensors=args.sensors.split(","),
         progress=not (args.json or args.quiet),
         max_distance=args.max_distance,
