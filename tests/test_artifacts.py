@@ -187,6 +187,50 @@ def test_calibrate_runs_in_a_world_whose_rule_is_the_validated_one(tmp_data):
 
 
 @pytest.mark.slow
+def test_calibrate_a_what_if_detector_into_a_folder_and_run_an_episode_on_it(tmp_data, capsys):
+    """``litterlab calibrate --weights PATH.pt --out DIR`` sweeps with that detector (the world's
+    own is not even present here) and writes every file into DIR, none over the world's; the
+    tables read back by ``tables_in`` name their world and weights, and ``litterlab episode
+    --tables DIR --weights sonar=PATH.pt`` runs on them and says so in its JSON."""
+    from litterlab.cli import main
+    from litterlab.experiments.calibration import calibrate, output_paths
+    from litterlab.mapping import tables_in
+
+    src = REPO_DATA / "worlds" / "paper" / "models"
+    what_if = tmp_data / "what_if" / "sonar_20.pt"
+    what_if.parent.mkdir()
+    shutil.copy(src / "sonar.pt", what_if)
+    shutil.copy(src / "sonar.json", what_if.with_suffix(".json"))
+    out = tmp_data / "what_if" / "tables"
+    models = calibrate("sonar", seeds=(0,), progress=False, stride=27, val_frames=8, weights=what_if, out=out)
+    files = output_paths("sonar", "paper", out)
+    assert {p.name for p in out.iterdir()} == {files["sweep"].name, files["threshold"].name} | {
+        p.name for p in files["tables"].values()
+    }
+    assert not (tmp_data / "worlds" / "paper" / "sensor_models").exists()
+    assert not (tmp_data / "worlds" / "paper" / "results").exists()
+    assert json.loads(files["threshold"].read_text())["weights"] == str(what_if)
+    back = tables_in(out, ["camera", "sonar"], "paper")
+    assert list(back) == ["sonar"]  # no camera tables there: the episode keeps the world's
+    assert np.array_equal(back["sonar"].tp_table, models["paper"].tp_table)
+    assert back["sonar"].meta["world"] == "paper"
+    assert back["sonar"].meta["weights"] == str(what_if)
+    with pytest.raises(ValueError, match="calibrated in the paper world, not the seabed one"):
+        tables_in(out, ["sonar"], "paper", "seabed")
+    with pytest.raises(ValueError, match="weights is a what-if detector"):
+        calibrate("sonar", seeds=(0,), progress=False, weights=what_if)
+    with pytest.raises(ValueError, match="needs sweeps of its own"):
+        calibrate("sonar", progress=False, weights=what_if, out=out, from_sweep=True)
+
+    args = ["episode", "--sensors", "sonar", "--max-distance", "2", "--json", "--tables", str(out)]
+    assert main([*args, "--measurement", "pipeline", "--weights", f"sonar={what_if}"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["tables"] == {"sonar": str(files["tables"]["paper"])}
+    assert d["weights"] == {"sonar": str(what_if)}
+    assert d["n_samples"]["sonar"] > 0
+
+
+@pytest.mark.slow
 def test_figure_cache_is_atomic_and_recomputed_when_corrupt(tmp_data, monkeypatch, capsys):
     from litterlab.experiments import our_runs as figures
 

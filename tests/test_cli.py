@@ -396,10 +396,28 @@ def test_version_from_the_script_and_from_python_m():
     [
         (["--val-frames", "0"], "--val-frames must be in [1, 100000], got 0"),
         (["--seeds", "0,-1"], "--seeds must be in"),
+        (["--weights", "mine.pt"], "--weights is a what-if detector: give out"),
+        (["--weights", "mine.pt", "--out", "t", "--from-sweep"], "--from-sweep rebins the shipped"),
+        (["--weights", "/nonexistent/mine.pt", "--out", "t"], "no trained sonar detector at /nonexistent/mine.pt"),
     ],
 )
 def test_calibrate_refuses_bad_values_before_any_frame(args, said):
     out = run("calibrate", "--sensor", "sonar", *args)
+    assert out.returncode == 2
+    assert out.stderr.startswith(f"litterlab: error: {said}"), out.stderr
+
+
+@pytest.mark.parametrize(
+    ("args", "said"),
+    [
+        (["--weights", "sonar=x.pt"], "--weights runs in pipeline mode only"),
+        (["--weights", "sonar=x.pt", "--measurement", "pipeline", "--sensors", "camera"], "--weights names sonar"),
+        (["--weights", "sonar"], "argument --weights: must be SENSOR=PATH.pt pairs"),
+        (["--tables", "/nonexistent"], "--tables folder not found: /nonexistent"),
+    ],
+)
+def test_episode_refuses_a_bad_what_if_before_any_sample(args, said):
+    out = run("episode", *args)
     assert out.returncode == 2
     assert out.stderr.startswith(f"litterlab: error: {said}"), out.stderr
 

@@ -82,21 +82,32 @@ def bounds(text: str) -> tuple[float, float]:
     return lo, hi
 
 
+def pairs(text: str, conv, form: str) -> dict[str, Any]:
+    """``SENSOR=VALUE[,SENSOR=VALUE]`` as ``{sensor: conv(value)}``, or an argparse error showing
+    ``form`` (the library checks the names)."""
+    out: dict[str, Any] = {}
+    for item in (t for t in text.split(",") if t):
+        name, eq, value = item.partition("=")
+        try:
+            out[name.strip()] = conv(value)
+        except ValueError:
+            eq = ""
+        if not eq or not value:
+            raise argparse.ArgumentTypeError(f"must be {form}, got {text!r}")
+    if not out:
+        raise argparse.ArgumentTypeError(f"must be {form}, got {text!r}")
+    return out
+
+
 def rates(text: str) -> dict[str, float]:
     """``--rates sonar=5[,camera=15]``: ``{sensor: Hz}``, or an argparse error (the library checks
     the names and that each rate divides the clock)."""
-    out: dict[str, float] = {}
-    for item in (t for t in text.split(",") if t):
-        name, eq, hz = item.partition("=")
-        try:
-            out[name.strip()] = float(hz)
-        except ValueError:
-            eq = ""
-        if not eq:
-            raise argparse.ArgumentTypeError(f"must be SENSOR=HZ pairs (sonar=5,camera=15), got {text!r}")
-    if not out:
-        raise argparse.ArgumentTypeError(f"must be SENSOR=HZ pairs (sonar=5,camera=15), got {text!r}")
-    return out
+    return pairs(text, float, "SENSOR=HZ pairs (sonar=5,camera=15)")
+
+
+def weights(text: str) -> dict[str, str]:
+    """``--weights sonar=PATH.pt[,camera=PATH.pt]``: ``{sensor: path}``, or an argparse error."""
+    return pairs(text, str, "SENSOR=PATH.pt pairs (sonar=what_if.pt)")
 
 
 def csv_list(text: str, conv, what: str) -> list:

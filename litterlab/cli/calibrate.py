@@ -34,13 +34,23 @@ def add(sub) -> None:
         default=None,
         help="validation frames the validated rule's threshold is chosen on (default: the whole split)",
     )
+    p.add_argument(
+        "--weights",
+        metavar="PATH.pt",
+        help="calibrate this detector (a what-if, `litterlab train --out PATH.pt`) instead of the world's; needs --out",
+    )
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        help="write the tables, sweep record and threshold into this folder instead of over the shipped ones "
+        "(`litterlab episode --tables DIR` reads them)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..experiments.calibration import calibrate
-    from ..mapping.sensor_models import default_path
+    from ..experiments.calibration import calibrate, output_paths
 
     try:
         seeds = tuple(int(x) for x in args.seeds.split(","))
@@ -53,12 +63,15 @@ def run(args: argparse.Namespace) -> int:
         world=args.world,
         from_sweep=args.from_sweep,
         val_frames=args.val_frames,
+        weights=args.weights,
+        out=args.out,
     )
+    written = output_paths(args.sensor, args.world, args.out)["tables"]
     for rule, m in models.items():
         n_tp = 0 if m.counts_tp is None else int(m.counts_tp.sum())
         n_fp = 0 if m.counts_fp is None else int(m.counts_fp.sum())
         print(
-            f"wrote {default_path(args.sensor, rule, args.world)} (rule {rule}): {m}; t_hat >= 0.5 "
+            f"wrote {written[rule]} (rule {rule}): {m}; t_hat >= 0.5 "
             f"straight ahead out to {m.reach_ahead():.1f} m, {n_tp} target-present frames, {n_fp} background samples"
         )
     return 0

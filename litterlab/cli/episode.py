@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
 from ..detect.rules import DETECTION_THRESHOLD, RULES
@@ -12,7 +13,7 @@ from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.active import TRAVEL, TRAVEL_D0, TRAVEL_LAMBDA, UTILITIES
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.specs import SCENE_SPECS
-from ._common import add_world, bounds, json_line, rates, scene
+from ._common import add_world, bounds, json_line, rates, scene, weights
 
 
 def add(sub) -> None:
@@ -55,6 +56,19 @@ def add(sub) -> None:
         "litter confidence >= the threshold chosen on validation (validated); default the world's",
     )
     add_world(p)
+    p.add_argument(
+        "--tables",
+        metavar="DIR",
+        help="run with the sensor tables `litterlab calibrate --out DIR` wrote there (a what-if; a sensor "
+        "without tables there keeps the world's)",
+    )
+    p.add_argument(
+        "--weights",
+        type=weights,
+        default=None,
+        metavar="SENSOR=PATH.pt[,...]",
+        help="pipeline mode: segment with this detector (`litterlab train --out PATH.pt`) instead of the world's",
+    )
     p.add_argument(
         "--max-distance",
         type=float,
@@ -136,11 +150,37 @@ def planner(args: argparse.Namespace):
     )
 
 
+def _what_if(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
+    """``run_episode``'s ``models`` and ``detectors`` from ``--tables`` and ``--weights``, and what
+    the JSON records of them (``tables`` and ``weights``, the files per sensor, only when given)."""
+    names = args.sensors.split(",")
+    kw: dict[str, Any] = {}
+    said: dict[str, Any] = {}
+    if args.tables:
+        from ..mapping.sensor_models import default_path, tables_in
+        from ..world.worlds import get
+
+        rule = args.rule or get(args.world).rule
+        kw["models"] = tables_in(args.tables, names, rule, args.world)
+        said["tables"] = {n: str(Path(args.tables) / default_path(n, rule, args.world).name) for n in kw["models"]}
+    if args.weights:
+        if args.measurement != "pipeline":
+            raise ValueError("--weights runs in pipeline mode only (model modes draw from the tables: give --tables)")
+        unused = sorted(set(args.weights) - set(names))
+        if unused:
+            raise ValueError(f"--weights names {', '.join(unused)}, which this episode does not use")
+        from ..detect import load_detector
+
+        kw["detectors"] = {n: load_detector(n, path=p, world=args.world) for n, p in args.weights.items()}
+        said["weights"] = dict(args.weights)
+    return kw, said
+
+
 def run(args: argparse.Namespace) -> int:
     from ..episode.loop import run_episode
     from ..planning.factory import planner_name
 
-    kw: dict[str, Any] = {}
+    kw, what_if = _what_if(args)
     if args.record:
         from ..record.writer import Recorder
 
@@ -159,7 +199,7 @@ def run(args: argparse.Namespace) -> int:
         progress=args.progress or (args.measurement == "pipeline" and not (args.quiet or args.json)),
         **kw,
     )
-    d = res.to_dict()
+    d = {**res.to_dict(), **what_if}
     if args.json:
         print(json_line(d))
         return 0
@@ -172,6 +212,8 @@ def run(args: argparse.Namespace) -> int:
     if args.measurement != "pipeline" and d.get("false_finds"):
         false += " (model modes draw each floor voxel's false alarms from the tables; README)"
     at = "".join(f", {n} at {hz:g} Hz" for n, hz in (args.rates or {}).items())
+    at += "".join(f", {n} tables {f}" for n, f in what_if.get("tables", {}).items())
+    at += "".join(f", {n} detector {f}" for n, f in what_if.get("weights", {}).items())
     print(
         f"{planner_name(res.planner)} on {args.scene} ({args.world} world, {args.measurement} mode{at}): "
         f"{d['n_found']}/{d['n_objects']} objects, {dist_all}, {false}; "

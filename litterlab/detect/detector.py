@@ -204,11 +204,12 @@ def load_detector(
     """
     check_sensor(sensor)
     w = worlds.get(world)
+    what_if = path is not None
     path = Path(path or w.weights_path(sensor))
     if not path.is_file():
         raise ValueError(
             f"no trained {sensor} detector at {path}; train one with "
-            f"`litterlab train --sensor {sensor} --world {w.name}`"
+            f"`litterlab train --sensor {sensor} --world {w.name}{f' --out {path}' if what_if else ''}`"
         )
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)

@@ -94,18 +94,25 @@ def threshold_path(sensor: str, world: str | World = DEFAULT_WORLD) -> Path:
 
 
 def choose_threshold(
-    sensor: str, world: str | World = DEFAULT_WORLD, n: int | None = None, save: bool = True, progress: bool = True
+    sensor: str,
+    world: str | World = DEFAULT_WORLD,
+    n: int | None = None,
+    save: bool = True,
+    progress: bool = True,
+    weights: str | Path | None = None,
+    path: str | Path | None = None,
 ) -> dict:
     """Choose ``sensor``'s validated threshold in ``world`` on its validation split (its first ``n``
     frames; default all of :data:`~litterlab.detect.train.DEFAULT_SIZES`), at the world's T, with
-    the world's detector. Returns (and with ``save`` writes) the record: the grid, ``t``, ``f``,
-    ``J`` and the choice."""
+    the world's detector (or the one trained into ``weights``, a what-if). Returns (and with ``save`` writes, to
+    ``path`` or the shipped :func:`threshold_path`) the record: the grid, ``t``, ``f``, ``J`` and
+    the choice."""
     from .detector import load_detector
     from .train import DEFAULT_SIZES, get_dataset, truth_and_logits
 
     wld = worlds.get(world)
     n = DEFAULT_SIZES["val"] if n is None else int(n)
-    det = load_detector(sensor, world=wld)
+    det = load_detector(sensor, path=weights, world=wld)
     val = get_dataset(sensor, "val", n, progress=progress, world=wld)
     gts, logits = truth_and_logits(det, val)
     shape = val.instance.shape[1:3]
@@ -131,8 +138,10 @@ def choose_threshold(
         "at_0.8": {"t": float(t[THRESHOLD_GRID.index(0.8)]), "f": float(f[THRESHOLD_GRID.index(0.8)])},
         "command": f"litterlab calibrate --sensor {sensor} --world {wld.name}",
     }
+    if weights is not None:
+        rec["weights"] = str(weights)  # a what-if's detector, not the world's
     if save:
-        atomic_write_text(threshold_path(sensor, wld), json.dumps(rec, indent=1))
+        atomic_write_text(Path(path) if path else threshold_path(sensor, wld), json.dumps(rec, indent=1))
     return rec
 
 

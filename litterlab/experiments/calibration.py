@@ -38,12 +38,14 @@ from __future__ import annotations
 import dataclasses
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 
 from .._util import validate as v
-from ..detect.rules import FIXED_RULES, kept_mask, recorded_rule
-from ..detect.thresholds import choose_threshold, confidence_image, threshold_at
+from .._util.io import ensure_folder
+from ..detect.rules import FIXED_RULES, RULES, kept_mask, recorded_rule
+from ..detect.thresholds import choose_threshold, confidence_image, threshold_at, threshold_path
 from ..mapping.calibrate import SWEEP_TEMPERATURES, Sweep, sweep_path, table_extent, tables_from_sweep
 from ..mapping.observe import mask_lookup, mask_measurements
 from ..mapping.sensor_models import SensorModel, default_path
@@ -202,6 +204,23 @@ def background_points(sensor, scene: Scene, pose: Pose, seed: int, n: int = N_BA
     return pts[sensor.in_view(pose, pts)]
 
 
+def output_paths(sensor: str, world: str | World = DEFAULT_WORLD, out: str | Path | None = None) -> dict:
+    """Where :func:`calibrate` writes ``sensor``'s files in ``world``: ``{"sweep": path,
+    "threshold": path, "tables": {rule: path}}``, the shipped ones
+    (:func:`~litterlab.mapping.calibrate.sweep_path`,
+    :func:`~litterlab.detect.thresholds.threshold_path`,
+    :func:`~litterlab.mapping.sensor_models.default_path`) or, with ``out``, the same names in
+    that folder."""
+    wld = worlds.get(world)
+    sweep, threshold = sweep_path(sensor, wld), threshold_path(sensor, wld)
+    tables = {rule: default_path(sensor, rule, wld) for rule in RULES}
+    if out is not None:
+        folder = Path(out)
+        sweep, threshold = folder / sweep.name, folder / threshold.name
+        tables = {rule: folder / p.name for rule, p in tables.items()}
+    return {"sweep": sweep, "threshold": threshold, "tables": tables}
+
+
 def calibrate(
     sensor: str,
     seeds=CALIBRATION_SEEDS,
@@ -211,6 +230,8 @@ def calibrate(
     world: str | World = DEFAULT_WORLD,
     from_sweep: bool = False,
     val_frames: int | None = None,
+    weights: str | Path | None = None,
+    out: str | Path | None = None,
 ) -> dict[str, SensorModel]:
     """``world``'s sweeps and the tables under every detection rule, ``{rule: SensorModel}``;
     with ``save``, the sweep record and ``data/worlds/WORLD/sensor_models/SENSOR_RULE.npz``
@@ -220,22 +241,44 @@ def calibrate(
     its tables are built beside the fixed rules' from the sweeps' recorded confidences.
     ``from_sweep`` renders no sweep: the tables are rebinned from the shipped sweep record at the
     world's T (after the T fit), the validated ones at the shipped threshold if it was chosen at
-    that T (else it is chosen again, on the validation split)."""
+    that T (else it is chosen again, on the validation split).
+
+    ``weights`` calibrates a what-if detector (``litterlab train --out PATH.pt``) in the world's
+    detector's place, and ``out`` names a folder that takes every file written (the names of
+    :func:`output_paths`) in place of the shipped ones; a what-if's files must go there, so the
+    shipped tables stay the shipped detector's. Tables written there name their world in
+    ``meta["world"]`` and a what-if's weights in ``meta["weights"]``
+    (:func:`~litterlab.mapping.sensor_models.tables_in` reads them back).
+    """
     wld = worlds.get(world)
     t = float(wld.temperature[check_sensor(sensor)])
     seeds = tuple(v.positive_int("seeds", s, 0, 2**32 - 1) for s in seeds)  # checked before any frame
     val_frames = None if val_frames is None else v.positive_int("val_frames", val_frames, 1, 100_000)
+    if weights is not None and from_sweep:
+        raise ValueError(
+            "from_sweep rebins the shipped detector's sweep record; weights (a what-if) needs sweeps of its own"
+        )
+    if weights is not None and save and out is None:
+        raise ValueError(
+            "weights is a what-if detector: give out, a folder for its tables (the shipped ones stay the "
+            "shipped detector's)"
+        )
+    files = output_paths(sensor, wld, out)
+    if not from_sweep:
+        from ..detect import load_detector
+
+        det = load_detector(sensor, path=weights, world=wld)  # a bad weights file: one line, before any frame
+    if save and out is not None:
+        ensure_folder(files["sweep"])  # a folder that cannot be made: one line, before any frame
     if from_sweep:
         sweep = Sweep.load(sweep_path(sensor, wld))
         sweep = dataclasses.replace(sweep.at(t, recorded_rule(wld.rule)), seeds=list(sweep.seeds))
         tau = threshold_at(sensor, wld, t)
         if tau is None and sweep.confidence_at:  # none yet, or chosen at another T: choose it again
-            tau = choose_threshold(sensor, wld, n=val_frames, save=save, progress=progress)["threshold"]
+            tau = choose_threshold(sensor, wld, val_frames, save, progress, path=files["threshold"])["threshold"]
     else:
-        from ..detect import load_detector
-
-        tau = choose_threshold(sensor, wld, n=val_frames, save=save, progress=progress)["threshold"]
-        sweep = run_sweeps(sensor, seeds, load_detector(sensor, world=wld), progress, stride=stride, world=wld)
+        tau = choose_threshold(sensor, wld, val_frames, save, progress, weights, files["threshold"])["threshold"]
+        sweep = run_sweeps(sensor, seeds, det, progress, stride=stride, world=wld)
     models = {rule: tables_from_sweep(sweep.at(t, rule), t) for rule in FIXED_RULES}
     if tau is not None and sweep.confidence_at:
         models["validated"] = tables_from_sweep(sweep.at(t, "validated", tau), t)
@@ -246,8 +289,13 @@ def calibrate(
             "--from-sweep",
             file=sys.stderr,
         )
+    if out is not None or weights is not None:  # tables away from their world's folder say whose they are
+        for model in models.values():
+            model.meta["world"] = wld.name
+            if weights is not None:
+                model.meta["weights"] = str(weights)
     if save:
-        sweep.save(sweep_path(sensor, wld))
+        sweep.save(files["sweep"])
         for rule, model in models.items():
-            model.save(default_path(sensor, rule, wld))
+            model.save(files["tables"][rule])
     return models

@@ -3,7 +3,8 @@
 - :mod:`.voxelmap`: :class:`VoxelMap`, eq. (1) in log-odds, eq. (2) (:func:`binary_entropy`),
   the "found" rule and the paper's interval (:data:`PAPER_BOUNDS`), open3d and OctoMap export.
 - :mod:`.sensor_models`: :class:`SensorModel`, the t̂/f̂ tables over range and bearing, per
-  detection rule (the rule itself is :mod:`litterlab.detect.rules`').
+  detection rule (the rule itself is :mod:`litterlab.detect.rules`'), and :func:`tables_in`, a
+  calibration's output folder read back.
 - :mod:`.observe`: :class:`SensorUpdate`, one sensor sample into the map (the voxels in view,
   ``z`` from a kept mask by :func:`mask_measurements`, eq. (1)): the step the episode, the
   recording reader and the calibration sweeps share.
@@ -18,7 +19,7 @@
 
 from .lattice import LatticeView
 from .observe import SensorUpdate, mask_lookup, mask_measurements
-from .sensor_models import PROB_MIN, SensorModel
+from .sensor_models import PROB_MIN, SensorModel, tables_in
 from .voxelmap import CLAMP, EPS, FOUND_THRESHOLD, PAPER_BOUNDS, VoxelMap, binary_entropy, logit
 
 __all__ = [
@@ -35,4 +36,5 @@ __all__ = [
     "logit",
     "mask_lookup",
     "mask_measurements",
+    "tables_in",
 ]

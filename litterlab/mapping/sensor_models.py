@@ -374,6 +374,47 @@ def models_for(
     return {n: given[n] if n in given else SensorModel.load(n, rule, world) for n in names}
 
 
+def tables_in(
+    folder: str | Path, names, rule: str | None = None, world: str | World = DEFAULT_WORLD
+) -> dict[str, SensorModel]:
+    """The tables of the sensors ``names`` that ``folder`` holds under ``rule`` (default the
+    world's), ``{sensor: SensorModel}``: what ``litterlab calibrate --out FOLDER`` wrote there, by
+    the shipped names (``SENSOR_RULE.npz``). A sensor without a file there is left out, so
+    :func:`models_for` fills it with the shipped tables; a folder holding none of them, or tables
+    calibrated in another world, is one ``ValueError``.
+
+    Parameters
+    ----------
+    folder : str or Path
+        A calibration's output folder.
+    names : sequence of str
+        The sensors wanted.
+    rule : str, optional
+        Whose tables; default the world's rule.
+    world : str or World
+        The world the episode runs in, which the tables must have been calibrated in.
+    """
+    folder, wld = Path(folder), worlds.get(world)
+    if not folder.is_dir():
+        raise ValueError(f"tables folder not found: {folder}")
+    found = {}
+    for n in names:
+        path = folder / default_path(n, rule, wld).name
+        if path.is_file():
+            found[n] = m = SensorModel.from_file(path)
+            if m.sensor != n:
+                raise ValueError(f"{path} holds the {m.sensor}'s tables")
+            if m.meta.get("world", wld.name) != wld.name:
+                raise ValueError(f"{path} was calibrated in the {m.meta['world']} world, not the {wld.name} one")
+    if not found:
+        wanted = ", ".join(default_path(n, rule, wld).name for n in names)
+        raise ValueError(
+            f"{folder} holds none of {wanted}; `litterlab calibrate --sensor SENSOR --world {wld.name} "
+            f"--out {folder}` writes them"
+        )
+    return found
+
+
 def _edges(name, e) -> np.ndarray:
     e = np.asarray(e, dtype=float)
     if e.ndim != 1 or e.size < 2 or not np.isfinite(e).all() or not (np.diff(e) > 0).all():
