@@ -422,6 +422,38 @@ def test_episode_refuses_a_bad_what_if_before_any_sample(args, said):
     assert out.stderr.startswith(f"litterlab: error: {said}"), out.stderr
 
 
+def test_episode_and_compare_run_on_a_tables_folder_and_say_so(tmp_path):
+    """``--tables DIR`` takes each sensor's tables from DIR where it holds them (here hand-set
+    sonar tables that see nothing: the sonar-alone lawnmower then finds nothing) and the JSON
+    names the file; compare takes it in model mode and refuses it in pipeline mode."""
+    import litterlab as ll
+
+    blind = ll.SensorModel.analytic("sonar")
+    flat = blind.tp_table * 0 + 0.3
+    blind = ll.SensorModel("sonar", blind.range_edges, blind.bearing_edges, flat, flat, meta={"world": "paper"})
+    blind.save(tmp_path / "sonar_paper.npz")
+    common = ["--sensors", "sonar", "--max-distance", "20", "--json"]
+    out = run("episode", "--planner", "lawnmower", "--tables", str(tmp_path), *common)
+    assert out.returncode == 0, out.stderr
+    d = json.loads(out.stdout)
+    assert d["tables"] == {"sonar": str(tmp_path / "sonar_paper.npz")}
+    assert d["n_found"] == 0  # t = f: no look tells the map anything
+    shipped = json.loads(run("episode", "--planner", "lawnmower", *common).stdout)
+    assert "tables" not in shipped
+    assert shipped["n_found"] > 0
+    args = ["compare", "--scenes", "scene1", "--strategies", "lawnmower", "--seeds", "1", "--tables", str(tmp_path)]
+    out = run(*args, *common)
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout)["tables"] == {"sonar": str(tmp_path / "sonar_paper.npz")}
+    out = run(*args, "--measurement", "pipeline")
+    assert out.returncode == 2
+    assert out.stderr.startswith("litterlab: error: --tables runs in the model modes only"), out.stderr
+    (tmp_path / "sonar_paper.npz").rename(tmp_path / "camera_paper.npz")
+    out = run("episode", "--tables", str(tmp_path), "--sensors", "camera")
+    assert out.returncode == 2
+    assert "camera_paper.npz holds the sonar's tables" in out.stderr, out.stderr
+
+
 def test_a_scene_files_own_field_is_not_blamed_on_the_option_of_that_name(tmp_path, small_dict):
     """A scene file's bad ``bounds`` once read '--bounds must span ...' (episode has --bounds, the
     exploitation interval): the line names the file, and only an option the user set is named."""

@@ -14,7 +14,7 @@ def add(sub) -> None:
         "calibrate",
         help="learn a sensor's t_hat/f_hat tables from sweeps (paper III-B)",
         description="Learn a sensor's t_hat/f_hat tables from sweeps (paper III-B) and write them over the world's "
-        "shipped ones (data/worlds/WORLD/sensor_models/, results/): git restores those.",
+        "shipped ones (data/worlds/WORLD/sensor_models/, results/; git restores those), or into --out DIR.",
     )
     p.add_argument("--sensor", choices=tuple(SENSORS), required=True, help="the sensor whose tables to learn")
     p.add_argument(

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
+from typing import Any
 
 from ..detect.rules import RULES
 from ..episode.loop import MAX_DISTANCE
@@ -41,6 +43,12 @@ def add(sub) -> None:
     p.add_argument(
         "--rule", choices=RULES, default=None, help="what counts as a detection (episode --rule); default the world's"
     )
+    p.add_argument(
+        "--tables",
+        metavar="DIR",
+        help="model modes: draw from the tables `litterlab calibrate --out DIR` wrote there (a what-if; a sensor "
+        "without tables there keeps the world's)",
+    )
     p.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
     add_world(p)
     p.add_argument("--json", action="store_true", help="print one JSON object (and draw no progress bar)")
@@ -64,6 +72,17 @@ def run(args: argparse.Namespace) -> int:
             make_planner(n)
         except ValueError as e:
             raise ValueError(f"--strategies: {e}") from None
+    rule = args.rule or get(args.world).rule
+    models = None
+    if args.tables:
+        from ..mapping.sensor_models import default_path, tables_in
+
+        if args.measurement == "pipeline":
+            raise ValueError(
+                "--tables runs in the model modes only (a what-if detector's pipeline episodes: "
+                "litterlab episode --tables DIR --weights SENSOR=PATH.pt)"
+            )
+        models = tables_in(args.tables, args.sensors.split(","), rule, args.world)
     rows = compare(
         scenes,
         names,
@@ -75,10 +94,14 @@ def run(args: argparse.Namespace) -> int:
         world=args.world,
         rule=args.rule,
         measurement=args.measurement,
+        models=models,
     )
     summary = summarise(rows)
     if args.json:
-        print(json_line({"summary": summary, "ratios": ratio_table(summary) if "lawnmower" in names else []}))
+        out: dict[str, Any] = {"summary": summary, "ratios": ratio_table(summary) if "lawnmower" in names else []}
+        if models:
+            out["tables"] = {n: str(Path(args.tables) / default_path(n, rule, args.world).name) for n in models}
+        print(json_line(out))
         return 0
     seeds = "seed 0" if args.seeds == 1 else f"seeds 0-{args.seeds - 1}"
     how = {
@@ -86,9 +109,9 @@ def run(args: argparse.Namespace) -> int:
         "model-persistent": "persistent model mode (one draw per object or floor voxel and table cell)",
         "pipeline": "pipeline mode (every sample rendered, segmented and thresholded)",
     }[args.measurement]
-    rule = args.rule or get(args.world).rule
+    tables = "".join(f", {n} tables from {args.tables}" for n in models or {})
     print(
-        f"{args.world} world, {how}, rule {rule}, sensors {args.sensors}, {seeds}, episodes capped at "
+        f"{args.world} world, {how}, rule {rule}{tables}, sensors {args.sensors}, {seeds}, episodes capped at "
         f"{args.max_distance:g} m"
     )
     print(f"{'scene':<12} {'strategy':<20} {'median m':>9} {'IQR m':>15} {'all found':>10}")
