@@ -59,7 +59,10 @@ def run(args: argparse.Namespace) -> int:
     )
     m = card["metrics"]
     if args.out is not None:
-        print(f"wrote {args.out} and its card; the shipped {args.sensor} detector is unchanged")
+        print(
+            f"wrote {args.out} and its card; the shipped {args.sensor} detector is unchanged (its tables: "
+            f"`litterlab calibrate --sensor {args.sensor} --world {args.world} --weights {args.out} --out DIR`)"
+        )
     print(
         f"{args.sensor} ({args.world} world): trained {card['training']['epochs']} epochs in "
         f"{card['train_minutes']:.1f} min; T = {det.temperature:g} (the world's; by validation Brier score "
