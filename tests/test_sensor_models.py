@@ -175,3 +175,28 @@ def test_in_the_papers_world_the_sonar_out_reaches_the_camera_and_t_shortens_the
     assert np.abs(cool.tp_table - hot.tp_table).max() <= 0.1
     # ... and only a large T degrades it: at the paper's T its t_hat >= 0.5 reach shrinks to a few metres
     assert sonar.reach_ahead() < cool.reach_ahead() / 2
+
+
+def test_tables_in_reads_a_calibration_folder_by_the_shipped_names(tmp_path):
+    """``tables_in`` takes the sensors as a list or a comma-separated string, leaves out a sensor
+    the folder has no tables of, and refuses a folder with none, another sensor's file, or tables
+    of another world."""
+    from litterlab.mapping import tables_in
+
+    sonar = SensorModel.analytic("sonar")
+    sonar.meta["world"] = "paper"
+    sonar.save(tmp_path / "sonar_paper.npz")
+    assert list(tables_in(tmp_path, "camera,sonar", "paper")) == ["sonar"]
+    got = tables_in(tmp_path, ["sonar"], "paper")["sonar"]
+    assert np.array_equal(got.tp_table, sonar.tp_table)
+    with pytest.raises(ValueError, match=r"holds none of camera_litter\.npz, sonar_litter\.npz"):
+        tables_in(tmp_path, "camera,sonar", "litter")
+    with pytest.raises(ValueError, match="calibrated in the paper world, not the seabed one"):
+        tables_in(tmp_path, "sonar", "paper", "seabed")
+    with pytest.raises(ValueError, match="sensors must be 'camera' and/or 'sonar'"):
+        tables_in(tmp_path, "lidar")
+    (tmp_path / "sonar_paper.npz").rename(tmp_path / "camera_paper.npz")
+    with pytest.raises(ValueError, match="holds the sonar's tables"):
+        tables_in(tmp_path, "camera", "paper")
+    with pytest.raises(ValueError, match="tables folder not found"):
+        tables_in(tmp_path / "nope", "camera")

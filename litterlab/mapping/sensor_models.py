@@ -30,7 +30,7 @@ from .._util import validate as v
 from .._util.io import atomic_savez, read_npz
 from ..detect.rules import FIXED_RULES, check_rule
 from ..world import worlds
-from ..world.sensors import CAMERA_RANGE, SONAR_RANGE, check_sensor
+from ..world.sensors import CAMERA_RANGE, SONAR_RANGE, check_sensor, sensor_names
 from ..world.worlds import DEFAULT_WORLD, World
 
 PROB_MIN = 1e-3
@@ -387,14 +387,14 @@ def tables_in(
     ----------
     folder : str or Path
         A calibration's output folder.
-    names : sequence of str
+    names : sequence of str, or a comma-separated str
         The sensors wanted.
     rule : str, optional
         Whose tables; default the world's rule.
     world : str or World
         The world the episode runs in, which the tables must have been calibrated in.
     """
-    folder, wld = Path(folder), worlds.get(world)
+    folder, wld, names = Path(folder), worlds.get(world), sensor_names(names)
     if not folder.is_dir():
         raise ValueError(f"tables folder not found: {folder}")
     found = {}
