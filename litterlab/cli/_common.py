@@ -110,6 +110,20 @@ def weights(text: str) -> dict[str, str]:
     return pairs(text, str, "SENSOR=PATH.pt pairs (sonar=what_if.pt)")
 
 
+def folder_tables(args: argparse.Namespace) -> tuple[dict[str, Any] | None, dict[str, str]]:
+    """``--tables DIR``: the tables DIR holds for ``--sensors`` under the run's rule (``--rule``,
+    else the world's; :func:`~litterlab.mapping.sensor_models.tables_in`), and their files per
+    sensor, which the output names; ``(None, {})`` without the option."""
+    if not args.tables:
+        return None, {}
+    from ..mapping.sensor_models import tables_file, tables_in
+    from ..world.worlds import get
+
+    rule = args.rule or get(args.world).rule
+    models = tables_in(args.tables, args.sensors, rule, args.world)
+    return models, {n: str(tables_file(args.tables, n, rule, args.world)) for n in models}
+
+
 def csv_list(text: str, conv, what: str) -> list:
     """A comma-separated list, each item read by ``conv``; one clear error naming ``--what``."""
     try:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import math
-from pathlib import Path
 from typing import Any
 
 from ..detect.rules import RULES
@@ -13,7 +12,7 @@ from ..episode.measurement import MEASUREMENTS
 from ..experiments.comparison import STRATEGIES
 from ..experiments.settings import N_SEEDS
 from ..world.specs import SCENE_SPECS
-from ._common import add_world, json_line
+from ._common import add_world, folder_tables, json_line
 
 
 def add(sub) -> None:
@@ -72,17 +71,12 @@ def run(args: argparse.Namespace) -> int:
             make_planner(n)
         except ValueError as e:
             raise ValueError(f"--strategies: {e}") from None
-    rule = args.rule or get(args.world).rule
-    models = None
-    if args.tables:
-        from ..mapping.sensor_models import default_path, tables_in
-
-        if args.measurement == "pipeline":
-            raise ValueError(
-                "--tables runs in the model modes only (a what-if detector's pipeline episodes: "
-                "litterlab episode --tables DIR --weights SENSOR=PATH.pt)"
-            )
-        models = tables_in(args.tables, args.sensors.split(","), rule, args.world)
+    if args.tables and args.measurement == "pipeline":
+        raise ValueError(
+            "--tables runs in the model modes only (a what-if detector's pipeline episodes: "
+            "litterlab episode --tables DIR --weights SENSOR=PATH.pt)"
+        )
+    models, files = folder_tables(args)
     rows = compare(
         scenes,
         names,
@@ -99,8 +93,8 @@ def run(args: argparse.Namespace) -> int:
     summary = summarise(rows)
     if args.json:
         out: dict[str, Any] = {"summary": summary, "ratios": ratio_table(summary) if "lawnmower" in names else []}
-        if models:
-            out["tables"] = {n: str(Path(args.tables) / default_path(n, rule, args.world).name) for n in models}
+        if files:
+            out["tables"] = files
         print(json_line(out))
         return 0
     seeds = "seed 0" if args.seeds == 1 else f"seeds 0-{args.seeds - 1}"
@@ -109,7 +103,8 @@ def run(args: argparse.Namespace) -> int:
         "model-persistent": "persistent model mode (one draw per object or floor voxel and table cell)",
         "pipeline": "pipeline mode (every sample rendered, segmented and thresholded)",
     }[args.measurement]
-    tables = "".join(f", {n} tables from {args.tables}" for n in models or {})
+    rule = args.rule or get(args.world).rule
+    tables = "".join(f", {n} tables from {args.tables}" for n in files)
     print(
         f"{args.world} world, {how}, rule {rule}{tables}, sensors {args.sensors}, {seeds}, episodes capped at "
         f"{args.max_distance:g} m"

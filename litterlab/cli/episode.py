@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import Any
 
 from ..detect.rules import DETECTION_THRESHOLD, RULES
@@ -13,7 +12,7 @@ from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.active import TRAVEL, TRAVEL_D0, TRAVEL_LAMBDA, UTILITIES
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.specs import SCENE_SPECS
-from ._common import add_world, bounds, json_line, rates, scene, weights
+from ._common import add_world, bounds, folder_tables, json_line, rates, scene, weights
 
 
 def add(sub) -> None:
@@ -156,13 +155,9 @@ def _what_if(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
     names = args.sensors.split(",")
     kw: dict[str, Any] = {}
     said: dict[str, Any] = {}
-    if args.tables:
-        from ..mapping.sensor_models import default_path, tables_in
-        from ..world.worlds import get
-
-        rule = args.rule or get(args.world).rule
-        kw["models"] = tables_in(args.tables, names, rule, args.world)
-        said["tables"] = {n: str(Path(args.tables) / default_path(n, rule, args.world).name) for n in kw["models"]}
+    models, files = folder_tables(args)
+    if models:
+        kw["models"], said["tables"] = models, files
     if args.weights:
         if args.measurement != "pipeline":
             raise ValueError("--weights runs in pipeline mode only (model modes draw from the tables: give --tables)")

@@ -48,7 +48,7 @@ from ..detect.rules import FIXED_RULES, RULES, kept_mask, recorded_rule
 from ..detect.thresholds import choose_threshold, confidence_image, threshold_at, threshold_path
 from ..mapping.calibrate import SWEEP_TEMPERATURES, Sweep, sweep_path, table_extent, tables_from_sweep
 from ..mapping.observe import mask_lookup, mask_measurements
-from ..mapping.sensor_models import SensorModel, default_path
+from ..mapping.sensor_models import SensorModel, default_path, tables_file
 from ..world import worlds
 from ..world.clutter import DEFAULT_DENSITY
 from ..world.scene import Scene
@@ -213,12 +213,11 @@ def output_paths(sensor: str, world: str | World = DEFAULT_WORLD, out: str | Pat
     that folder."""
     wld = worlds.get(world)
     sweep, threshold = sweep_path(sensor, wld), threshold_path(sensor, wld)
-    tables = {rule: default_path(sensor, rule, wld) for rule in RULES}
-    if out is not None:
-        folder = Path(out)
-        sweep, threshold = folder / sweep.name, folder / threshold.name
-        tables = {rule: folder / p.name for rule, p in tables.items()}
-    return {"sweep": sweep, "threshold": threshold, "tables": tables}
+    if out is None:
+        return {"sweep": sweep, "threshold": threshold, "tables": {r: default_path(sensor, r, wld) for r in RULES}}
+    folder = Path(out)
+    tables = {r: tables_file(folder, sensor, r, wld) for r in RULES}
+    return {"sweep": folder / sweep.name, "threshold": folder / threshold.name, "tables": tables}
 
 
 def calibrate(
@@ -264,10 +263,10 @@ def calibrate(
             "shipped detector's)"
         )
     files = output_paths(sensor, wld, out)
-    if not from_sweep:
+    if not from_sweep:  # a bad weights file: one line, before any frame or folder
         from ..detect import load_detector
 
-        det = load_detector(sensor, path=weights, world=wld)  # a bad weights file: one line, before any frame
+        det = load_detector(sensor, path=weights, world=wld)
     if save and out is not None:
         ensure_folder(files["sweep"])  # a folder that cannot be made: one line, before any frame
     if from_sweep:

@@ -333,6 +333,12 @@ def default_path(sensor: str, rule: str | None = None, world: str | World = DEFA
     return worlds.get(world).tables_path(sensor, None if rule is None else check_rule(rule))
 
 
+def tables_file(folder: str | Path, sensor: str, rule: str | None = None, world: str | World = DEFAULT_WORLD) -> Path:
+    """Where a calibration's output folder keeps ``sensor``'s tables under ``rule`` (default the
+    world's): ``FOLDER/SENSOR_RULE.npz``, the shipped file's name (:func:`default_path`)."""
+    return Path(folder) / default_path(sensor, rule, world).name
+
+
 def checked_models(models: dict | None) -> dict[str, SensorModel]:
     """``models`` (``{sensor: SensorModel}``, or None) with each entry checked: a
     :class:`SensorModel` of the sensor it is filed under, or one ``ValueError`` naming the entry.
@@ -399,7 +405,7 @@ def tables_in(
         raise ValueError(f"tables folder not found: {folder}")
     found = {}
     for n in names:
-        path = folder / default_path(n, rule, wld).name
+        path = tables_file(folder, n, rule, wld)
         if path.is_file():
             found[n] = m = SensorModel.from_file(path)
             if m.sensor != n:
@@ -407,7 +413,7 @@ def tables_in(
             if m.meta.get("world", wld.name) != wld.name:
                 raise ValueError(f"{path} was calibrated in the {m.meta['world']} world, not the {wld.name} one")
     if not found:
-        wanted = ", ".join(default_path(n, rule, wld).name for n in names)
+        wanted = ", ".join(tables_file(folder, n, rule, wld).name for n in names)
         raise ValueError(
             f"{folder} holds none of {wanted}; `litterlab calibrate --sensor SENSOR --world {wld.name} "
             f"--out {folder}` writes them"
