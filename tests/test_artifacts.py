@@ -191,7 +191,8 @@ def test_calibrate_a_what_if_detector_into_a_folder_and_run_an_episode_on_it(tmp
     """``litterlab calibrate --weights PATH.pt --out DIR`` sweeps with that detector (the world's
     own is not even present here) and writes every file into DIR, none over the world's; the
     tables read back by ``tables_in`` name their world and weights, and ``litterlab episode
-    --tables DIR --weights sonar=PATH.pt`` runs on them and says so in its JSON."""
+    --tables DIR --weights sonar=PATH.pt`` runs on them and says so in its JSON; so does
+    ``litterlab compare`` in pipeline mode, with the episode's result."""
     from litterlab.cli import main
     from litterlab.experiments.calibration import calibrate, output_paths
     from litterlab.mapping import tables_in
@@ -224,10 +225,49 @@ def test_calibrate_a_what_if_detector_into_a_folder_and_run_an_episode_on_it(tmp
 
     args = ["episode", "--sensors", "sonar", "--max-distance", "2", "--json", "--tables", str(out)]
     assert main([*args, "--measurement", "pipeline", "--weights", f"sonar={what_if}"]) == 0
-    d = json.loads(capsys.readouterr().out)
+    said = capsys.readouterr()
+    assert "note" not in said.err  # the tables are the ones calibrated from this network
+    d = json.loads(said.out)
     assert d["tables"] == {"sonar": str(files["tables"]["paper"])}
     assert d["weights"] == {"sonar": str(what_if)}
     assert d["n_samples"]["sonar"] > 0
+    # compare runs the same episode through the runner, and names the files too
+    cmp = ["compare", "--scenes", "scene1", "--strategies", "active-paper", "--seeds", "1", *args[1:]]
+    assert main([*cmp, "--measurement", "pipeline", "--weights", f"sonar={what_if}"]) == 0
+    c = json.loads(capsys.readouterr().out)
+    assert (c["tables"], c["weights"]) == (d["tables"], d["weights"])
+    from litterlab.experiments.comparison import compare
+
+    (row,) = compare(
+        "scene1",
+        "active-paper",
+        seeds=1,
+        sensors="sonar",
+        progress=False,
+        max_distance=2,
+        measurement="pipeline",
+        models=back,
+        weights={"sonar": what_if},
+    )
+    assert (row.n_found, row.distance) == (d["n_found"], d["distance"])
+    # the network without its tables runs, and says whose tables the map weighs it by
+    assert (
+        main(
+            [
+                "episode",
+                "--sensors",
+                "sonar",
+                "--max-distance",
+                "0",
+                "--measurement",
+                "pipeline",
+                "--weights",
+                f"sonar={what_if}",
+            ]
+        )
+        == 0
+    )
+    assert f"litterlab: note: the map weighs the sonar detector {what_if} by the world's" in capsys.readouterr().err
 
 
 @pytest.mark.slow

@@ -413,19 +413,51 @@ def test_calibrate_refuses_bad_values_before_any_frame(args, said):
         (["--weights", "sonar=x.pt"], "--weights runs in pipeline mode only"),
         (["--weights", "sonar=x.pt", "--measurement", "pipeline", "--sensors", "camera"], "--weights names sonar"),
         (["--weights", "sonar"], "argument --weights: must be SENSOR=PATH.pt pairs"),
+        (["--weights", "sonar=/nonexistent/x.pt", "--measurement", "pipeline"], "no trained sonar detector at /nonex"),
         (["--tables", "/nonexistent"], "--tables folder not found: /nonexistent"),
     ],
 )
-def test_episode_refuses_a_bad_what_if_before_any_sample(args, said):
-    out = run("episode", *args)
+@pytest.mark.parametrize("command", ["episode", "compare"])
+def test_episode_and_compare_refuse_a_bad_what_if_before_any_sample(command, args, said):
+    if command == "compare":
+        args = ["--scenes", "scene1", "--seeds", "1", *args]
+    out = run(command, *args)
     assert out.returncode == 2
     assert out.stderr.startswith(f"litterlab: error: {said}"), out.stderr
+
+
+def test_a_what_if_network_on_tables_not_calibrated_from_it_is_noted(tmp_path):
+    """``--weights`` on another network's tables runs (a what-if too) but says so: tables
+    without a what-if in ``meta`` are the shipped network's; the same file, or the same bytes
+    elsewhere, is no mismatch; a missing file or an unused sensor is left to the run's refusal."""
+    import litterlab as ll
+    from litterlab.cli._common import mismatch_notes
+
+    a, b, c = tmp_path / "a.pt", tmp_path / "b.pt", tmp_path / "c.pt"
+    a.write_bytes(b"one network")
+    b.write_bytes(b"one network")
+    c.write_bytes(b"another network")
+    model = ll.SensorModel.analytic("sonar")
+    model.meta["weights"] = str(a)
+    assert mismatch_notes({"sonar": str(a)}, {"sonar": model}, "sonar") == []
+    assert mismatch_notes({"sonar": str(b)}, {"sonar": model}, "camera,sonar") == []
+    assert mismatch_notes({"sonar": str(c)}, {"sonar": model}, "sonar") == [
+        f"the sonar tables given were calibrated from {a}, not {c}"
+    ]
+    del model.meta["weights"]
+    assert mismatch_notes({"sonar": str(a)}, {"sonar": model}, "sonar") == [
+        f"the sonar tables given were calibrated from the shipped network, not {a}"
+    ]
+    (note,) = mismatch_notes({"sonar": str(a)}, None, "sonar")
+    assert note.startswith(f"the map weighs the sonar detector {a} by the world's sonar tables")
+    assert mismatch_notes({"sonar": str(tmp_path / "missing.pt")}, None, "sonar") == []
+    assert mismatch_notes({"sonar": str(a)}, None, "camera") == []
 
 
 def test_episode_and_compare_run_on_a_tables_folder_and_say_so(tmp_path):
     """``--tables DIR`` takes each sensor's tables from DIR where it holds them (here hand-set
     sonar tables that see nothing: the sonar-alone lawnmower then finds nothing) and the JSON
-    names the file; compare takes it in model mode and refuses it in pipeline mode."""
+    names the file, as compare's does."""
     import litterlab as ll
 
     blind = ll.SensorModel.analytic("sonar")
@@ -445,9 +477,6 @@ def test_episode_and_compare_run_on_a_tables_folder_and_say_so(tmp_path):
     out = run(*args, *common)
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["tables"] == {"sonar": str(tmp_path / "sonar_paper.npz")}
-    out = run(*args, "--measurement", "pipeline")
-    assert out.returncode == 2
-    assert out.stderr.startswith("litterlab: error: --tables runs in the model modes only"), out.stderr
     (tmp_path / "sonar_paper.npz").rename(tmp_path / "camera_paper.npz")
     out = run("episode", "--tables", str(tmp_path), "--sensors", "camera")
     assert out.returncode == 2

@@ -70,6 +70,31 @@ def test_an_episode_jobs_digests_follow_its_inputs():
     assert EpisodeJob.make(scene, "active", world="seabed").tables != base.tables
 
 
+def test_a_what_if_detectors_digest_is_its_files_content(tmp_path):
+    """``weight_files`` is left out of the key and covered by ``weights``: the world's own
+    weights copied elsewhere digest as the world's, another network does not, and a job
+    without what-ifs keys as it always has (the shipped caches stay valid)."""
+    from litterlab._util.paths import weights_path
+
+    scene = ll.Scene.paper("scene1")
+    piped = EpisodeJob.make(scene, "active", measurement="pipeline")
+    copy = tmp_path / "copy.pt"
+    copy.write_bytes(weights_path("sonar", "paper").read_bytes())
+    same = EpisodeJob.make(scene, "active", measurement="pipeline", weight_files={"sonar": copy})
+    assert same.weight_files == (("sonar", str(copy)),)
+    assert same.weights == piped.weights
+    assert job_key(same) == job_key(piped)
+    other = tmp_path / "other.pt"
+    other.write_bytes(weights_path("camera", "paper").read_bytes())  # another network's bytes
+    assert EpisodeJob.make(scene, "active", measurement="pipeline", weight_files={"sonar": other}).weights != (
+        piped.weights
+    )
+    with pytest.raises(ValueError, match="weights runs in pipeline mode only"):
+        EpisodeJob.make(scene, "active", weight_files={"sonar": copy})
+    with pytest.raises(ValueError, match="weights names sonar, which the episode does not use"):
+        EpisodeJob.make(scene, "active", measurement="pipeline", sensors=("camera",), weight_files={"sonar": copy})
+
+
 def test_every_setting_of_a_sweep_job_is_in_its_key():
     job = Job("scene1")
     for f in dataclasses.fields(job):

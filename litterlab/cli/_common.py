@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 import re
+from pathlib import Path
 from typing import Any
 
 
@@ -122,6 +123,36 @@ def folder_tables(args: argparse.Namespace) -> tuple[dict[str, Any] | None, dict
     rule = args.rule or get(args.world).rule
     models = tables_in(args.tables, args.sensors, rule, args.world)
     return models, {n: str(tables_file(args.tables, n, rule, args.world)) for n in models}
+
+
+def mismatch_notes(weights: dict[str, str] | None, models: dict[str, Any] | None, sensors: str) -> list[str]:
+    """Where ``--weights`` gives a network whose map tables are not the ones calibrated from it:
+    one line per such sensor, for stderr. The run goes on (segmenting with a new network on the
+    old tables is a what-if too), but the map then weighs each detection by another network's
+    rates. ``sensors`` are the run's (``--sensors``); a file that is missing, or a sensor the
+    run does not use, is left to the run's own one-line refusal."""
+    notes = []
+    for n, path in (weights or {}).items():
+        if n not in sensors.split(",") or not Path(path).is_file():
+            continue
+        model = (models or {}).get(n)
+        made = None if model is None else model.meta.get("weights")
+        if model is None:
+            notes.append(
+                f"the map weighs the {n} detector {path} by the world's {n} tables, calibrated from the shipped "
+                f"network (give --tables DIR from `litterlab calibrate --sensor {n} --weights {path} --out DIR`)"
+            )
+        elif made is None or not _same_file(made, path):
+            notes.append(f"the {n} tables given were calibrated from {made or 'the shipped network'}, not {path}")
+    return notes
+
+
+def _same_file(a: str, b: str) -> bool:
+    """Whether paths ``a`` and ``b`` name the same file, or files of the same bytes."""
+    pa, pb = Path(a), Path(b)
+    if pa.resolve() == pb.resolve():
+        return True
+    return pa.is_file() and pb.is_file() and pa.read_bytes() == pb.read_bytes()
 
 
 def csv_list(text: str, conv, what: str) -> list:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from typing import Any
 
 from ..detect.rules import RULES
@@ -12,7 +13,7 @@ from ..episode.measurement import MEASUREMENTS
 from ..experiments.comparison import STRATEGIES
 from ..experiments.settings import N_SEEDS
 from ..world.specs import SCENE_SPECS
-from ._common import add_world, folder_tables, json_line
+from ._common import add_world, folder_tables, json_line, mismatch_notes, weights
 
 
 def add(sub) -> None:
@@ -45,8 +46,15 @@ def add(sub) -> None:
     p.add_argument(
         "--tables",
         metavar="DIR",
-        help="model modes: draw from the tables `litterlab calibrate --out DIR` wrote there (a what-if; a sensor "
-        "without tables there keeps the world's)",
+        help="run with the sensor tables `litterlab calibrate --out DIR` wrote there (a what-if; a sensor without "
+        "tables there keeps the world's)",
+    )
+    p.add_argument(
+        "--weights",
+        type=weights,
+        default=None,
+        metavar="SENSOR=PATH.pt[,...]",
+        help="pipeline mode: segment with this detector (`litterlab train --out PATH.pt`) instead of the world's",
     )
     p.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
     add_world(p)
@@ -71,12 +79,10 @@ def run(args: argparse.Namespace) -> int:
             make_planner(n)
         except ValueError as e:
             raise ValueError(f"--strategies: {e}") from None
-    if args.tables and args.measurement == "pipeline":
-        raise ValueError(
-            "--tables runs in the model modes only (a what-if detector's pipeline episodes: "
-            "litterlab episode --tables DIR --weights SENSOR=PATH.pt)"
-        )
     models, files = folder_tables(args)
+    if args.measurement == "pipeline":  # elsewhere compare refuses --weights
+        for line in mismatch_notes(args.weights, models, args.sensors):
+            print(f"litterlab: note: {line}", file=sys.stderr)
     rows = compare(
         scenes,
         names,
@@ -89,12 +95,15 @@ def run(args: argparse.Namespace) -> int:
         rule=args.rule,
         measurement=args.measurement,
         models=models,
+        weights=args.weights,
     )
     summary = summarise(rows)
     if args.json:
         out: dict[str, Any] = {"summary": summary, "ratios": ratio_table(summary) if "lawnmower" in names else []}
         if files:
             out["tables"] = files
+        if args.weights:
+            out["weights"] = dict(args.weights)
         print(json_line(out))
         return 0
     seeds = "seed 0" if args.seeds == 1 else f"seeds 0-{args.seeds - 1}"
@@ -105,6 +114,7 @@ def run(args: argparse.Namespace) -> int:
     }[args.measurement]
     rule = args.rule or get(args.world).rule
     tables = "".join(f", {n} tables from {args.tables}" for n in files)
+    tables += "".join(f", {n} detector {f}" for n, f in (args.weights or {}).items())
     print(
         f"{args.world} world, {how}, rule {rule}{tables}, sensors {args.sensors}, {seeds}, episodes capped at "
         f"{args.max_distance:g} m"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 from ..detect.rules import DETECTION_THRESHOLD, RULES
@@ -12,7 +13,7 @@ from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.active import TRAVEL, TRAVEL_D0, TRAVEL_LAMBDA, UTILITIES
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.specs import SCENE_SPECS
-from ._common import add_world, bounds, folder_tables, json_line, rates, scene, weights
+from ._common import add_world, bounds, folder_tables, json_line, mismatch_notes, rates, scene, weights
 
 
 def add(sub) -> None:
@@ -168,6 +169,8 @@ def _what_if(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
 
         kw["detectors"] = {n: load_detector(n, path=p, world=args.world) for n, p in args.weights.items()}
         said["weights"] = dict(args.weights)
+        for line in mismatch_notes(args.weights, models, args.sensors):
+            print(f"litterlab: note: {line}", file=sys.stderr)
     return kw, said
 
 

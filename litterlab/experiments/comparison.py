@@ -7,9 +7,10 @@ named as :func:`~litterlab.planning.make_planner` names them.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from numbers import Integral
+from pathlib import Path
 from typing import Any
 
 from .._util import validate as v
@@ -50,6 +51,7 @@ def compare(
     progress: bool = True,
     workers: int = 1,
     dask: str | None = None,
+    weights: Mapping[str, str | Path] | None = None,
     **settings: Any,
 ) -> list[Row]:
     """Run every strategy (a planner name) on every scene with every seed through the runner
@@ -60,10 +62,17 @@ def compare(
 
     As ``litterlab compare`` reads them, ``scenes`` may be one scene or scene spec
     (``"scene1,random:3"``, :data:`~litterlab.world.specs.SCENE_SPECS`) or a list of either,
-    ``strategies`` and ``sensors`` comma-separated names, and ``seeds`` a count N (seeds 0..N-1)."""
+    ``strategies`` and ``sensors`` comma-separated names, and ``seeds`` a count N (seeds 0..N-1).
+
+    ``weights`` (``{sensor: path}``, pipeline mode only) segments with what-if networks
+    (``litterlab train --out``) in place of the world's; pair them with the tables calibrated
+    from them (``models``, e.g. :func:`~litterlab.mapping.tables_in`). Each file is loaded once
+    here, so a bad one fails before any episode."""
     scenes, strategies, seeds, sensors = _read(scenes, strategies, seeds, sensors)
     for name in strategies:
         make_planner(name)  # a bad name fails before any episode
+    if weights:
+        settings["weight_files"] = tuple((n, str(p)) for n, p in weights.items())
     items = [(s, name, seed) for s in scenes for name in strategies for seed in seeds]
     world = worlds.get(settings.get("world", DEFAULT_WORLD)).name
     settings = {**settings, "world": world, "rule": check_rule(settings.get("rule") or worlds.get(world).rule)}
@@ -74,6 +83,11 @@ def compare(
     rule, temperatures = settings["rule"], settings.get("temperatures", ())
     models = {**sensor_models(rule, temperatures, missing, world), **given} if missing else given
     jobs = [EpisodeJob.make(s, name, models, sensors=tuple(sensors), seed=seed, **settings) for s, name, seed in items]
+    if weights:  # the jobs have checked the mode and the sensors; now each file, once
+        from ..detect import load_detector
+
+        for n, path in weights.items():
+            load_detector(n, path=path, world=world)
     results = run_jobs(jobs, _row, workers=workers, dask=dask, progress=progress)
     return [Row(scene.name, name, seed, **res) for (scene, name, seed), res in zip(items, results, strict=True)]
 

@@ -4,9 +4,10 @@ changes its result a field of it.
 :class:`EpisodeJob` is what the paper's experiments (:mod:`.our_runs`), the claims grid
 (:mod:`.claims`) and ``litterlab compare`` (:mod:`.compare`) hand the runner. It carries the
 scene itself (its JSON), the planner by name and overrides, the sensors, the measurement mode,
-the detection rule, the world, the seed and the cap, the detectors' temperatures where they differ from the
-shipped ones, and digests of what it reads besides its settings — the sensor tables and, in
-pipeline mode, the detector weights — so its :func:`~.runner.job_key` changes with any of them.
+the detection rule, the world, the seed and the cap, the detectors' temperatures where they
+differ from the shipped ones, what-if detector weights in their place (pipeline mode), and
+digests of what it reads besides its settings — the sensor tables and, in pipeline mode, the
+detector weights' content — so its :func:`~.runner.job_key` changes with any of them.
 """
 
 from __future__ import annotations
@@ -56,6 +57,9 @@ class EpisodeJob:
     version: str = __version__
     #: Tables given explicitly (the claims grid's, learned per cell); their digest is ``tables``.
     models: dict[str, SensorModel] | None = field(default=None, compare=False, repr=False, metadata={"key": False})
+    #: ``((sensor, path), ...)``: what-if weights (``litterlab train --out``) a pipeline episode
+    #: segments with in place of the world's; their content's digest is in ``weights``.
+    weight_files: tuple[tuple[str, str], ...] = field(default=(), metadata={"key": False})
 
     @classmethod
     def make(
@@ -65,6 +69,13 @@ class EpisodeJob:
         ``models`` are explicit tables, else the job's own (:meth:`sensor_models`). Without a
         ``rule`` (or with ``None``) the job follows its world's own, as ``run_episode`` does."""
         checked_max_distance(settings.get("max_distance", MAX_DISTANCE))  # fail before any episode runs
+        files = dict(settings.get("weight_files", ()))
+        if files and settings.get("measurement", "model") != "pipeline":
+            raise ValueError("weights runs in pipeline mode only (model modes draw from the tables)")
+        unused = sorted(set(files) - set(settings.get("sensors", cls.sensors)))
+        if unused:
+            raise ValueError(f"weights names {', '.join(unused)}, which the episode does not use")
+        settings["weight_files"] = tuple(sorted((n, str(p)) for n, p in files.items()))
         if settings.get("rule") is None:
             settings["rule"] = worlds.get(settings.get("world", DEFAULT_WORLD)).rule
         job = cls(json.dumps(scene.to_dict(inline_points=True)), planner, models=models, **settings)
@@ -72,7 +83,11 @@ class EpisodeJob:
         h = hashlib.sha1()
         for n in sorted(tables):
             h.update(n.encode() + tables[n].flat_tp.tobytes() + tables[n].flat_fp.tobytes())
-        weights = detector_digest(job.sensors, job.world, job.temperatures) if job.measurement == "pipeline" else ""
+        weights = (
+            detector_digest(job.sensors, job.world, job.temperatures, dict(job.weight_files))
+            if job.measurement == "pipeline"
+            else ""
+        )
         planner_settings = json.dumps(job.make_planner().describe(), sort_keys=True)
         return cls(
             **{**job.__dict__, "planner_settings": planner_settings, "tables": h.hexdigest()[:16], "weights": weights}
@@ -91,10 +106,14 @@ class EpisodeJob:
     def run(self) -> EpisodeResult:
         """Run the episode."""
         detectors = None
-        if self.temperatures and self.measurement == "pipeline":
+        if (self.temperatures or self.weight_files) and self.measurement == "pipeline":
             from ..detect import load_detector
 
-            detectors = {n: load_detector(n, temperature=t, world=self.world) for n, t in self.temperatures}
+            t, files = dict(self.temperatures), dict(self.weight_files)
+            detectors = {
+                n: load_detector(n, temperature=t.get(n), path=files.get(n), world=self.world)
+                for n in sorted({*t, *files})
+            }
         return run_episode(
             Scene.from_dict(json.loads(self.scene)),
             self.make_planner(),
@@ -124,25 +143,32 @@ def sensor_models(
     return {n: tables_at(n, t[n], rule, world) if n in t else SensorModel.load(n, rule, world) for n in sensors}
 
 
-def weights_digest(sensors: tuple[str, ...], world: str = DEFAULT_WORLD) -> str:
-    """Digest of ``world``'s shipped detector weights of ``sensors`` (what a pipeline episode
-    segments with); each file is read once per process while it is unchanged."""
-    files = []
+def weights_digest(sensors: tuple[str, ...], world: str = DEFAULT_WORLD, files: dict[str, str] | None = None) -> str:
+    """Digest of the detector weights of ``sensors`` a pipeline episode segments with:
+    ``world``'s shipped files, or the what-if ``files`` given per sensor (their content, not
+    their path, so the shipped weights copied elsewhere digest the same); each file is read once
+    per process while it is unchanged."""
+    given = files or {}
+    out = []
     for n in sorted(sensors):
-        path = weights_path(n, world)
+        path = Path(given[n]) if n in given else weights_path(n, world)
         stat = path.stat() if path.is_file() else None
-        files.append((n, str(path), (stat.st_size, stat.st_mtime_ns) if stat else None))
-    return _weights_digest(tuple(files))
+        out.append((n, str(path), (stat.st_size, stat.st_mtime_ns) if stat else None))
+    return _weights_digest(tuple(out))
 
 
 def detector_digest(
-    sensors: tuple[str, ...], world: str = DEFAULT_WORLD, temperatures: tuple[tuple[str, float], ...] = ()
+    sensors: tuple[str, ...],
+    world: str = DEFAULT_WORLD,
+    temperatures: tuple[tuple[str, float], ...] = (),
+    files: dict[str, str] | None = None,
 ) -> str:
-    """Digest of what a pipeline episode segments with: ``world``'s shipped weights of
-    ``sensors`` (:func:`weights_digest`) and the T each detector runs at, the job's
-    ``temperatures`` or else the world's (two Ts can give the same tables and different frames)."""
+    """Digest of what a pipeline episode segments with: the weights of ``sensors``
+    (:func:`weights_digest`: ``world``'s shipped, or the what-if ``files``) and the T each
+    detector runs at, the job's ``temperatures`` or else the world's (two Ts can give the same
+    tables and different frames)."""
     t, wt = dict(temperatures), worlds.get(world).temperature
-    h = hashlib.sha1(weights_digest(sensors, world).encode())
+    h = hashlib.sha1(weights_digest(sensors, world, files).encode())
     for n in sorted(sensors):
         h.update(f"{n}:T={float(t.get(n, wt[n]))!r}".encode())
     return h.hexdigest()[:16]
