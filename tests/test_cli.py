@@ -426,6 +426,26 @@ def test_episode_and_compare_refuse_a_bad_what_if_before_any_sample(command, arg
     assert out.stderr.startswith(f"litterlab: error: {said}"), out.stderr
 
 
+def test_compare_samples_a_sensor_at_another_rate_as_episode_does():
+    """``compare --rates sonar=5`` runs each episode as ``episode --rates sonar=5`` does (the same
+    distance, seed 0), names the rate in its header and JSON, and refuses a rate that does not
+    divide the clock in one line."""
+    common = ["--planner", "lawnmower", "--max-distance", "60", "--json"]
+    one = json.loads(run("episode", *common, "--rates", "sonar=5").stdout)
+    paper = json.loads(run("episode", *common).stdout)
+    assert one["distance"] != paper["distance"]  # the rate changes the search
+    args = ["compare", "--scenes", "scene1", "--strategies", "lawnmower", "--seeds", "1", "--max-distance", "60"]
+    out = run(*args, "--rates", "sonar=5", "--json")
+    assert out.returncode == 0, out.stderr
+    d = json.loads(out.stdout)
+    assert d["rates_hz"] == {"sonar": 5.0}
+    assert d["summary"][0]["median"] == pytest.approx(one["distance_all_found"], abs=0.005)  # episode rounds to cm
+    assert "sonar at 5 Hz" in run(*args, "--rates", "sonar=5", "--quiet").stdout
+    out = run(*args, "--rates", "sonar=7")
+    assert out.returncode == 2
+    assert out.stderr.startswith("litterlab: error: --rates['sonar'] = 7 Hz must divide the 60 Hz clock"), out.stderr
+
+
 def test_a_what_if_network_on_tables_not_calibrated_from_it_is_noted(tmp_path):
     """``--weights`` on another network's tables runs (a what-if too) but says so: tables
     without a what-if in ``meta`` are the shipped network's; the same file, or the same bytes

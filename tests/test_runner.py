@@ -10,7 +10,7 @@ import pytest
 import litterlab as ll
 from litterlab.experiments.claims import SweepJob
 from litterlab.experiments.episodes import EpisodeJob
-from litterlab.experiments.runner import JsonLines, job_key, run_jobs
+from litterlab.experiments.runner import WHEN_SET, JsonLines, job_key, run_jobs
 from litterlab.experiments.sweep import Job
 
 #: For each keyed field of a job, another value it could take.
@@ -29,6 +29,7 @@ EPISODE_CHANGES = {
     "planner_settings": lambda j: '{"alpha": 6.0}',
     "tables": lambda j: "another table digest",
     "weights": lambda j: "another weights digest",
+    "rates": lambda j: (("sonar", 5.0),),
     "version": lambda j: "0.0.0",
 }
 
@@ -93,6 +94,39 @@ def test_a_what_if_detectors_digest_is_its_files_content(tmp_path):
         EpisodeJob.make(scene, "active", weight_files={"sonar": copy})
     with pytest.raises(ValueError, match="weights names sonar, which the episode does not use"):
         EpisodeJob.make(scene, "active", measurement="pipeline", sensors=("camera",), weight_files={"sonar": copy})
+
+
+@dataclasses.dataclass(frozen=True)
+class _Before:
+    a: int
+
+
+@dataclasses.dataclass(frozen=True)
+class _After:
+    a: int
+    b: float = dataclasses.field(default=0.0, metadata={"key": WHEN_SET})
+
+
+def test_a_setting_added_later_keys_only_where_set():
+    """A field added after results were cached enters the key only where it is set: a job at its
+    default keys as the job before the field existed, so the cache stays valid."""
+    assert job_key(_After(1)) == job_key(_Before(1))
+    assert job_key(_After(1, 2.0)) != job_key(_After(1))
+
+
+def test_an_episode_jobs_rates_are_checked_and_the_paper_rate_is_no_change():
+    scene = ll.Scene.paper("scene1")
+    base = EpisodeJob.make(scene, "lawnmower")
+    at_paper = EpisodeJob.make(scene, "lawnmower", rates={"sonar": 20.0, "camera": 15})
+    assert at_paper.rates == ()
+    assert job_key(at_paper) == job_key(base)
+    slow = EpisodeJob.make(scene, "lawnmower", rates={"sonar": 5})
+    assert slow.rates == (("sonar", 5.0),)
+    assert job_key(slow) != job_key(base)
+    with pytest.raises(ValueError, match="must divide the 60 Hz clock"):
+        EpisodeJob.make(scene, "lawnmower", rates={"sonar": 7})
+    with pytest.raises(ValueError, match="rates names sonar, not a sensor of this episode"):
+        EpisodeJob.make(scene, "lawnmower", sensors=("camera",), rates={"sonar": 5})
 
 
 def test_every_setting_of_a_sweep_job_is_in_its_key():

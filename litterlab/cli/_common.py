@@ -106,6 +106,18 @@ def rates(text: str) -> dict[str, float]:
     return pairs(text, float, "SENSOR=HZ pairs (sonar=5,camera=15)")
 
 
+def add_rates(p: argparse.ArgumentParser) -> None:
+    """``--rates SENSOR=HZ[,...]``: sensors sampled at another rate than the paper's."""
+    p.add_argument(
+        "--rates",
+        type=rates,
+        default=None,
+        metavar="SENSOR=HZ[,...]",
+        help="sample a sensor at another rate, SENSOR=HZ pairs such as sonar=5 (a what-if beyond the paper; a rate "
+        "divides the 60 Hz clock; default the paper's, camera 15 Hz, sonar 20 Hz)",
+    )
+
+
 def weights(text: str) -> dict[str, str]:
     """``--weights sonar=PATH.pt[,camera=PATH.pt]``: ``{sensor: path}``, or an argparse error."""
     return pairs(text, str, "SENSOR=PATH.pt pairs (sonar=what_if.pt)")

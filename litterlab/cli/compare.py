@@ -13,7 +13,7 @@ from ..episode.measurement import MEASUREMENTS
 from ..experiments.comparison import STRATEGIES
 from ..experiments.settings import N_SEEDS
 from ..world.specs import SCENE_SPECS
-from ._common import add_world, folder_tables, json_line, mismatch_notes, weights
+from ._common import add_rates, add_world, folder_tables, json_line, mismatch_notes, weights
 
 
 def add(sub) -> None:
@@ -56,6 +56,7 @@ def add(sub) -> None:
         metavar="SENSOR=PATH.pt[,...]",
         help="pipeline mode: segment with this detector (`litterlab train --out PATH.pt`) instead of the world's",
     )
+    add_rates(p)
     p.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
     add_world(p)
     p.add_argument("--json", action="store_true", help="print one JSON object (and draw no progress bar)")
@@ -96,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
         measurement=args.measurement,
         models=models,
         weights=args.weights,
+        rates=args.rates,
     )
     summary = summarise(rows)
     if args.json:
@@ -104,6 +106,8 @@ def run(args: argparse.Namespace) -> int:
             out["tables"] = files
         if args.weights:
             out["weights"] = dict(args.weights)
+        if args.rates:
+            out["rates_hz"] = dict(args.rates)
         print(json_line(out))
         return 0
     seeds = "seed 0" if args.seeds == 1 else f"seeds 0-{args.seeds - 1}"
@@ -115,6 +119,7 @@ def run(args: argparse.Namespace) -> int:
     rule = args.rule or get(args.world).rule
     tables = "".join(f", {n} tables from {args.tables}" for n in files)
     tables += "".join(f", {n} detector {f}" for n, f in (args.weights or {}).items())
+    tables += "".join(f", {n} at {hz:g} Hz" for n, hz in (args.rates or {}).items())
     print(
         f"{args.world} world, {how}, rule {rule}{tables}, sensors {args.sensors}, {seeds}, episodes capped at "
         f"{args.max_distance:g} m"
@@ -125,7 +130,7 @@ def run(args: argparse.Namespace) -> int:
             f"{s['scene']:<12} {s['strategy']:<20} {s['median']:>9.1f} {s['q1']:>7.1f}-{s['q3']:<7.1f} "
             f"{s['all_found']:>5}/{s['n']}"
         )
-    if "lawnmower" in names:
+    if "lawnmower" in names and len(names) > 1:
         print("\nmedian distance to find all, relative to the lawnmower:")
         base = {s["scene"]: s["median"] for s in summary if s["strategy"] == "lawnmower"}
         for r in ratio_table(summary):

@@ -13,7 +13,7 @@ from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.active import TRAVEL, TRAVEL_D0, TRAVEL_LAMBDA, UTILITIES
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.specs import SCENE_SPECS
-from ._common import add_world, bounds, folder_tables, json_line, mismatch_notes, rates, scene, weights
+from ._common import add_rates, add_world, bounds, folder_tables, json_line, mismatch_notes, scene, weights
 
 
 def add(sub) -> None:
@@ -30,14 +30,7 @@ def add(sub) -> None:
         "(default: the world's, active-paper: eq. 6 as the paper writes it)",
     )
     p.add_argument("--sensors", default="camera,sonar", help="comma-separated: camera, sonar (default both)")
-    p.add_argument(
-        "--rates",
-        type=rates,
-        default=None,
-        metavar="SENSOR=HZ[,...]",
-        help="sample a sensor at another rate, SENSOR=HZ pairs such as sonar=5 (a what-if beyond the paper; a rate "
-        "divides the 60 Hz clock; default the paper's, camera 15 Hz, sonar 20 Hz)",
-    )
+    add_rates(p)
     _planner_options(p)
     p.add_argument("--seed", type=int, default=0, help="the episode's seed: sensor noise and detections (default 0)")
     p.add_argument(

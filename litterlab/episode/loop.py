@@ -180,26 +180,36 @@ def run_episode(
     return res
 
 
-def _sensors_at(names: Sequence[str], rates: dict[str, float] | None = None) -> dict[str, Sensor]:
-    """The paper's sensors called ``names``, each sampled at ``rates[name]`` Hz where given (a
-    rate that divides the episode clock; a name the episode does not use is refused)."""
+def checked_rates(names: Sequence[str], rates: dict[str, float] | None) -> dict[str, float]:
+    """``rates`` (``{sensor: Hz}``) for an episode of the sensors ``names``, each checked: a
+    rate that divides the episode clock, for a sensor the episode uses; else one ``ValueError``."""
     if rates is not None and not isinstance(rates, dict):
         raise ValueError(f"rates must be a dict {{sensor: Hz}}, got {type(rates).__name__}")
     rates = dict(rates or {})
     stray = [n for n in rates if n not in names]
     if stray:
         raise ValueError(f"rates names {', '.join(map(str, stray))}, not a sensor of this episode ({', '.join(names)})")
+    out = {}
+    for n, hz in rates.items():
+        out[n] = rate = v.finite(f"rates[{n!r}]", hz, 0.0, CLOCK_HZ, lo_open=True)
+        try:
+            ticks(rate)  # a whole number of clock ticks between samples
+        except ValueError:
+            raise ValueError(
+                f"rates[{n!r}] = {rate:g} Hz must divide the {CLOCK_HZ} Hz clock ({CLOCK_DIVISORS})"
+            ) from None
+    return out
+
+
+def _sensors_at(names: Sequence[str], rates: dict[str, float] | None = None) -> dict[str, Sensor]:
+    """The paper's sensors called ``names``, each sampled at ``rates[name]`` Hz where given
+    (:func:`checked_rates`)."""
+    rates = checked_rates(names, rates)
     sensors: dict[str, Sensor] = {}
     for n in names:
         sensors[n] = s = make_sensor(n)
         if n in rates:
-            s.rate = v.finite(f"rates[{n!r}]", rates[n], 0.0, CLOCK_HZ, lo_open=True)
-            try:
-                ticks(s.rate)  # a whole number of clock ticks between samples
-            except ValueError:
-                raise ValueError(
-                    f"rates[{n!r}] = {s.rate:g} Hz must divide the {CLOCK_HZ} Hz clock ({CLOCK_DIVISORS})"
-                ) from None
+            s.rate = rates[n]
     return sensors
 
 

@@ -5,7 +5,8 @@ changes its result a field of it.
 (:mod:`.claims`) and ``litterlab compare`` (:mod:`.compare`) hand the runner. It carries the
 scene itself (its JSON), the planner by name and overrides, the sensors, the measurement mode,
 the detection rule, the world, the seed and the cap, the detectors' temperatures where they
-differ from the shipped ones, what-if detector weights in their place (pipeline mode), and
+differ from the shipped ones, what-if detector weights in their place (pipeline mode), sensor
+rates other than the paper's, and
 digests of what it reads besides its settings — the sensor tables and, in pipeline mode, the
 detector weights' content — so its :func:`~.runner.job_key` changes with any of them.
 """
@@ -22,15 +23,16 @@ from typing import Any
 from .._util.paths import weights_path
 from .._version import __version__
 from ..detect.rules import DEFAULT_RULE
-from ..episode.loop import MAX_DISTANCE, checked_max_distance, run_episode
+from ..episode.loop import MAX_DISTANCE, checked_max_distance, checked_rates, run_episode
 from ..episode.result import EpisodeResult
 from ..mapping.sensor_models import SensorModel
 from ..planning.base import Planner
 from ..planning.factory import make_planner
 from ..world import worlds
 from ..world.scene import Scene
-from ..world.sensors import SENSORS
+from ..world.sensors import SENSORS, make_sensor
 from ..world.worlds import DEFAULT_WORLD
+from .runner import WHEN_SET
 
 
 @dataclass(frozen=True)
@@ -60,6 +62,9 @@ class EpisodeJob:
     #: ``((sensor, path), ...)``: what-if weights (``litterlab train --out``) a pipeline episode
     #: segments with in place of the world's; their content's digest is in ``weights``.
     weight_files: tuple[tuple[str, str], ...] = field(default=(), metadata={"key": False})
+    #: ``((sensor, Hz), ...)``: sensors sampled at another rate than the paper's (``run_episode``'s
+    #: ``rates``), beyond the paper; keyed only where set (:data:`~.runner.WHEN_SET`).
+    rates: tuple[tuple[str, float], ...] = field(default=(), metadata={"key": WHEN_SET})
 
     @classmethod
     def make(
@@ -76,6 +81,9 @@ class EpisodeJob:
         if unused:
             raise ValueError(f"weights names {', '.join(unused)}, which the episode does not use")
         settings["weight_files"] = tuple(sorted((n, str(p)) for n, p in files.items()))
+        # a sensor at its paper rate is no change: left out, so the job keys as the paper's
+        rates = checked_rates(list(settings.get("sensors", cls.sensors)), dict(settings.get("rates") or ()))
+        settings["rates"] = tuple(sorted((n, hz) for n, hz in rates.items() if hz != make_sensor(n).rate))
         if settings.get("rule") is None:
             settings["rule"] = worlds.get(settings.get("world", DEFAULT_WORLD)).rule
         job = cls(json.dumps(scene.to_dict(inline_points=True)), planner, models=models, **settings)
@@ -126,6 +134,7 @@ class EpisodeJob:
             models=self.sensor_models() if self.models is not None or self.temperatures else None,
             detectors=detectors,
             world=self.world,
+            rates=dict(self.rates) or None,
         )
 
 

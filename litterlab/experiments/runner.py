@@ -50,15 +50,25 @@ class Store(Protocol):
     def add(self, key: str, result: Any) -> None: ...
 
 
+#: A field's ``metadata["key"]`` for a setting added after results were cached: it enters the
+#: key only where it differs from its default, so a job at the default keys as it did before
+#: the field existed and its cached result stays valid.
+WHEN_SET = "when-set"
+
+
 def job_key(job: Any, length: int = 16) -> str:
     """A job's cache key: the hex SHA-1 of its keyed fields as sorted JSON (fields declared with
-    ``metadata={"key": False}`` are left out: they must be covered by a digest field instead)."""
+    ``metadata={"key": False}`` are left out: they must be covered by a digest field instead;
+    those with ``metadata={"key": WHEN_SET}`` count only where set, :data:`WHEN_SET`)."""
     if not is_dataclass(job) or isinstance(job, type):
         raise TypeError(f"a job is a dataclass instance, got {type(job).__name__}")
     d = {}
     for f in fields(job):
-        if f.metadata.get("key", True):
-            val = getattr(job, f.name)
+        keyed = f.metadata.get("key", True)
+        val = getattr(job, f.name)
+        if keyed == WHEN_SET and val == f.default:
+            continue
+        if keyed:
             d[f.name] = asdict(val) if is_dataclass(val) and not isinstance(val, type) else val
     return hashlib.sha1(json.dumps(d, sort_keys=True).encode()).hexdigest()[:length]
 
