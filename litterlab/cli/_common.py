@@ -118,6 +118,23 @@ def add_rates(p: argparse.ArgumentParser) -> None:
     )
 
 
+def add_what_if(p: argparse.ArgumentParser) -> None:
+    """``--tables DIR`` and ``--weights SENSOR=PATH.pt``: a what-if detector's tables and network."""
+    p.add_argument(
+        "--tables",
+        metavar="DIR",
+        help="run with the sensor tables `litterlab calibrate --out DIR` wrote there (a what-if; a sensor without "
+        "tables there keeps the world's)",
+    )
+    p.add_argument(
+        "--weights",
+        type=weights,
+        default=None,
+        metavar="SENSOR=PATH.pt[,...]",
+        help="pipeline mode: segment with this detector (`litterlab train --out PATH.pt`) instead of the world's",
+    )
+
+
 def weights(text: str) -> dict[str, str]:
     """``--weights sonar=PATH.pt[,camera=PATH.pt]``: ``{sensor: path}``, or an argparse error."""
     return pairs(text, str, "SENSOR=PATH.pt pairs (sonar=what_if.pt)")

@@ -13,7 +13,7 @@ from ..episode.measurement import MEASUREMENTS
 from ..experiments.comparison import STRATEGIES
 from ..experiments.settings import N_SEEDS
 from ..world.specs import SCENE_SPECS
-from ._common import add_rates, add_world, folder_tables, json_line, mismatch_notes, weights
+from ._common import add_rates, add_what_if, add_world, folder_tables, json_line, mismatch_notes
 
 
 def add(sub) -> None:
@@ -43,19 +43,7 @@ def add(sub) -> None:
     p.add_argument(
         "--rule", choices=RULES, default=None, help="what counts as a detection (episode --rule); default the world's"
     )
-    p.add_argument(
-        "--tables",
-        metavar="DIR",
-        help="run with the sensor tables `litterlab calibrate --out DIR` wrote there (a what-if; a sensor without "
-        "tables there keeps the world's)",
-    )
-    p.add_argument(
-        "--weights",
-        type=weights,
-        default=None,
-        metavar="SENSOR=PATH.pt[,...]",
-        help="pipeline mode: segment with this detector (`litterlab train --out PATH.pt`) instead of the world's",
-    )
+    add_what_if(p)
     add_rates(p)
     p.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
     add_world(p)

@@ -13,7 +13,7 @@ from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.active import TRAVEL, TRAVEL_D0, TRAVEL_LAMBDA, UTILITIES
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.specs import SCENE_SPECS
-from ._common import add_rates, add_world, bounds, folder_tables, json_line, mismatch_notes, scene, weights
+from ._common import add_rates, add_what_if, add_world, bounds, folder_tables, json_line, mismatch_notes, scene
 
 
 def add(sub) -> None:
@@ -49,19 +49,7 @@ def add(sub) -> None:
         "litter confidence >= the threshold chosen on validation (validated); default the world's",
     )
     add_world(p)
-    p.add_argument(
-        "--tables",
-        metavar="DIR",
-        help="run with the sensor tables `litterlab calibrate --out DIR` wrote there (a what-if; a sensor "
-        "without tables there keeps the world's)",
-    )
-    p.add_argument(
-        "--weights",
-        type=weights,
-        default=None,
-        metavar="SENSOR=PATH.pt[,...]",
-        help="pipeline mode: segment with this detector (`litterlab train --out PATH.pt`) instead of the world's",
-    )
+    add_what_if(p)
     p.add_argument(
         "--max-distance",
         type=float,
