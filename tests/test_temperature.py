@@ -3,6 +3,7 @@
 import json
 import math
 
+import numpy as np
 import pytest
 
 import litterlab as ll
@@ -35,7 +36,12 @@ def tiny(tmp_path, monkeypatch):
     monkeypatch.setattr(fit, "CAP", 8.0)
     monkeypatch.setattr(fit, "fit_path", lambda: tmp_path / "fit.json")
     analytic = {s: ll.SensorModel.analytic(s) for s in ("camera", "sonar")}
-    monkeypatch.setattr(fit, "tables_at", lambda s, t, world=None: analytic[s].truncated(30.0 / t))
+    # a what-if's tables (from a folder) reach half as far, so a test can tell them apart
+    monkeypatch.setattr(
+        fit,
+        "tables_at",
+        lambda s, t, world=None, folder=None: analytic[s].truncated((30.0 if folder is None else 15.0) / t),
+    )
 
 
 @pytest.fixture
@@ -52,6 +58,12 @@ def test_infer_t_cli_reports_both_stages_and_rejects_bad_input(tiny, tmp_path, c
     d = json.loads((tmp_path / "fit.json").read_text())
     assert f"T_camera = {d['chosen']['camera']:g}, T_sonar = {d['chosen']['sonar']:g}" in out
     assert "pipeline stage over T_sonar 1, 3, after the model stage's 2 x 2 grid" in out
+    assert out.startswith("wrote ")
+    # a record under the current key is kept, unless --recompute
+    assert main(["infer-t", "--quiet"]) == 0
+    assert capsys.readouterr().out.startswith(f"kept {tmp_path / 'fit.json'}, current: its key matches")
+    assert main(["infer-t", "--quiet", "--recompute"]) == 0
+    assert capsys.readouterr().out.startswith("wrote ")
     assert main(["infer-t", "--workers", "0"]) == 2
     assert "--workers" in capsys.readouterr().err
 
@@ -90,6 +102,85 @@ def test_the_pipeline_stage_runs_the_detectors_at_its_temperatures(monkeypatch):
         assert dict(job.temperatures) == {s: t for s, t in (("camera", tc), ("sonar", ts)) if t is not None}
         assert job.models is None  # the tables calibrated at those T, not given
     assert {ts for label, (_tc, ts), *_ in items if label == "fused"} == set(fit.PIPELINE_SONAR)
+
+
+@pytest.fixture
+def what_if(tmp_path):
+    """A what-if paper sonar and the folder its calibration would write: the shipped network and
+    sweep record, copied (what the fit reads of them)."""
+    import shutil
+
+    from litterlab._util.paths import weights_path
+    from litterlab.mapping.calibrate import sweep_path
+
+    folder = tmp_path / "what_if"
+    folder.mkdir()
+    shutil.copy(weights_path("sonar", "paper"), folder / "sonar.pt")
+    shutil.copy(sweep_path("sonar", "paper"), folder / "sweep_sonar.npz")
+    return {"sonar": str(folder / "sonar.pt")}, folder
+
+
+def test_a_what_if_fit_runs_the_same_fit_on_its_tables_and_writes_only_its_own_record(tiny, what_if, tmp_path):
+    weights, folder = what_if
+    out = fit.infer_temperature(progress=False, weights=weights, tables=folder, out=tmp_path / "wi.json")
+    assert out["what_if"] == {"weights": weights, "tables": str(folder)}
+    assert json.loads((tmp_path / "wi.json").read_text())["chosen"] == out["chosen"]
+    assert not (tmp_path / "fit.json").exists()  # the shipped fit is not touched
+    assert out["key"] == fit.fit_key()  # keyed by content: the shipped files copied key as the declared fit
+    wi = fit.WhatIf.make(weights, folder)
+    analytic = ll.SensorModel.analytic("sonar")
+    for _label, (_tc, ts), _seed, job in fit.jobs(wi):
+        if ts is not None:  # the sonar's tables are the what-if's, the camera's the world's
+            assert np.array_equal(job.models["sonar"].flat_tp, analytic.truncated(15.0 / ts).flat_tp)
+    assert fit.fit_key(wi) == out["key"]
+
+
+def test_a_what_if_fits_pipeline_stage_segments_with_its_network_on_its_tables(what_if, monkeypatch):
+    """Each sonar curve runs the what-if network at its T on the tables from its sweep record at
+    that T; camera alone is the declared fit's own episode (the same key)."""
+    from litterlab.experiments.runner import job_key
+    from litterlab.mapping.calibrate import tables_at
+
+    weights, folder = what_if
+    monkeypatch.setattr(fit, "PIPELINE_SONAR", (1.0, 18.0))
+    wi = fit.WhatIf.make(weights, folder)
+    items, declared = fit.pipeline_jobs(4.0, wi), fit.pipeline_jobs(4.0)
+    for (label, (tc, ts), _seed, job), (*_, own) in zip(items, declared, strict=True):
+        if label == "camera":
+            assert job_key(job) == job_key(own)
+            continue
+        assert job.weight_files == (("sonar", weights["sonar"]),)
+        assert dict(job.temperatures)["sonar"] == ts
+        assert np.array_equal(job.models["sonar"].flat_tp, tables_at("sonar", ts, folder=folder).flat_tp)
+        if tc is not None:
+            assert np.array_equal(job.models["camera"].flat_tp, tables_at("camera", tc).flat_tp)
+        # the shipped network copied keys as the shipped one, but its tables are given, not calibrated
+        assert job.weights == own.weights
+
+
+@pytest.mark.parametrize(
+    ("kw", "said"),
+    [
+        ({"tables": "x"}, "a what-if T fit needs both weights"),
+        ({"out": "x.json"}, "out is a what-if's record"),
+        ({"weights": {"sonar": "w.pt"}, "tables": "x"}, "give out, a file for its fit"),
+    ],
+)
+def test_a_what_if_fit_is_refused_before_any_episode(kw, said):
+    with pytest.raises(ValueError, match=said):
+        fit.infer_temperature(progress=False, **kw)
+
+
+def test_a_what_if_fit_needs_its_sweep_record_and_its_own_file(what_if, tmp_path, capsys):
+    from litterlab.cli import main
+
+    weights, folder = what_if
+    with pytest.raises(ValueError, match="out is the shipped fit"):
+        fit.infer_temperature(weights=weights, tables=folder, out=fit.fit_path())
+    (folder / "sweep_sonar.npz").unlink()
+    assert main(["infer-t", "--weights", f"sonar={weights['sonar']}", "--tables", str(folder), "--out", "x.json"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"litterlab: error: no sonar sweep record in {folder} (sweep_sonar.npz); write one"), err
 
 
 def test_the_shipped_temperature_is_the_committed_fits_choice():

@@ -88,9 +88,11 @@ def rates(
     return t, f
 
 
-def threshold_path(sensor: str, world: str | World = DEFAULT_WORLD) -> Path:
-    """``data/worlds/WORLD/results/threshold_SENSOR.json``: the validated rule's threshold."""
-    return worlds.get(world).results / f"threshold_{sensor}.json"
+def threshold_path(sensor: str, world: str | World = DEFAULT_WORLD, folder: str | Path | None = None) -> Path:
+    """``data/worlds/WORLD/results/threshold_SENSOR.json``: the validated rule's threshold; or the
+    same name in ``folder``, a what-if's (``litterlab calibrate --weights PATH.pt --out DIR``)."""
+    name = f"threshold_{sensor}.json"
+    return Path(folder) / name if folder is not None else worlds.get(world).results / name
 
 
 def choose_threshold(
@@ -145,11 +147,11 @@ def choose_threshold(
     return rec
 
 
-def threshold_record(sensor: str, world: str | World = DEFAULT_WORLD) -> dict:
+def threshold_record(sensor: str, world: str | World = DEFAULT_WORLD, folder: str | Path | None = None) -> dict:
     """The record :func:`choose_threshold` wrote for ``sensor`` in ``world`` (grid, ``t``, ``f``,
-    ``J``, the choice and the T it was chosen at); one ``ValueError`` naming the command when
-    there is none."""
-    path = threshold_path(sensor, world)
+    ``J``, the choice and the T it was chosen at; in ``folder``, a what-if's); one ``ValueError``
+    naming the command when there is none."""
+    path = threshold_path(sensor, world, folder)
     if not path.is_file():
         raise ValueError(
             f"no validated threshold for the {sensor} in the {worlds.get(world).name} world ({path}); "
@@ -168,6 +170,7 @@ def threshold_at(sensor: str, world: str | World, temperature: float) -> float |
     return float(rec["threshold"]) if math.isclose(float(rec["temperature"]), temperature) else None
 
 
-def load_threshold(sensor: str, world: str | World = DEFAULT_WORLD) -> float:
-    """The validated threshold chosen for ``sensor`` in ``world`` (:func:`choose_threshold`)."""
-    return float(threshold_record(sensor, world)["threshold"])
+def load_threshold(sensor: str, world: str | World = DEFAULT_WORLD, folder: str | Path | None = None) -> float:
+    """The validated threshold chosen for ``sensor`` in ``world`` (:func:`choose_threshold`; in
+    ``folder``, a what-if's)."""
+    return float(threshold_record(sensor, world, folder)["threshold"])

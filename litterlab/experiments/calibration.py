@@ -212,12 +212,8 @@ def output_paths(sensor: str, world: str | World = DEFAULT_WORLD, out: str | Pat
     :func:`~litterlab.mapping.sensor_models.default_path`) or, with ``out``, the same names in
     that folder."""
     wld = worlds.get(world)
-    sweep, threshold = sweep_path(sensor, wld), threshold_path(sensor, wld)
-    if out is None:
-        return {"sweep": sweep, "threshold": threshold, "tables": {r: default_path(sensor, r, wld) for r in RULES}}
-    folder = Path(out)
-    tables = {r: tables_file(folder, sensor, r, wld) for r in RULES}
-    return {"sweep": folder / sweep.name, "threshold": folder / threshold.name, "tables": tables}
+    tables = {r: default_path(sensor, r, wld) if out is None else tables_file(out, sensor, r, wld) for r in RULES}
+    return {"sweep": sweep_path(sensor, wld, out), "threshold": threshold_path(sensor, wld, out), "tables": tables}
 
 
 def calibrate(

@@ -51,6 +51,8 @@ import hashlib
 import json
 import math
 import sys
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -119,20 +121,61 @@ def _grid_pairs(cameras: tuple[float, ...], sonars: tuple[float, ...]) -> list[t
     return [(tc, ts) for tc in cameras for ts in sonars]
 
 
+@dataclass(frozen=True)
+class WhatIf:
+    """A what-if detector the fit runs in the world's detector's place, beyond the declared fit:
+    ``weights`` (``{sensor: PATH.pt}``, ``litterlab train --out``) and ``folder``, where
+    ``litterlab calibrate --weights PATH.pt --out DIR`` wrote each one's sweep record, the tables
+    at every T come from."""
+
+    weights: tuple[tuple[str, str], ...]
+    folder: str
+
+    @classmethod
+    def make(cls, weights: Mapping[str, str | Path], folder: str | Path) -> WhatIf:
+        """The what-if, checked: each sensor's network loads and its sweep record is in
+        ``folder`` (one ``ValueError`` each, before any episode)."""
+        from ..detect import load_detector
+
+        if not weights:
+            raise ValueError("weights names no detector")
+        for n, path in weights.items():
+            load_detector(n, path=path, world=WORLD)
+            if not sweep_path(n, WORLD, folder).is_file():
+                raise ValueError(
+                    f"no {n} sweep record in {folder} ({sweep_path(n, WORLD, folder).name}); write one with "
+                    f"`litterlab calibrate --sensor {n} --weights {path} --out {folder}`"
+                )
+        return cls(tuple(sorted((n, str(p)) for n, p in weights.items())), str(folder))
+
+    def folder_of(self, sensor: str) -> str | None:
+        """Where ``sensor``'s sweep record is: the what-if's folder, or None (the world's)."""
+        return self.folder if sensor in dict(self.weights) else None
+
+
 def _jobs(
     pairs: list[tuple[float, float]],
     measurement: str,
     seeds: tuple[int, ...] | None = None,
     curves: tuple[str, ...] = tuple(CURVES),
+    what_if: WhatIf | None = None,
 ) -> list[Item]:
     """Every episode of one stage at ``pairs``: ``(curve, (T_camera, T_sonar), seed, job)``, each
     of ``curves`` once per pair it depends on, for each of ``seeds`` (default :data:`SEEDS`).
     Model mode runs the pair's tables (:func:`~litterlab.mapping.calibrate.tables_at`); the
     pipeline runs the detectors at those T with the tables calibrated at them (the job's
-    ``temperatures``)."""
+    ``temperatures``). With ``what_if``, its sensors' tables come from its sweep records and the
+    pipeline segments with its networks (the job's ``weight_files``)."""
     wld = worlds.get(WORLD)
     scene = wld.scene(Scene.paper(SCENE))
     tables: dict[tuple[str, float], SensorModel] = {}
+    files = dict(what_if.weights) if what_if is not None else {}
+
+    def table(s: str, t: float) -> SensorModel:
+        if (s, t) not in tables:
+            tables[s, t] = tables_at(s, t, world=WORLD, folder=what_if.folder_of(s) if what_if else None)
+        return tables[s, t]
+
     out = []
     seeds = SEEDS if seeds is None else seeds
     for label in curves:
@@ -140,15 +183,17 @@ def _jobs(
         name = wld.planner_for(planner)
         for tc, ts in dict.fromkeys(_pair(label, tc, ts) for tc, ts in pairs):
             temps = tuple((s, t) for s, t in (("camera", tc), ("sonar", ts)) if t is not None)
+            models: dict[str, SensorModel] | None = None
             if measurement == PIPELINE_MEASUREMENT:
                 settings: dict[str, Any] = {"temperatures": temps}
-                models = None
+                mine = {s: files[s] for s in sensors if s in files}
+                if mine:  # a what-if network, and the tables calibrated from it at each T
+                    models = {s: table(s, t) for s, t in temps}
+                    if measurement == "pipeline":  # what the detectors are (a test's stage may run model mode)
+                        settings["weight_files"] = mine
             else:
                 settings = {}
-                for s, t in temps:
-                    if (s, t) not in tables:
-                        tables[s, t] = tables_at(s, t, world=WORLD)
-                models = {s: tables[s, t] for s, t in temps}
+                models = {s: table(s, t) for s, t in temps}
             for seed in seeds:
                 job = EpisodeJob.make(
                     scene,
@@ -166,14 +211,14 @@ def _jobs(
     return out
 
 
-def jobs() -> list[Item]:
+def jobs(what_if: WhatIf | None = None) -> list[Item]:
     """Every episode of the model stage: ``(curve, (T_camera, T_sonar), seed, job)``."""
-    return _jobs(_grid_pairs(GRID["camera"], GRID["sonar"]), MEASUREMENT)
+    return _jobs(_grid_pairs(GRID["camera"], GRID["sonar"]), MEASUREMENT, what_if=what_if)
 
 
-def pipeline_jobs(t_camera: float) -> list[Item]:
+def pipeline_jobs(t_camera: float, what_if: WhatIf | None = None) -> list[Item]:
     """Every episode of the pipeline stage, at ``T_camera = t_camera`` and :data:`PIPELINE_SONAR`."""
-    return _jobs(_grid_pairs((t_camera,), PIPELINE_SONAR), PIPELINE_MEASUREMENT)
+    return _jobs(_grid_pairs((t_camera,), PIPELINE_SONAR), PIPELINE_MEASUREMENT, what_if=what_if)
 
 
 def _summary(job: EpisodeJob) -> dict:
@@ -230,13 +275,14 @@ def scored(t_camera: float, t_sonar: float, m: dict[str, dict[str, float]]) -> d
     }
 
 
-def fit_key() -> str:
+def fit_key(what_if: WhatIf | None = None) -> str:
     """The fit's cache key: its settings, the paper world's sweep records at the grids'
-    temperatures, the detector weights (the pipeline stage's) and the package version."""
+    temperatures, the detector weights (the pipeline stage's) and the package version; a
+    what-if's sweep records and weights in its sensors' place."""
     settings = (GRID, PIPELINE_SONAR, SEEDS, MEASUREMENT, PIPELINE_MEASUREMENT, CAP, NEVER, TARGETS, CURVES, SCENE)
     h = hashlib.sha1(repr((*settings, __version__)).encode())
     for sensor in ("camera", "sonar"):
-        path = sweep_path(sensor, WORLD)
+        path = sweep_path(sensor, WORLD, what_if.folder_of(sensor) if what_if else None)
         if not path.is_file():
             h.update(b"missing")
             continue
@@ -245,7 +291,7 @@ def fit_key() -> str:
         keys = sorted(k for k in sw.detected_at if k[1] in temps)
         for a in (sw.ranges, sw.bearings, sw.present, *(sw.detected_at[k] for k in keys)):
             h.update(np.ascontiguousarray(a).tobytes())
-    h.update(weights_digest(("camera", "sonar"), WORLD).encode())
+    h.update(weights_digest(("camera", "sonar"), WORLD, dict(what_if.weights) if what_if else None).encode())
     return h.hexdigest()
 
 
@@ -258,6 +304,7 @@ def _stage(
     desc: str,
     seeds: tuple[int, ...] | None = None,
     given: dict[str, dict[str, float]] | None = None,
+    what_if: WhatIf | None = None,
 ) -> dict[str, Any]:
     """Run one stage's episodes (:func:`_jobs` at ``pairs``, for ``seeds``) and score its pairs:
     its table (per-pair medians, residuals and loss), its least-loss row and every pair tied with
@@ -265,7 +312,7 @@ def _stage(
     pair takes those medians for it."""
     given = given or {}
     run = tuple(lab for lab in CURVES if lab not in given)
-    items = _jobs(pairs, measurement, seeds, run)
+    items = _jobs(pairs, measurement, seeds, run, what_if)
     recs = run_jobs([j for *_, j in items], _summary, store=store, workers=workers, progress=progress, desc=desc)
     by: dict[tuple[str, float | None, float | None], list[dict]] = {}
     for (label, (tc, ts), _seed, _job), rec in zip(items, recs, strict=True):
@@ -280,22 +327,46 @@ def _stage(
     return {"table": table, "best": best, "tied": tied}
 
 
-def infer_temperature(progress: bool = True, workers: int = 1, save: bool = True) -> dict:
+def infer_temperature(
+    progress: bool = True,
+    workers: int = 1,
+    save: bool = True,
+    weights: Mapping[str, str | Path] | None = None,
+    tables: str | Path | None = None,
+    out: str | Path | None = None,
+    recompute: bool = False,
+) -> dict:
     """Run the fit, both stages (resumable: finished episodes are kept in a log beside the
     result), and return its record: the grids, the loss, each stage's per-pair medians and loss,
-    its least loss and ties, and the chosen pair (the pipeline stage's) with its residuals."""
-    store = JsonLines(fit_path().with_suffix(".partial.jsonl"))
+    its least loss and ties, and the chosen pair (the pipeline stage's) with its residuals. A
+    record already written under the fit's current key (:func:`fit_key`: its settings, sweep
+    records and weights) is returned as it is, unless ``recompute``.
+
+    ``weights`` (``{sensor: PATH.pt}``) and ``tables`` (the folder ``litterlab calibrate
+    --weights PATH.pt --out DIR`` wrote) run the same fit for a what-if detector, beyond the
+    declared one: what T the same curves, seeds and loss would choose for that network. Its
+    record goes to ``out`` (required: the shipped fit stays the shipped detectors'), which
+    names the what-if; nothing of the world changes."""
+    what_if = _what_if(weights, tables, out, save)
+    path = Path(out) if out is not None else fit_path()
+    if not recompute and path.is_file():
+        done = json.loads(path.read_text())
+        if done.get("key") == fit_key(what_if):
+            return done
+    store = JsonLines(path.with_suffix(".partial.jsonl"))
     pairs = _grid_pairs(GRID["camera"], GRID["sonar"])
-    model = _stage(pairs, MEASUREMENT, store, workers, progress, "T fit, model stage")
+    model = _stage(pairs, MEASUREMENT, store, workers, progress, "T fit, model stage", what_if=what_if)
     t_camera = model["best"]["T_camera"]
     pipeline = None
     if PIPELINE_SONAR:
         pipe_pairs = _grid_pairs((t_camera,), PIPELINE_SONAR)
-        stage = _stage(pipe_pairs, PIPELINE_MEASUREMENT, store, workers, progress, "T fit, pipeline stage")
+        stage = _stage(
+            pipe_pairs, PIPELINE_MEASUREMENT, store, workers, progress, "T fit, pipeline stage", what_if=what_if
+        )
         pipeline = {"measurement": PIPELINE_MEASUREMENT, "T_camera": t_camera, "T_sonar": list(PIPELINE_SONAR), **stage}
     best = (pipeline or model)["best"]
-    out = {
-        "key": fit_key(),
+    record = {
+        "key": fit_key(what_if),
         "world": WORLD,
         "scene": SCENE,
         "seeds": list(SEEDS),
@@ -308,10 +379,32 @@ def infer_temperature(progress: bool = True, workers: int = 1, save: bool = True
         "model": {"measurement": MEASUREMENT, **model},
         "pipeline": pipeline,
     }
+    if what_if is not None:
+        record["what_if"] = {"weights": dict(what_if.weights), "tables": what_if.folder}
     if save:
-        atomic_write_text(fit_path(), json.dumps(out, indent=1))
+        atomic_write_text(path, json.dumps(record, indent=1))
         store.remove()
-    return out
+    return record
+
+
+def _what_if(
+    weights: Mapping[str, str | Path] | None, tables: str | Path | None, out: str | Path | None, save: bool
+) -> WhatIf | None:
+    """:func:`infer_temperature`'s what-if, checked before any episode (None for the declared fit)."""
+    if weights is None and tables is None:
+        if out is not None:
+            raise ValueError("out is a what-if's record: give weights and tables (the declared fit writes its own)")
+        return None
+    if weights is None or tables is None:
+        raise ValueError(
+            "a what-if T fit needs both weights (its networks) and tables (the folder `litterlab calibrate "
+            "--weights PATH.pt --out DIR` wrote from them)"
+        )
+    if save and out is None:
+        raise ValueError("weights is a what-if detector: give out, a file for its fit (the shipped fit stays)")
+    if out is not None and Path(out).resolve() == fit_path().resolve():
+        raise ValueError(f"out is the shipped fit ({fit_path()}): give a what-if's file of its own")
+    return WhatIf.make(weights, tables)
 
 
 def load_fit() -> dict:

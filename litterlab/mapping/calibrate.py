@@ -130,9 +130,11 @@ class Sweep:
             raise ValueError(f"{path} is not a valid sweep record: {e}") from None
 
 
-def sweep_path(sensor: str, world: str | World = DEFAULT_WORLD) -> Path:
-    """``data/worlds/WORLD/results/sweep_SENSOR.npz``: the sweep record behind the tables."""
-    return worlds.get(world).results / f"sweep_{sensor}.npz"
+def sweep_path(sensor: str, world: str | World = DEFAULT_WORLD, folder: str | Path | None = None) -> Path:
+    """``data/worlds/WORLD/results/sweep_SENSOR.npz``: the sweep record behind the tables; or the
+    same name in ``folder``, a what-if's (``litterlab calibrate --weights PATH.pt --out DIR``)."""
+    name = f"sweep_{sensor}.npz"
+    return Path(folder) / name if folder is not None else worlds.get(world).results / name
 
 
 #: Temperatures at which every sweep frame is scored (the frames are rendered and the network
@@ -220,15 +222,30 @@ def estimate(k: np.ndarray, n: np.ndarray) -> np.ndarray:
 
 
 def tables_at(
-    sensor: str, temperature: float, rule: str | None = None, world: str | World = DEFAULT_WORLD
+    sensor: str,
+    temperature: float,
+    rule: str | None = None,
+    world: str | World = DEFAULT_WORLD,
+    folder: str | Path | None = None,
 ) -> SensorModel:
     """``world``'s ``sensor`` tables rebuilt from its shipped sweep record as measured at another
     of the recorded temperatures (:data:`SWEEP_TEMPERATURES` and the world's own) under ``rule``
     (default the world's): what the sensor would report with a cooler or hotter detector,
-    without rendering anything (the ``"validated"`` rule at the threshold chosen at the world's T)."""
+    without rendering anything (the ``"validated"`` rule at the threshold chosen at the world's T).
+    ``folder``: from a what-if detector's sweep record and threshold there instead
+    (``litterlab calibrate --weights PATH.pt --out DIR``)."""
     from ..detect.thresholds import load_threshold
 
     w = worlds.get(world)
     rule = check_rule(rule or w.rule)
-    tau = load_threshold(sensor, w) if rule not in FIXED_RULES else None
-    return tables_from_sweep(Sweep.load(sweep_path(sensor, w)).at(temperature, rule, tau), temperature)
+    tau = load_threshold(sensor, w, folder) if rule not in FIXED_RULES else None
+    path = sweep_path(sensor, w, folder)
+    if folder is not None and not path.is_file():
+        raise ValueError(
+            f"no {sensor} sweep record in {folder} ({path.name}); write one with `litterlab calibrate --sensor "
+            f"{sensor} --weights PATH.pt --out {folder}`"
+        )
+    model = tables_from_sweep(Sweep.load(path).at(temperature, rule, tau), temperature)
+    if folder is not None:
+        model.meta["world"] = w.name
+    return model
