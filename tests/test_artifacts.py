@@ -196,6 +196,7 @@ def test_calibrate_a_what_if_detector_into_a_folder_and_run_an_episode_on_it(tmp
     from litterlab.cli import main
     from litterlab.experiments.calibration import calibrate, output_paths
     from litterlab.mapping import tables_in
+    from litterlab.mapping.calibrate import tables_at
 
     src = REPO_DATA / "worlds" / "paper" / "models"
     what_if = tmp_data / "what_if" / "sonar_20.pt"
@@ -250,6 +251,26 @@ def test_calibrate_a_what_if_detector_into_a_folder_and_run_an_episode_on_it(tmp
         weights={"sonar": what_if},
     )
     assert (row.n_found, row.distance) == (d["n_found"], d["distance"])
+    # at another T: the network at that T on its tables rebinned from its own sweep record at it
+    hot = ["--temperatures", "sonar=24", "--weights", f"sonar={what_if}"]
+    assert main([*args, "--measurement", "pipeline", *hot]) == 0
+    d24 = json.loads(capsys.readouterr().out)
+    assert d24["tables"] == {"sonar": f"{files['sweep']} at T = 24"}
+    assert main([*cmp, "--measurement", "pipeline", *hot]) == 0
+    assert json.loads(capsys.readouterr().out)["temperatures"] == {"sonar": 24.0}
+    (row,) = compare(
+        "scene1",
+        "active-paper",
+        seeds=1,
+        sensors="sonar",
+        progress=False,
+        max_distance=2,
+        measurement="pipeline",
+        models={"sonar": tables_at("sonar", 24.0, folder=out)},
+        weights={"sonar": what_if},
+        temperatures=(("sonar", 24.0),),
+    )
+    assert (row.n_found, row.distance) == (d24["n_found"], d24["distance"])
     # the network without its tables runs, and says whose tables the map weighs it by
     assert (
         main(

@@ -446,6 +446,37 @@ def test_compare_samples_a_sensor_at_another_rate_as_episode_does():
     assert out.stderr.startswith("litterlab: error: --rates['sonar'] = 7 Hz must divide the 60 Hz clock"), out.stderr
 
 
+def test_a_detector_at_another_t_runs_on_its_tables_rebinned_at_that_t():
+    """``--temperatures sonar=T`` (episode and compare alike) takes the sonar's tables rebinned at
+    T from its sweep record and names them: at the world's own T that is the shipped episode, at
+    another T another one; a T the sweep did not record, or a sensor the run does not use, is one
+    line."""
+    import litterlab as ll
+    from litterlab.mapping.calibrate import sweep_path
+
+    own = float(ll.worlds.get("paper").temperature["sonar"])
+    common = ["--planner", "lawnmower", "--max-distance", "40", "--json"]
+    shipped = json.loads(run("episode", *common).stdout)
+    at_own = json.loads(run("episode", *common, "--temperatures", f"sonar={own:g}").stdout)
+    assert at_own["found_at"] == shipped["found_at"]
+    assert at_own["tables"] == {"sonar": f"{sweep_path('sonar', 'paper')} at T = {own:g}"}
+    assert at_own["temperatures"] == {"sonar": own}
+    hot = json.loads(run("episode", *common, "--temperatures", "sonar=24").stdout)
+    assert hot["found_at"] != shipped["found_at"]
+    args = ["compare", "--scenes", "scene1", "--strategies", "lawnmower", "--seeds", "1", "--max-distance", "40"]
+    d = json.loads(run(*args, "--temperatures", "sonar=24", "--json").stdout)
+    assert d["temperatures"] == {"sonar": 24.0}
+    assert d["summary"][0]["all_found"] == int(hot["distance_all_found"] is not None)
+    for bad, said in [
+        ("sonar=1.7", "--temperatures sonar=1.7: temperature 1.7 under rule 'paper' was not recorded"),
+        ("camera=1", None),
+    ]:
+        out = run("episode", "--temperatures", bad, "--sensors", "sonar")
+        assert out.returncode == 2
+        said = said or "--temperatures names camera, which this run does not use"
+        assert out.stderr.startswith(f"litterlab: error: {said}"), out.stderr
+
+
 def test_a_what_if_network_on_tables_not_calibrated_from_it_is_noted(tmp_path):
     """``--weights`` on another network's tables runs (a what-if too) but says so: tables
     without a what-if in ``meta`` are the shipped network's; the same file, or the same bytes

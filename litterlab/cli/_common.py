@@ -133,6 +133,14 @@ def add_what_if(p: argparse.ArgumentParser) -> None:
         metavar="SENSOR=PATH.pt[,...]",
         help="pipeline mode: segment with this detector (`litterlab train --out PATH.pt`) instead of the world's",
     )
+    p.add_argument(
+        "--temperatures",
+        type=temperatures,
+        default=None,
+        metavar="SENSOR=T[,...]",
+        help="run a detector at another T than the world's (a what-if), on its tables rebinned at that T from its "
+        "sweep record: --tables DIR's where DIR has one, else the world's (T one of the recorded 1-24)",
+    )
 
 
 def weights(text: str) -> dict[str, str]:
@@ -140,18 +148,44 @@ def weights(text: str) -> dict[str, str]:
     return pairs(text, str, "SENSOR=PATH.pt pairs (sonar=what_if.pt)")
 
 
+def temperatures(text: str) -> dict[str, float]:
+    """``--temperatures sonar=24[,camera=1]``: ``{sensor: T}``, or an argparse error."""
+    return pairs(text, float, "SENSOR=T pairs (sonar=24)")
+
+
 def folder_tables(args: argparse.Namespace) -> tuple[dict[str, Any] | None, dict[str, str]]:
-    """``--tables DIR``: the tables DIR holds for ``--sensors`` under the run's rule (``--rule``,
-    else the world's; :func:`~litterlab.mapping.sensor_models.tables_in`), and their files per
-    sensor, which the output names; ``(None, {})`` without the option."""
-    if not args.tables:
+    """``--tables DIR`` and ``--temperatures``: the tables DIR holds for ``--sensors`` under the
+    run's rule (``--rule``, else the world's; :func:`~litterlab.mapping.sensor_models.tables_in`)
+    and, for a sensor given a T, its tables rebinned at that T from its sweep record (DIR's
+    where DIR has one, else the world's: :func:`~litterlab.mapping.calibrate.tables_at`); and
+    the file each came from per sensor, which the output names. ``(None, {})`` without either."""
+    temps = getattr(args, "temperatures", None) or {}
+    if not args.tables and not temps:
         return None, {}
+    from ..mapping.calibrate import sweep_path, tables_at
     from ..mapping.sensor_models import tables_file, tables_in
+    from ..world.sensors import sensor_names
     from ..world.worlds import get
 
     rule = args.rule or get(args.world).rule
-    models = tables_in(args.tables, args.sensors, rule, args.world)
-    return models, {n: str(tables_file(args.tables, n, rule, args.world)) for n in models}
+    names = sensor_names(args.sensors.split(","))
+    unused = sorted(set(temps) - set(names))
+    if unused:
+        raise ValueError(f"--temperatures names {', '.join(unused)}, which this run does not use")
+    models: dict[str, Any] = {}
+    files: dict[str, str] = {}
+    if args.tables:
+        models = tables_in(args.tables, names, rule, args.world)
+        files = {n: str(tables_file(args.tables, n, rule, args.world)) for n in models}
+    for n, t in temps.items():
+        mine = args.tables is not None and sweep_path(n, args.world, args.tables).is_file()
+        folder = args.tables if mine else None
+        try:
+            models[n] = tables_at(n, t, rule, args.world, folder=folder)
+        except ValueError as e:
+            raise ValueError(f"--temperatures {n}={t:g}: {e}") from None
+        files[n] = f"{sweep_path(n, args.world, folder)} at T = {t:g}"
+    return models, files
 
 
 def mismatch_notes(weights: dict[str, str] | None, models: dict[str, Any] | None, sensors: str) -> list[str]:

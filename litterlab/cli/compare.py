@@ -86,6 +86,7 @@ def run(args: argparse.Namespace) -> int:
         models=models,
         weights=args.weights,
         rates=args.rates,
+        temperatures=tuple(sorted((args.temperatures or {}).items())),
     )
     summary = summarise(rows)
     if args.json:
@@ -96,6 +97,8 @@ def run(args: argparse.Namespace) -> int:
             out["weights"] = dict(args.weights)
         if args.rates:
             out["rates_hz"] = dict(args.rates)
+        if args.temperatures:
+            out["temperatures"] = dict(args.temperatures)
         print(json_line(out))
         return 0
     seeds = "seed 0" if args.seeds == 1 else f"seeds 0-{args.seeds - 1}"
@@ -105,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
         "pipeline": "pipeline mode (every sample rendered, segmented and thresholded)",
     }[args.measurement]
     rule = args.rule or get(args.world).rule
-    tables = "".join(f", {n} tables from {args.tables}" for n in files)
+    tables = "".join(f", {n} tables {f}" for n, f in files.items())
     tables += "".join(f", {n} detector {f}" for n, f in (args.weights or {}).items())
     tables += "".join(f", {n} at {hz:g} Hz" for n, hz in (args.rates or {}).items())
     print(
