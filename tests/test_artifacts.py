@@ -239,18 +239,11 @@ def test_calibrate_a_what_if_detector_into_a_folder_and_run_an_episode_on_it(tmp
     assert (c["tables"], c["weights"]) == (d["tables"], d["weights"])
     from litterlab.experiments.comparison import compare
 
-    (row,) = compare(
-        "scene1",
-        "active-paper",
-        seeds=1,
-        sensors="sonar",
-        progress=False,
-        max_distance=2,
-        measurement="pipeline",
-        models=back,
-        weights={"sonar": what_if},
-    )
-    assert (row.n_found, row.distance) == (d["n_found"], d["distance"])
+    def one(**kw):  # the episode above through the library's compare
+        (row,) = compare("scene1", "active-paper", 1, "sonar", False, max_distance=2, measurement="pipeline", **kw)
+        return row.n_found, row.distance
+
+    assert one(models=back, weights={"sonar": what_if}) == (d["n_found"], d["distance"])
     # at another T: the network at that T on its tables rebinned from its own sweep record at it
     hot = ["--temperatures", "sonar=24", "--weights", f"sonar={what_if}"]
     assert main([*args, "--measurement", "pipeline", *hot]) == 0
@@ -258,19 +251,8 @@ def test_calibrate_a_what_if_detector_into_a_folder_and_run_an_episode_on_it(tmp
     assert d24["tables"] == {"sonar": f"{files['sweep']} at T = 24"}
     assert main([*cmp, "--measurement", "pipeline", *hot]) == 0
     assert json.loads(capsys.readouterr().out)["temperatures"] == {"sonar": 24.0}
-    (row,) = compare(
-        "scene1",
-        "active-paper",
-        seeds=1,
-        sensors="sonar",
-        progress=False,
-        max_distance=2,
-        measurement="pipeline",
-        models={"sonar": tables_at("sonar", 24.0, folder=out)},
-        weights={"sonar": what_if},
-        temperatures=(("sonar", 24.0),),
-    )
-    assert (row.n_found, row.distance) == (d24["n_found"], d24["distance"])
+    at_24 = {"models": {"sonar": tables_at("sonar", 24.0, folder=out)}, "temperatures": (("sonar", 24.0),)}
+    assert one(**at_24, weights={"sonar": what_if}) == (d24["n_found"], d24["distance"])
     # the network without its tables runs, and says whose tables the map weighs it by
     assert (
         main(
