@@ -186,6 +186,24 @@ def test_calibrate_runs_in_a_world_whose_rule_is_the_validated_one(tmp_data):
     assert np.array_equal(again["validated"].tp_table, models["validated"].tp_table)
 
 
+def test_calibrate_from_the_shipped_sweep_into_a_folder_writes_every_file_there(tmp_path):
+    """``calibrate --from-sweep --out DIR`` rebins the shipped sweep into DIR: the tables, the
+    sweep record and the shipped threshold they were rebinned at, so the folder reads back
+    alone (``tables_at(folder=)`` under the validated rule) and matches the shipped tables."""
+    from litterlab.detect.thresholds import threshold_path
+    from litterlab.experiments.calibration import calibrate, output_paths
+    from litterlab.mapping.calibrate import tables_at
+
+    out = tmp_path / "re"
+    models = calibrate("sonar", progress=False, from_sweep=True, out=out)
+    files = output_paths("sonar", "paper", out)
+    assert files["threshold"].read_text() == threshold_path("sonar", "paper").read_text()
+    t = ll.worlds.get("paper").temperature["sonar"]
+    again = tables_at("sonar", t, "validated", folder=out)
+    assert np.array_equal(again.flat_tp, models["validated"].flat_tp)
+    assert np.array_equal(again.flat_tp, ll.SensorModel.load("sonar", "validated", "paper").flat_tp)
+
+
 @pytest.mark.slow
 def test_calibrate_a_what_if_detector_into_a_folder_and_run_an_episode_on_it(tmp_data, capsys):
     """``litterlab calibrate --weights PATH.pt --out DIR`` sweeps with that detector (the world's

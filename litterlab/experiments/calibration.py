@@ -43,7 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from .._util import validate as v
-from .._util.io import ensure_folder
+from .._util.io import atomic_write_text, ensure_folder
 from ..detect.rules import FIXED_RULES, RULES, kept_mask, recorded_rule
 from ..detect.thresholds import choose_threshold, confidence_image, threshold_at, threshold_path
 from ..mapping.calibrate import SWEEP_TEMPERATURES, Sweep, sweep_path, table_extent, tables_from_sweep
@@ -269,9 +269,11 @@ def calibrate(
         sweep = Sweep.load(sweep_path(sensor, wld))
         sweep = dataclasses.replace(sweep.at(t, recorded_rule(wld.rule)), seeds=list(sweep.seeds))
         tau = threshold_at(sensor, wld, t)
+        shipped_tau = tau is not None
         if tau is None and sweep.confidence_at:  # none yet, or chosen at another T: choose it again
             tau = choose_threshold(sensor, wld, val_frames, save, progress, path=files["threshold"])["threshold"]
     else:
+        shipped_tau = False
         tau = choose_threshold(sensor, wld, val_frames, save, progress, weights, files["threshold"])["threshold"]
         sweep = run_sweeps(sensor, seeds, det, progress, stride=stride, world=wld)
     models = {rule: tables_from_sweep(sweep.at(t, rule), t) for rule in FIXED_RULES}
@@ -293,4 +295,6 @@ def calibrate(
         sweep.save(files["sweep"])
         for rule, model in models.items():
             model.save(files["tables"][rule])
+        if shipped_tau and out is not None:  # the threshold the validated tables were rebinned at, beside them
+            atomic_write_text(files["threshold"], threshold_path(sensor, wld).read_text())
     return models
