@@ -143,22 +143,16 @@ def _what_if(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
     if args.temperatures:
         said["temperatures"] = dict(args.temperatures)
     if args.weights:
-        if args.measurement != "pipeline":
-            raise ValueError("--weights runs in pipeline mode only (model modes draw from the tables: give --tables)")
-        unused = sorted(set(args.weights) - set(names))
-        if unused:
-            raise ValueError(f"--weights names {', '.join(unused)}, which this episode does not use")
+        from ..experiments.episodes import checked_weight_files
+
+        checked_weight_files(args.weights, args.measurement, names)
         said["weights"] = dict(args.weights)
         for line in mismatch_notes(args.weights, models, args.sensors):
             print(f"litterlab: note: {line}", file=sys.stderr)
     if args.measurement == "pipeline" and (args.weights or args.temperatures):
-        from ..detect import load_detector
+        from ..detect import load_detectors
 
-        files_, temps = args.weights or {}, args.temperatures or {}
-        kw["detectors"] = {
-            n: load_detector(n, temperature=temps.get(n), path=files_.get(n), world=args.world)
-            for n in sorted({*files_, *temps})
-        }
+        kw["detectors"] = load_detectors(args.temperatures, args.weights, args.world)
     return kw, said
 
 

@@ -5,7 +5,8 @@ same interface — instances, each with a mask, a class and a score — and temp
 - :mod:`.rules`: the detection rule (:data:`RULES`, class score >= 0.8), torch-free;
 - :mod:`.thresholds`: the ``"validated"`` rule's threshold, chosen on the validation split;
 - :mod:`.instances`: instances from per-pixel logits, eq. (3)'s :func:`softmax`;
-- :mod:`.model`, :mod:`.detector`: the U-Net, :func:`load_detector`, ONNX Runtime inference;
+- :mod:`.model`, :mod:`.detector`: the U-Net, :func:`load_detector` (:func:`load_detectors`:
+  several), ONNX Runtime inference;
 - :mod:`.train`, :mod:`.evaluate`: training on CPU, temperature choice, AP and PR curves.
 - :mod:`.postprocess`: a litter-only detector's mask level and smallest instance, chosen on
   the validation split (``litterlab train --postprocess``).
@@ -33,7 +34,7 @@ from .rules import (
 )
 
 if TYPE_CHECKING:
-    from .detector import Detector, load_detector, save_detector
+    from .detector import Detector, load_detector, load_detectors, save_detector
     from .instances import Instance, instances_from_logits, softmax
     from .model import UNet
     from .thresholds import choose_threshold, load_threshold, look_information, threshold_path
@@ -41,6 +42,7 @@ if TYPE_CHECKING:
 _LAZY = {
     "Detector": ".detector",
     "load_detector": ".detector",
+    "load_detectors": ".detector",
     "save_detector": ".detector",
     "UNet": ".model",
     "Instance": ".instances",
@@ -67,6 +69,7 @@ __all__ = [
     "is_detection",
     "kept_mask",
     "load_detector",
+    "load_detectors",
     "load_threshold",
     "look_information",
     "rule_threshold",

@@ -15,6 +15,7 @@ import os
 import pickle
 import tempfile
 import warnings
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -236,3 +237,15 @@ def load_detector(
     torch.set_num_threads(INFERENCE_THREADS)
     t = float(w.temperature[sensor]) if temperature is None else temperature
     return Detector(sensor, model, t, card, runtime, tuple(w.classes[sensor]))
+
+
+def load_detectors(
+    temperatures: Mapping[str, float] | None = None,
+    paths: Mapping[str, str | Path] | None = None,
+    world: str | World = DEFAULT_WORLD,
+) -> dict[str, Detector]:
+    """One detector per sensor that ``temperatures`` (``{sensor: T}``) or ``paths`` (``{sensor:
+    PATH.pt}``, what-if networks) names, in sensor order: the given network or the world's, at the
+    given T or the world's (:func:`load_detector`)."""
+    t, p = dict(temperatures or {}), dict(paths or {})
+    return {n: load_detector(n, temperature=t.get(n), path=p.get(n), world=world) for n in sorted({*t, *p})}

@@ -16,6 +16,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -74,15 +75,10 @@ class EpisodeJob:
         ``models`` are explicit tables, else the job's own (:meth:`sensor_models`). Without a
         ``rule`` (or with ``None``) the job follows its world's own, as ``run_episode`` does."""
         checked_max_distance(settings.get("max_distance", MAX_DISTANCE))  # fail before any episode runs
-        files = dict(settings.get("weight_files", ()))
-        if files and settings.get("measurement", "model") != "pipeline":
-            raise ValueError("weights runs in pipeline mode only (model modes draw from the tables)")
-        unused = sorted(set(files) - set(settings.get("sensors", cls.sensors)))
-        if unused:
-            raise ValueError(f"weights names {', '.join(unused)}, which the episode does not use")
-        settings["weight_files"] = tuple(sorted((n, str(p)) for n, p in files.items()))
+        mode, sensors = settings.get("measurement", cls.measurement), settings.get("sensors", cls.sensors)
+        settings["weight_files"] = checked_weight_files(settings.get("weight_files"), mode, sensors)
         # a sensor at its paper rate is no change: left out, so the job keys as the paper's
-        rates = checked_rates(list(settings.get("sensors", cls.sensors)), dict(settings.get("rates") or ()))
+        rates = checked_rates(list(sensors), dict(settings.get("rates") or ()))
         settings["rates"] = tuple(sorted((n, hz) for n, hz in rates.items() if hz != make_sensor(n).rate))
         if settings.get("rule") is None:
             settings["rule"] = worlds.get(settings.get("world", DEFAULT_WORLD)).rule
@@ -115,13 +111,9 @@ class EpisodeJob:
         """Run the episode."""
         detectors = None
         if (self.temperatures or self.weight_files) and self.measurement == "pipeline":
-            from ..detect import load_detector
+            from ..detect import load_detectors
 
-            t, files = dict(self.temperatures), dict(self.weight_files)
-            detectors = {
-                n: load_detector(n, temperature=t.get(n), path=files.get(n), world=self.world)
-                for n in sorted({*t, *files})
-            }
+            detectors = load_detectors(dict(self.temperatures), dict(self.weight_files), self.world)
         return run_episode(
             Scene.from_dict(json.loads(self.scene)),
             self.make_planner(),
@@ -136,6 +128,26 @@ class EpisodeJob:
             world=self.world,
             rates=dict(self.rates) or None,
         )
+
+
+def checked_weight_files(
+    files: Mapping[str, str | Path] | Iterable[tuple[str, str | Path]] | None,
+    measurement: str,
+    sensors: Iterable[str],
+) -> tuple[tuple[str, str], ...]:
+    """What-if weights (``{sensor: PATH.pt}`` or its pairs) for an episode in ``measurement``
+    mode of ``sensors``, as ``((sensor, path), ...)`` in sensor order; one ``ValueError`` where
+    the mode is not the pipeline (the model modes draw from tables, not a network) or a sensor is
+    not the episode's."""
+    given = dict(files or ())
+    if given and measurement != "pipeline":
+        raise ValueError(
+            "weights runs in pipeline mode only (the model modes draw from the tables: give a what-if's tables)"
+        )
+    unused = sorted(set(given) - set(sensors))
+    if unused:
+        raise ValueError(f"weights names {', '.join(unused)}, which the episode does not use")
+    return tuple(sorted((n, str(p)) for n, p in given.items()))
 
 
 def sensor_models(

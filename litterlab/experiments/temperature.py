@@ -61,7 +61,7 @@ import numpy as np
 from .._util.io import atomic_write_text
 from .._version import __version__
 from ..episode.result import EpisodeResult
-from ..mapping.calibrate import Sweep, sweep_path, tables_at
+from ..mapping.calibrate import Sweep, sweep_path, tables_at, what_if_sweep
 from ..mapping.sensor_models import SensorModel
 from ..world import worlds
 from ..world.scene import Scene
@@ -141,11 +141,7 @@ class WhatIf:
             raise ValueError("weights names no detector")
         for n, path in weights.items():
             load_detector(n, path=path, world=WORLD)
-            if not sweep_path(n, WORLD, folder).is_file():
-                raise ValueError(
-                    f"no {n} sweep record in {folder} ({sweep_path(n, WORLD, folder).name}); write one with "
-                    f"`litterlab calibrate --sensor {n} --weights {path} --out {folder}`"
-                )
+            what_if_sweep(n, WORLD, folder)
         return cls(tuple(sorted((n, str(p)) for n, p in weights.items())), str(folder))
 
     def folder_of(self, sensor: str) -> str | None:

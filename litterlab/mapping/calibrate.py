@@ -137,6 +137,18 @@ def sweep_path(sensor: str, world: str | World = DEFAULT_WORLD, folder: str | Pa
     return Path(folder) / name if folder is not None else worlds.get(world).results / name
 
 
+def what_if_sweep(sensor: str, world: str | World, folder: str | Path) -> Path:
+    """The what-if ``folder``'s sweep record of ``sensor`` (:func:`sweep_path`), or one
+    ``ValueError`` naming the command that writes it."""
+    path = sweep_path(sensor, world, folder)
+    if not path.is_file():
+        raise ValueError(
+            f"no {sensor} sweep record in {folder} ({path.name}); write one with `litterlab calibrate --sensor "
+            f"{sensor} --weights PATH.pt --out {folder}`"
+        )
+    return path
+
+
 #: Temperatures at which every sweep frame is scored (the frames are rendered and the network
 #: run once; only eq. (3) is re-applied): the grids the paper's T is inferred on (README "The
 #: paper's T") and what the notebook on T shows. They run to 24 because the paper world's sonar
@@ -239,12 +251,7 @@ def tables_at(
     w = worlds.get(world)
     rule = check_rule(rule or w.rule)
     tau = load_threshold(sensor, w, folder) if rule not in FIXED_RULES else None
-    path = sweep_path(sensor, w, folder)
-    if folder is not None and not path.is_file():
-        raise ValueError(
-            f"no {sensor} sweep record in {folder} ({path.name}); write one with `litterlab calibrate --sensor "
-            f"{sensor} --weights PATH.pt --out {folder}`"
-        )
+    path = sweep_path(sensor, w) if folder is None else what_if_sweep(sensor, w, folder)
     model = tables_from_sweep(Sweep.load(path).at(temperature, rule, tau), temperature)
     if folder is not None:
         model.meta["world"] = w.name
