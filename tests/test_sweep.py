@@ -3,12 +3,13 @@
 import csv
 import dataclasses
 import json
+import math
 
 import pytest
 
 from litterlab.cli import main
 from litterlab.experiments.presets import PRESETS
-from litterlab.experiments.sweep import Job, SweepSpec, expand, read_rows, run_job, sweep
+from litterlab.experiments.sweep import Job, SweepSpec, expand, read_rows, run_job, sweep, sweep_jobs
 
 SMALL = SweepSpec(scene=["scene1"], alpha=[5.0, 1000.0], seeds=2, max_distance=12.0)
 
@@ -45,6 +46,9 @@ def test_expand_takes_the_product_and_does_not_repeat_lawnmowers():
         ({"scene": ["random:x"]}, "random:N"),
         ({"seeds": 0}, "seeds"),
         ({"sonar_reach": [-1.0]}, "sonar_reach"),
+        ({"sonar_rate": [7]}, "sonar_rate = 7 Hz must divide the 60 Hz clock"),
+        ({"camera_rate": [0]}, "camera_rate must be in"),
+        ({"sonar_rate": ["5"]}, "sonar_rate must be a number"),
     ],
 )
 def test_bad_specs_are_one_clear_error(bad, msg):
@@ -131,6 +135,7 @@ def test_cli_sweep_writes_a_table_and_rejects_bad_input(tmp_path, capsys):
     [
         (["--spec", "S", "--alpha", "7", "--seeds", "2"], "--spec S holds the settings; --alpha, --seeds would be"),
         (["--preset", "alpha", "--alpha", "7"], "--preset alpha fixes its settings but the world; --alpha would be"),
+        (["--preset", "alpha", "--sonar-rate", "5"], "--preset alpha fixes its settings but the world; --sonar-rate"),
         (["--preset", "alpha", "--spec", "S"], "--spec and --preset each name a whole sweep; give one"),
     ],
 )
@@ -365,3 +370,87 @@ def test_a_spec_files_episodes_are_expanded_once(monkeypatch):
     assert jobs == real(SweepSpec.from_dict(d))
     with pytest.raises(ValueError, match="unknown sweep setting"):
         sw.expand_dict({"alfa": 3})
+
+
+def test_a_job_at_the_papers_rates_keys_as_before_the_rate_axis():
+    """The rate fields enter a job's key only where set, so every committed row stays current."""
+    import hashlib
+
+    jobs = expand(SweepSpec(planner=["active", "lawnmower"], seeds=2))
+    for j in jobs:
+        old = {k: v for k, v in dataclasses.asdict(j).items() if k not in ("camera_rate", "sonar_rate")}
+        assert j.id == hashlib.sha1(json.dumps(old, sort_keys=True).encode()).hexdigest()[:16]
+    at_paper = expand(SweepSpec(planner=["active", "lawnmower"], camera_rate=[15], sonar_rate=[20.0], seeds=2))
+    assert [j.id for j in at_paper] == [j.id for j in jobs]
+    slow = expand(SweepSpec(planner=["active", "lawnmower"], sonar_rate=[5, 20], seeds=2))
+    assert len(slow) == 2 * len(jobs)
+    assert {j.rates().get("sonar") for j in slow} == {5.0, None}
+    # a sensor the set leaves out has no rate to sweep: one set of episodes, not one per value
+    cam = expand(SweepSpec(sensors=["camera"], sonar_rate=[5, 10, 20], seeds=2))
+    assert len(cam) == 2
+    assert all(j.rates() == {} for j in cam)
+
+
+@pytest.mark.slow
+def test_a_rate_row_is_the_episode_at_that_rate(tmp_path):
+    """A sweep row at ``sonar_rate=5`` holds what ``run_episode(rates={"sonar": 5})`` finds."""
+    from litterlab.episode.loop import run_episode
+    from litterlab.planning.factory import make_planner
+    from litterlab.world.scene import Scene
+
+    spec = SweepSpec(planner=["lawnmower"], sonar_rate=[5, 20], seeds=[1], max_distance=20.0)
+    rows = {r["sonar_rate"]: r for r in sweep(spec, tmp_path / "r.csv", workers=1, progress=False)}
+    assert set(rows) == {5.0, 20.0}
+    for hz, row in rows.items():
+        res = run_episode(
+            Scene.paper("scene1"), make_planner("lawnmower"), seed=1, max_distance=20.0, rates={"sonar": hz}
+        )
+        want = [round(float(x), 4) if math.isfinite(x) else None for x in res.found_at]
+        assert row["found_at"] == want
+    assert rows[5.0]["found_at"] != rows[20.0]["found_at"]  # the rate reached the episode
+
+
+def _table(path) -> list[dict]:
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_a_table_from_before_the_rate_axis_reads_back_and_grows_its_columns(tmp_path):
+    """Rows written without the rate columns read back at the paper's rates; the first row of
+    another rate appended to such a table gives it the columns, every old cell kept."""
+    from litterlab.experiments.sweep import COLUMNS, RATE_COLUMNS
+
+    out = tmp_path / "old.csv"
+    job = expand(SweepSpec(seeds=1))[0]
+    row = {**dataclasses.asdict(job), "job": job.id, "n_objects": 11, "n_found": 2, "distance_all_found": "nan"}
+    row.update(distance=5.0, end_reason="max_distance", found_at="[1.0, null]", wall_time_s=0.5)
+    old_cols = [c for c in COLUMNS if c not in RATE_COLUMNS]
+    with open(out, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=old_cols)
+        w.writeheader()
+        w.writerow({c: "" if row[c] is None else row[c] for c in old_cols})
+    (before,) = _table(out)
+    (back,) = read_rows(out)
+    assert (back["job"], back["camera_rate"], back["sonar_rate"], back["found_at"]) == (job.id, 15.0, 20.0, [1.0, None])
+    new = dataclasses.replace(job, sonar_rate=5.0)
+    rows = sweep_jobs(
+        [job, new], out, workers=1, progress=False, job_fn=lambda j: {**row, "job": j.id, "sonar_rate": 5.0}
+    )
+    assert [r["job"] for r in rows] == [job.id, new.id]
+    grown = _table(out)
+    assert list(grown[0]) == list(COLUMNS)
+    assert {k: grown[0][k] for k in before} == before
+    assert (grown[0]["sonar_rate"], grown[1]["sonar_rate"]) == ("20.0", "5.0")
+
+
+def test_cli_sweep_sweeps_rates(tmp_path, capsys):
+    out = tmp_path / "r.csv"
+    argv = ["sweep", "--sonar-rate", "5,20", "--camera-rate", "15", "--seeds", "1", "--max-distance", "3"]
+    assert main([*argv, "--out", str(out), "--quiet", "--workers", "1"]) == 0
+    assert sorted(r["sonar_rate"] for r in read_rows(out)) == [5.0, 20.0]
+    assert main(["sweep", "--sonar-rate", "7", "--out", str(out)]) == 2
+    assert (
+        capsys.readouterr()
+        .err.strip()
+        .endswith("--sonar-rate = 7 Hz must divide the 60 Hz clock (1, 2, 3, 4, 5, 6, 10, 12, 15, 20, 30, 60)")
+    )

@@ -9,7 +9,7 @@ import json
 from ..episode.loop import MAX_DISTANCE
 from ..episode.measurement import MEASUREMENTS
 from ..experiments.presets import PRESETS
-from ..experiments.sweep import WORLD_RULE, Job, SweepSpec, expand, expand_dict
+from ..experiments.sweep import PAPER_RATES, WORLD_RULE, Job, SweepSpec, expand, expand_dict
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.sensors import SENSOR_SETS, SONAR_RANGE
@@ -49,6 +49,13 @@ def add(sub) -> None:
         default=f"{SONAR_RANGE:g}",
         help=f"comma-separated sonar reaches in m (tables cut beyond; default {SONAR_RANGE:g}, no cut)",
     )
+    for sensor, hz in PAPER_RATES.items():
+        p.add_argument(
+            f"--{sensor}-rate",
+            default=f"{hz:g}",
+            help=f"comma-separated {sensor} sampling rates in Hz, each dividing the 60 Hz clock (a what-if beyond the "
+            f"paper; default its {hz:g} Hz)",
+        )
     seeds = SweepSpec().seeds
     p.add_argument("--seeds", type=int, default=seeds, help=f"seeds 0..N-1 per setting (default {seeds})")
     p.add_argument(
@@ -113,6 +120,8 @@ def jobs_from_args(args: argparse.Namespace) -> list[Job]:
             rule=csv_list(args.rule, str, "rule"),
             world=csv_list(args.world, str, "world"),
             sonar_reach=csv_list(args.sonar_reach, float, "sonar-reach"),
+            camera_rate=csv_list(args.camera_rate, float, "camera-rate"),
+            sonar_rate=csv_list(args.sonar_rate, float, "sonar-rate"),
             seeds=args.seeds,
             max_distance=args.max_distance,
         )

@@ -4,7 +4,8 @@ A :class:`SweepSpec` lists values per setting — alpha, (b_lo, b_hi), grid spac
 set, planner, scene (``scene1``, ``scene2``, a JSON path, ``random:N`` or ``random-SEED``), measurement mode,
 detection rule (``paper``, ``litter``, ``validated``, or ``world``: each world's own), world
 (``paper``, ``seabed``),
-sonar reach (its calibrated tables cut to that range, :meth:`SensorModel.truncated`) and seeds.
+sonar reach (its calibrated tables cut to that range, :meth:`SensorModel.truncated`), each
+sensor's sampling rate (``camera_rate``, ``sonar_rate``: a what-if beyond the paper) and seeds.
 :func:`expand` takes the product (lawnmowers ignore the active planner's settings, so they are
 not repeated per alpha). :func:`sweep` runs every episode not already in the output CSV and
 appends each row as soon as it finishes, so a killed sweep loses nothing and resumes where it
@@ -30,7 +31,7 @@ from typing import Any
 from .._util import validate as v
 from .._util.io import atomic_write_text, ensure_folder
 from ..detect.rules import DEFAULT_RULE, check_rule
-from ..episode.loop import run_episode
+from ..episode.loop import checked_rates, run_episode
 from ..episode.measurement import MEASUREMENTS
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import PAPER_BOUNDS
@@ -38,11 +39,11 @@ from ..planning.base import PAPER_ALPHA, PAPER_N_YAW
 from ..planning.factory import make_planner, planner_kwargs
 from ..world import worlds
 from ..world.scene import PAPER_SCENES, Scene
-from ..world.sensors import SENSOR_SETS, SENSORS, SONAR_RANGE
+from ..world.sensors import SENSOR_SETS, SENSORS, SONAR_RANGE, make_sensor
 from ..world.specs import SCENE_SPECS, names_a_file, resolve_scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import detector_digest
-from .runner import check_workers, run_jobs
+from .runner import WHEN_SET, check_workers, job_key, run_jobs
 from .settings import MAX_DISTANCE
 
 #: Columns of the result table, in order.
@@ -60,6 +61,8 @@ COLUMNS = (
     "rule",
     "world",
     "sonar_reach",
+    "camera_rate",
+    "sonar_rate",
     "seed",
     "n_objects",
     "n_found",
@@ -70,6 +73,12 @@ COLUMNS = (
     "wall_time_s",
 )
 
+
+#: Each sensor's sampling rate in the paper (Hz): camera 15, sonar 20.
+PAPER_RATES = {n: make_sensor(n).rate for n in SENSORS}
+#: The columns a table written before the rate axis lacks; its rows read back at the paper's rates.
+RATE_COLUMNS = tuple(f"{n}_rate" for n in PAPER_RATES)
+_PAPER_RATE_CELLS = {f"{n}_rate": str(hz) for n, hz in PAPER_RATES.items()}
 
 #: The sweep's rule token for "each world's own detection rule".
 WORLD_RULE = "world"
@@ -96,11 +105,20 @@ class Job:
     #: Digest of what the episode reads besides its settings: the scene's content and the sensor
     #: tables (:func:`inputs_digest`), so a changed scene or recalibrated table is not resumed.
     inputs: str = ""
+    #: Sampling rates (Hz), beyond the paper; keyed only where set (:data:`~.runner.WHEN_SET`), so
+    #: a job at the paper's rates keys as it did before the rate axis existed.
+    camera_rate: float = field(default=PAPER_RATES["camera"], metadata={"key": WHEN_SET})
+    sonar_rate: float = field(default=PAPER_RATES["sonar"], metadata={"key": WHEN_SET})
 
     @property
     def id(self) -> str:
         """Stable key of the episode (settings and inputs): what resume matches on."""
-        return hashlib.sha1(json.dumps(asdict(self), sort_keys=True).encode()).hexdigest()[:16]
+        return job_key(self)
+
+    def rates(self) -> dict[str, float]:
+        """``{sensor: Hz}`` for each of the job's sensors sampled at another rate than the paper's."""
+        at = {"camera": self.camera_rate, "sonar": self.sonar_rate}
+        return {n: at[n] for n in SENSOR_SETS[self.sensors] if at[n] != PAPER_RATES[n]}
 
 
 @dataclass
@@ -120,6 +138,9 @@ class SweepSpec:
     rule: list = field(default_factory=lambda: [WORLD_RULE])
     world: list = field(default_factory=lambda: [DEFAULT_WORLD])
     sonar_reach: list = field(default_factory=lambda: [SONAR_RANGE])
+    #: Sampling rates (Hz); each divides the 60 Hz episode clock (``loop.checked_rates``).
+    camera_rate: list = field(default_factory=lambda: [PAPER_RATES["camera"]])
+    sonar_rate: list = field(default_factory=lambda: [PAPER_RATES["sonar"]])
     seeds: int | list = 3
     max_distance: float = MAX_DISTANCE
 
@@ -221,6 +242,8 @@ def expand(spec: SweepSpec) -> list[Job]:
     rules = [r if r == WORLD_RULE else check_rule(r) for r in _nonempty("rule", spec.rule)]
     wlds = [worlds.get(w).name for w in _nonempty("world", spec.world)]
     reaches = [v.finite("sonar_reach", r, 0.0, 1000.0) for r in _nonempty("sonar_reach", spec.sonar_reach)]
+    cam_rates = [_rate("camera", r) for r in _nonempty("camera_rate", spec.camera_rate)]
+    son_rates = [_rate("sonar", r) for r in _nonempty("sonar_rate", spec.sonar_rate)]
     max_d = v.finite("max_distance", spec.max_distance, 0.0, 1e6)
     seeds = _seeds(spec.seeds)
     jobs: dict[str, Job] = {}
@@ -231,11 +254,15 @@ def expand(spec: SweepSpec) -> list[Job]:
         rule = worlds.get(wld).rule if rule_ == WORLD_RULE else rule_
         # The lawnmower has no alpha, bounds or yaws: one set of its episodes, not one per value.
         active = planner != "lawnmower"
-        for alpha, (lo, hi), spacing, n_yaw in itertools.product(
+        # A sensor the set leaves out has no rate: one set of episodes, not one per value.
+        used = SENSOR_SETS[sensors]
+        for alpha, (lo, hi), spacing, n_yaw, cam_hz, son_hz in itertools.product(
             alphas if active else [PAPER_ALPHA],
             bounds if active else [PAPER_BOUNDS],
             spacings,
             yaws if active else [PAPER_N_YAW],
+            cam_rates if "camera" in used else [PAPER_RATES["camera"]],
+            son_rates if "sonar" in used else [PAPER_RATES["sonar"]],
         ):
             for seed in seeds:
                 at = (scene, rule, wld, reach, meas)
@@ -243,10 +270,34 @@ def expand(spec: SweepSpec) -> list[Job]:
                     digests[at] = inputs_digest(scene, reach, rule, wld, meas)
                 digest = digests[at]
                 job = Job(
-                    scene, planner, alpha, lo, hi, spacing, n_yaw, sensors, meas, rule, wld, reach, seed, max_d, digest
+                    scene,
+                    planner,
+                    alpha,
+                    lo,
+                    hi,
+                    spacing,
+                    n_yaw,
+                    sensors,
+                    meas,
+                    rule,
+                    wld,
+                    reach,
+                    seed,
+                    max_d,
+                    digest,
+                    camera_rate=cam_hz,
+                    sonar_rate=son_hz,
                 )
                 jobs.setdefault(job.id, job)
     return list(jobs.values())
+
+
+def _rate(sensor: str, hz: Any) -> float:
+    """A ``{sensor}_rate`` value as the episode takes it (it divides the clock), or one ``ValueError``."""
+    try:
+        return float(checked_rates([sensor], {sensor: hz})[sensor])
+    except ValueError as e:
+        raise ValueError(str(e).replace(f"rates[{sensor!r}]", f"{sensor}_rate")) from None
 
 
 def _models(sonar_reach: float, rule: str, world: str = DEFAULT_WORLD) -> dict[str, SensorModel]:
@@ -295,6 +346,7 @@ def run_job(job: Job) -> dict:
         models=_models(job.sonar_reach, job.rule, job.world),
         rule=job.rule,
         world=job.world,
+        rates=job.rates() or None,
         keep_map=False,
     )
     row = {k: val for k, val in asdict(job).items() if k in COLUMNS}
@@ -312,15 +364,20 @@ def run_job(job: Job) -> dict:
 
 
 def read_rows(path) -> list[dict]:
-    """Rows of a sweep CSV, typed; a torn last line (a killed write) is dropped."""
+    """Rows of a sweep CSV, typed; a torn last line (a killed write) is dropped. A table written
+    before the rate axis (no :data:`RATE_COLUMNS`) reads back at the paper's rates."""
     path = Path(path)
     if not path.is_file():
         return []
     rows = []
     with open(path, newline="") as f:
         for r in csv.DictReader(f):
-            if None in r.values() or set(r) != set(COLUMNS):
-                continue  # torn or foreign line
+            if None in r.values():
+                continue  # torn line
+            if set(r) == set(COLUMNS) - set(RATE_COLUMNS):
+                r.update(_PAPER_RATE_CELLS)
+            if set(r) != set(COLUMNS):
+                continue  # foreign line
             try:
                 rows.append(_typed(r))
             except (ValueError, json.JSONDecodeError):
@@ -355,7 +412,7 @@ def keep_only(path, jobs: Iterable[str]) -> int:
 
 def _typed(r: dict) -> dict:
     out = dict(r)
-    for k in ("alpha", "b_lo", "b_hi", "sonar_reach", "distance", "wall_time_s"):
+    for k in ("alpha", "b_lo", "b_hi", "sonar_reach", *RATE_COLUMNS, "distance", "wall_time_s"):
         out[k] = float(r[k])
     out["spacing"] = None if r["spacing"] in ("", "None") else float(r["spacing"])
     d = r["distance_all_found"]
@@ -366,7 +423,28 @@ def _typed(r: dict) -> dict:
     return out
 
 
+def _upgrade(path: Path) -> None:
+    """Give a table written before the rate axis its :data:`RATE_COLUMNS` (each row at the paper's
+    rates; every other cell as it was), rewritten atomically, so rows of another rate can be
+    appended. Any other table is left as it is."""
+    import io
+
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        if set(reader.fieldnames or ()) != set(COLUMNS) - set(RATE_COLUMNS):
+            return
+        old = [r for r in reader if None not in r.values()]  # a torn last line is dropped
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=COLUMNS)
+    w.writeheader()
+    for r in old:
+        w.writerow({**r, **_PAPER_RATE_CELLS})
+    atomic_write_text(path, buf.getvalue())
+
+
 def _append(path: Path, row: dict) -> None:
+    if path.is_file() and path.stat().st_size:
+        _upgrade(path)
     new = not path.is_file() or path.stat().st_size == 0
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "a", newline="") as f:
