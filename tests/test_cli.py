@@ -553,3 +553,11 @@ def test_a_scene_typo_says_what_scene_takes():
     assert f"--scene must be {SCENE_SPECS}, got 'scene3'" in out.stderr
     assert SCENE_SPECS == "scene1, scene2, random:N, random-SEED, survey:AREA[:SEED] or a scene JSON file"
     assert "file not found: nope.json" in run("episode", "--scene", "nope.json").stderr  # a file, missing
+
+
+def test_episode_and_compare_headers_name_their_what_ifs_in_one_order():
+    from litterlab.cli._common import what_if_phrases
+
+    said = what_if_phrases({"sonar": "mine/"}, {"sonar": "mine.pt"}, {"sonar": 5.0, "camera": 3})
+    assert said == ", sonar tables mine/, sonar detector mine.pt, sonar at 5 Hz, camera at 3 Hz"
+    assert what_if_phrases({}, None, None) == ""

@@ -188,6 +188,14 @@ def folder_tables(args: argparse.Namespace) -> tuple[dict[str, Any] | None, dict
     return models, files
 
 
+def what_if_phrases(tables: dict[str, str], weights: dict[str, str] | None, rates: dict[str, float] | None) -> str:
+    """The what-ifs a run's header names, in one order for every command: ``", sonar tables F,
+    sonar detector W, sonar at 5 Hz"`` (empty where the run has none)."""
+    out = "".join(f", {n} tables {f}" for n, f in tables.items())
+    out += "".join(f", {n} detector {f}" for n, f in (weights or {}).items())
+    return out + "".join(f", {n} at {hz:g} Hz" for n, hz in (rates or {}).items())
+
+
 def mismatch_notes(weights: dict[str, str] | None, models: dict[str, Any] | None, sensors: str) -> list[str]:
     """Where ``--weights`` gives a network whose map tables are not the ones calibrated from it:
     one line per such sensor, for stderr. The run goes on (segmenting with a new network on the

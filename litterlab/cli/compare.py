@@ -13,7 +13,7 @@ from ..episode.measurement import MEASUREMENTS
 from ..experiments.comparison import STRATEGIES
 from ..experiments.settings import N_SEEDS
 from ..world.specs import SCENE_SPECS
-from ._common import add_rates, add_what_if, add_world, folder_tables, json_line, mismatch_notes
+from ._common import add_rates, add_what_if, add_world, folder_tables, json_line, mismatch_notes, what_if_phrases
 
 
 def add(sub) -> None:
@@ -108,9 +108,7 @@ def run(args: argparse.Namespace) -> int:
         "pipeline": "pipeline mode (every sample rendered, segmented and thresholded)",
     }[args.measurement]
     rule = args.rule or get(args.world).rule
-    tables = "".join(f", {n} tables {f}" for n, f in files.items())
-    tables += "".join(f", {n} detector {f}" for n, f in (args.weights or {}).items())
-    tables += "".join(f", {n} at {hz:g} Hz" for n, hz in (args.rates or {}).items())
+    tables = what_if_phrases(files, args.weights, args.rates)
     print(
         f"{args.world} world, {how}, rule {rule}{tables}, sensors {args.sensors}, {seeds}, episodes capped at "
         f"{args.max_distance:g} m"

@@ -13,7 +13,17 @@ from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.active import TRAVEL, TRAVEL_D0, TRAVEL_LAMBDA, UTILITIES
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.specs import SCENE_SPECS
-from ._common import add_rates, add_what_if, add_world, bounds, folder_tables, json_line, mismatch_notes, scene
+from ._common import (
+    add_rates,
+    add_what_if,
+    add_world,
+    bounds,
+    folder_tables,
+    json_line,
+    mismatch_notes,
+    scene,
+    what_if_phrases,
+)
 
 
 def add(sub) -> None:
@@ -191,9 +201,7 @@ def run(args: argparse.Namespace) -> int:
     false = f"{d.get('false_finds', 0)} false finds"
     if args.measurement != "pipeline" and d.get("false_finds"):
         false += " (model modes draw each floor voxel's false alarms from the tables; README)"
-    at = "".join(f", {n} at {hz:g} Hz" for n, hz in (args.rates or {}).items())
-    at += "".join(f", {n} tables {f}" for n, f in what_if.get("tables", {}).items())
-    at += "".join(f", {n} detector {f}" for n, f in what_if.get("weights", {}).items())
+    at = what_if_phrases(what_if.get("tables", {}), what_if.get("weights"), args.rates)
     print(
         f"{planner_name(res.planner)} on {args.scene} ({args.world} world, {args.measurement} mode{at}): "
         f"{d['n_found']}/{d['n_objects']} objects, {dist_all}, {false}; "
