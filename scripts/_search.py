@@ -1,8 +1,7 @@
 """What the episode diagnostics share: the options of one search and running it.
 
 ``scripts/forgetting.py``, ``scripts/decision_scores.py`` and ``scripts/object_evidence.py``
-each watch a search with an episode observer (``scripts/sonar_rate_whatif.py`` runs them
-unwatched); this module spells their common options once (``--world``, ``--scene``,
+each watch a search with an episode observer; this module spells their common options once (``--world``, ``--scene``,
 ``--measurement``, ``--planner``, ``--spacing``, ``--sensors``, ``--max-distance``,
 ``--sonar-rate``) and runs the search as all of them do. ``--scene`` is scene 1 by default, or
 ``scene2`` or a held-out layout ``random-SEED``, named as the experiments name them
@@ -10,9 +9,9 @@ unwatched); this module spells their common options once (``--world``, ``--scene
 with :func:`scene_name` too). Not a script itself (the leading underscore): the scripts import it
 from their own folder.
 
-``--sonar-rate`` samples the sonar at another rate than the paper's 20 Hz (a what-if:
-``scripts/sonar_rate_whatif.py``), through ``run_episode(rates=...)``: ``litterlab episode
---rates sonar=5`` runs one such search from the command line.
+``--sonar-rate`` samples the sonar at another rate than the paper's 20 Hz (a what-if), through
+``run_episode(rates=...)``: ``litterlab episode --rates sonar=5`` runs one such search from the
+command line, and ``litterlab sweep --sonar-rate 20,5,2`` runs them over seeds into a table.
 """
 
 from __future__ import annotations

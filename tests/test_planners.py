@@ -635,20 +635,6 @@ def test_the_decision_trace_runs_on_a_held_out_layout_as_its_experiment_does(loa
         trace.main(["--scene", "random-x"])
 
 
-def test_the_sonar_rate_whatif_samples_the_sonar_at_each_rate_and_leaves_the_camera(load_script, capsys):
-    """``scripts/sonar_rate_whatif.py``: the same search with the sonar at 20 and 2 Hz samples it
-    about ten times less often over the same leg, the camera as often."""
-    whatif = load_script("sonar_rate_whatif")
-    args = ["--world", "paper", "--measurement", "model", "--seeds", "0", "--rates", "20,2", "--max-distance", "5"]
-    rows = whatif.main(args)
-    fast, slow = (next(r for r in rows if r["rate"] == hz) for hz in (20.0, 2.0))
-    assert fast["samples"]["sonar"] == pytest.approx(10 * slow["samples"]["sonar"], rel=0.15)
-    assert fast["samples"]["camera"] == pytest.approx(slow["samples"]["camera"], rel=0.05)
-    assert "sonar at 2 Hz" in capsys.readouterr().out
-    with pytest.raises(SystemExit):
-        whatif.main(["--rates", "7"])  # 60 Hz / 7 is no whole number of ticks
-
-
 def test_the_traces_sample_the_sonar_at_sonar_rate_through_run_episode(load_script, capsys):
     """``--sonar-rate`` of the traces (``scripts/_search.py``) is ``run_episode(rates=...)``: the
     forgetting trace's search at 2 Hz samples the sonar about a tenth as often as at 20 Hz and

@@ -11,7 +11,8 @@ caches, all through one runner. Computation only; :mod:`litterlab.viz` draws.
 - :mod:`.comparison`: :func:`compare`, planners side by side over scenes and seeds
   (``litterlab compare``). (Not ``compare.py``: a submodule of a function's name would shadow
   the function once imported.)
-- :mod:`.sweep` and :mod:`.presets`: grids of settings as resumable CSV tables (``litterlab sweep``).
+- :mod:`.sweep` and :mod:`.presets`: grids of settings as resumable CSV tables (``litterlab sweep``);
+  :mod:`.sweep_table` the table's columns and its CSV.
 - :mod:`.sensitivity`: summaries of the preset sweeps.
 - :mod:`.claims`: where the paper's findings hold, over clutter density x temperature.
 - :mod:`.held_out`: the paper world on held-out random layouts (predictions of the fitted T).

@@ -17,19 +17,18 @@ Each episode depends only on its settings and seed, so rows are identical whatev
 
 from __future__ import annotations
 
-import csv
 import hashlib
 import itertools
 import json
 import math
 import os
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
 from .._util import validate as v
-from .._util.io import atomic_write_text, ensure_folder
+from .._util.io import ensure_folder
 from ..detect.rules import DEFAULT_RULE, check_rule
 from ..episode.loop import checked_rates, run_episode
 from ..episode.measurement import MEASUREMENTS
@@ -39,46 +38,31 @@ from ..planning.base import PAPER_ALPHA, PAPER_N_YAW
 from ..planning.factory import make_planner, planner_kwargs
 from ..world import worlds
 from ..world.scene import PAPER_SCENES, Scene
-from ..world.sensors import SENSOR_SETS, SENSORS, SONAR_RANGE, make_sensor
+from ..world.sensors import SENSOR_SETS, SENSORS, SONAR_RANGE
 from ..world.specs import SCENE_SPECS, names_a_file, resolve_scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import detector_digest
 from .runner import WHEN_SET, check_workers, job_key, run_jobs
 from .settings import MAX_DISTANCE
+from .sweep_table import COLUMNS, PAPER_RATES, RATE_COLUMNS, CsvRows, keep_only, read_rows
 
-#: Columns of the result table, in order.
-COLUMNS = (
-    "job",
-    "scene",
-    "planner",
-    "alpha",
-    "b_lo",
-    "b_hi",
-    "spacing",
-    "n_yaw",
-    "sensors",
-    "measurement",
-    "rule",
-    "world",
-    "sonar_reach",
-    "camera_rate",
-    "sonar_rate",
-    "seed",
-    "n_objects",
-    "n_found",
-    "distance_all_found",
-    "distance",
-    "end_reason",
-    "found_at",
-    "wall_time_s",
-)
-
-
-#: Each sensor's sampling rate in the paper (Hz): camera 15, sonar 20.
-PAPER_RATES = {n: make_sensor(n).rate for n in SENSORS}
-#: The columns a table written before the rate axis lacks; its rows read back at the paper's rates.
-RATE_COLUMNS = tuple(f"{n}_rate" for n in PAPER_RATES)
-_PAPER_RATE_CELLS = {f"{n}_rate": str(hz) for n, hz in PAPER_RATES.items()}
+__all__ = [
+    "COLUMNS",
+    "PAPER_RATES",
+    "RATE_COLUMNS",
+    "WORLD_RULE",
+    "CsvRows",
+    "Job",
+    "SweepSpec",
+    "expand",
+    "expand_dict",
+    "inputs_digest",
+    "keep_only",
+    "read_rows",
+    "run_job",
+    "sweep",
+    "sweep_jobs",
+]
 
 #: The sweep's rule token for "each world's own detection rule".
 WORLD_RULE = "world"
@@ -361,127 +345,6 @@ def run_job(job: Job) -> dict:
         wall_time_s=round(res.wall_time_s, 4),
     )
     return row
-
-
-def read_rows(path) -> list[dict]:
-    """Rows of a sweep CSV, typed; a torn last line (a killed write) is dropped. A table written
-    before the rate axis (no :data:`RATE_COLUMNS`) reads back at the paper's rates."""
-    path = Path(path)
-    if not path.is_file():
-        return []
-    rows = []
-    with open(path, newline="") as f:
-        for r in csv.DictReader(f):
-            if None in r.values():
-                continue  # torn line
-            if set(r) == set(COLUMNS) - set(RATE_COLUMNS):
-                r.update(_PAPER_RATE_CELLS)
-            if set(r) != set(COLUMNS):
-                continue  # foreign line
-            try:
-                rows.append(_typed(r))
-            except (ValueError, json.JSONDecodeError):
-                continue
-    return rows
-
-
-def keep_only(path, jobs: Iterable[str]) -> int:
-    """Drop from a sweep CSV every row whose job is not in ``jobs`` — rows of settings that have
-    since changed, such as tables recalibrated for a retrained detector, whose job ids no longer
-    match — and rewrite it atomically, the kept rows byte for byte. Returns how many were dropped
-    (0 leaves the file untouched)."""
-    path, keep = Path(path), set(jobs)
-    if not path.is_file():
-        return 0
-    with open(path, newline="") as f:
-        lines = f.read().splitlines(keepends=True)
-    if not lines:
-        return 0
-    header, body, col = lines[0], lines[1:], COLUMNS.index("job")
-
-    def job(line: str) -> str | None:
-        cells = next(csv.reader([line]), [])
-        return cells[col] if len(cells) > col else None
-
-    kept = [line for line in body if job(line) in keep]
-    dropped = len(body) - len(kept)
-    if dropped:
-        atomic_write_text(path, header + "".join(kept))
-    return dropped
-
-
-def _typed(r: dict) -> dict:
-    out = dict(r)
-    for k in ("alpha", "b_lo", "b_hi", "sonar_reach", *RATE_COLUMNS, "distance", "wall_time_s"):
-        out[k] = float(r[k])
-    out["spacing"] = None if r["spacing"] in ("", "None") else float(r["spacing"])
-    d = r["distance_all_found"]
-    out["distance_all_found"] = float(d) if d not in ("", "nan") else math.nan
-    for k in ("n_yaw", "seed", "n_objects", "n_found"):
-        out[k] = int(r[k])
-    out["found_at"] = json.loads(r["found_at"])
-    return out
-
-
-def _upgrade(path: Path) -> None:
-    """Give a table written before the rate axis its :data:`RATE_COLUMNS` (each row at the paper's
-    rates; every other cell as it was), rewritten atomically, so rows of another rate can be
-    appended. Any other table is left as it is."""
-    import io
-
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        if set(reader.fieldnames or ()) != set(COLUMNS) - set(RATE_COLUMNS):
-            return
-        old = [r for r in reader if None not in r.values()]  # a torn last line is dropped
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=COLUMNS)
-    w.writeheader()
-    for r in old:
-        w.writerow({**r, **_PAPER_RATE_CELLS})
-    atomic_write_text(path, buf.getvalue())
-
-
-def _append(path: Path, row: dict) -> None:
-    if path.is_file() and path.stat().st_size:
-        _upgrade(path)
-    new = not path.is_file() or path.stat().st_size == 0
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "a", newline="") as f:
-        if not new:
-            # A killed run may leave a torn last line; start ours on a fresh one.
-            with open(path, "rb") as g:
-                g.seek(-1, os.SEEK_END)
-                if g.read(1) != b"\n":
-                    f.write("\n")
-        w = csv.DictWriter(f, fieldnames=COLUMNS)
-        if new:
-            w.writeheader()
-        w.writerow(_cells(row))
-        f.flush()
-
-
-def _cells(row: dict) -> dict:
-    """A row as the strings the CSV holds."""
-    return {k: ("" if row[k] is None else str(row[k])) for k in COLUMNS}
-
-
-class CsvRows:
-    """A sweep's result table as a runner store (:class:`~.runner.Store`): rows by job id, each
-    appended as it finishes (a torn last line from a kill is dropped on reading). ``rows`` holds
-    every row read or added, typed as it reads back."""
-
-    def __init__(self, path: str | Path):
-        self.path = Path(path)
-        self.rows: dict[str, dict] = {}
-
-    def done(self) -> dict[str, dict]:
-        self.rows = {r["job"]: r for r in read_rows(self.path)}
-        return self.rows
-
-    def add(self, key: str, result: dict) -> None:
-        _append(self.path, result)
-        self.rows[key] = _typed(_cells(result))  # as the table reads it back
 
 
 def sweep(
