@@ -19,6 +19,11 @@
 #     --sensors camera+sonar,sonar --sonar-reach 8,12,20,30 --seeds 10 --out big.csv
 # litterlab sweep ... --out big.csv --dask tcp://scheduler:8786   # or --dask local
 # ```
+#
+# Beyond the paper, a sweep also samples the sensors at other rates (`--sonar-rate 20,10,5,2`,
+# `--camera-rate`). In model mode that changes nothing on scene 1; on rendered frames
+# (`--measurement pipeline`) the lawnmower's finish moves from 58 m to the paper's 110 m as the
+# sonar slows (README, "Sampling the sonar less often").
 
 # %%
 import numpy as np
