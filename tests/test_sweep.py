@@ -61,6 +61,8 @@ def test_spec_from_json_rejects_unknown_keys_and_accepts_single_values():
         SweepSpec.from_dict({"alpha": 5, "alfa": 3})
     spec = SweepSpec.from_dict({"alpha": 5, "scene": "scene2", "seeds": [4, 7]})
     assert [(j.scene, j.alpha, j.seed) for j in expand(spec)] == [("scene2", 5.0, 4), ("scene2", 5.0, 7)]
+    spec = SweepSpec.from_dict({"sonar_rate": [5, 10], "camera_rate": 5, "seeds": 1})
+    assert [(j.camera_rate, j.sonar_rate) for j in expand(spec)] == [(5.0, 5.0), (5.0, 10.0)]
 
 
 @pytest.mark.slow
