@@ -456,3 +456,47 @@ def test_cli_sweep_sweeps_rates(tmp_path, capsys):
         .err.strip()
         .endswith("--sonar-rate = 7 Hz must divide the 60 Hz clock (1, 2, 3, 4, 5, 6, 10, 12, 15, 20, 30, 60)")
     )
+
+
+def test_a_sweep_summary_groups_its_rows_by_setting_and_names_what_varies():
+    from litterlab.experiments.sensitivity import sweep_summary, sweep_summary_lines
+
+    base = dataclasses.asdict(expand(SweepSpec(seeds=1))[0])
+    nan = float("nan")
+
+    def row(planner, hz, seed, d, n_found=11):
+        return {
+            **base,
+            "planner": planner,
+            "sonar_rate": hz,
+            "seed": seed,
+            "distance_all_found": d,
+            "n_found": n_found,
+            "n_objects": 11,
+        }
+
+    rows = [row("lawnmower", 5.0, s, d) for s, d in enumerate((111.0, 107.0, 58.0))]
+    rows += [row("lawnmower", 20.0, s, d, n) for s, (d, n) in enumerate(((58.0, 11), (nan, 10), (nan, 9)))]
+    summary = sweep_summary(rows)
+    assert [e["settings"] for e in summary] == [{"sonar_rate": 5.0}, {"sonar_rate": 20.0}]  # the planner is one
+    assert [(e["seeds"], e["all_found"]) for e in summary] == [(3, 3), (3, 1)]
+    assert summary[0]["distance"] == (58.0, 107.0, 111.0)
+    assert summary[1]["distance"] == (58.0, float("inf"), float("inf"))
+    lines = sweep_summary_lines(rows)
+    assert lines[0] == "sonar_rate 5: 3 seeds, 3 found all; distance to find all 107.0 m [58.0 m, 111.0 m]"
+    assert lines[1].startswith(
+        "sonar_rate 20: 3 seeds, 1 found all; distance to find all never [58.0 m, never]; found 10"
+    )
+
+
+def test_cli_sweep_summary_reads_a_finished_table_without_running_it(tmp_path, capsys):
+    out = tmp_path / "s.csv"
+    argv = ["sweep", "--alpha", "5", "--sonar-rate", "5,20", "--seeds", "2", "--max-distance", "3", "--out", str(out)]
+    assert main([*argv, "--quiet", "--workers", "1"]) == 0
+    capsys.readouterr()
+    table = out.read_bytes()
+    assert main([*argv, "--quiet", "--summary"]) == 0
+    assert out.read_bytes() == table  # nothing reran: a rerun episode would append its row
+    said = capsys.readouterr().out.splitlines()
+    assert said[0] == f"4 episodes in {out} (0 found every object)"
+    assert [s.split(":")[0] for s in said[1:]] == ["sonar_rate 5", "sonar_rate 20"]

@@ -65,6 +65,12 @@ def add(sub) -> None:
     p.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
     p.add_argument("--dask", help="run on a Dask cluster: scheduler address, or 'local' for a LocalCluster")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--summary",
+        action="store_true",
+        help="then print one line per setting (seeds, how many found all, distance to find all: median [IQR]); "
+        "on a finished table it runs nothing and only summarises",
+    )
     p.set_defaults(func=run)
 
 
@@ -154,4 +160,8 @@ def run(args: argparse.Namespace) -> int:
         rows = sweep_jobs(jobs_from_args(args), out, workers=args.workers, dask=args.dask, progress=not args.quiet)
     found = sum(r["n_found"] == r["n_objects"] for r in rows)
     print(f"{len(rows)} episodes in {out} ({found} found every object)")
+    if args.summary:
+        from ..experiments.sensitivity import sweep_summary_lines
+
+        print("\n".join(sweep_summary_lines(rows)))
     return 0

@@ -7,7 +7,8 @@ from collections import defaultdict
 
 import numpy as np
 
-from .stats import found_quantiles, never_as_inf, quartiles, quartiles_text, ratio
+from .stats import count_quartiles, found_quantiles, never_as_inf, quartiles, quartiles_text, ratio
+from .sweep_table import SETTING_COLUMNS
 
 
 def _dist(r: dict) -> float:
@@ -197,3 +198,52 @@ def planner_table_markdown(rows: list[dict], scene: str = "scene1") -> str:
             )
         lines.append(f"| `{p}` | " + " | ".join(cells) + f" | {on_scene} |")
     return "\n".join(lines)
+
+
+def sweep_summary(rows: list[dict]) -> list[dict]:
+    """Any sweep's rows, one entry per setting (rows grouped by every setting column but the
+    seed), in the order first seen.
+
+    Each entry holds ``settings`` (only the settings that vary across ``rows``: what tells the
+    entries apart), ``seeds``, ``all_found`` (seeds that found every object), ``distance`` (the
+    quartiles of the distance to find all, "never" as ``inf``: :mod:`.stats`) and ``found``
+    (the quartiles of the objects found, of ``n_objects``).
+    """
+    varying = [c for c in SETTING_COLUMNS if len({r[c] for r in rows}) > 1]
+    groups: dict[tuple, list[dict]] = defaultdict(list)
+    for r in rows:
+        groups[tuple(r[c] for c in SETTING_COLUMNS)].append(r)
+    out = []
+    for rs in groups.values():
+        d = never_as_inf([r["distance_all_found"] for r in rs])
+        out.append(
+            {
+                "settings": {c: rs[0][c] for c in varying},
+                "seeds": len(rs),
+                "all_found": int(np.isfinite(d).sum()),
+                "distance": quartiles(d),
+                "found": count_quartiles([r["n_found"] for r in rs]),
+                "n_objects": max(r["n_objects"] for r in rs),
+            }
+        )
+    return out
+
+
+def sweep_summary_lines(rows: list[dict]) -> list[str]:
+    """:func:`sweep_summary` as one line per setting: ``planner lawnmower, sonar_rate 5: 10
+    seeds, 10 found all; distance to find all 111.1 m [107.8 m, 111.5 m]`` (and the objects
+    found, median [IQR], where some seed did not find all)."""
+    lines = []
+    for e in sweep_summary(rows):
+        name = ", ".join(f"{k} {_cell(v)}" for k, v in e["settings"].items()) or "every episode"
+        line = f"{name}: {e['seeds']} seeds, {e['all_found']} found all; distance to find all "
+        line += quartiles_text(e["distance"])
+        if e["all_found"] < e["seeds"]:
+            q1, med, q3 = (f"{x:g}" for x in e["found"])
+            line += f"; found {med} [{q1}, {q3}] of {e['n_objects']}"
+        lines.append(line)
+    return lines
+
+
+def _cell(v) -> str:
+    return "default" if v is None else f"{v:g}" if isinstance(v, float) else str(v)

@@ -48,6 +48,9 @@ COLUMNS = (
 )
 
 
+#: The columns that hold a row's settings (all but its job, its seed and its results).
+SETTING_COLUMNS = COLUMNS[1 : COLUMNS.index("seed")]
+
 #: Each sensor's sampling rate in the paper (Hz): camera 15, sonar 20.
 PAPER_RATES = {n: make_sensor(n).rate for n in SENSORS}
 #: The columns a table written before the rate axis lacks; its rows read back at the paper's rates.
