@@ -1,5 +1,6 @@
 """Summaries of the preset sweeps (computation only; :mod:`litterlab.viz.figures.sensitivity`
-draws them). Distances, quartiles and ratios follow :mod:`.stats`."""
+draws them), and of any sweep, one line per setting (:func:`sweep_summary`, ``litterlab sweep
+--summary``). Distances, quartiles and ratios follow :mod:`.stats`."""
 
 from __future__ import annotations
 
