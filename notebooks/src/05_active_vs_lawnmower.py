@@ -127,11 +127,12 @@ for q, paper, single, spread in ll.experiments.results_rows()[:4]:
 #
 # How many looks the map counts matters as much. It takes every sonar frame as independent, at the
 # paper's 20 Hz. In a what-if beyond the paper (`run_episode(..., rates={"sonar": 5})`, or
-# `litterlab episode --rates sonar=5`; `litterlab sweep --sonar-rate 20,10,5,2` runs the seeds; README,
-# "Sampling the sonar less often") the sonar sampled at 5 Hz gives the paper's lawnmower, a median
-# 111.1 m over 10 seeds, and active search a median 43.9 m, 0.39× the lawnmower (0.41 at 20 Hz);
-# fused search then trails the sonar alone. The lawnmower finishes on its first pass (about 58 m)
-# or on its second (96–112 m), and the slower the sonar, the more seeds need the second. Its two slowest seeds, 117 m, lose one sphere the same way
+# `litterlab episode --rates sonar=5`; `litterlab sweep --sonar-rate 20,10,5,2` runs the seeds;
+# README, "Sampling the sonar less often") the sonar sampled at 5 Hz gives the paper's lawnmower, a
+# median 111.1 m over 10 seeds, and active search a median 43.9 m, 0.39× the lawnmower (0.41 at
+# 20 Hz); fused search then trails the sonar alone. The lawnmower finishes on its first pass (about
+# 58 m) or on its second (96–112 m), and the slower the sonar, the more seeds need the second.
+# Active search's two slowest seeds at 5 Hz, 117 m, lose one sphere the same way
 # (`scripts/object_evidence.py`): the camera segments it in most frames of the first leg, at scores
 # of 0.47–0.80 under its `T` = 4, and the paper's 0.8 keeps none. Its table expects a detection at
 # 3 m, so each frame counts a miss, and at 15 Hz those outvote the 5 Hz sonar's hits and take the
