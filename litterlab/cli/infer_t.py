@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ._common import weights
+from ._common import weights, what_if_phrases
 
 
 def add(sub) -> None:
@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
             f"the pipeline stage over T_sonar {', '.join(f'{t:g}' for t in pipe['T_sonar'])}, after {searched} "
             f"picked ({model['T_camera']:g}, {model['T_sonar']:g}) at loss {model['loss']:.3f}"
         )
-    detectors = "".join(f", {n} detector {f}" for n, f in (args.weights or {}).items())
+    detectors = what_if_phrases({}, args.weights, None)
     written = f"{path} (a what-if{detectors})" if args.weights else str(path)
     kept = before is not None and path.is_file() and path.stat().st_mtime_ns == before
     verb = "kept" if kept else "wrote"

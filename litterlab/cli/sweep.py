@@ -9,10 +9,10 @@ import json
 from ..episode.loop import MAX_DISTANCE
 from ..episode.measurement import MEASUREMENTS
 from ..experiments.presets import PRESETS
-from ..experiments.sweep import PAPER_RATES, WORLD_RULE, Job, SweepSpec, expand, expand_dict
+from ..experiments.sweep import WORLD_RULE, Job, SweepSpec, expand, expand_dict
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
-from ..world.sensors import SENSOR_SETS, SONAR_RANGE
+from ..world.sensors import PAPER_RATES, SENSOR_SETS, SONAR_RANGE
 from ..world.specs import SCENE_SPECS
 from ._common import csv_list
 

@@ -189,16 +189,18 @@ def checked_rates(names: Sequence[str], rates: dict[str, float] | None) -> dict[
     stray = [n for n in rates if n not in names]
     if stray:
         raise ValueError(f"rates names {', '.join(map(str, stray))}, not a sensor of this episode ({', '.join(names)})")
-    out = {}
-    for n, hz in rates.items():
-        out[n] = rate = v.finite(f"rates[{n!r}]", hz, 0.0, CLOCK_HZ, lo_open=True)
-        try:
-            ticks(rate)  # a whole number of clock ticks between samples
-        except ValueError:
-            raise ValueError(
-                f"rates[{n!r}] = {rate:g} Hz must divide the {CLOCK_HZ} Hz clock ({CLOCK_DIVISORS})"
-            ) from None
-    return out
+    return {n: checked_rate(hz, f"rates[{n!r}]") for n, hz in rates.items()}
+
+
+def checked_rate(hz: object, name: str) -> float:
+    """``hz`` as a sampling rate (Hz) that divides the episode clock, or one ``ValueError``
+    calling it ``name``."""
+    rate = v.finite(name, hz, 0.0, CLOCK_HZ, lo_open=True)
+    try:
+        ticks(rate)  # a whole number of clock ticks between samples
+    except ValueError:
+        raise ValueError(f"{name} = {rate:g} Hz must divide the {CLOCK_HZ} Hz clock ({CLOCK_DIVISORS})") from None
+    return rate
 
 
 def _sensors_at(names: Sequence[str], rates: dict[str, float] | None = None) -> dict[str, Sensor]:

@@ -31,7 +31,7 @@ from ..planning.base import Planner
 from ..planning.factory import make_planner
 from ..world import worlds
 from ..world.scene import Scene
-from ..world.sensors import SENSORS, make_sensor
+from ..world.sensors import PAPER_RATES, SENSORS
 from ..world.worlds import DEFAULT_WORLD
 from .runner import WHEN_SET
 
@@ -79,7 +79,7 @@ class EpisodeJob:
         settings["weight_files"] = checked_weight_files(settings.get("weight_files"), mode, sensors)
         # a sensor at its paper rate is no change: left out, so the job keys as the paper's
         rates = checked_rates(list(sensors), dict(settings.get("rates") or ()))
-        settings["rates"] = tuple(sorted((n, hz) for n, hz in rates.items() if hz != make_sensor(n).rate))
+        settings["rates"] = tuple(sorted((n, hz) for n, hz in rates.items() if hz != PAPER_RATES[n]))
         if settings.get("rule") is None:
             settings["rule"] = worlds.get(settings.get("world", DEFAULT_WORLD)).rule
         job = cls(json.dumps(scene.to_dict(inline_points=True)), planner, models=models, **settings)

@@ -30,7 +30,7 @@ from typing import Any
 from .._util import validate as v
 from .._util.io import ensure_folder
 from ..detect.rules import DEFAULT_RULE, check_rule
-from ..episode.loop import checked_rates, run_episode
+from ..episode.loop import checked_rate, run_episode
 from ..episode.measurement import MEASUREMENTS
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import PAPER_BOUNDS
@@ -38,17 +38,16 @@ from ..planning.base import PAPER_ALPHA, PAPER_N_YAW
 from ..planning.factory import make_planner, planner_kwargs
 from ..world import worlds
 from ..world.scene import PAPER_SCENES, Scene
-from ..world.sensors import SENSOR_SETS, SENSORS, SONAR_RANGE
+from ..world.sensors import PAPER_RATES, SENSOR_SETS, SENSORS, SONAR_RANGE
 from ..world.specs import SCENE_SPECS, names_a_file, resolve_scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import detector_digest
 from .runner import WHEN_SET, check_workers, job_key, run_jobs
 from .settings import MAX_DISTANCE
-from .sweep_table import COLUMNS, PAPER_RATES, RATE_COLUMNS, CsvRows, keep_only, read_rows
+from .sweep_table import COLUMNS, RATE_COLUMNS, CsvRows, keep_only, read_rows
 
 __all__ = [
     "COLUMNS",
-    "PAPER_RATES",
     "RATE_COLUMNS",
     "WORLD_RULE",
     "CsvRows",
@@ -122,7 +121,7 @@ class SweepSpec:
     rule: list = field(default_factory=lambda: [WORLD_RULE])
     world: list = field(default_factory=lambda: [DEFAULT_WORLD])
     sonar_reach: list = field(default_factory=lambda: [SONAR_RANGE])
-    #: Sampling rates (Hz); each divides the 60 Hz episode clock (``loop.checked_rates``).
+    #: Sampling rates (Hz); each divides the 60 Hz episode clock (``loop.checked_rate``).
     camera_rate: list = field(default_factory=lambda: [PAPER_RATES["camera"]])
     sonar_rate: list = field(default_factory=lambda: [PAPER_RATES["sonar"]])
     seeds: int | list = 3
@@ -226,8 +225,8 @@ def expand(spec: SweepSpec) -> list[Job]:
     rules = [r if r == WORLD_RULE else check_rule(r) for r in _nonempty("rule", spec.rule)]
     wlds = [worlds.get(w).name for w in _nonempty("world", spec.world)]
     reaches = [v.finite("sonar_reach", r, 0.0, 1000.0) for r in _nonempty("sonar_reach", spec.sonar_reach)]
-    cam_rates = [_rate("camera", r) for r in _nonempty("camera_rate", spec.camera_rate)]
-    son_rates = [_rate("sonar", r) for r in _nonempty("sonar_rate", spec.sonar_rate)]
+    cam_rates = [checked_rate(r, "camera_rate") for r in _nonempty("camera_rate", spec.camera_rate)]
+    son_rates = [checked_rate(r, "sonar_rate") for r in _nonempty("sonar_rate", spec.sonar_rate)]
     max_d = v.finite("max_distance", spec.max_distance, 0.0, 1e6)
     seeds = _seeds(spec.seeds)
     jobs: dict[str, Job] = {}
@@ -274,14 +273,6 @@ def expand(spec: SweepSpec) -> list[Job]:
                 )
                 jobs.setdefault(job.id, job)
     return list(jobs.values())
-
-
-def _rate(sensor: str, hz: Any) -> float:
-    """A ``{sensor}_rate`` value as the episode takes it (it divides the clock), or one ``ValueError``."""
-    try:
-        return float(checked_rates([sensor], {sensor: hz})[sensor])
-    except ValueError as e:
-        raise ValueError(str(e).replace(f"rates[{sensor!r}]", f"{sensor}_rate")) from None
 
 
 def _models(sonar_reach: float, rule: str, world: str = DEFAULT_WORLD) -> dict[str, SensorModel]:

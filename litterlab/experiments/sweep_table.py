@@ -3,7 +3,7 @@
 One row per episode (:data:`COLUMNS`), appended and flushed as each finishes, so a killed sweep
 loses no finished row (:class:`CsvRows`, the runner's store); a torn last line is dropped on
 reading (:func:`read_rows`). A table written before the rate columns existed reads back at the
-paper's rates, and gains the columns when a row of another rate is appended (:func:`_upgrade`).
+paper's rates, and gains the columns when a sweep first appends a row to it (:func:`_upgrade`).
 :mod:`.sweep` re-exports the public names.
 """
 
@@ -18,7 +18,7 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from .._util.io import atomic_write_text
-from ..world.sensors import SENSORS, make_sensor
+from ..world.sensors import PAPER_RATES
 
 #: Columns of the result table, in order.
 COLUMNS = (
@@ -51,8 +51,6 @@ COLUMNS = (
 #: The columns that hold a row's settings (all but its job, its seed and its results).
 SETTING_COLUMNS = COLUMNS[1 : COLUMNS.index("seed")]
 
-#: Each sensor's sampling rate in the paper (Hz): camera 15, sonar 20.
-PAPER_RATES = {n: make_sensor(n).rate for n in SENSORS}
 #: The columns a table written before the rate axis lacks; its rows read back at the paper's rates.
 RATE_COLUMNS = tuple(f"{n}_rate" for n in PAPER_RATES)
 _PAPER_RATE_CELLS = {f"{n}_rate": str(hz) for n, hz in PAPER_RATES.items()}
@@ -120,7 +118,7 @@ def _typed(r: dict) -> dict:
 
 def _upgrade(path: Path) -> None:
     """Give a table written before the rate axis its :data:`RATE_COLUMNS` (each row at the paper's
-    rates; every other cell as it was), rewritten atomically, so rows of another rate can be
+    rates; every other cell as it was), rewritten atomically, so new rows (of any rate) can be
     appended. Any other table is left as it is."""
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
@@ -136,8 +134,6 @@ def _upgrade(path: Path) -> None:
 
 
 def _append(path: Path, row: dict) -> None:
-    if path.is_file() and path.stat().st_size:
-        _upgrade(path)
     new = not path.is_file() or path.stat().st_size == 0
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "a", newline="") as f:
@@ -167,11 +163,16 @@ class CsvRows:
     def __init__(self, path: str | Path):
         self.path = Path(path)
         self.rows: dict[str, dict] = {}
+        self._upgraded = False  # the table's columns are checked once, before its first new row
 
     def done(self) -> dict[str, dict]:
         self.rows = {r["job"]: r for r in read_rows(self.path)}
         return self.rows
 
     def add(self, key: str, result: dict) -> None:
+        if not self._upgraded:
+            if self.path.is_file() and self.path.stat().st_size:
+                _upgrade(self.path)
+            self._upgraded = True
         _append(self.path, result)
         self.rows[key] = _typed(_cells(result))  # as the table reads it back

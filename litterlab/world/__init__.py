@@ -9,7 +9,7 @@ geometry (pose, mounts, fields of view, projection).
 - :mod:`.seafloor`: :class:`Seafloor`, the known height field (relief or bathymetry points).
 - :mod:`.clutter`: :class:`Clutter`, natural boulders, slabs, cobbles and shell patches.
 - :mod:`.sensors`: :class:`Pose`, :class:`Camera`, :class:`Sonar`, :func:`make_sensor`,
-  :func:`check_sensor`, :data:`SENSOR_SETS`, the far ranges :data:`SONAR_RANGE` and
+  :func:`check_sensor`, :data:`SENSOR_SETS`, :data:`PAPER_RATES`, the far ranges :data:`SONAR_RANGE` and
   :data:`CAMERA_RANGE`.
 - :mod:`.worlds`: the two worlds, ``worlds.get("paper" | "seabed")`` -> ``World`` (``ll.worlds``;
   documented there).
@@ -30,6 +30,7 @@ from .scene import (
 from .seafloor import Seafloor, load_points
 from .sensors import (
     CAMERA_RANGE,
+    PAPER_RATES,
     SENSOR_SETS,
     SENSORS,
     SONAR_RANGE,
@@ -49,6 +50,7 @@ __all__ = [
     "CAMERA_RANGE",
     "CLASSES",
     "CLUTTER_KINDS",
+    "PAPER_RATES",
     "PAPER_SCENES",
     "SCENE_SPECS",
     "SENSORS",

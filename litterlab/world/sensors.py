@@ -414,6 +414,10 @@ def make_sensor(name: str) -> Camera | Sonar:
     return SENSORS[check_sensor(name)].paper()
 
 
+#: Each sensor's sampling rate in the paper (Hz): camera 15, sonar 20.
+PAPER_RATES: dict[str, float] = {n: make_sensor(n).rate for n in SENSORS}
+
+
 def sensor_names(sensors) -> list[str]:
     """Validated, de-duplicated sensor names from a sequence or a comma-separated string."""
     if isinstance(sensors, str):
