@@ -3,7 +3,7 @@
 ``scripts/forgetting.py``, ``scripts/decision_scores.py`` and ``scripts/object_evidence.py``
 each watch a search with an episode observer; this module spells their common options once (``--world``, ``--scene``,
 ``--measurement``, ``--planner``, ``--spacing``, ``--sensors``, ``--max-distance``,
-``--sonar-rate``) and runs the search as all of them do. ``--scene`` is scene 1 by default, or
+``--sonar-rate``, ``--evidence``) and runs the search as all of them do. ``--scene`` is scene 1 by default, or
 ``scene2`` or a held-out layout ``random-SEED``, named as the experiments name them
 (:func:`~litterlab.experiments.our_runs.experiment_scene`; ``scripts/object_views.py`` reads it
 with :func:`scene_name` too). Not a script itself (the leading underscore): the scripts import it
@@ -12,6 +12,9 @@ from their own folder.
 ``--sonar-rate`` samples the sonar at another rate than the paper's 20 Hz (a what-if), through
 ``run_episode(rates=...)``: ``litterlab episode --rates sonar=5`` runs one such search from the
 command line, and ``litterlab sweep --sonar-rate 20,5,2`` runs them over seeds into a table.
+
+``--evidence look`` counts a voxel's frames from one table cell in a row as one look (a what-if
+beyond the paper, ``run_episode(evidence="look")``; ``litterlab episode --evidence look``).
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ import re
 from litterlab.episode import run_episode
 from litterlab.episode.motion import ticks
 from litterlab.experiments.our_runs import experiment_scene
+from litterlab.mapping.observe import EVIDENCE
 from litterlab.planning import make_planner
 from litterlab.world import worlds
 from litterlab.world.sensors import sensor_names
@@ -61,6 +65,9 @@ def add_search_args(ap: argparse.ArgumentParser, max_distance: float, rate: bool
     if rate:
         help_ = "sample the sonar at this rate, Hz (default: the paper's 20)"
         ap.add_argument("--sonar-rate", type=sonar_rate, default=None, help=help_)
+    ap.add_argument(
+        "--evidence", choices=EVIDENCE, default=EVIDENCE[0], help="frame (the paper's) or look: one per table cell"
+    )
 
 
 def sensors_of(ap: argparse.ArgumentParser, a: argparse.Namespace) -> tuple[str, ...]:
@@ -94,7 +101,7 @@ def run_search(
 ):
     """One search of ``--scene`` under the options ``a``, watched by ``observer`` (with the tables
     ``models`` and the pipeline's ``detectors`` where given, else the world's shipped ones), the
-    sonar at ``--sonar-rate``."""
+    sonar at ``--sonar-rate``, frames counted as ``--evidence`` says."""
     rate = getattr(a, "sonar_rate", None)
     return run_episode(
         experiment_scene(a.scene),
@@ -109,4 +116,5 @@ def run_search(
         models=models,
         detectors=detectors,
         rates={"sonar": rate} if rate is not None and "sonar" in sensors else None,
+        evidence=getattr(a, "evidence", EVIDENCE[0]),
     )

@@ -446,6 +446,23 @@ def test_compare_samples_a_sensor_at_another_rate_as_episode_does():
     assert out.stderr.startswith("litterlab: error: --rates['sonar'] = 7 Hz must divide the 60 Hz clock"), out.stderr
 
 
+def test_episode_and_compare_count_looks_from_the_command_line():
+    """``--evidence look`` (beyond the paper: one look per voxel and table cell): in the episode's
+    and compare's JSON and header, the same search in both, and a bad value is argparse's line."""
+    common = ["--planner", "lawnmower", "--max-distance", "40", "--json"]
+    one = json.loads(run("episode", *common, "--evidence", "look").stdout)
+    assert one["evidence"] == "look"
+    assert "evidence" not in json.loads(run("episode", *common).stdout)
+    args = ["compare", "--scenes", "scene1", "--strategies", "lawnmower", "--seeds", "1", "--max-distance", "40"]
+    d = json.loads(run(*args, "--evidence", "look", "--json").stdout)
+    assert d["evidence"] == "look"
+    assert d["summary"][0]["all_found"] == int(one["distance_all_found"] is not None)
+    assert ", one look per cell," in run(*args, "--evidence", "look", "--quiet").stdout
+    out = run(*args, "--evidence", "once")
+    assert out.returncode == 2
+    assert "argument --evidence: invalid choice: 'once'" in out.stderr
+
+
 def test_a_detector_at_another_t_runs_on_its_tables_rebinned_at_that_t():
     """``--temperatures sonar=T`` (episode and compare alike) takes the sonar's tables rebinned at
     T from its sweep record and names them: at the world's own T that is the shipped episode, at

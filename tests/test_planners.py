@@ -659,6 +659,10 @@ def test_the_traces_sample_the_sonar_at_sonar_rate_through_run_episode(load_scri
     assert "seed 0" in capsys.readouterr().out
     with pytest.raises(SystemExit):
         forget.main(["--sonar-rate", "7"])  # 60 Hz / 7 is no whole number of ticks
+    # --evidence look is run_episode(evidence="look")
+    assert res["20"].evidence == "frame"
+    looks = ap.parse_args(["--world", "paper", "--measurement", "model", "--max-distance", "5", "--evidence", "look"])
+    assert search.run_search(looks, ("camera", "sonar"), search.planner_of(looks), 0, None).evidence == "look"
 
 
 def test_the_decision_trace_reads_a_horizon_2_planner_by_its_sequences(load_script, capsys):

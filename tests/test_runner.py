@@ -30,6 +30,7 @@ EPISODE_CHANGES = {
     "tables": lambda j: "another table digest",
     "weights": lambda j: "another weights digest",
     "rates": lambda j: (("sonar", 5.0),),
+    "evidence": lambda j: "look",
     "version": lambda j: "0.0.0",
 }
 

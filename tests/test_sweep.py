@@ -5,6 +5,7 @@ import dataclasses
 import json
 import math
 
+import numpy as np
 import pytest
 
 from litterlab.cli import main
@@ -375,12 +376,14 @@ def test_a_spec_files_episodes_are_expanded_once(monkeypatch):
 
 
 def test_a_job_at_the_papers_rates_keys_as_before_the_rate_axis():
-    """The rate fields enter a job's key only where set, so every committed row stays current."""
+    """The rate and evidence fields enter a job's key only where set, so every committed row stays
+    current."""
     import hashlib
 
     jobs = expand(SweepSpec(planner=["active", "lawnmower"], seeds=2))
     for j in jobs:
-        old = {k: v for k, v in dataclasses.asdict(j).items() if k not in ("camera_rate", "sonar_rate")}
+        late = ("camera_rate", "sonar_rate", "evidence")
+        old = {k: v for k, v in dataclasses.asdict(j).items() if k not in late}
         assert j.id == hashlib.sha1(json.dumps(old, sort_keys=True).encode()).hexdigest()[:16]
     at_paper = expand(SweepSpec(planner=["active", "lawnmower"], camera_rate=[15], sonar_rate=[20.0], seeds=2))
     assert [j.id for j in at_paper] == [j.id for j in jobs]
@@ -417,16 +420,19 @@ def _table(path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
-def test_a_table_from_before_the_rate_axis_reads_back_and_grows_its_columns(tmp_path):
-    """Rows written without the rate columns read back at the paper's rates; the first row of
-    another rate appended to such a table gives it the columns, every old cell kept."""
-    from litterlab.experiments.sweep import COLUMNS, RATE_COLUMNS
+@pytest.mark.parametrize("lacks", [("camera_rate", "sonar_rate", "evidence"), ("evidence",)])
+def test_a_table_from_before_the_rate_axis_reads_back_and_grows_its_columns(tmp_path, lacks):
+    """Rows written without the rate columns (or, since, without the evidence column) read back at
+    the paper's rates and evidence; the first row appended to such a table gives it the columns,
+    every old cell kept."""
+    from litterlab.experiments.sweep import COLUMNS, LATE_COLUMNS
 
+    assert set(lacks) <= set(LATE_COLUMNS)
     out = tmp_path / "old.csv"
     job = expand(SweepSpec(seeds=1))[0]
     row = {**dataclasses.asdict(job), "job": job.id, "n_objects": 11, "n_found": 2, "distance_all_found": "nan"}
     row.update(distance=5.0, end_reason="max_distance", found_at="[1.0, null]", wall_time_s=0.5)
-    old_cols = [c for c in COLUMNS if c not in RATE_COLUMNS]
+    old_cols = [c for c in COLUMNS if c not in lacks]
     with open(out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=old_cols)
         w.writeheader()
@@ -434,6 +440,7 @@ def test_a_table_from_before_the_rate_axis_reads_back_and_grows_its_columns(tmp_
     (before,) = _table(out)
     (back,) = read_rows(out)
     assert (back["job"], back["camera_rate"], back["sonar_rate"], back["found_at"]) == (job.id, 15.0, 20.0, [1.0, None])
+    assert back["evidence"] == "frame"
     new = dataclasses.replace(job, sonar_rate=5.0)
     rows = sweep_jobs(
         [job, new], out, workers=1, progress=False, job_fn=lambda j: {**row, "job": j.id, "sonar_rate": 5.0}
@@ -443,6 +450,25 @@ def test_a_table_from_before_the_rate_axis_reads_back_and_grows_its_columns(tmp_
     assert list(grown[0]) == list(COLUMNS)
     assert {k: grown[0][k] for k in before} == before
     assert (grown[0]["sonar_rate"], grown[1]["sonar_rate"]) == ("20.0", "5.0")
+    assert grown[0]["evidence"] == "frame"
+
+
+def test_cli_sweep_sweeps_evidence(tmp_path, capsys):
+    """``--evidence frame,look``: two settings whose rows say which, a look row the episode's own
+    (``run_episode(evidence="look")``), the paper's keyed as before the axis; a bad value is one line."""
+    import litterlab as ll
+
+    out = tmp_path / "e.csv"
+    argv = ["sweep", "--planner", "lawnmower", "--evidence", "frame,look", "--seeds", "1", "--max-distance", "30"]
+    assert main([*argv, "--out", str(out), "--quiet", "--workers", "1"]) == 0
+    rows = {r["evidence"]: r for r in read_rows(out)}
+    assert set(rows) == {"frame", "look"}
+    look = ll.run_episode(ll.Scene.paper("scene1"), ll.Lawnmower(), max_distance=30, evidence="look", keep_map=False)
+    assert rows["look"]["found_at"] == [None if not np.isfinite(x) else round(float(x), 4) for x in look.found_at]
+    (paper,) = expand(SweepSpec(planner=["lawnmower"], seeds=1, max_distance=30))
+    assert rows["frame"]["job"] == paper.id
+    assert main(["sweep", "--evidence", "once", "--out", str(out)]) == 2
+    assert "evidence must be one of ('frame', 'look'), got 'once'" in capsys.readouterr().err
 
 
 def test_cli_sweep_sweeps_rates(tmp_path, capsys):

@@ -118,6 +118,19 @@ def add_rates(p: argparse.ArgumentParser) -> None:
     )
 
 
+def add_evidence(p: argparse.ArgumentParser) -> None:
+    """``--evidence frame|look``: how eq. (1) counts a sensor's frames."""
+    from ..mapping.observe import EVIDENCE
+
+    p.add_argument(
+        "--evidence",
+        choices=EVIDENCE,
+        default=EVIDENCE[0],
+        help="how the map counts frames: frame (default, the paper's: every frame independent evidence) or look "
+        "(a what-if beyond the paper: a voxel's frames from one range-bearing cell in a row are one look)",
+    )
+
+
 def add_what_if(p: argparse.ArgumentParser) -> None:
     """``--tables DIR`` and ``--weights SENSOR=PATH.pt``: a what-if detector's tables and network."""
     p.add_argument(
@@ -188,12 +201,15 @@ def folder_tables(args: argparse.Namespace) -> tuple[dict[str, Any] | None, dict
     return models, files
 
 
-def what_if_phrases(tables: dict[str, str], weights: dict[str, str] | None, rates: dict[str, float] | None) -> str:
+def what_if_phrases(
+    tables: dict[str, str], weights: dict[str, str] | None, rates: dict[str, float] | None, evidence: str = "frame"
+) -> str:
     """The what-ifs a run's header names, in one order for every command: ``", sonar tables F,
-    sonar detector W, sonar at 5 Hz"`` (empty where the run has none)."""
+    sonar detector W, sonar at 5 Hz, one look per cell"`` (empty where the run has none)."""
     out = "".join(f", {n} tables {f}" for n, f in tables.items())
     out += "".join(f", {n} detector {f}" for n, f in (weights or {}).items())
-    return out + "".join(f", {n} at {hz:g} Hz" for n, hz in (rates or {}).items())
+    out += "".join(f", {n} at {hz:g} Hz" for n, hz in (rates or {}).items())
+    return out + (", one look per cell" if evidence == "look" else "")
 
 
 def mismatch_notes(weights: dict[str, str] | None, models: dict[str, Any] | None, sensors: str) -> list[str]:

@@ -13,7 +13,16 @@ from ..episode.measurement import MEASUREMENTS
 from ..experiments.comparison import STRATEGIES
 from ..experiments.settings import N_SEEDS
 from ..world.specs import SCENE_SPECS
-from ._common import add_rates, add_what_if, add_world, folder_tables, json_line, mismatch_notes, what_if_phrases
+from ._common import (
+    add_evidence,
+    add_rates,
+    add_what_if,
+    add_world,
+    folder_tables,
+    json_line,
+    mismatch_notes,
+    what_if_phrases,
+)
 
 
 def add(sub) -> None:
@@ -45,6 +54,7 @@ def add(sub) -> None:
     )
     add_what_if(p)
     add_rates(p)
+    add_evidence(p)
     p.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
     add_world(p)
     p.add_argument("--json", action="store_true", help="print one JSON object (and draw no progress bar)")
@@ -86,6 +96,7 @@ def run(args: argparse.Namespace) -> int:
         models=models,
         weights=args.weights,
         rates=args.rates,
+        evidence=args.evidence,
         temperatures=tuple(sorted((args.temperatures or {}).items())),
     )
     summary = summarise(rows)
@@ -97,6 +108,8 @@ def run(args: argparse.Namespace) -> int:
             out["weights"] = dict(args.weights)
         if args.rates:
             out["rates_hz"] = dict(args.rates)
+        if args.evidence != "frame":
+            out["evidence"] = args.evidence
         if args.temperatures:
             out["temperatures"] = dict(args.temperatures)
         print(json_line(out))
@@ -108,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
         "pipeline": "pipeline mode (every sample rendered, segmented and thresholded)",
     }[args.measurement]
     rule = args.rule or get(args.world).rule
-    tables = what_if_phrases(files, args.weights, args.rates)
+    tables = what_if_phrases(files, args.weights, args.rates, args.evidence)
     print(
         f"{args.world} world, {how}, rule {rule}{tables}, sensors {args.sensors}, {seeds}, episodes capped at "
         f"{args.max_distance:g} m"

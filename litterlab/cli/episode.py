@@ -14,6 +14,7 @@ from ..planning.active import TRAVEL, TRAVEL_D0, TRAVEL_LAMBDA, UTILITIES
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.specs import SCENE_SPECS
 from ._common import (
+    add_evidence,
     add_rates,
     add_what_if,
     add_world,
@@ -41,6 +42,7 @@ def add(sub) -> None:
     )
     p.add_argument("--sensors", default="camera,sonar", help="comma-separated: camera, sonar (default both)")
     add_rates(p)
+    add_evidence(p)
     _planner_options(p)
     p.add_argument("--seed", type=int, default=0, help="the episode's seed: sensor noise and detections (default 0)")
     p.add_argument(
@@ -185,6 +187,7 @@ def run(args: argparse.Namespace) -> int:
         rule=args.rule,
         world=args.world,
         rates=args.rates,
+        evidence=args.evidence,
         keep_map=False,
         progress=args.progress or (args.measurement == "pipeline" and not (args.quiet or args.json)),
         **kw,
@@ -201,7 +204,7 @@ def run(args: argparse.Namespace) -> int:
     false = f"{d.get('false_finds', 0)} false finds"
     if args.measurement != "pipeline" and d.get("false_finds"):
         false += " (model modes draw each floor voxel's false alarms from the tables; README)"
-    at = what_if_phrases(what_if.get("tables", {}), what_if.get("weights"), args.rates)
+    at = what_if_phrases(what_if.get("tables", {}), what_if.get("weights"), args.rates, args.evidence)
     print(
         f"{planner_name(res.planner)} on {args.scene} ({args.world} world, {args.measurement} mode{at}): "
         f"{d['n_found']}/{d['n_objects']} objects, {dist_all}, {false}; "

@@ -56,6 +56,12 @@ def add(sub) -> None:
             help=f"comma-separated {sensor} sampling rates in Hz, each dividing the 60 Hz clock (a what-if beyond the "
             f"paper; default its {hz:g} Hz)",
         )
+    p.add_argument(
+        "--evidence",
+        default="frame",
+        help="comma-separated: frame (default, the paper's: every frame independent evidence), look (a what-if "
+        "beyond the paper: a voxel's frames from one range-bearing cell in a row are one look)",
+    )
     seeds = SweepSpec().seeds
     p.add_argument("--seeds", type=int, default=seeds, help=f"seeds 0..N-1 per setting (default {seeds})")
     p.add_argument(
@@ -128,6 +134,7 @@ def jobs_from_args(args: argparse.Namespace) -> list[Job]:
             sonar_reach=csv_list(args.sonar_reach, float, "sonar-reach"),
             camera_rate=csv_list(args.camera_rate, float, "camera-rate"),
             sonar_rate=csv_list(args.sonar_rate, float, "sonar-rate"),
+            evidence=csv_list(args.evidence, str, "evidence"),
             seeds=args.seeds,
             max_distance=args.max_distance,
         )

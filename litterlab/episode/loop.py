@@ -17,6 +17,7 @@ import numpy as np
 from .._util import validate as v
 from ..detect.rules import check_rule
 from ..mapping.lattice import LatticeView
+from ..mapping.observe import check_evidence
 from ..mapping.sensor_models import SensorModel, models_for
 from ..mapping.voxelmap import PAPER_BOUNDS, VoxelMap
 from ..planning.base import Planner
@@ -66,6 +67,7 @@ def run_episode(
     rule: str | None = None,
     world: str | World = DEFAULT_WORLD,
     rates: dict[str, float] | None = None,
+    evidence: str = "frame",
 ) -> EpisodeResult:
     """Run one search episode.
 
@@ -124,6 +126,12 @@ def run_episode(
         20 Hz; beyond the paper, a what-if: the map counts every frame as independent evidence,
         README "Results"). A rate must divide the 60 Hz clock (:data:`CLOCK_DIVISORS`). The
         result, and a recording's settings, record the rates (``rates``).
+    evidence : {"frame", "look"}
+        How eq. (1) counts a sensor's frames (:data:`~litterlab.mapping.observe.EVIDENCE`): each
+        as independent evidence (the paper's), or, beyond the paper, a voxel's frames from one
+        table cell in a row as one look whose outcome is the fraction that detected
+        (:meth:`~litterlab.mapping.observe.SensorUpdate.update`). The result, and a recording's
+        settings, say which (``evidence``).
     """
     t_wall = time.perf_counter()
     if measurement not in MEASUREMENTS:
@@ -135,6 +143,7 @@ def run_episode(
             f"got {type(planner).__name__}{hint}"
         )
     names = sensor_names(sensors)
+    evidence = check_evidence(evidence)
     wld = worlds.get(world)
     rule = check_rule(wld.rule if rule is None else rule)
     seed = v.positive_int("seed", seed, 0, 2**63 - 1)
@@ -155,7 +164,7 @@ def run_episode(
         rates=rates,
     )
     ep.measure = make_measurements(
-        measurement, ep.sensors, ep.models, ep.view, ep.vmap, scene, detectors, rule, ep.timing, wld
+        measurement, ep.sensors, ep.models, ep.view, ep.vmap, scene, detectors, rule, ep.timing, wld, evidence
     )
     rates_hz = {n: ep.sensors[n].rate for n in ep.names} if rates else None  # the result and recording say them
     planner.reset(scene, ep.vmap, ep.sensors, ep.models)
@@ -167,6 +176,7 @@ def run_episode(
             "seed": seed,
             "planner": planner.describe(),
             **({"rates_hz": rates_hz} if rates_hz else {}),
+            **({"evidence": evidence} if evidence != "frame" else {}),
         }
         in_order: dict[str, Sensor] = {n: ep.sensors[n] for n in ep.order}
         observer.start(scene, in_order, {n: ep.models[n] for n in ep.order}, {**settings, "clock_hz": CLOCK_HZ})
@@ -176,7 +186,7 @@ def run_episode(
         ep.timing["record"] = observer.seconds
     res = ep.result(end, measurement, keep_map, time.perf_counter() - t_wall)
     res.world, res.rule = wld.name, rule
-    res.rates = rates_hz
+    res.rates, res.evidence = rates_hz, evidence
     return res
 
 

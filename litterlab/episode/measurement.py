@@ -39,8 +39,8 @@ class Measurement(SensorUpdate, ABC):
     (:class:`~litterlab.mapping.observe.SensorUpdate`). Calling one measures from ``pose``,
     updates the map and returns how many voxels it informed."""
 
-    def __init__(self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap):
-        super().__init__(sensor, model, view, vmap)
+    def __init__(self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap, evidence: str = "frame"):
+        super().__init__(sensor, model, view, vmap, evidence)
         #: What the last sample measured, for an observer (:mod:`.observer`).
         self.last: dict[str, Any] = {}
 
@@ -61,12 +61,20 @@ class ModelMeasurement(Measurement):
         Field-of-view queries on ``vmap``.
     vmap : VoxelMap
         The map the samples update.
+    evidence : {"frame", "look"}
+        How frames count in eq. (1) (:data:`~litterlab.mapping.observe.EVIDENCE`).
     """
 
     def __call__(self, pose: Pose, rng: np.random.Generator) -> int:
         idx, bins = self.in_view(pose)
-        # z ~ Bernoulli(p_detect[bin, m]), then eq. (1): update(idx, bins, z), in one pass
-        z = self.vmap.add_drawn(idx, bins, self.uniforms(idx, bins, rng), self.model)
+        u = self.uniforms(idx, bins, rng)
+        if self.evidence == "frame":
+            # z ~ Bernoulli(p_detect[bin, m]), then eq. (1): update(idx, bins, z), in one pass
+            z = self.vmap.add_drawn(idx, bins, u, self.model)
+        else:  # the same draw, then the look's update
+            p = np.where(self.vmap.occupied[idx], self.model.flat_tp[bins], self.model.flat_fp[bins])
+            z = u < p
+            self.update(idx, bins, z)
         # what a recording keeps of the sample (its positives, idx[z], picked only if it records)
         self.last = {"in_view": idx, "z": z, "n_view": idx.size}
         return idx.size
@@ -100,8 +108,8 @@ class PersistentModelMeasurement(ModelMeasurement):
     draws a new one. The tables, and so ``t_hat``/``f_hat`` per cell, are the same as model mode's.
     """
 
-    def __init__(self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap):
-        super().__init__(sensor, model, view, vmap)
+    def __init__(self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap, evidence: str = "frame"):
+        super().__init__(sensor, model, view, vmap, evidence)
         self.thing = np.arange(vmap.size, dtype=np.uint64)
         for j, ix in enumerate(vmap.object_voxels):
             self.thing[ix] = vmap.size + j
@@ -163,6 +171,8 @@ class PipelineMeasurement(Measurement):
         What counts as a detection (``"validated"``: at ``model.meta["threshold"]``).
     world : str or World
         The world frames are rendered in (:mod:`litterlab.world.worlds`).
+    evidence : {"frame", "look"}
+        How frames count in eq. (1) (:data:`~litterlab.mapping.observe.EVIDENCE`).
     """
 
     def __init__(
@@ -176,10 +186,11 @@ class PipelineMeasurement(Measurement):
         timing: dict[str, float],
         rule: str = DEFAULT_RULE,
         world: str | World = DEFAULT_WORLD,
+        evidence: str = "frame",
     ):
         from .. import sim
 
-        super().__init__(sensor, model, view, vmap)
+        super().__init__(sensor, model, view, vmap, evidence)
         self.scene, self.detector, self.timing = scene, detector, timing
         self.rule = check_rule(rule)
         # The validated rule's threshold travels with the tables calibrated under it.
@@ -237,6 +248,7 @@ def make_measurements(
     rule: str = DEFAULT_RULE,
     timing: dict[str, float] | None = None,
     world: str | World = DEFAULT_WORLD,
+    evidence: str = "frame",
 ) -> dict[str, Measurement]:
     """The measurement factory: one :class:`~.measurement.Measurement` per sensor in the mode
     ``measurement`` names (``"pipeline"`` loads the shipped detectors unless ``detectors`` holds
@@ -264,11 +276,13 @@ def make_measurements(
         Where the pipeline adds its stages' seconds.
     world : str or World
         Whose detectors are loaded and in which world frames are rendered.
+    evidence : {"frame", "look"}
+        How frames count in eq. (1) (:data:`~litterlab.mapping.observe.EVIDENCE`).
     """
     if measurement == "model":
-        return {n: ModelMeasurement(s, models[n], view, vmap) for n, s in sensors.items()}
+        return {n: ModelMeasurement(s, models[n], view, vmap, evidence) for n, s in sensors.items()}
     if measurement == "model-persistent":
-        return {n: PersistentModelMeasurement(s, models[n], view, vmap) for n, s in sensors.items()}
+        return {n: PersistentModelMeasurement(s, models[n], view, vmap, evidence) for n, s in sensors.items()}
     if measurement != "pipeline":
         raise ValueError(f"measurement must be one of {MEASUREMENTS}, got {measurement!r}")
     from ..detect import load_detector
@@ -281,7 +295,16 @@ def make_measurements(
     wld = worlds.get(world)
     return {
         n: PipelineMeasurement(
-            s, models[n], view, vmap, scene, (detectors or {}).get(n) or load_detector(n, world=wld), timing, rule, wld
+            s,
+            models[n],
+            view,
+            vmap,
+            scene,
+            (detectors or {}).get(n) or load_detector(n, world=wld),
+            timing,
+            rule,
+            wld,
+            evidence,
         )
         for n, s in sensors.items()
     }

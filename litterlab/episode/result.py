@@ -68,6 +68,9 @@ class EpisodeResult:
     rates : dict, optional
         ``{sensor: Hz}`` where the episode was told to sample at other rates than the paper's
         (``run_episode(rates=...)``); None: the paper's rates.
+    evidence : str
+        How eq. (1) counted the frames (``run_episode(evidence=...)``,
+        :data:`~litterlab.mapping.observe.EVIDENCE`): ``"frame"``, the paper's, or ``"look"``.
     """
 
     found_at: np.ndarray
@@ -99,6 +102,7 @@ class EpisodeResult:
     world: str | None = None
     rule: str | None = None
     rates: dict[str, float] | None = None
+    evidence: str = "frame"
 
     def __post_init__(self) -> None:
         if self.found_at_time.size != self.found_at.size:
@@ -162,6 +166,7 @@ class EpisodeResult:
             "sensors": list(self.sensors),
             "measurement": self.measurement,
             **({"rates_hz": dict(self.rates)} if self.rates else {}),
+            **({"evidence": self.evidence} if self.evidence != "frame" else {}),
             **({"world": self.world} if self.world is not None else {}),
             **({"rule": self.rule} if self.rule is not None else {}),
             "seed": self.seed,
@@ -226,4 +231,5 @@ class EpisodeResult:
             world=rec.get("world"),
             rule=rec.get("rule"),
             rates=rec.get("rates_hz"),
+            evidence=rec.get("evidence", "frame"),
         )

@@ -6,7 +6,7 @@ changes its result a field of it.
 scene itself (its JSON), the planner by name and overrides, the sensors, the measurement mode,
 the detection rule, the world, the seed and the cap, the detectors' temperatures where they
 differ from the shipped ones, what-if detector weights in their place (pipeline mode), sensor
-rates other than the paper's, and
+rates other than the paper's, how eq. (1) counts frames where not the paper's way, and
 digests of what it reads besides its settings — the sensor tables and, in pipeline mode, the
 detector weights' content — so its :func:`~.runner.job_key` changes with any of them.
 """
@@ -26,6 +26,7 @@ from .._version import __version__
 from ..detect.rules import DEFAULT_RULE
 from ..episode.loop import MAX_DISTANCE, checked_max_distance, checked_rates, run_episode
 from ..episode.result import EpisodeResult
+from ..mapping.observe import check_evidence
 from ..mapping.sensor_models import SensorModel
 from ..planning.base import Planner
 from ..planning.factory import make_planner
@@ -66,6 +67,9 @@ class EpisodeJob:
     #: ``((sensor, Hz), ...)``: sensors sampled at another rate than the paper's (``run_episode``'s
     #: ``rates``), beyond the paper; keyed only where set (:data:`~.runner.WHEN_SET`).
     rates: tuple[tuple[str, float], ...] = field(default=(), metadata={"key": WHEN_SET})
+    #: How eq. (1) counts frames (``run_episode``'s ``evidence``): ``"frame"``, the paper's, or
+    #: ``"look"`` beyond it; keyed only where set.
+    evidence: str = field(default="frame", metadata={"key": WHEN_SET})
 
     @classmethod
     def make(
@@ -80,6 +84,7 @@ class EpisodeJob:
         # a sensor at its paper rate is no change: left out, so the job keys as the paper's
         rates = checked_rates(list(sensors), dict(settings.get("rates") or ()))
         settings["rates"] = tuple(sorted((n, hz) for n, hz in rates.items() if hz != PAPER_RATES[n]))
+        settings["evidence"] = check_evidence(settings.get("evidence", "frame"))
         if settings.get("rule") is None:
             settings["rule"] = worlds.get(settings.get("world", DEFAULT_WORLD)).rule
         job = cls(json.dumps(scene.to_dict(inline_points=True)), planner, models=models, **settings)
@@ -127,6 +132,7 @@ class EpisodeJob:
             detectors=detectors,
             world=self.world,
             rates=dict(self.rates) or None,
+            evidence=self.evidence,
         )
 
 

@@ -5,7 +5,8 @@ set, planner, scene (``scene1``, ``scene2``, a JSON path, ``random:N`` or ``rand
 detection rule (``paper``, ``litter``, ``validated``, or ``world``: each world's own), world
 (``paper``, ``seabed``),
 sonar reach (its calibrated tables cut to that range, :meth:`SensorModel.truncated`), each
-sensor's sampling rate (``camera_rate``, ``sonar_rate``: a what-if beyond the paper) and seeds.
+sensor's sampling rate (``camera_rate``, ``sonar_rate``: a what-if beyond the paper), how eq. (1)
+counts frames (``evidence``: ``frame``, the paper's, or ``look``, beyond it) and seeds.
 :func:`expand` takes the product (lawnmowers ignore the active planner's settings, so they are
 not repeated per alpha). :func:`sweep` runs every episode not already in the output CSV and
 appends each row as soon as it finishes, so a killed sweep loses nothing and resumes where it
@@ -32,6 +33,7 @@ from .._util.io import ensure_folder
 from ..detect.rules import DEFAULT_RULE, check_rule
 from ..episode.loop import checked_rate, run_episode
 from ..episode.measurement import MEASUREMENTS
+from ..mapping.observe import EVIDENCE, check_evidence
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.base import PAPER_ALPHA, PAPER_N_YAW
@@ -44,10 +46,11 @@ from ..world.worlds import DEFAULT_WORLD
 from .episodes import detector_digest
 from .runner import WHEN_SET, check_workers, job_key, run_jobs
 from .settings import MAX_DISTANCE
-from .sweep_table import COLUMNS, RATE_COLUMNS, CsvRows, keep_only, read_rows
+from .sweep_table import COLUMNS, LATE_COLUMNS, RATE_COLUMNS, CsvRows, keep_only, read_rows
 
 __all__ = [
     "COLUMNS",
+    "LATE_COLUMNS",
     "RATE_COLUMNS",
     "WORLD_RULE",
     "CsvRows",
@@ -92,6 +95,8 @@ class Job:
     #: a job at the paper's rates keys as it did before the rate axis existed.
     camera_rate: float = field(default=PAPER_RATES["camera"], metadata={"key": WHEN_SET})
     sonar_rate: float = field(default=PAPER_RATES["sonar"], metadata={"key": WHEN_SET})
+    #: How eq. (1) counts frames (:data:`~litterlab.mapping.observe.EVIDENCE`), keyed only where set.
+    evidence: str = field(default=EVIDENCE[0], metadata={"key": WHEN_SET})
 
     @property
     def id(self) -> str:
@@ -124,6 +129,8 @@ class SweepSpec:
     #: Sampling rates (Hz); each divides the 60 Hz episode clock (``loop.checked_rate``).
     camera_rate: list = field(default_factory=lambda: [PAPER_RATES["camera"]])
     sonar_rate: list = field(default_factory=lambda: [PAPER_RATES["sonar"]])
+    #: How eq. (1) counts frames: ``frame`` (the paper's) or ``look`` (:data:`~litterlab.mapping.observe.EVIDENCE`).
+    evidence: list = field(default_factory=lambda: [EVIDENCE[0]])
     seeds: int | list = 3
     max_distance: float = MAX_DISTANCE
 
@@ -227,6 +234,7 @@ def expand(spec: SweepSpec) -> list[Job]:
     reaches = [v.finite("sonar_reach", r, 0.0, 1000.0) for r in _nonempty("sonar_reach", spec.sonar_reach)]
     cam_rates = [checked_rate(r, "camera_rate") for r in _nonempty("camera_rate", spec.camera_rate)]
     son_rates = [checked_rate(r, "sonar_rate") for r in _nonempty("sonar_rate", spec.sonar_rate)]
+    evidences = [check_evidence(e) for e in _nonempty("evidence", spec.evidence)]
     max_d = v.finite("max_distance", spec.max_distance, 0.0, 1e6)
     seeds = _seeds(spec.seeds)
     jobs: dict[str, Job] = {}
@@ -239,13 +247,14 @@ def expand(spec: SweepSpec) -> list[Job]:
         active = planner != "lawnmower"
         # A sensor the set leaves out has no rate: one set of episodes, not one per value.
         used = SENSOR_SETS[sensors]
-        for alpha, (lo, hi), spacing, n_yaw, cam_hz, son_hz in itertools.product(
+        for alpha, (lo, hi), spacing, n_yaw, cam_hz, son_hz, evidence in itertools.product(
             alphas if active else [PAPER_ALPHA],
             bounds if active else [PAPER_BOUNDS],
             spacings,
             yaws if active else [PAPER_N_YAW],
             cam_rates if "camera" in used else [PAPER_RATES["camera"]],
             son_rates if "sonar" in used else [PAPER_RATES["sonar"]],
+            evidences,
         ):
             for seed in seeds:
                 at = (scene, rule, wld, reach, meas)
@@ -270,6 +279,7 @@ def expand(spec: SweepSpec) -> list[Job]:
                     digest,
                     camera_rate=cam_hz,
                     sonar_rate=son_hz,
+                    evidence=evidence,
                 )
                 jobs.setdefault(job.id, job)
     return list(jobs.values())
@@ -322,6 +332,7 @@ def run_job(job: Job) -> dict:
         rule=job.rule,
         world=job.world,
         rates=job.rates() or None,
+        evidence=job.evidence,
         keep_map=False,
     )
     row = {k: val for k, val in asdict(job).items() if k in COLUMNS}

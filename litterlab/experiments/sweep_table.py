@@ -2,8 +2,9 @@
 
 One row per episode (:data:`COLUMNS`), appended and flushed as each finishes, so a killed sweep
 loses no finished row (:class:`CsvRows`, the runner's store); a torn last line is dropped on
-reading (:func:`read_rows`). A table written before the rate columns existed reads back at the
-paper's rates, and gains the columns when a sweep first appends a row to it (:func:`_upgrade`).
+reading (:func:`read_rows`). A table written before the rate or evidence columns existed
+(:data:`LATE_COLUMNS`) reads back at the paper's rates and evidence, and gains the columns when a
+sweep first appends a row to it (:func:`_upgrade`).
 :mod:`.sweep` re-exports the public names.
 """
 
@@ -37,6 +38,7 @@ COLUMNS = (
     "sonar_reach",
     "camera_rate",
     "sonar_rate",
+    "evidence",
     "seed",
     "n_objects",
     "n_found",
@@ -51,14 +53,28 @@ COLUMNS = (
 #: The columns that hold a row's settings (all but its job, its seed and its results).
 SETTING_COLUMNS = COLUMNS[1 : COLUMNS.index("seed")]
 
-#: The columns a table written before the rate axis lacks; its rows read back at the paper's rates.
+#: The rate columns (the sweep's rate axis).
 RATE_COLUMNS = tuple(f"{n}_rate" for n in PAPER_RATES)
-_PAPER_RATE_CELLS = {f"{n}_rate": str(hz) for n, hz in PAPER_RATES.items()}
+#: The columns added after the first tables were written, with the cell an older row reads back
+#: with: the paper's rates (before the rate axis) and its evidence, ``frame`` (before the
+#: evidence axis).
+LATE_COLUMNS = {**{f"{n}_rate": str(hz) for n, hz in PAPER_RATES.items()}, "evidence": "frame"}
+
+
+def _missing_late(names: Iterable[str]) -> dict[str, str] | None:
+    """The late columns a table with columns ``names`` lacks, and their cells, where it is one of
+    this table's earlier layouts ({} for today's); None for a foreign table."""
+    names = set(names)
+    missing = set(COLUMNS) - names
+    if names - set(COLUMNS) or not missing <= set(LATE_COLUMNS):
+        return None
+    return {k: cell for k, cell in LATE_COLUMNS.items() if k in missing}
 
 
 def read_rows(path) -> list[dict]:
     """Rows of a sweep CSV, typed; a torn last line (a killed write) is dropped. A table written
-    before the rate axis (no :data:`RATE_COLUMNS`) reads back at the paper's rates."""
+    before the rate or evidence axis (without some :data:`LATE_COLUMNS`) reads back at the
+    paper's rates and evidence."""
     path = Path(path)
     if not path.is_file():
         return []
@@ -67,10 +83,10 @@ def read_rows(path) -> list[dict]:
         for r in csv.DictReader(f):
             if None in r.values():
                 continue  # torn line
-            if set(r) == set(COLUMNS) - set(RATE_COLUMNS):
-                r.update(_PAPER_RATE_CELLS)
-            if set(r) != set(COLUMNS):
+            late = _missing_late(r)
+            if late is None:
                 continue  # foreign line
+            r.update(late)
             try:
                 rows.append(_typed(r))
             except (ValueError, json.JSONDecodeError):
@@ -117,19 +133,20 @@ def _typed(r: dict) -> dict:
 
 
 def _upgrade(path: Path) -> None:
-    """Give a table written before the rate axis its :data:`RATE_COLUMNS` (each row at the paper's
-    rates; every other cell as it was), rewritten atomically, so new rows (of any rate) can be
-    appended. Any other table is left as it is."""
+    """Give a table written before the rate or evidence axis the :data:`LATE_COLUMNS` it lacks
+    (each old row at the paper's rates and evidence; every other cell as it was), rewritten
+    atomically, so new rows (of any setting) can be appended. Any other table is left as it is."""
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
-        if set(reader.fieldnames or ()) != set(COLUMNS) - set(RATE_COLUMNS):
+        late = _missing_late(reader.fieldnames or ())
+        if not late:
             return
         old = [r for r in reader if None not in r.values()]  # a torn last line is dropped
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=COLUMNS)
     w.writeheader()
     for r in old:
-        w.writerow({**r, **_PAPER_RATE_CELLS})
+        w.writerow({**r, **late})
     atomic_write_text(path, buf.getvalue())
 
 

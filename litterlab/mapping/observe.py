@@ -4,7 +4,9 @@ calibration sweeps all take.
 
 * :class:`SensorUpdate`: for one sensor, its tables and a map, the voxels a pose can inform
   (:meth:`~SensorUpdate.in_view`, with each voxel's table bin) and eq. (1) on them
-  (:meth:`~SensorUpdate.update`).
+  (:meth:`~SensorUpdate.update`), every frame as independent evidence (``evidence="frame"``,
+  the paper's) or, beyond the paper, one look per table cell (``evidence="look"``,
+  :data:`EVIDENCE`).
 * :func:`mask_measurements`: the paper's ``z_i`` (§III-B): a ray from the sensor through voxel
   ``i``'s centre lands inside a kept segmentation mask (camera: its pixel; sonar: its
   range/bearing cell).
@@ -19,6 +21,22 @@ from .lattice import LatticeView
 from .sensor_models import SensorModel
 from .voxelmap import VoxelMap
 
+#: How eq. (1) counts a sensor's frames, the paper's first (:class:`SensorUpdate`):
+#:
+#: * ``"frame"``: every frame is independent evidence (the paper's update, eq. 1 per frame).
+#: * ``"look"``, beyond the paper: a voxel's frames from one table cell (range and bearing bin),
+#:   in a row, are one look. A detector that misses an object from one geometry keeps missing it
+#:   there, so twenty frames a second of the same miss are not twenty draws; the look counts as
+#:   one measurement whose outcome is the fraction of its frames that detected.
+EVIDENCE = ("frame", "look")
+
+
+def check_evidence(evidence: object) -> str:
+    """``evidence`` if it is one of :data:`EVIDENCE`, else one ``ValueError`` naming them."""
+    if evidence not in EVIDENCE:
+        raise ValueError(f"evidence must be one of {EVIDENCE}, got {evidence!r}")
+    return str(evidence)
+
 
 class SensorUpdate:
     """The voxels one sensor can inform from a pose, and eq. (1) on them with its tables.
@@ -32,10 +50,23 @@ class SensorUpdate:
         Field-of-view queries on ``vmap``'s lattice.
     vmap : VoxelMap
         The map the samples update.
+    evidence : {"frame", "look"}
+        How frames count (:data:`EVIDENCE`): each as independent evidence (the paper's), or one
+        look per voxel and table cell (:meth:`update`).
     """
 
-    def __init__(self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap):
+    def __init__(self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap, evidence: str = "frame"):
         self.sensor, self.model, self.view, self.vmap = sensor, model, view, vmap
+        self.evidence = check_evidence(evidence)
+        if self.evidence == "look":
+            # per voxel, this sensor's current look: its table bin, the sample it was last seen
+            # in, its frames so far, their mean log-likelihood ratio, and what it has moved the map
+            self._bin = np.full(vmap.size, -1, dtype=np.int64)
+            self._seen = np.full(vmap.size, -2, dtype=np.int64)
+            self._n = np.zeros(vmap.size, dtype=np.int64)
+            self._mean = np.zeros(vmap.size)
+            self._applied = np.zeros(vmap.size)
+            self._sample = 0
         # Beyond this range every bin has t_hat == f_hat: eq. (1) would add exactly zero.
         self.reach = min(sensor.max_range, model.reach(threshold=0.0))
         self._in_table = np.arange(model.flat_tp.size) < model.flat_tp.size - 1  # every bin but the last, "outside"
@@ -50,6 +81,8 @@ class SensorUpdate:
         """
         idx, bins = self.view.query(self.sensor, pose, self.reach, self.model, self._in_table)
         assert bins is not None  # a query with a model gives bins
+        if self.evidence == "look":
+            self._sample += 1  # one query per sample: a voxel missing from this one ends its look
         return idx, bins
 
     def update(self, idx: np.ndarray, bins: np.ndarray, z: np.ndarray) -> None:
@@ -57,6 +90,13 @@ class SensorUpdate:
         arithmetic on precomputed ratios):
 
         l_i += log(P(z_i | m_i = 1) / P(z_i | m_i = 0))
+
+        With ``evidence="look"`` (beyond the paper) a voxel's frames in one table bin, on
+        consecutive samples of this sensor, are one look: after its ``n``-th frame the look adds
+        the mean of their ratios, ``(1/n) sum_k log(P(z_k | m=1) / P(z_k | m=0))``, to the
+        log-odds the voxel had without it (then the clamp), so a look of ``k`` hits in ``n``
+        frames counts as one measurement of outcome ``k/n``. A new bin, or a sample that did not
+        see the voxel, starts a new look.
 
         Parameters
         ----------
@@ -67,7 +107,20 @@ class SensorUpdate:
         z : (M,) bool
             The measurements.
         """
-        self.vmap.add_logodds(idx, self.model.log_ratio[bins + self.model.n_flat * z])
+        step = self.model.log_ratio[bins + self.model.n_flat * z]
+        if self.evidence == "frame":
+            self.vmap.add_logodds(idx, step)
+            return
+        same = (self._bin[idx] == bins) & (self._seen[idx] == self._sample - 1)
+        n = np.where(same, self._n[idx] + 1, 1)
+        applied = np.where(same, self._applied[idx], 0.0)
+        # the running mean of the look's ratios: m_n = m_(n-1) + (step - m_(n-1)) / n
+        mean = np.where(same, self._mean[idx], 0.0)
+        mean += (step - mean) / n
+        before = self.vmap.logodds[idx] - applied  # the voxel without this look
+        self.vmap.add_logodds(idx, mean - applied)
+        self._applied[idx] = self.vmap.logodds[idx] - before
+        self._bin[idx], self._seen[idx], self._n[idx], self._mean[idx] = bins, self._sample, n, mean
 
 
 def mask_measurements(sensor: Sensor, pose: Pose, points: np.ndarray, mask: np.ndarray | None) -> np.ndarray:

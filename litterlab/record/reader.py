@@ -113,6 +113,12 @@ def _world(rec: Recording) -> str:
     return str(eps[0][1].get("world", DEFAULT_WORLD)) if eps else DEFAULT_WORLD
 
 
+def _evidence(rec: Recording) -> str:
+    """How the recorded episode counted frames in eq. (1) (``run_episode(evidence=...)``)."""
+    eps = rec.json.get(T.EPISODE, [])
+    return str(eps[0][1].get("evidence", "frame")) if eps else "frame"
+
+
 def _scene(rec: Recording) -> Scene:
     """The recorded scene (older recordings name a point floor's file, read where the map is made)."""
     if T.SCENE not in rec.json:
@@ -172,7 +178,7 @@ def map_from_recording(
         name = s["sensor"]
         if name not in meas:
             table = models.get(name) or SensorModel.load(name, world=_world(rec))
-            meas[name] = SensorUpdate(make_sensor(name), table, view, vmap)
+            meas[name] = SensorUpdate(make_sensor(name), table, view, vmap, _evidence(rec))
         m = meas[name]
         x, y, z, yaw = s["pose"]
         pose = Pose(x, y, z, yaw)
