@@ -86,6 +86,40 @@ for ax, (name, tp, fp) in zip(axes, (("camera up close", 0.95, 0.01), ("sonar fa
     ax.set(title=f"{name}: t = {tp}, f = {fp}", xlabel="looks")
 _ = axes[0].set_ylabel("b (red: litter, blue: seafloor)")
 # %% [markdown]
+# ## When frames are not independent looks
+#
+# The traces above draw every look afresh. Eq. (1) takes every *frame* as such a look, and a sonar
+# sends twenty a second. A real detector that misses an object from one range and bearing keeps
+# missing it from there, so one second held still can be twenty frames of the same few hits. Here a
+# sonar 8 m from scene 1's first cube, whose table expects a detection in about 80 % of frames
+# there, detects it in 5 of 20 frames. The paper's update (`evidence="frame"`) sums the twenty;
+# a what-if beyond the paper (`evidence="look"`, also `run_episode(..., evidence="look")`) counts a
+# voxel's frames from one table cell in a row as one look whose outcome is the fraction that
+# detected (README, "Counting looks, not frames").
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from litterlab.mapping import LatticeView, SensorUpdate
+from litterlab.mapping.voxelmap import probability
+
+scene = ll.Scene.paper("scene1")
+sonar_table = ll.SensorModel.analytic("sonar")
+cube = scene.objects[0]
+pose = ll.Pose(cube.center[0] - 8, cube.center[1], scene.depth, 0.0)  # facing the cube, 8 m off
+for evidence in ("frame", "look"):
+    vm = ll.VoxelMap.from_scene(scene)
+    step = SensorUpdate(ll.Sonar.paper(), sonar_table, LatticeView(vm), vm, evidence=evidence)
+    for k in range(20):  # one second at 20 Hz: a hit in every fourth frame
+        idx, bins = step.in_view(pose)
+        step.update(idx, bins, np.full(idx.size, k % 4 == 0))
+    b_cube = probability(vm.object_logodds()[0])
+    print(f"evidence={evidence!r}: the cube's largest b after 5 hits in 20 frames = {b_cube:.3f}")
+# %% [markdown]
+# Summed frame by frame, a cube that the sonar plainly sees now and then reads as empty floor
+# after one second; counted as one look it is still undecided. Which count stands for the real
+# detector is a question of how its misses repeat; the README measures what each does to the
+# paper's searches.
+# %% [markdown]
 # ## Entropy, eq. (2)
 #
 # $h_i = -(b_i \log b_i + (1-b_i)\log(1-b_i))$ measures how unsure the map is about voxel `i`:
