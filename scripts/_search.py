@@ -23,9 +23,9 @@ import argparse
 import re
 
 from litterlab.episode import run_episode
-from litterlab.episode.motion import ticks
+from litterlab.episode.loop import checked_rate
 from litterlab.experiments.our_runs import experiment_scene
-from litterlab.mapping.observe import EVIDENCE
+from litterlab.mapping.observe import DEFAULT_EVIDENCE, EVIDENCE
 from litterlab.planning import make_planner
 from litterlab.world import worlds
 from litterlab.world.sensors import sensor_names
@@ -41,10 +41,7 @@ def scene_name(text: str) -> str:
 def sonar_rate(text: str) -> float:
     """A sonar rate in Hz that divides the episode clock, or argparse's one-line error."""
     try:
-        rate = float(text)
-        if not rate > 0:
-            raise ValueError
-        ticks(rate)  # a whole number of clock ticks between samples
+        rate = checked_rate(float(text), "--sonar-rate")  # the episode's own check
     except ValueError:
         raise argparse.ArgumentTypeError(
             f"a rate in Hz that divides the 60 Hz clock (20, 10, 5, 2, 1), got {text!r}"
@@ -66,7 +63,7 @@ def add_search_args(ap: argparse.ArgumentParser, max_distance: float, rate: bool
         help_ = "sample the sonar at this rate, Hz (default: the paper's 20)"
         ap.add_argument("--sonar-rate", type=sonar_rate, default=None, help=help_)
     ap.add_argument(
-        "--evidence", choices=EVIDENCE, default=EVIDENCE[0], help="frame (the paper's) or look: one per table cell"
+        "--evidence", choices=EVIDENCE, default=DEFAULT_EVIDENCE, help="frame (the paper's) or look: one per table cell"
     )
 
 
@@ -116,5 +113,5 @@ def run_search(
         models=models,
         detectors=detectors,
         rates={"sonar": rate} if rate is not None and "sonar" in sensors else None,
-        evidence=getattr(a, "evidence", EVIDENCE[0]),
+        evidence=getattr(a, "evidence", DEFAULT_EVIDENCE),
     )

@@ -127,3 +127,20 @@ def test_a_recording_of_looks_rebuilds_its_map(tmp_path, small_dict):
     )
     assert res.evidence == "look"
     assert np.array_equal(map_from_recording(path).logodds, res.final_map.logodds)
+
+
+def test_model_modes_look_draws_what_its_frame_draw_would(scene1):
+    """Model mode under looks draws ``z`` from the table the compiled frame draw reads: from the
+    same pose and random stream the two modes' first samples measure the same ``z``."""
+    from litterlab.episode.measurement import ModelMeasurement
+
+    model = ll.SensorModel.analytic("sonar")
+    pose = ll.Pose(12, 10, scene1.depth, 0.5)
+    zs = {}
+    for evidence in EVIDENCE:
+        vmap = ll.VoxelMap.from_scene(scene1)
+        measure = ModelMeasurement(ll.Sonar.paper(), model, LatticeView(vmap), vmap, evidence)
+        measure(pose, np.random.default_rng(3))
+        zs[evidence] = measure.last["z"]
+    assert zs["frame"].any()
+    assert np.array_equal(zs["frame"], zs["look"])

@@ -118,17 +118,21 @@ def add_rates(p: argparse.ArgumentParser) -> None:
     )
 
 
-def add_evidence(p: argparse.ArgumentParser) -> None:
-    """``--evidence frame|look``: how eq. (1) counts a sensor's frames."""
-    from ..mapping.observe import EVIDENCE
+def add_evidence(p: argparse.ArgumentParser, several: bool = False) -> None:
+    """``--evidence frame|look``: how eq. (1) counts a sensor's frames; with ``several``, a
+    comma-separated list of them (a sweep's axis, checked where the sweep is expanded)."""
+    from ..mapping.observe import DEFAULT_EVIDENCE, EVIDENCE
 
-    p.add_argument(
-        "--evidence",
-        choices=EVIDENCE,
-        default=EVIDENCE[0],
-        help="how the map counts frames: frame (default, the paper's: every frame independent evidence) or look "
-        "(a what-if beyond the paper: a voxel's frames from one range-bearing cell in a row are one look)",
+    what = (
+        f"{DEFAULT_EVIDENCE} (default, the paper's: every frame independent evidence) or look (a what-if beyond the "
+        "paper: a voxel's frames from one range-bearing cell in a row are one look)"
     )
+    if several:
+        p.add_argument("--evidence", default=DEFAULT_EVIDENCE, help=f"comma-separated: {what}")
+    else:
+        p.add_argument(
+            "--evidence", choices=EVIDENCE, default=DEFAULT_EVIDENCE, help=f"how the map counts frames: {what}"
+        )
 
 
 def add_what_if(p: argparse.ArgumentParser) -> None:
@@ -202,7 +206,7 @@ def folder_tables(args: argparse.Namespace) -> tuple[dict[str, Any] | None, dict
 
 
 def what_if_phrases(
-    tables: dict[str, str], weights: dict[str, str] | None, rates: dict[str, float] | None, evidence: str = "frame"
+    tables: dict[str, str], weights: dict[str, str] | None, rates: dict[str, float] | None, evidence: str | None = None
 ) -> str:
     """The what-ifs a run's header names, in one order for every command: ``", sonar tables F,
     sonar detector W, sonar at 5 Hz, one look per cell"`` (empty where the run has none)."""

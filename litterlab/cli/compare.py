@@ -12,6 +12,7 @@ from ..episode.loop import MAX_DISTANCE
 from ..episode.measurement import MEASUREMENTS
 from ..experiments.comparison import STRATEGIES
 from ..experiments.settings import N_SEEDS
+from ..mapping.observe import DEFAULT_EVIDENCE
 from ..world.specs import SCENE_SPECS
 from ._common import (
     add_evidence,
@@ -108,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
             out["weights"] = dict(args.weights)
         if args.rates:
             out["rates_hz"] = dict(args.rates)
-        if args.evidence != "frame":
+        if args.evidence != DEFAULT_EVIDENCE:
             out["evidence"] = args.evidence
         if args.temperatures:
             out["temperatures"] = dict(args.temperatures)

@@ -14,7 +14,7 @@ from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.base import LANE_SPACING, PAPER_ALPHA, PAPER_N_YAW, PAPER_SPACING
 from ..world.sensors import PAPER_RATES, SENSOR_SETS, SONAR_RANGE
 from ..world.specs import SCENE_SPECS
-from ._common import csv_list
+from ._common import add_evidence, csv_list
 
 
 def add(sub) -> None:
@@ -56,12 +56,7 @@ def add(sub) -> None:
             help=f"comma-separated {sensor} sampling rates in Hz, each dividing the 60 Hz clock (a what-if beyond the "
             f"paper; default its {hz:g} Hz)",
         )
-    p.add_argument(
-        "--evidence",
-        default="frame",
-        help="comma-separated: frame (default, the paper's: every frame independent evidence), look (a what-if "
-        "beyond the paper: a voxel's frames from one range-bearing cell in a row are one look)",
-    )
+    add_evidence(p, several=True)
     seeds = SweepSpec().seeds
     p.add_argument("--seeds", type=int, default=seeds, help=f"seeds 0..N-1 per setting (default {seeds})")
     p.add_argument(

@@ -17,7 +17,7 @@ import numpy as np
 from .._util import validate as v
 from ..detect.rules import check_rule
 from ..mapping.lattice import LatticeView
-from ..mapping.observe import check_evidence
+from ..mapping.observe import DEFAULT_EVIDENCE, check_evidence
 from ..mapping.sensor_models import SensorModel, models_for
 from ..mapping.voxelmap import PAPER_BOUNDS, VoxelMap
 from ..planning.base import Planner
@@ -67,7 +67,7 @@ def run_episode(
     rule: str | None = None,
     world: str | World = DEFAULT_WORLD,
     rates: dict[str, float] | None = None,
-    evidence: str = "frame",
+    evidence: str = DEFAULT_EVIDENCE,
 ) -> EpisodeResult:
     """Run one search episode.
 
@@ -176,7 +176,7 @@ def run_episode(
             "seed": seed,
             "planner": planner.describe(),
             **({"rates_hz": rates_hz} if rates_hz else {}),
-            **({"evidence": evidence} if evidence != "frame" else {}),
+            **({"evidence": evidence} if evidence != DEFAULT_EVIDENCE else {}),
         }
         in_order: dict[str, Sensor] = {n: ep.sensors[n] for n in ep.order}
         observer.start(scene, in_order, {n: ep.models[n] for n in ep.order}, {**settings, "clock_hz": CLOCK_HZ})

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..detect.rules import DEFAULT_RULE, FIXED_RULES, check_rule, kept_mask, rule_threshold
 from ..mapping.lattice import LatticeView
-from ..mapping.observe import SensorUpdate, mask_measurements
+from ..mapping.observe import DEFAULT_EVIDENCE, SensorUpdate, mask_measurements
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import VoxelMap
 from ..world import worlds
@@ -39,7 +39,9 @@ class Measurement(SensorUpdate, ABC):
     (:class:`~litterlab.mapping.observe.SensorUpdate`). Calling one measures from ``pose``,
     updates the map and returns how many voxels it informed."""
 
-    def __init__(self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap, evidence: str = "frame"):
+    def __init__(
+        self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap, evidence: str = DEFAULT_EVIDENCE
+    ):
         super().__init__(sensor, model, view, vmap, evidence)
         #: What the last sample measured, for an observer (:mod:`.observer`).
         self.last: dict[str, Any] = {}
@@ -72,8 +74,7 @@ class ModelMeasurement(Measurement):
             # z ~ Bernoulli(p_detect[bin, m]), then eq. (1): update(idx, bins, z), in one pass
             z = self.vmap.add_drawn(idx, bins, u, self.model)
         else:  # the same draw, then the look's update
-            p = np.where(self.vmap.occupied[idx], self.model.flat_tp[bins], self.model.flat_fp[bins])
-            z = u < p
+            z = u < self.model.p_detect[bins + self.model.n_flat * self.vmap.occupied[idx]]
             self.update(idx, bins, z)
         # what a recording keeps of the sample (its positives, idx[z], picked only if it records)
         self.last = {"in_view": idx, "z": z, "n_view": idx.size}
@@ -108,7 +109,9 @@ class PersistentModelMeasurement(ModelMeasurement):
     draws a new one. The tables, and so ``t_hat``/``f_hat`` per cell, are the same as model mode's.
     """
 
-    def __init__(self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap, evidence: str = "frame"):
+    def __init__(
+        self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap, evidence: str = DEFAULT_EVIDENCE
+    ):
         super().__init__(sensor, model, view, vmap, evidence)
         self.thing = np.arange(vmap.size, dtype=np.uint64)
         for j, ix in enumerate(vmap.object_voxels):
@@ -186,7 +189,7 @@ class PipelineMeasurement(Measurement):
         timing: dict[str, float],
         rule: str = DEFAULT_RULE,
         world: str | World = DEFAULT_WORLD,
-        evidence: str = "frame",
+        evidence: str = DEFAULT_EVIDENCE,
     ):
         from .. import sim
 
@@ -248,7 +251,7 @@ def make_measurements(
     rule: str = DEFAULT_RULE,
     timing: dict[str, float] | None = None,
     world: str | World = DEFAULT_WORLD,
-    evidence: str = "frame",
+    evidence: str = DEFAULT_EVIDENCE,
 ) -> dict[str, Measurement]:
     """The measurement factory: one :class:`~.measurement.Measurement` per sensor in the mode
     ``measurement`` names (``"pipeline"`` loads the shipped detectors unless ``detectors`` holds

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..mapping.observe import DEFAULT_EVIDENCE
 from ..mapping.voxelmap import VoxelMap
 
 
@@ -102,7 +103,7 @@ class EpisodeResult:
     world: str | None = None
     rule: str | None = None
     rates: dict[str, float] | None = None
-    evidence: str = "frame"
+    evidence: str = DEFAULT_EVIDENCE
 
     def __post_init__(self) -> None:
         if self.found_at_time.size != self.found_at.size:
@@ -166,7 +167,7 @@ class EpisodeResult:
             "sensors": list(self.sensors),
             "measurement": self.measurement,
             **({"rates_hz": dict(self.rates)} if self.rates else {}),
-            **({"evidence": self.evidence} if self.evidence != "frame" else {}),
+            **({"evidence": self.evidence} if self.evidence != DEFAULT_EVIDENCE else {}),
             **({"world": self.world} if self.world is not None else {}),
             **({"rule": self.rule} if self.rule is not None else {}),
             "seed": self.seed,
@@ -231,5 +232,5 @@ class EpisodeResult:
             world=rec.get("world"),
             rule=rec.get("rule"),
             rates=rec.get("rates_hz"),
-            evidence=rec.get("evidence", "frame"),
+            evidence=rec.get("evidence", DEFAULT_EVIDENCE),
         )

@@ -26,7 +26,7 @@ from .._version import __version__
 from ..detect.rules import DEFAULT_RULE
 from ..episode.loop import MAX_DISTANCE, checked_max_distance, checked_rates, run_episode
 from ..episode.result import EpisodeResult
-from ..mapping.observe import check_evidence
+from ..mapping.observe import DEFAULT_EVIDENCE, check_evidence
 from ..mapping.sensor_models import SensorModel
 from ..planning.base import Planner
 from ..planning.factory import make_planner
@@ -69,7 +69,7 @@ class EpisodeJob:
     rates: tuple[tuple[str, float], ...] = field(default=(), metadata={"key": WHEN_SET})
     #: How eq. (1) counts frames (``run_episode``'s ``evidence``): ``"frame"``, the paper's, or
     #: ``"look"`` beyond it; keyed only where set.
-    evidence: str = field(default="frame", metadata={"key": WHEN_SET})
+    evidence: str = field(default=DEFAULT_EVIDENCE, metadata={"key": WHEN_SET})
 
     @classmethod
     def make(
@@ -84,7 +84,7 @@ class EpisodeJob:
         # a sensor at its paper rate is no change: left out, so the job keys as the paper's
         rates = checked_rates(list(sensors), dict(settings.get("rates") or ()))
         settings["rates"] = tuple(sorted((n, hz) for n, hz in rates.items() if hz != PAPER_RATES[n]))
-        settings["evidence"] = check_evidence(settings.get("evidence", "frame"))
+        settings["evidence"] = check_evidence(settings.get("evidence", DEFAULT_EVIDENCE))
         if settings.get("rule") is None:
             settings["rule"] = worlds.get(settings.get("world", DEFAULT_WORLD)).rule
         job = cls(json.dumps(scene.to_dict(inline_points=True)), planner, models=models, **settings)

@@ -33,7 +33,7 @@ from .._util.io import ensure_folder
 from ..detect.rules import DEFAULT_RULE, check_rule
 from ..episode.loop import checked_rate, run_episode
 from ..episode.measurement import MEASUREMENTS
-from ..mapping.observe import EVIDENCE, check_evidence
+from ..mapping.observe import DEFAULT_EVIDENCE, check_evidence
 from ..mapping.sensor_models import SensorModel
 from ..mapping.voxelmap import PAPER_BOUNDS
 from ..planning.base import PAPER_ALPHA, PAPER_N_YAW
@@ -96,7 +96,7 @@ class Job:
     camera_rate: float = field(default=PAPER_RATES["camera"], metadata={"key": WHEN_SET})
     sonar_rate: float = field(default=PAPER_RATES["sonar"], metadata={"key": WHEN_SET})
     #: How eq. (1) counts frames (:data:`~litterlab.mapping.observe.EVIDENCE`), keyed only where set.
-    evidence: str = field(default=EVIDENCE[0], metadata={"key": WHEN_SET})
+    evidence: str = field(default=DEFAULT_EVIDENCE, metadata={"key": WHEN_SET})
 
     @property
     def id(self) -> str:
@@ -130,7 +130,7 @@ class SweepSpec:
     camera_rate: list = field(default_factory=lambda: [PAPER_RATES["camera"]])
     sonar_rate: list = field(default_factory=lambda: [PAPER_RATES["sonar"]])
     #: How eq. (1) counts frames: ``frame`` (the paper's) or ``look`` (:data:`~litterlab.mapping.observe.EVIDENCE`).
-    evidence: list = field(default_factory=lambda: [EVIDENCE[0]])
+    evidence: list = field(default_factory=lambda: [DEFAULT_EVIDENCE])
     seeds: int | list = 3
     max_distance: float = MAX_DISTANCE
 

@@ -19,6 +19,7 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from .._util.io import atomic_write_text
+from ..mapping.observe import DEFAULT_EVIDENCE
 from ..world.sensors import PAPER_RATES
 
 #: Columns of the result table, in order.
@@ -58,7 +59,7 @@ RATE_COLUMNS = tuple(f"{n}_rate" for n in PAPER_RATES)
 #: The columns added after the first tables were written, with the cell an older row reads back
 #: with: the paper's rates (before the rate axis) and its evidence, ``frame`` (before the
 #: evidence axis).
-LATE_COLUMNS = {**{f"{n}_rate": str(hz) for n, hz in PAPER_RATES.items()}, "evidence": "frame"}
+LATE_COLUMNS = {**{f"{n}_rate": str(hz) for n, hz in PAPER_RATES.items()}, "evidence": DEFAULT_EVIDENCE}
 
 
 def _missing_late(names: Iterable[str]) -> dict[str, str] | None:

@@ -29,6 +29,8 @@ from .voxelmap import VoxelMap
 #:   there, so twenty frames a second of the same miss are not twenty draws; the look counts as
 #:   one measurement whose outcome is the fraction of its frames that detected.
 EVIDENCE = ("frame", "look")
+#: The paper's count, every command's default.
+DEFAULT_EVIDENCE = EVIDENCE[0]
 
 
 def check_evidence(evidence: object) -> str:
@@ -55,7 +57,9 @@ class SensorUpdate:
         look per voxel and table cell (:meth:`update`).
     """
 
-    def __init__(self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap, evidence: str = "frame"):
+    def __init__(
+        self, sensor: Sensor, model: SensorModel, view: LatticeView, vmap: VoxelMap, evidence: str = DEFAULT_EVIDENCE
+    ):
         self.sensor, self.model, self.view, self.vmap = sensor, model, view, vmap
         self.evidence = check_evidence(evidence)
         if self.evidence == "look":

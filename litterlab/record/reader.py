@@ -21,7 +21,7 @@ import numpy as np
 
 from ..detect.rules import DEFAULT_RULE, kept_mask
 from ..mapping.lattice import LatticeView
-from ..mapping.observe import SensorUpdate, mask_measurements
+from ..mapping.observe import DEFAULT_EVIDENCE, SensorUpdate, mask_measurements
 from ..mapping.sensor_models import SensorModel, checked_models
 from ..mapping.voxelmap import VoxelMap
 from ..world.scene import Scene
@@ -91,32 +91,33 @@ def _image(msg: Any) -> np.ndarray:
     return np.array(Image.open(io.BytesIO(msg.data)))  # a writable copy
 
 
-def _tables(rec: Recording) -> dict[str, SensorModel]:
+def _settings(rec: Recording) -> dict | None:
+    """The recorded episode's settings (its ``/litterlab/episode`` message), or None without one."""
     eps = rec.json.get(T.EPISODE, [])
-    if not eps:
-        return {}
+    return eps[0][1] if eps else None
+
+
+def _tables(rec: Recording) -> dict[str, SensorModel]:
     out = {}
-    for name, t in eps[0][1].get("tables", {}).items():
+    for name, t in (_settings(rec) or {}).get("tables", {}).items():
         out[name] = SensorModel(name, t["range_edges"], t["bearing_edges"], t["tp"], t["fp"], source=t["source"])
     return out
 
 
 def _rule(rec: Recording) -> str:
     """The detection rule the recorded episode kept instances by (older recordings: "litter")."""
-    eps = rec.json.get(T.EPISODE, [])
-    return str(eps[0][1].get("rule", "litter")) if eps else DEFAULT_RULE
+    settings = _settings(rec)
+    return str(settings.get("rule", "litter")) if settings is not None else DEFAULT_RULE
 
 
 def _world(rec: Recording) -> str:
     """The world the recorded episode ran in (recordings before worlds: the paper's)."""
-    eps = rec.json.get(T.EPISODE, [])
-    return str(eps[0][1].get("world", DEFAULT_WORLD)) if eps else DEFAULT_WORLD
+    return str((_settings(rec) or {}).get("world", DEFAULT_WORLD))
 
 
 def _evidence(rec: Recording) -> str:
     """How the recorded episode counted frames in eq. (1) (``run_episode(evidence=...)``)."""
-    eps = rec.json.get(T.EPISODE, [])
-    return str(eps[0][1].get("evidence", "frame")) if eps else "frame"
+    return str((_settings(rec) or {}).get("evidence", DEFAULT_EVIDENCE))
 
 
 def _scene(rec: Recording) -> Scene:
