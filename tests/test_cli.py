@@ -178,6 +178,9 @@ def test_compare_small():
     human = run("compare", "--scenes", "scene1", "--seeds", "1", "--strategies", "lawnmower", "--max-distance", "3")
     assert human.returncode == 0, human.stderr
     assert human.stdout.startswith("paper world, model mode"), human.stdout  # what the numbers are
+    assert "false finds [IQR]" in human.stdout.splitlines()[1]
+    assert human.stdout.splitlines()[2].split()[2:5] == ["never", "never-never", "0/1"]  # 3 m finds not all
+    assert all(s["false_finds"]["median"] >= 0 for s in r["summary"])
     # a ratio of medians where one is never says so: 1 by the convention reads as a tie
     base = ("compare", "--scenes", "scene1", "--seeds", "1", "--strategies", "lawnmower,active-paper")
     assert "active-paper         neither finds all" in run(*base, "--max-distance", "3").stdout

@@ -267,3 +267,21 @@ def test_compare_reads_names_counts_and_specs_as_the_cli_does():
     ):
         with pytest.raises(ValueError, match=said):
             compare(**bad, **kw)
+
+
+def test_compare_rows_carry_the_episodes_false_finds_and_the_summary_their_quartiles():
+    """A row's ``false_finds`` is its episode's; ``summarise`` gives their median and IQR as the
+    results tables count them (:func:`~litterlab.experiments.stats.count_quartiles`), None where
+    no episode counted any."""
+    from litterlab.experiments import compare, summarise
+    from litterlab.experiments.comparison import Row
+    from litterlab.experiments.stats import count_quartiles
+
+    (row,) = compare("scene1", "active-paper", seeds=[3], progress=False, max_distance=8.0)
+    res = ll.run_episode(ll.Scene.paper("scene1"), ll.make_planner("active-paper"), seed=3, max_distance=8.0)
+    assert row.false_finds == res.false_finds is not None
+    rows = [Row("s", "p", k, 10.0, 11, 11, 10.0, "all_found", 0.1, ff) for k, ff in enumerate((0, 4, 1, 2, 9))]
+    s = summarise([*rows, Row("t", "p", 0, 10.0, 11, 11, 10.0, "all_found", 0.1)])[0]
+    assert s["false_finds"] == dict(zip(("q1", "median", "q3"), count_quartiles([0, 4, 1, 2, 9]), strict=True))
+    assert s["false_finds"]["median"] == 2.0
+    assert summarise([Row("t", "p", 0, 10.0, 11, 11, 10.0, "all_found", 0.1)])[0]["false_finds"] is None

@@ -412,6 +412,7 @@ def test_a_rate_row_is_the_episode_at_that_rate(tmp_path):
         )
         want = [round(float(x), 4) if math.isfinite(x) else None for x in res.found_at]
         assert row["found_at"] == want
+        assert row["false_finds"] == res.false_finds is not None
     assert rows[5.0]["found_at"] != rows[20.0]["found_at"]  # the rate reached the episode
 
 
@@ -420,11 +421,13 @@ def _table(path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
-@pytest.mark.parametrize("lacks", [("camera_rate", "sonar_rate", "evidence"), ("evidence",)])
+@pytest.mark.parametrize(
+    "lacks", [("camera_rate", "sonar_rate", "evidence", "false_finds"), ("evidence", "false_finds"), ("false_finds",)]
+)
 def test_a_table_from_before_the_rate_axis_reads_back_and_grows_its_columns(tmp_path, lacks):
-    """Rows written without the rate columns (or, since, without the evidence column) read back at
-    the paper's rates and evidence; the first row appended to such a table gives it the columns,
-    every old cell kept."""
+    """Rows written without the rate columns (or, since, without the evidence or false-finds
+    column) read back at the paper's rates and evidence, their false finds not counted (None); the
+    first row appended to such a table gives it the columns, every old cell kept."""
     from litterlab.experiments.sweep import COLUMNS, LATE_COLUMNS
 
     assert set(lacks) <= set(LATE_COLUMNS)
@@ -441,16 +444,18 @@ def test_a_table_from_before_the_rate_axis_reads_back_and_grows_its_columns(tmp_
     (back,) = read_rows(out)
     assert (back["job"], back["camera_rate"], back["sonar_rate"], back["found_at"]) == (job.id, 15.0, 20.0, [1.0, None])
     assert back["evidence"] == "frame"
+    assert back["false_finds"] is None
     new = dataclasses.replace(job, sonar_rate=5.0)
-    rows = sweep_jobs(
-        [job, new], out, workers=1, progress=False, job_fn=lambda j: {**row, "job": j.id, "sonar_rate": 5.0}
-    )
+    fresh = {**row, "sonar_rate": 5.0, "false_finds": 3}
+    rows = sweep_jobs([job, new], out, workers=1, progress=False, job_fn=lambda j: {**fresh, "job": j.id})
     assert [r["job"] for r in rows] == [job.id, new.id]
     grown = _table(out)
     assert list(grown[0]) == list(COLUMNS)
     assert {k: grown[0][k] for k in before} == before
     assert (grown[0]["sonar_rate"], grown[1]["sonar_rate"]) == ("20.0", "5.0")
     assert grown[0]["evidence"] == "frame"
+    assert (grown[0]["false_finds"], grown[1]["false_finds"]) == ("", "3")
+    assert [r["false_finds"] for r in read_rows(out)] == [None, 3]
 
 
 def test_cli_sweep_sweeps_evidence(tmp_path, capsys):
@@ -490,7 +495,7 @@ def test_a_sweep_summary_groups_its_rows_by_setting_and_names_what_varies():
     base = dataclasses.asdict(expand(SweepSpec(seeds=1))[0])
     nan = float("nan")
 
-    def row(planner, hz, seed, d, n_found=11):
+    def row(planner, hz, seed, d, n_found=11, false_finds=None, measurement="model"):
         return {
             **base,
             "planner": planner,
@@ -499,6 +504,8 @@ def test_a_sweep_summary_groups_its_rows_by_setting_and_names_what_varies():
             "distance_all_found": d,
             "n_found": n_found,
             "n_objects": 11,
+            "false_finds": false_finds,
+            "measurement": measurement,
         }
 
     rows = [row("lawnmower", 5.0, s, d) for s, d in enumerate((111.0, 107.0, 58.0))]
@@ -513,6 +520,13 @@ def test_a_sweep_summary_groups_its_rows_by_setting_and_names_what_varies():
     assert lines[1].startswith(
         "sonar_rate 20: 3 seeds, 1 found all; distance to find all never [58.0 m, never]; found 10"
     )
+    assert summary[0]["false_finds"] is None  # rows from before the column count none
+    # false finds are summarised where counted, and printed where the frames were rendered
+    counted = [row("lawnmower", 5.0, s, 58.0, false_finds=k) for s, k in enumerate((0, 3, 1))]
+    assert sweep_summary(counted)[0]["false_finds"] == (0.0, 1.0, 3.0)
+    assert "false finds" not in sweep_summary_lines(counted)[0]  # model mode's are the tables' draws
+    piped = [{**r, "measurement": "pipeline"} for r in counted]
+    assert sweep_summary_lines(piped)[0].endswith("; false finds 1 [0, 3]")
 
 
 def test_cli_sweep_summary_reads_a_finished_table_without_running_it(tmp_path, capsys):

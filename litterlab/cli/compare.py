@@ -127,18 +127,30 @@ def run(args: argparse.Namespace) -> int:
         f"{args.world} world, {how}, rule {rule}{tables}, sensors {args.sensors}, {seeds}, episodes capped at "
         f"{args.max_distance:g} m"
     )
-    print(f"{'scene':<12} {'strategy':<20} {'median m':>9} {'IQR m':>15} {'all found':>10}")
+    print(f"{'scene':<12} {'strategy':<20} {'median m':>9} {'IQR m':>15} {'all found':>10}  false finds [IQR]")
     for s in summary:
         print(
-            f"{s['scene']:<12} {s['strategy']:<20} {s['median']:>9.1f} {s['q1']:>7.1f}-{s['q3']:<7.1f} "
-            f"{s['all_found']:>5}/{s['n']}"
+            f"{s['scene']:<12} {s['strategy']:<20} {_m(s['median']):>9} {_m(s['q1']):>7}-{_m(s['q3']):<7} "
+            f"{s['all_found']:>5}/{s['n']}  {_false_text(s['false_finds'])}"
         )
+    if args.measurement != "pipeline" and any((s["false_finds"] or {}).get("q3") for s in summary):
+        print("(false finds: the model modes draw each floor voxel's false alarms from the tables; README)")
     if "lawnmower" in names and len(names) > 1:
         print("\nmedian distance to find all, relative to the lawnmower:")
         base = {s["scene"]: s["median"] for s in summary if s["strategy"] == "lawnmower"}
         for r in ratio_table(summary):
             print(f"  {r['scene']:<12} {r['strategy']:<20} {_ratio_text(r['ratio'], r['median'], base[r['scene']])}")
     return 0
+
+
+def _m(x: float) -> str:
+    """A distance in the table's metres, ``never`` where it never happened (as the results tables say)."""
+    return f"{x:.1f}" if math.isfinite(x) else "never"
+
+
+def _false_text(q: dict | None) -> str:
+    """The false finds' median and IQR as the table reads them (``-`` where none were counted)."""
+    return "-" if q is None else f"{q['median']:g} [{q['q1']:g}, {q['q3']:g}]"
 
 
 def _ratio_text(x: float, median: float, base: float) -> str:

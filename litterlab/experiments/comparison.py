@@ -23,7 +23,7 @@ from ..world.specs import check_scene, resolve_scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import EpisodeJob, sensor_models
 from .runner import run_jobs
-from .stats import quartiles, ratio
+from .stats import count_quartiles, quartiles, ratio
 
 #: The strategies compared by default: eq. (6) as written, eq. (6) on informative voxels, and
 #: the paper's lawnmower.
@@ -41,6 +41,10 @@ class Row:
     distance: float
     end_reason: str
     wall_time_s: float
+    #: Places past the found threshold that hold no litter at the end
+    #: (:attr:`~litterlab.episode.result.EpisodeResult.false_finds`; a pipeline-mode quantity:
+    #: the model modes draw every floor voxel's false alarms from the tables).
+    false_finds: int | None = None
 
 
 def compare(
@@ -113,15 +117,20 @@ def _row(job: EpisodeJob) -> dict:
         "distance": res.distance,
         "end_reason": res.end_reason,
         "wall_time_s": res.wall_time_s,
+        "false_finds": res.false_finds,
     }
 
 
 def summarise(rows: Sequence[Row]) -> list[dict]:
     """Per scene and strategy: median distance to find all and IQR (never counted as +inf,
-    :mod:`.stats`), and how many episodes found everything."""
+    :mod:`.stats`), how many episodes found everything, and the false finds at the end as
+    ``false_finds``, ``{"median", "q1", "q3"}`` (:func:`.stats.count_quartiles`; None where no
+    episode counted them)."""
     out = []
     for scene, strategy in dict.fromkeys((r.scene, r.strategy) for r in rows):
-        d = [r.distance_all_found for r in rows if r.scene == scene and r.strategy == strategy]
+        mine = [r for r in rows if r.scene == scene and r.strategy == strategy]
+        d = [r.distance_all_found for r in mine]
+        k = [r.false_finds for r in mine if r.false_finds is not None]
         q1, med, q3 = quartiles(d)
         out.append(
             {
@@ -132,6 +141,7 @@ def summarise(rows: Sequence[Row]) -> list[dict]:
                 "median": med,
                 "q1": q1,
                 "q3": q3,
+                "false_finds": dict(zip(("q1", "median", "q3"), count_quartiles(k), strict=True)) if k else None,
             }
         )
     return out

@@ -208,7 +208,10 @@ def sweep_summary(rows: list[dict]) -> list[dict]:
     Each entry holds ``settings`` (only the settings that vary across ``rows``: what tells the
     entries apart), ``seeds``, ``all_found`` (seeds that found every object), ``distance`` (the
     quartiles of the distance to find all, "never" as ``inf``: :mod:`.stats`) and ``found``
-    (the quartiles of the objects found, of ``n_objects``).
+    (the quartiles of the objects found, of ``n_objects``), ``false_finds`` (the quartiles of the
+    false finds at the end, as ``found``; None where no row counted them: rows from before the
+    column) and ``measurement`` (the mode, which says whether those false finds mean anything:
+    the model modes draw every floor voxel's false alarms from the tables).
     """
     varying = [c for c in SETTING_COLUMNS if len({r[c] for r in rows}) > 1]
     groups: dict[tuple, list[dict]] = defaultdict(list)
@@ -217,6 +220,7 @@ def sweep_summary(rows: list[dict]) -> list[dict]:
     out = []
     for rs in groups.values():
         d = never_as_inf([r["distance_all_found"] for r in rs])
+        k = [r["false_finds"] for r in rs if r["false_finds"] is not None]
         out.append(
             {
                 "settings": {c: rs[0][c] for c in varying},
@@ -225,6 +229,8 @@ def sweep_summary(rows: list[dict]) -> list[dict]:
                 "distance": quartiles(d),
                 "found": count_quartiles([r["n_found"] for r in rs]),
                 "n_objects": max(r["n_objects"] for r in rs),
+                "false_finds": count_quartiles(k) if k else None,
+                "measurement": rs[0]["measurement"],
             }
         )
     return out
@@ -233,7 +239,8 @@ def sweep_summary(rows: list[dict]) -> list[dict]:
 def sweep_summary_lines(rows: list[dict]) -> list[str]:
     """:func:`sweep_summary` as one line per setting: ``planner lawnmower, sonar_rate 5: 10
     seeds, 10 found all; distance to find all 111.1 m [107.8 m, 111.5 m]`` (and the objects
-    found, median [IQR], where some seed did not find all)."""
+    found, median [IQR], where some seed did not find all; the false finds at the end, median
+    [IQR], where the episodes rendered their frames and counted them: pipeline mode)."""
     lines = []
     for e in sweep_summary(rows):
         name = ", ".join(f"{k} {_cell(v)}" for k, v in e["settings"].items()) or "every episode"
@@ -242,6 +249,9 @@ def sweep_summary_lines(rows: list[dict]) -> list[str]:
         if e["all_found"] < e["seeds"]:
             q1, med, q3 = (f"{x:g}" for x in e["found"])
             line += f"; found {med} [{q1}, {q3}] of {e['n_objects']}"
+        if e["false_finds"] is not None and e["measurement"] == "pipeline":
+            q1, med, q3 = (f"{x:g}" for x in e["false_finds"])
+            line += f"; false finds {med} [{q1}, {q3}]"
         lines.append(line)
     return lines
 

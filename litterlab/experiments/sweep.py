@@ -344,6 +344,7 @@ def run_job(job: Job) -> dict:
         distance=round(res.distance, 4),
         end_reason=res.end_reason,
         found_at=json.dumps([None if not math.isfinite(x) else round(float(x), 4) for x in res.found_at]),
+        false_finds=res.false_finds,
         wall_time_s=round(res.wall_time_s, 4),
     )
     return row

@@ -2,9 +2,9 @@
 
 One row per episode (:data:`COLUMNS`), appended and flushed as each finishes, so a killed sweep
 loses no finished row (:class:`CsvRows`, the runner's store); a torn last line is dropped on
-reading (:func:`read_rows`). A table written before the rate or evidence columns existed
-(:data:`LATE_COLUMNS`) reads back at the paper's rates and evidence, and gains the columns when a
-sweep first appends a row to it (:func:`_upgrade`).
+reading (:func:`read_rows`). A table written before the rate, evidence or false-finds columns
+existed (:data:`LATE_COLUMNS`) reads back at the paper's rates and evidence with its false finds
+uncounted (None), and gains the columns when a sweep first appends a row to it (:func:`_upgrade`).
 :mod:`.sweep` re-exports the public names.
 """
 
@@ -47,6 +47,7 @@ COLUMNS = (
     "distance",
     "end_reason",
     "found_at",
+    "false_finds",
     "wall_time_s",
 )
 
@@ -57,9 +58,13 @@ SETTING_COLUMNS = COLUMNS[1 : COLUMNS.index("seed")]
 #: The rate columns (the sweep's rate axis).
 RATE_COLUMNS = tuple(f"{n}_rate" for n in PAPER_RATES)
 #: The columns added after the first tables were written, with the cell an older row reads back
-#: with: the paper's rates (before the rate axis) and its evidence, ``frame`` (before the
-#: evidence axis).
-LATE_COLUMNS = {**{f"{n}_rate": str(hz) for n, hz in PAPER_RATES.items()}, "evidence": DEFAULT_EVIDENCE}
+#: with: the paper's rates (before the rate axis), its evidence, ``frame`` (before the evidence
+#: axis), and an empty ``false_finds`` (not counted: rows from before the column).
+LATE_COLUMNS = {
+    **{f"{n}_rate": str(hz) for n, hz in PAPER_RATES.items()},
+    "evidence": DEFAULT_EVIDENCE,
+    "false_finds": "",
+}
 
 
 def _missing_late(names: Iterable[str]) -> dict[str, str] | None:
@@ -74,8 +79,8 @@ def _missing_late(names: Iterable[str]) -> dict[str, str] | None:
 
 def read_rows(path) -> list[dict]:
     """Rows of a sweep CSV, typed; a torn last line (a killed write) is dropped. A table written
-    before the rate or evidence axis (without some :data:`LATE_COLUMNS`) reads back at the
-    paper's rates and evidence."""
+    before the rate, evidence or false-finds columns (without some :data:`LATE_COLUMNS`) reads
+    back at the paper's rates and evidence, its false finds None."""
     path = Path(path)
     if not path.is_file():
         return []
@@ -129,13 +134,15 @@ def _typed(r: dict) -> dict:
     out["distance_all_found"] = float(d) if d not in ("", "nan") else math.nan
     for k in ("n_yaw", "seed", "n_objects", "n_found"):
         out[k] = int(r[k])
+    out["false_finds"] = None if r["false_finds"] in ("", "None") else int(r["false_finds"])
     out["found_at"] = json.loads(r["found_at"])
     return out
 
 
 def _upgrade(path: Path) -> None:
-    """Give a table written before the rate or evidence axis the :data:`LATE_COLUMNS` it lacks
-    (each old row at the paper's rates and evidence; every other cell as it was), rewritten
+    """Give a table written before the rate, evidence or false-finds columns the
+    :data:`LATE_COLUMNS` it lacks (each old row at the paper's rates and evidence, its false finds
+    empty; every other cell as it was), rewritten
     atomically, so new rows (of any setting) can be appended. Any other table is left as it is."""
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
