@@ -49,6 +49,28 @@ def test_found_figure_shows_the_papers_points_and_its_fusion_claim():
     plt.close(fig)
 
 
+def test_found_figures_give_each_curves_false_finds_in_pipeline_mode_only():
+    """The legend gives each curve's false finds at the end over seeds, median [IQR] as the
+    results table counts them; in model mode (the tables' draws) the label alone."""
+    import dataclasses
+
+    from litterlab.experiments.caches import Caches
+    from litterlab.experiments.stats import count_quartiles, count_text
+    from litterlab.viz.figures.paper import _curve_label
+
+    res = Caches(world="seabed", progress=False).experiment("scene1_sensor_sets")
+    fig = ll.figures.REGISTRY["active_comparison"].draw(progress=False, world="seabed")
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    plt.close(fig)
+    want = [
+        f"{lab} (false finds {count_text(count_quartiles([e.false_finds for e in eps]))})"
+        for lab, eps in res.episodes.items()
+    ]
+    assert labels[: len(want)] == want
+    model = dataclasses.replace(res, experiment=dataclasses.replace(res.experiment, measurement="model"))
+    assert [_curve_label(model, lab) for lab in res.episodes] == list(res.episodes)
+
+
 def test_pdfs_embed_truetype_fonts(tmp_path):
     ll.figures.make_figures(["cam_heatmap"], out=tmp_path, progress=False)
     pdf = (tmp_path / "cam_heatmap.pdf").read_bytes()

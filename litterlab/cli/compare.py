@@ -150,7 +150,9 @@ def _m(x: float) -> str:
 
 def _false_text(q: dict | None) -> str:
     """The false finds' median and IQR as the table reads them (``-`` where none were counted)."""
-    return "-" if q is None else f"{q['median']:g} [{q['q1']:g}, {q['q3']:g}]"
+    from ..experiments.stats import count_text
+
+    return "-" if q is None else count_text((q["q1"], q["median"], q["q3"]))
 
 
 def _ratio_text(x: float, median: float, base: float) -> str:

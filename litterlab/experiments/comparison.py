@@ -23,7 +23,7 @@ from ..world.specs import check_scene, resolve_scene
 from ..world.worlds import DEFAULT_WORLD
 from .episodes import EpisodeJob, sensor_models
 from .runner import run_jobs
-from .stats import count_quartiles, quartiles, ratio
+from .stats import false_find_quartiles, quartiles, ratio
 
 #: The strategies compared by default: eq. (6) as written, eq. (6) on informative voxels, and
 #: the paper's lawnmower.
@@ -124,14 +124,14 @@ def _row(job: EpisodeJob) -> dict:
 def summarise(rows: Sequence[Row]) -> list[dict]:
     """Per scene and strategy: median distance to find all and IQR (never counted as +inf,
     :mod:`.stats`), how many episodes found everything, and the false finds at the end as
-    ``false_finds``, ``{"median", "q1", "q3"}`` (:func:`.stats.count_quartiles`; None where no
+    ``false_finds``, ``{"median", "q1", "q3"}`` (:func:`.stats.false_find_quartiles`; None where no
     episode counted them)."""
     out = []
     for scene, strategy in dict.fromkeys((r.scene, r.strategy) for r in rows):
         mine = [r for r in rows if r.scene == scene and r.strategy == strategy]
         d = [r.distance_all_found for r in mine]
-        k = [r.false_finds for r in mine if r.false_finds is not None]
         q1, med, q3 = quartiles(d)
+        ff = false_find_quartiles(r.false_finds for r in mine)
         out.append(
             {
                 "scene": scene,
@@ -141,7 +141,7 @@ def summarise(rows: Sequence[Row]) -> list[dict]:
                 "median": med,
                 "q1": q1,
                 "q3": q3,
-                "false_finds": dict(zip(("q1", "median", "q3"), count_quartiles(k), strict=True)) if k else None,
+                "false_finds": None if ff is None else dict(zip(("q1", "median", "q3"), ff, strict=True)),
             }
         )
     return out

@@ -13,7 +13,17 @@ from ..world import worlds
 from ..world.worlds import DEFAULT_WORLD
 from .caches import Caches
 from .settings import MAX_DISTANCE
-from .stats import count_quartiles, distance_text, found_by, found_stats, never_as_inf, quartiles_text, ratio
+from .stats import (
+    count_quartiles,
+    count_text,
+    distance_text,
+    false_find_quartiles,
+    found_by,
+    found_stats,
+    never_as_inf,
+    quartiles_text,
+    ratio,
+)
 
 #: The paper's numbers (§IV), for the table beside ours.
 PAPER: dict[str, Any] = {
@@ -68,8 +78,7 @@ def _by_27_rows(episodes: dict, labels, what: str) -> list[tuple[str, str, str]]
     rows = []
     for lab in labels:
         k = found_by(episodes[lab], 27.0)
-        q1, med, q3 = count_quartiles(k)
-        rows.append((what.format(lab=lab), str(k[0]), f"{med:g} [{q1:g}, {q3:g}]"))
+        rows.append((what.format(lab=lab), str(k[0]), count_text(count_quartiles(k))))
     return rows
 
 
@@ -88,12 +97,9 @@ def _false_find_rows(episodes: dict, labels, what: str) -> list[tuple[str, str, 
     """(quantity, single run, median [IQR]) of the false finds at the end of each curve's episodes."""
     rows = []
     for lab in labels:
-        k = [e.false_finds for e in episodes[lab] if e.false_finds is not None]
-        if not k:
-            rows.append((what.format(lab=lab), "", ""))
-            continue
-        q1, med, q3 = count_quartiles(np.asarray(k))
-        rows.append((what.format(lab=lab), str(k[0]), f"{med:g} [{q1:g}, {q3:g}]"))
+        q = false_find_quartiles(e.false_finds for e in episodes[lab])
+        first = next((str(e.false_finds) for e in episodes[lab] if e.false_finds is not None), "")
+        rows.append((what.format(lab=lab), first, "" if q is None else count_text(q)))
     return rows
 
 

@@ -8,7 +8,16 @@ from collections import defaultdict
 
 import numpy as np
 
-from .stats import count_quartiles, found_quantiles, never_as_inf, quartiles, quartiles_text, ratio
+from .stats import (
+    count_quartiles,
+    count_text,
+    false_find_quartiles,
+    found_quantiles,
+    never_as_inf,
+    quartiles,
+    quartiles_text,
+    ratio,
+)
 from .sweep_table import SETTING_COLUMNS
 
 
@@ -220,7 +229,6 @@ def sweep_summary(rows: list[dict]) -> list[dict]:
     out = []
     for rs in groups.values():
         d = never_as_inf([r["distance_all_found"] for r in rs])
-        k = [r["false_finds"] for r in rs if r["false_finds"] is not None]
         out.append(
             {
                 "settings": {c: rs[0][c] for c in varying},
@@ -229,7 +237,7 @@ def sweep_summary(rows: list[dict]) -> list[dict]:
                 "distance": quartiles(d),
                 "found": count_quartiles([r["n_found"] for r in rs]),
                 "n_objects": max(r["n_objects"] for r in rs),
-                "false_finds": count_quartiles(k) if k else None,
+                "false_finds": false_find_quartiles(r["false_finds"] for r in rs),
                 "measurement": rs[0]["measurement"],
             }
         )
@@ -247,11 +255,9 @@ def sweep_summary_lines(rows: list[dict]) -> list[str]:
         line = f"{name}: {e['seeds']} seeds, {e['all_found']} found all; distance to find all "
         line += quartiles_text(e["distance"])
         if e["all_found"] < e["seeds"]:
-            q1, med, q3 = (f"{x:g}" for x in e["found"])
-            line += f"; found {med} [{q1}, {q3}] of {e['n_objects']}"
+            line += f"; found {count_text(e['found'])} of {e['n_objects']}"
         if e["false_finds"] is not None and e["measurement"] == "pipeline":
-            q1, med, q3 = (f"{x:g}" for x in e["false_finds"])
-            line += f"; false finds {med} [{q1}, {q3}]"
+            line += f"; false finds {count_text(e['false_finds'])}"
         lines.append(line)
     return lines
 

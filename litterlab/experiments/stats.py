@@ -54,6 +54,18 @@ def count_quartiles(counts: Iterable[int]) -> tuple[float, float, float]:
     return float(q1), float(med), float(q3)
 
 
+def count_text(q: Sequence[float]) -> str:
+    """Count quartiles ``(q1, median, q3)`` (:func:`count_quartiles`) for a table: ``median [q1, q3]``."""
+    return f"{q[1]:g} [{q[0]:g}, {q[2]:g}]"
+
+
+def false_find_quartiles(counts: Iterable[int | None]) -> tuple[float, float, float] | None:
+    """``(q1, median, q3)`` of episodes' false finds at the end (:func:`count_quartiles`), over
+    those that counted them (None: not counted); None where none did."""
+    k = [c for c in counts if c is not None]
+    return count_quartiles(k) if k else None
+
+
 def ratio(x: float, base: float) -> float:
     """``x / base`` with the module's convention for ties, 0 m and never."""
     if x == base:

@@ -9,7 +9,7 @@ from ...detect.rules import DETECTION_THRESHOLD
 from ...experiments.caches import Caches
 from ...experiments.our_runs import Results, rule_twin_name, twin_of, utility_name
 from ...experiments.paper_numbers import PAPER_FUSION_SPEEDUP, PAPER_POINTS, speedup_text
-from ...experiments.stats import found_stats, never_as_inf
+from ...experiments.stats import count_text, false_find_quartiles, found_stats, never_as_inf
 from ...mapping.sensor_models import SensorModel
 from ...world import worlds
 from ...world.scene import Scene
@@ -57,6 +57,16 @@ def _fusion_note(st: dict[str, dict]) -> str:
     return paper + "; ".join(dict.fromkeys(parts))  # "neither finds all" once
 
 
+def _curve_label(res: Results, label: str) -> str:
+    """A curve's legend entry: its label, and in pipeline mode its false finds at the end over
+    seeds, median [IQR] (beyond the paper: places past b_hi holding no litter). The model modes
+    draw every floor voxel's false alarms from the tables, so theirs say nothing."""
+    q = false_find_quartiles(e.false_finds for e in res.episodes[label])
+    if res.experiment.measurement != "pipeline" or q is None:
+        return label
+    return f"{label} (false finds {count_text(q)})"
+
+
 def _found_figure(res: Results, title: str) -> Figure:
     fig, (a, b, c) = new_figure(3, height=2.95)
     # Show up to where the slowest curve's upper quartile has found everything, and the paper's points.
@@ -71,7 +81,7 @@ def _found_figure(res: Results, title: str) -> Figure:
     t_top = min(t_end, 1.1 * float(np.max(t_all[np.isfinite(t_all)]))) if np.isfinite(t_all).any() else t_end
     for run in res.experiment.runs:
         eps, color, ls = res.episodes[run.label], COLORS[run.label], LINESTYLES[run.label]
-        plot_found_vs_distance(a, eps[0], color=color, label=run.label, ls=ls)
+        plot_found_vs_distance(a, eps[0], color=color, label=_curve_label(res, run.label), ls=ls)
         plot_found_band(b, eps, color=color, max_distance=top, ls=ls)
         plot_found_band(c, eps, color=color, max_distance=t_top, ls=ls, axis="time")
     for label, pts in points.items():
