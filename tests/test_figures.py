@@ -1,5 +1,7 @@
 """Every registered figure fits its canvas, in one style, with the paper's points beside ours."""
 
+import dataclasses
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -52,8 +54,6 @@ def test_found_figure_shows_the_papers_points_and_its_fusion_claim():
 def test_found_figures_give_each_curves_false_finds_in_pipeline_mode_only():
     """The legend gives each curve's false finds at the end over seeds, median [IQR] as the
     results table counts them; in model mode (the tables' draws) the label alone."""
-    import dataclasses
-
     from litterlab.experiments.caches import Caches
     from litterlab.experiments.stats import count_quartiles, count_text
     from litterlab.viz.figures.paper import _curve_label
@@ -69,6 +69,34 @@ def test_found_figures_give_each_curves_false_finds_in_pipeline_mode_only():
     assert labels[: len(want)] == want
     model = dataclasses.replace(res, experiment=dataclasses.replace(res.experiment, measurement="model"))
     assert [_curve_label(model, lab) for lab in res.episodes] == list(res.episodes)
+
+
+def test_the_time_view_shows_what_the_distance_view_shows():
+    """Both views end where the slowest curve's upper quartile has found everything, or at the
+    longest episode where one never does: the camera alone never finishes on the seabed's 3 m grid
+    under looks, so the time view runs to the longest episode's end, not to the sonar's last find."""
+    from litterlab.experiments.caches import Caches
+
+    res = Caches(world="seabed", progress=False).experiment("scene1_sensor_sets_look")
+    eps = [e for v in res.episodes.values() for e in v]
+    assert not np.isfinite([e.time_all_found for e in res.episodes["camera"]]).any()
+    fig = ll.figures.REGISTRY["active_comparison_look"].draw(progress=False, world="seabed")
+    try:
+        assert fig.axes[2].get_xlim()[1] == pytest.approx(max(e.time for e in eps))
+        assert fig.axes[1].get_xlim()[1] == pytest.approx(max(e.distance for e in eps))
+    finally:
+        plt.close(fig)
+    fig = ll.figures.REGISTRY["active_vs_lawnmower"].draw(progress=False)  # every curve finishes
+    try:
+        t_all = [
+            e.time_all_found
+            for v in Caches(progress=False).experiment("scene1_active_vs_lawnmower").episodes.values()
+            for e in v
+        ]
+        assert np.isfinite(t_all).all()
+        assert fig.axes[2].get_xlim()[1] <= 1.1 * max(t_all) + 1e-9
+    finally:
+        plt.close(fig)
 
 
 def test_pdfs_embed_truetype_fonts(tmp_path):
@@ -118,6 +146,35 @@ def test_each_world_runs_scene_1_again_under_its_twin_rule_and_draws_it_there_on
         "the validated threshold",
     )
     assert _rule_words("litter", taus) == ("litter rule (>= 0.8)", "the litter rule at 0.8")
+
+
+def test_each_world_runs_scene_1_again_counting_looks_and_draws_it():
+    """The look twins: the same scene, curves and settings as the paper's experiment, every
+    episode under ``evidence="look"``, drawn in both worlds; the paper's experiments keep their
+    count (and so their cache keys: the field enters a job's key only where set)."""
+    from litterlab.experiments.our_runs import EVIDENCE_EXPERIMENTS, EXPERIMENTS, evidence_name, twin_of
+    from litterlab.experiments.runner import job_key
+
+    for name in ll.worlds.names():
+        for evidence, twins in EVIDENCE_EXPERIMENTS.items():
+            for base, seeds in twins.items():
+                exp, own = EXPERIMENTS[name][evidence_name(base, evidence)], EXPERIMENTS[name][base]
+                assert (exp.evidence, exp.world, exp.rule, twin_of(exp.name), exp.seeds) == (
+                    evidence,
+                    name,
+                    own.rule,
+                    base,
+                    seeds,
+                )
+                assert exp.runs == own.runs
+                jobs, paper = exp.jobs(), {job_key(j) for *_, j in own.jobs()}
+                assert {j.evidence for *_, j in jobs} == {evidence}
+                assert {job_key(j) for *_, j in jobs}.isdisjoint(paper)
+                assert {j.evidence for *_, j in own.jobs()} == {"frame"}
+                # the same jobs but for the count
+                assert {job_key(dataclasses.replace(j, evidence="frame")) for *_, j in jobs} <= paper
+    for fig in ("active_vs_lawnmower_look", "active_comparison_look"):
+        assert set(ll.figures.REGISTRY[fig].worlds) == set(ll.worlds.names())
 
 
 def test_each_worlds_figure_folder_holds_what_make_figures_draws_there_and_nothing_else():

@@ -25,6 +25,7 @@ from .._util.io import atomic_write_text
 from .._version import __version__
 from ..detect.rules import DEFAULT_RULE, RULES
 from ..episode.result import EpisodeResult
+from ..mapping.observe import DEFAULT_EVIDENCE
 from ..mapping.sensor_models import SensorModel
 from ..planning.base import Planner
 from ..planning.factory import make_planner
@@ -86,6 +87,9 @@ class Experiment:
     #: ``((sensor, T), ...)``: sensors whose detector runs at another temperature than its
     #: shipped one, with the tables calibrated at that T (:func:`~litterlab.mapping.calibrate.tables_at`).
     temperatures: tuple[tuple[str, float], ...] = ()
+    #: How eq. (1) counts a sensor's frames (``run_episode``'s ``evidence``): ``"frame"``, the
+    #: paper's, or ``"look"`` (beyond the paper, :data:`EVIDENCE_EXPERIMENTS`).
+    evidence: str = DEFAULT_EVIDENCE
 
     def make_scene(self) -> Scene:
         """The scene :attr:`scene` names (:func:`experiment_scene`)."""
@@ -115,6 +119,7 @@ class Experiment:
                     seed=seed,
                     max_distance=self.max_distance,
                     temperatures=self.temperatures,
+                    evidence=self.evidence,
                     keep_path=seed == self.seeds[0],
                 ),
             )
@@ -206,11 +211,29 @@ def utility_name(name: str, utility: str) -> str:
     return f"{name}_{utility}"
 
 
+#: Beyond the paper, in both worlds: scene 1's two experiments again with each voxel's frames
+#: from one table cell counted as one look (``run_episode(evidence="look")``, README "Counting
+#: looks, not frames"), named ``NAME_EVIDENCE``: evidence -> {experiment: seeds} (the 3 m grid
+#: on 5, as the rule twins: about 75 min for both worlds on 2 cores).
+EVIDENCE_EXPERIMENTS = {
+    "look": {"scene1_active_vs_lawnmower": tuple(range(N_SEEDS)), "scene1_sensor_sets": tuple(range(5))}
+}
+
+
+def evidence_name(name: str, evidence: str) -> str:
+    """The twin of experiment ``name`` whose map counts frames by ``evidence``."""
+    return f"{name}_{evidence}"
+
+
 def twin_of(name: str) -> str:
     """The paper experiment that experiment ``name`` is a twin of (``NAME_RULE``,
-    ``NAME_UTILITY``: the same scene and curves), or ``name`` itself."""
+    ``NAME_UTILITY``, ``NAME_EVIDENCE``: the same scene and curves), or ``name`` itself."""
     for base in PAPER_EXPERIMENTS:
-        twins = (*(rule_twin_name(base, r) for r in RULES), *(utility_name(base, u) for u in UTILITY_EXPERIMENTS))
+        twins = (
+            *(rule_twin_name(base, r) for r in RULES),
+            *(utility_name(base, u) for u in UTILITY_EXPERIMENTS),
+            *(evidence_name(base, e) for e in EVIDENCE_EXPERIMENTS),
+        )
         if name in twins:
             return base
     return name
@@ -229,8 +252,25 @@ def _utility(world: str) -> dict[str, Experiment]:
     return out
 
 
+def _evidence(world: str) -> dict[str, Experiment]:
+    w = worlds.get(world)
+    return {
+        evidence_name(name, evidence): Experiment(
+            evidence_name(name, evidence),
+            *PAPER_EXPERIMENTS[name],
+            seeds,
+            MEASUREMENT[world],
+            rule=w.rule,
+            world=world,
+            evidence=evidence,
+        )
+        for evidence, twins in EVIDENCE_EXPERIMENTS.items()
+        for name, seeds in twins.items()
+    }
+
+
 #: Every experiment in every world: ``EXPERIMENTS[world][name]`` (the paper's three in both, the
-#: held-out random layouts in the paper's, the rule twins and the utility twins in both).
+#: held-out random layouts in the paper's, the rule, utility and evidence twins in both).
 EXPERIMENTS: dict[str, dict[str, Experiment]] = {
     w: {
         **{
@@ -240,6 +280,7 @@ EXPERIMENTS: dict[str, dict[str, Experiment]] = {
         **_held_out(w),
         **_rule_twins(w),
         **_utility(w),
+        **_evidence(w),
     }
     for w in worlds.names()
 }

@@ -189,6 +189,7 @@ def results_markdown(caches: Mapping[str, Caches] | Caches | None = None) -> str
     if DEFAULT_WORLD in caches:
         out += [*held_out_markdown(caches[DEFAULT_WORLD]), ""]
     out += [*fusion_markdown(caches), ""]
+    out += [*evidence_markdown(caches), ""]
     for w, c in caches.items():
         out += [*detection_markdown(c, w), ""]
     return "\n".join(out)
@@ -304,13 +305,40 @@ def utility_pipeline_markdown(caches: Mapping[str, Caches]) -> list[str]:
 
     own = UTILITY_TWINS
     pairs = [own, *(tuple(utility_name(n, u) for n in own) for u in UTILITY_EXPERIMENTS)]
+    return _twin_columns(caches, pairs, lambda exp, w: f"`{exp.runs[0].planner_name(w)}`")
+
+
+def evidence_markdown(caches: Mapping[str, Caches]) -> list[str]:
+    """Beyond eq. (1) counted frame by frame, per world: scene 1's two experiments in pipeline
+    mode with each look counted once (:data:`~.our_runs.EVIDENCE_EXPERIMENTS`) beside the
+    paper's count."""
+    from .our_runs import EVIDENCE_EXPERIMENTS, UTILITY_TWINS, evidence_name
+
+    own = UTILITY_TWINS
+    pairs = [own, *(tuple(evidence_name(n, e) for n in own) for e in EVIDENCE_EXPERIMENTS)]
+    return [
+        "## Beyond eq. (1) frame by frame: each look counted once (`--evidence look`)",
+        "",
+        *_twin_columns(caches, pairs, lambda exp, w: f"evidence `{exp.evidence}`"),
+        "",
+        "Median [IQR] over seeds, the world's own rule and planner, its shipped detectors, tables and T (inferred "
+        "with frames counted one by one, not refitted). `frame` is the paper's eq. (1) every frame; `look` takes "
+        "a voxel's frames from one table cell on consecutive samples as one look and adds the mean of their "
+        "log-likelihood ratios (README, Counting looks, not frames).",
+    ]
+
+
+def _twin_columns(caches: Mapping[str, Caches], pairs: Sequence[Sequence[str]], name) -> list[str]:
+    """Per world, a table of scene 1's rows (:func:`_scene1_column`) with one column per pair of
+    experiments, each headed by ``name(experiment, world)``, its experiments and its seeds."""
     lines = []
     for w, c in caches.items():
         cols = [_scene1_column(c, pair) for pair in pairs]
         heads = []
         for pair in pairs:
             exp = c.experiment(pair[0]).experiment
-            heads.append(f"`{exp.runs[0].planner_name(w)}` (`{pair[0]}`, `{pair[1]}`), {len(exp.seeds)} seeds")
+            seeds = "/".join(dict.fromkeys(str(len(c.experiment(n).experiment.seeds)) for n in pair))
+            heads.append(f"{name(exp, w)} (`{pair[0]}`, `{pair[1]}`), {seeds} seeds")
         lines += [
             f"The {w} world, pipeline mode:",
             "",

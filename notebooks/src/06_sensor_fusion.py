@@ -259,12 +259,16 @@ for world in ll.worlds.names():
 # (`run_episode(..., evidence="look")`, beyond the paper; notebook 01 shows it on one voxel)?
 # Measured in pipeline mode (README, "Counting looks, not frames"; 5 seeds on the 3 m grid): in the
 # paper's world the sonar alone then finishes sooner (74.6 m against 107.9) and fused search later
-# (48.8 m against 23.3), so fusion's 4.6× shrinks to 1.5× (fused 0.65× the sonar alone). On the
-# seabed fused search takes 51.8 m and the sonar alone 57.5 m, and active search on scene 1 no
-# longer flies the empty east leg (51.8 m in every seed, against 96.1). The forgettings fall to 6–8
-# a search, but nearly as many objects are forgotten.
-#
-# The camera alone does no better under it (9 of 11 on the seabed, with 3–6 false finds, against
+# (48.8 m against 23.3), so fusion's 4.6× shrinks to 1.5×. On the seabed fused search takes
+# 51.8 m and the sonar alone 57.5 m, and active search on scene 1 no longer flies the empty east
+# leg (every seed finishes, a median 51.8 m against 96.1). The forgettings fall to 6–8 a search,
+# but nearly as many objects are forgotten. Cached as `scene1_sensor_sets_look` in both worlds:
+
+# %%
+figures.show("active_comparison_look")
+
+# %% [markdown]
+# The camera alone does no better under the gain utility (9 of 11 on the seabed, with 3–6 false finds, against
 # 9–10 under eq. 6; 3–4 in the paper world against 7–8): with no travel cost every unseen patch
 # offers the camera's short view the same expected gain, and it zigzags across the area on long
 # legs, seeing little on the way.

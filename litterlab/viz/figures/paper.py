@@ -7,9 +7,10 @@ from matplotlib.figure import Figure
 
 from ...detect.rules import DETECTION_THRESHOLD
 from ...experiments.caches import Caches
-from ...experiments.our_runs import Results, rule_twin_name, twin_of, utility_name
+from ...experiments.our_runs import Results, evidence_name, rule_twin_name, twin_of, utility_name
 from ...experiments.paper_numbers import PAPER_FUSION_SPEEDUP, PAPER_POINTS, speedup_text
-from ...experiments.stats import count_text, false_find_quartiles, found_stats, never_as_inf
+from ...experiments.stats import count_text, false_find_quartiles, found_stats, quartiles
+from ...mapping.observe import DEFAULT_EVIDENCE
 from ...mapping.sensor_models import SensorModel
 from ...world import worlds
 from ...world.scene import Scene
@@ -37,7 +38,10 @@ def _source_note(res: Results) -> str:
     own = worlds.get(exp.world).planner
     planners = dict.fromkeys(r.planner_name(exp.world) for r in exp.runs if r.planner != "lawnmower")
     planner = "".join(f", {p}" for p in planners if p != own)
-    return f"{exp.world} world, {exp.measurement} mode{tables}{setting}{rule}{planner}, {len(exp.seeds)} seeds"
+    evidence = "" if exp.evidence == DEFAULT_EVIDENCE else f", evidence {exp.evidence}"
+    return (
+        f"{exp.world} world, {exp.measurement} mode{tables}{setting}{rule}{planner}{evidence}, {len(exp.seeds)} seeds"
+    )
 
 
 def _fusion_note(st: dict[str, dict]) -> str:
@@ -67,18 +71,21 @@ def _curve_label(res: Results, label: str) -> str:
     return f"{label} (false finds {count_text(q)})"
 
 
+def _view_top(res: Results, axis: str) -> float:
+    """Where a found panel's ``axis`` (``"distance"`` or ``"time"``) ends: where the slowest
+    curve's upper quartile has found everything, with 10 % to spare, or, where one never does, at
+    the longest episode's end, so the time view shows what the distance view shows."""
+    end = max(getattr(r, axis) for eps in res.episodes.values() for r in eps)
+    q3 = (quartiles(getattr(r, f"{axis}_all_found") for r in eps)[2] for eps in res.episodes.values())
+    return min(end, 1.1 * max(q3))
+
+
 def _found_figure(res: Results, title: str) -> Figure:
     fig, (a, b, c) = new_figure(3, height=2.95)
-    # Show up to where the slowest curve's upper quartile has found everything, and the paper's points.
-    stats = found_stats(res.episodes)
     points = PAPER_POINTS.get(twin_of(res.experiment.name), {})  # a twin: the same scene
-    longest = max(r.distance for eps in res.episodes.values() for r in eps)
-    top = min(longest, 1.1 * max(s["q3"] for s in stats.values()))
-    top = max([top, *(1.05 * d for pts in points.values() for d, _ in pts)])
+    top = max([_view_top(res, "distance"), *(1.05 * d for pts in points.values() for d, _ in pts)])
     # The time view: the same episodes against mission time (turns at their rate included).
-    t_all = never_as_inf(r.time_all_found for eps in res.episodes.values() for r in eps)
-    t_end = max(r.time for eps in res.episodes.values() for r in eps)
-    t_top = min(t_end, 1.1 * float(np.max(t_all[np.isfinite(t_all)]))) if np.isfinite(t_all).any() else t_end
+    t_top = _view_top(res, "time")
     for run in res.experiment.runs:
         eps, color, ls = res.episodes[run.label], COLORS[run.label], LINESTYLES[run.label]
         plot_found_vs_distance(a, eps[0], color=color, label=_curve_label(res, run.label), ls=ls)
@@ -104,7 +111,7 @@ def _found_figure(res: Results, title: str) -> Figure:
     handles, labels = a.get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), frameon=False)
     # The fusion claim across the top: in panel b's title it crowded the medians it speaks of.
-    fusion = f"\n{_fusion_note(stats)}" if "fused" in stats else ""
+    fusion = f"\n{_fusion_note(found_stats(res.episodes))}" if "fused" in res.episodes else ""
     fig.suptitle(f"{title}\n({_source_note(res)}){fusion}")
     return fig
 
@@ -242,6 +249,18 @@ _register_found(
     "Fused vs single-sensor active mapping, 3 m grid, the expected-gain utility (beyond the paper)",
     utility_name("scene1_sensor_sets", "gain"),
     "Active mapping (active-gain): fused vs sonar-only vs camera-only, 3 m grid",
+)
+_register_found(
+    "active_vs_lawnmower_look",
+    "Active mapping vs lawnmower, scene 1, each look counted once (beyond the paper)",
+    evidence_name("scene1_active_vs_lawnmower", "look"),
+    "Active mapping vs lawnmower, camera + sonar, scene 1, looks counted instead of frames",
+)
+_register_found(
+    "active_comparison_look",
+    "Fused vs single-sensor active mapping, 3 m grid, each look counted once (beyond the paper)",
+    evidence_name("scene1_sensor_sets", "look"),
+    "Active mapping, looks counted instead of frames: fused vs sonar-only vs camera-only, 3 m grid",
 )
 
 
