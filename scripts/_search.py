@@ -1,7 +1,8 @@
 """What the episode diagnostics share: the options of one search and running it.
 
 ``scripts/forgetting.py``, ``scripts/decision_scores.py`` and ``scripts/object_evidence.py``
-each watch a search with an episode observer; this module spells their common options once (``--world``, ``--scene``,
+each watch a search with an episode observer (``scripts/look_outcomes.py`` its map's looks);
+this module spells their common options once (``--world``, ``--scene``,
 ``--measurement``, ``--planner``, ``--spacing``, ``--sensors``, ``--max-distance``,
 ``--sonar-rate``, ``--evidence``) and runs the search as all of them do. ``--scene`` is scene 1 by default, or
 ``scene2`` or a held-out layout ``random-SEED``, named as the experiments name them

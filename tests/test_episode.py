@@ -385,6 +385,38 @@ def test_the_forgetting_script_counts_a_found_object_falling_below_b_lo(load_scr
         fg.main(["--seeds", "a,b"])
 
 
+def test_the_look_outcomes_trace_books_every_object_frame_in_one_look(load_script, monkeypatch, capsys):
+    """``scripts/look_outcomes.py`` (the README's looks on objects, pipeline against model mode):
+    the finished looks' frames add up to every frame an object voxel was updated in, each look's
+    outcome is a whole number of hits over its frames, and the map's update is put back after."""
+    from litterlab.mapping.observe import SensorUpdate
+
+    lo = load_script("look_outcomes")
+    original = SensorUpdate.update
+    frames: dict[str, int] = {}
+
+    def counting(su, idx, bins, z):
+        inside = np.zeros(su.vmap.size, bool)
+        for ix in su.vmap.object_voxels:
+            inside[ix] = True
+        keep = inside[idx] & (su.model.log_ratio[bins] != su.model.log_ratio[bins + su.model.n_flat])
+        name = type(su.sensor).__name__
+        frames[name] = frames.get(name, 0) + int(keep.sum())
+        original(su, idx, bins, z)
+
+    monkeypatch.setattr(SensorUpdate, "update", counting)
+    out = lo.main(["--world", "paper", "--measurement", "model", "--seeds", "0", "--max-distance", "8"])
+    assert SensorUpdate.update is counting  # the trace's own wrapper is gone
+    assert out
+    assert set(out) <= set(frames)
+    for name, rows in out.items():
+        n, outcome = rows[:, 0], rows[:, 1]
+        assert int(n.sum()) == frames[name]
+        assert np.all((outcome > -1e-9) & (outcome < 1 + 1e-9))
+        np.testing.assert_allclose(outcome * n, np.round(outcome * n), atol=1e-6)
+    assert "looks," in capsys.readouterr().out
+
+
 def test_the_object_evidence_trace_accounts_for_every_change_of_an_objects_log_odds(load_script, capsys, small_dict):
     """``scripts/object_evidence.py`` (the README's trace of the sphere the 5 Hz search finds
     last): the changes it books per leg and sensor add up to the object's log-odds at the end,
