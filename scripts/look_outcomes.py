@@ -3,7 +3,7 @@ sensor on a voxel inside an object: its frames, its outcome (the fraction that d
 it added to the voxel's log-odds, pooled over the seeds.
 
     .venv/bin/python scripts/look_outcomes.py [--world paper|seabed] [--scene scene1|scene2|random-SEED]
-        [--seeds 0,1,2] [--measurement pipeline|model|model-persistent] [--planner NAME] [--spacing 3]
+        [--seeds 0,1,2] [--measurement pipeline|model] [--planner NAME] [--spacing 3]
         [--sensors camera,sonar] [--max-distance 150] [--sonar-rate 20]
 
 A look of ``k`` hits in ``n`` frames from table bin ``c`` adds the mean of its frames' ratios,
@@ -11,16 +11,17 @@ A look of ``k`` hits in ``n`` frames from table bin ``c`` adds the mean of its f
     m = (k/n) log[t_hat_c / f_hat_c] + (1 - k/n) log[(1 - t_hat_c) / (1 - f_hat_c)],
 
 so its outcome is ``k/n = (m - log_miss) / (log_hit - log_miss)``. Plain model mode draws every
-frame afresh at the table's ``t_hat``, so a long look's outcome sits near ``t_hat`` and adds about
-``KL(t_hat || f_hat)``; a pipeline detector sees one object from one geometry the same way frame
-after frame, so its looks come out near 0 or 1. Per sensor this prints how many looks, their
+frame of every voxel afresh at the table's ``t_hat``, so a long look's outcome sits near ``t_hat``
+and adds about ``KL(t_hat || f_hat)``; a pipeline voxel is hit where the detector's mask covers
+it, much alike frame after frame from one geometry. Per sensor this prints how many looks, their
 frames (median), how their outcomes split (0, below ``t_hat`` of their bin, at or above it, 1),
 and the log-odds they added, summed and per look; then the same for the looks on each object's
-best voxel alone (its largest log-odds at the end of the search, the one the found rule reads: an
-object's other voxels can lie outside every mask, and the tables count the object detected when
-any instance lies on it). The look ends when the voxel leaves its bin
-or a sample misses it; looks still open at the end of the search count as they stand. A
-diagnosis (README, "Counting looks, not frames"): it writes nothing, and runs with
+best voxel alone (its largest log-odds at the end of the search, the one the found rule reads).
+Last, frame by frame, how often an object in view was hit on any of its voxels, and its best
+voxel on itself, each beside the mean ``t_hat`` of their bins: the tables count an object
+detected when any instance lies on it, and the map asks it of each voxel. A look ends when its
+voxel leaves its bin or a sample misses it; looks still open at the end of the search count as
+they stand. A diagnosis (README, "Counting looks, not frames"): it writes nothing, and runs with
 ``--evidence look`` always.
 """
 
@@ -41,17 +42,23 @@ class LookLog:
 
     def __init__(self) -> None:
         self.looks: dict[str, list[np.ndarray]] = defaultdict(list)
+        self.frames: dict[str, list[np.ndarray]] = defaultdict(list)  # this search's object frames
+        self.hits: dict[str, list[np.ndarray]] = defaultdict(list)  # per search: hit rates, t_hat
         self._objects: dict[int, np.ndarray] = {}  # per SensorUpdate: is voxel i inside an object?
         self._original = SensorUpdate.update
 
-    def _is_object(self, su: SensorUpdate) -> np.ndarray:
+    def _object_id(self, su: SensorUpdate) -> np.ndarray:
+        """Per voxel of ``su``'s map, the object it lies in, or -1."""
         key = id(su)
         if key not in self._objects:
-            mask = np.zeros(su.vmap.size, bool)
-            for ix in su.vmap.object_voxels:
-                mask[ix] = True
-            self._objects[key] = mask
+            ids = np.full(su.vmap.size, -1, dtype=np.int64)
+            for j, ix in enumerate(su.vmap.object_voxels):
+                ids[ix] = j
+            self._objects[key] = ids
         return self._objects[key]
+
+    def _is_object(self, su: SensorUpdate) -> np.ndarray:
+        return self._object_id(su) >= 0
 
     def _record(self, su: SensorUpdate, idx: np.ndarray) -> None:
         """The looks of ``idx`` (object voxels whose look has frames) as they stand."""
@@ -76,10 +83,19 @@ class LookLog:
             # a look ends where its voxel comes in another bin or after a sample that missed it
             ended = obj[(su._bin[obj] != bins[sel]) | (su._seen[obj] != su._sample - 1)]
             log._record(su, ended)
+            m = su.model
+            informative = m.log_ratio[bins] != m.log_ratio[bins + m.n_flat]
+            k = sel & informative
+            if k.any():  # this frame's object voxels: (frame, voxel, object, z, t_hat)
+                log._frame += 1
+                ids = log._object_id(su)[idx[k]]
+                cols = [np.full(ids.size, log._frame), idx[k], ids, z[k], m.flat_tp[bins[k]]]
+                log.frames[type(su.sensor).__name__].append(np.stack(cols, axis=1).astype(float))
             log._original(su, idx, bins, z)
             log._live[id(su)] = su
 
         self._live: dict[int, SensorUpdate] = {}
+        self._frame = 0
         self.best: set[int] = set()
         self._marked: dict[str, int] = {}
         SensorUpdate.update = update  # type: ignore[method-assign]
@@ -96,12 +112,31 @@ class LookLog:
             for k in range(self._marked.get(name, 0), len(parts)):
                 parts[k] = np.column_stack([parts[k][:, :4], np.isin(parts[k][:, 4], list(self.best))])
             self._marked[name] = len(parts)
+        for name, parts in self.frames.items():
+            self.hits[name].append(hit_rates(np.concatenate(parts), self.best))
+        self.frames.clear()
         self.best.clear()
         self._live.clear()
         self._objects.clear()
 
     def __exit__(self, *exc) -> None:
         SensorUpdate.update = self._original  # type: ignore[method-assign]
+
+
+def hit_rates(frames: np.ndarray, best: set[int]) -> np.ndarray:
+    """Over one search's frames ``(frame, voxel, object, z, t_hat)`` of object voxels in
+    informative bins: per frame and object in view, was any of its voxels hit (and the mean
+    ``t_hat`` of those voxels), and per frame that saw an object's best voxel, was that voxel hit
+    (and its ``t_hat``). Returns ``[[object hits, their t_hat sum, count], [best voxel ...]]``."""
+    f, v, j, z, t = frames.T
+    key = np.unique(f * 1e4 + j, return_inverse=True)[1]
+    n = np.bincount(key)
+    any_hit = np.bincount(key, weights=z) > 0
+    t_obj = np.bincount(key, weights=t) / n
+    on_best = np.isin(v, list(best))
+    return np.array(
+        [[any_hit.sum(), t_obj.sum(), n.size], [z[on_best].sum(), t[on_best].sum(), on_best.sum()]], dtype=float
+    )
 
 
 def summary(rows: np.ndarray) -> str:
@@ -139,6 +174,12 @@ def main(argv: list[str] | None = None) -> dict[str, np.ndarray]:
         best = rows[rows[:, 4] == 1]
         if len(best):
             print(f"  {name}, each object's best voxel only: {summary(best)}")
+        h = np.sum(log.hits[name], axis=0)
+        print(
+            f"  {name}, per frame in view: the object hit (any voxel) in {100 * h[0, 0] / h[0, 2]:.0f} % of "
+            f"{h[0, 2]:.0f} (its voxels' t_hat {100 * h[0, 1] / h[0, 2]:.0f} %), its best voxel in "
+            f"{100 * h[1, 0] / h[1, 2]:.0f} % of {h[1, 2]:.0f} (t_hat {100 * h[1, 1] / h[1, 2]:.0f} %)"
+        )
     return out
 
 

@@ -415,6 +415,9 @@ def test_the_look_outcomes_trace_books_every_object_frame_in_one_look(load_scrip
         assert np.all((outcome > -1e-9) & (outcome < 1 + 1e-9))
         np.testing.assert_allclose(outcome * n, np.round(outcome * n), atol=1e-6)
     assert "looks," in capsys.readouterr().out
+    # per frame and object in view: hit when any voxel is; the best voxel's own hits apart
+    frames = np.array([[1, 10, 0, 0, 0.2], [1, 11, 0, 1, 0.4], [1, 20, 1, 0, 0.1], [2, 10, 0, 0, 0.2]], dtype=float)
+    np.testing.assert_allclose(lo.hit_rates(frames, {10, 20}), [[1, 0.3 + 0.1 + 0.2, 3], [0, 0.5, 3]])
 
 
 def test_the_object_evidence_trace_accounts_for_every_change_of_an_objects_log_odds(load_script, capsys, small_dict):
