@@ -44,21 +44,25 @@ class LookLog:
         self.looks: dict[str, list[np.ndarray]] = defaultdict(list)
         self.frames: dict[str, list[np.ndarray]] = defaultdict(list)  # this search's object frames
         self.hits: dict[str, list[np.ndarray]] = defaultdict(list)  # per search: hit rates, t_hat
-        self._objects: dict[int, np.ndarray] = {}  # per SensorUpdate: is voxel i inside an object?
+        self._objects: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # per SensorUpdate: ids, inside
         self._original = SensorUpdate.update
 
-    def _object_id(self, su: SensorUpdate) -> np.ndarray:
-        """Per voxel of ``su``'s map, the object it lies in, or -1."""
+    def _voxels(self, su: SensorUpdate) -> tuple[np.ndarray, np.ndarray]:
+        """Per voxel of ``su``'s map, the object it lies in (or -1), and whether it lies in one
+        (worked out once per sensor and search)."""
         key = id(su)
         if key not in self._objects:
             ids = np.full(su.vmap.size, -1, dtype=np.int64)
             for j, ix in enumerate(su.vmap.object_voxels):
                 ids[ix] = j
-            self._objects[key] = ids
+            self._objects[key] = ids, ids >= 0
         return self._objects[key]
 
+    def _object_id(self, su: SensorUpdate) -> np.ndarray:
+        return self._voxels(su)[0]
+
     def _is_object(self, su: SensorUpdate) -> np.ndarray:
-        return self._object_id(su) >= 0
+        return self._voxels(su)[1]
 
     def _record(self, su: SensorUpdate, idx: np.ndarray) -> None:
         """The looks of ``idx`` (object voxels whose look has frames) as they stand."""
@@ -128,8 +132,8 @@ def hit_rates(frames: np.ndarray, best: set[int]) -> np.ndarray:
     informative bins: per frame and object in view, was any of its voxels hit (and the mean
     ``t_hat`` of those voxels), and per frame that saw an object's best voxel, was that voxel hit
     (and its ``t_hat``). Returns ``[[object hits, their t_hat sum, count], [best voxel ...]]``."""
-    f, v, j, z, t = frames.T
-    key = np.unique(f * 1e4 + j, return_inverse=True)[1]
+    _f, v, _j, z, t = frames.T
+    key = np.unique(frames[:, [0, 2]], axis=0, return_inverse=True)[1].ravel()  # one per (frame, object)
     n = np.bincount(key)
     any_hit = np.bincount(key, weights=z) > 0
     t_obj = np.bincount(key, weights=t) / n

@@ -213,11 +213,9 @@ def utility_name(name: str, utility: str) -> str:
 
 #: Beyond the paper, in both worlds: scene 1's two experiments again with each voxel's frames
 #: from one table cell counted as one look (``run_episode(evidence="look")``, README "Counting
-#: looks, not frames"), named ``NAME_EVIDENCE``: evidence -> {experiment: seeds} (the 3 m grid
-#: on 5, as the rule twins: about 75 min for both worlds on 2 cores).
-EVIDENCE_EXPERIMENTS = {
-    "look": {"scene1_active_vs_lawnmower": tuple(range(N_SEEDS)), "scene1_sensor_sets": tuple(range(5))}
-}
+#: looks, not frames"), named ``NAME_EVIDENCE``: evidence -> {experiment: seeds}, the rule twins'
+#: (the 3 m grid on 5 seeds; 30 min in the paper world and 20 on the seabed, 2 cores).
+EVIDENCE_EXPERIMENTS = {"look": RULE_TWINS}
 
 
 def evidence_name(name: str, evidence: str) -> str:

@@ -312,10 +312,10 @@ def evidence_markdown(caches: Mapping[str, Caches]) -> list[str]:
     """Beyond eq. (1) counted frame by frame, per world: scene 1's two experiments in pipeline
     mode with each look counted once (:data:`~.our_runs.EVIDENCE_EXPERIMENTS`) beside the
     paper's count."""
-    from .our_runs import EVIDENCE_EXPERIMENTS, UTILITY_TWINS, evidence_name
+    from .our_runs import EVIDENCE_EXPERIMENTS, evidence_name
 
-    own = UTILITY_TWINS
-    pairs = [own, *(tuple(evidence_name(n, e) for n in own) for e in EVIDENCE_EXPERIMENTS)]
+    own = tuple(next(iter(EVIDENCE_EXPERIMENTS.values())))  # the paper's count of the same experiments
+    pairs = [own, *(tuple(evidence_name(n, e) for n in twins) for e, twins in EVIDENCE_EXPERIMENTS.items())]
     return [
         "## Beyond eq. (1) frame by frame: each look counted once (`--evidence look`)",
         "",
