@@ -123,7 +123,7 @@ def test_the_fusion_note_says_in_words_which_curve_never_finishes():
 
 def test_each_world_runs_scene_1_again_under_its_twin_rule_and_draws_it_there_only():
     from litterlab.detect.rules import RULES
-    from litterlab.experiments.our_runs import EXPERIMENTS, RULE_TWINS, rule_twin_name, twin_of
+    from litterlab.experiments.our_runs import EXPERIMENTS, RULE_TWINS, twin_name, twin_of
     from litterlab.experiments.paper_numbers import _rule_words
 
     for name in ll.worlds.names():
@@ -131,7 +131,7 @@ def test_each_world_runs_scene_1_again_under_its_twin_rule_and_draws_it_there_on
         assert w.twin_rule in RULES, name
         assert w.twin_rule != w.rule, name
         for base in RULE_TWINS:
-            exp = EXPERIMENTS[name][rule_twin_name(base, w.twin_rule)]
+            exp = EXPERIMENTS[name][twin_name(base, w.twin_rule)]
             assert (exp.rule, exp.world, twin_of(exp.name)) == (w.twin_rule, name, base)
     for rule in RULES:
         drawn_in = {n for n in ll.worlds.names() if ll.worlds.get(n).twin_rule == rule}
@@ -152,13 +152,13 @@ def test_each_world_runs_scene_1_again_counting_looks_and_draws_it():
     """The look twins: the same scene, curves and settings as the paper's experiment, every
     episode under ``evidence="look"``, drawn in both worlds; the paper's experiments keep their
     count (and so their cache keys: the field enters a job's key only where set)."""
-    from litterlab.experiments.our_runs import EVIDENCE_EXPERIMENTS, EXPERIMENTS, evidence_name, twin_of
+    from litterlab.experiments.our_runs import EVIDENCE_EXPERIMENTS, EXPERIMENTS, twin_name, twin_of
     from litterlab.experiments.runner import job_key
 
     for name in ll.worlds.names():
         for evidence, twins in EVIDENCE_EXPERIMENTS.items():
             for base, seeds in twins.items():
-                exp, own = EXPERIMENTS[name][evidence_name(base, evidence)], EXPERIMENTS[name][base]
+                exp, own = EXPERIMENTS[name][twin_name(base, evidence)], EXPERIMENTS[name][base]
                 assert (exp.evidence, exp.world, exp.rule, twin_of(exp.name), exp.seeds) == (
                     evidence,
                     name,

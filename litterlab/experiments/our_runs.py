@@ -177,16 +177,18 @@ def _held_out(world: str) -> dict[str, Experiment]:
 RULE_TWINS = {"scene1_active_vs_lawnmower": tuple(range(N_SEEDS)), "scene1_sensor_sets": tuple(range(5))}
 
 
-def rule_twin_name(name: str, rule: str) -> str:
-    """The twin of experiment ``name`` under detection rule ``rule``: ``NAME_RULE``."""
-    return f"{name}_{rule}"
+def twin_name(name: str, variant: str) -> str:
+    """The twin of experiment ``name`` that differs from it by ``variant`` alone: a detection rule
+    (``NAME_RULE``), a utility of eq. (6) (``NAME_UTILITY``) or a way of counting frames
+    (``NAME_EVIDENCE``)."""
+    return f"{name}_{variant}"
 
 
 def _rule_twins(world: str) -> dict[str, Experiment]:
     rule = worlds.get(world).twin_rule
     return {
-        rule_twin_name(name, rule): Experiment(
-            rule_twin_name(name, rule),
+        twin_name(name, rule): Experiment(
+            twin_name(name, rule),
             *PAPER_EXPERIMENTS[name],
             seeds,
             measurement=MEASUREMENT[world],
@@ -206,11 +208,6 @@ UTILITY_EXPERIMENTS = {"gain": (0, 1, 2)}
 UTILITY_TWINS = ("scene1_active_vs_lawnmower", "scene1_sensor_sets")
 
 
-def utility_name(name: str, utility: str) -> str:
-    """The twin of experiment ``name`` run with eq. (6)'s ``utility``."""
-    return f"{name}_{utility}"
-
-
 #: Beyond the paper, in both worlds: scene 1's two experiments again with each voxel's frames
 #: from one table cell counted as one look (``run_episode(evidence="look")``, README "Counting
 #: looks, not frames"), named ``NAME_EVIDENCE``: evidence -> {experiment: seeds}, the rule twins'
@@ -218,19 +215,14 @@ def utility_name(name: str, utility: str) -> str:
 EVIDENCE_EXPERIMENTS = {"look": RULE_TWINS}
 
 
-def evidence_name(name: str, evidence: str) -> str:
-    """The twin of experiment ``name`` whose map counts frames by ``evidence``."""
-    return f"{name}_{evidence}"
-
-
 def twin_of(name: str) -> str:
     """The paper experiment that experiment ``name`` is a twin of (``NAME_RULE``,
     ``NAME_UTILITY``, ``NAME_EVIDENCE``: the same scene and curves), or ``name`` itself."""
     for base in PAPER_EXPERIMENTS:
         twins = (
-            *(rule_twin_name(base, r) for r in RULES),
-            *(utility_name(base, u) for u in UTILITY_EXPERIMENTS),
-            *(evidence_name(base, e) for e in EVIDENCE_EXPERIMENTS),
+            *(twin_name(base, r) for r in RULES),
+            *(twin_name(base, u) for u in UTILITY_EXPERIMENTS),
+            *(twin_name(base, e) for e in EVIDENCE_EXPERIMENTS),
         )
         if name in twins:
             return base
@@ -242,7 +234,7 @@ def _utility(world: str) -> dict[str, Experiment]:
     out = {}
     for utility, seeds in UTILITY_EXPERIMENTS.items():
         for twin in UTILITY_TWINS:
-            name, (scene, runs) = utility_name(twin, utility), PAPER_EXPERIMENTS[twin]
+            name, (scene, runs) = twin_name(twin, utility), PAPER_EXPERIMENTS[twin]
             runs = tuple(
                 Run(r.label, f"active-{utility}", r.sensors, r.spacing) if r.planner == "active" else r for r in runs
             )
@@ -253,8 +245,8 @@ def _utility(world: str) -> dict[str, Experiment]:
 def _evidence(world: str) -> dict[str, Experiment]:
     w = worlds.get(world)
     return {
-        evidence_name(name, evidence): Experiment(
-            evidence_name(name, evidence),
+        twin_name(name, evidence): Experiment(
+            twin_name(name, evidence),
             *PAPER_EXPERIMENTS[name],
             seeds,
             MEASUREMENT[world],

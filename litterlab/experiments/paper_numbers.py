@@ -239,11 +239,11 @@ def _threshold_note(taus: Mapping[str, dict]) -> str:
 def rule_twins_markdown(caches: Caches) -> list[str]:
     """A world's scene-1 experiments under its own rule and under its twins' (its
     :attr:`~litterlab.world.worlds.World.twin_rule`)."""
-    from .our_runs import rule_twin_name
+    from .our_runs import twin_name
 
     w = worlds.get(caches.world)
     own = ("scene1_active_vs_lawnmower", "scene1_sensor_sets")
-    twins = tuple(rule_twin_name(n, w.twin_rule) for n in own)
+    twins = tuple(twin_name(n, w.twin_rule) for n in own)
     cols = [_scene1_column(caches, pair) for pair in (own, twins)]
     taus = {s: threshold_record(s, w) for s in ("camera", "sonar")}
     rule = caches.experiment(own[0]).experiment.rule
@@ -301,10 +301,10 @@ def fusion_markdown(caches: Mapping[str, Caches]) -> list[str]:
 def utility_pipeline_markdown(caches: Mapping[str, Caches]) -> list[str]:
     """Scene 1's two experiments in pipeline mode under each world's planner (eq. 6 as written)
     and under each utility twin (:data:`~.our_runs.UTILITY_EXPERIMENTS`), per world."""
-    from .our_runs import UTILITY_EXPERIMENTS, UTILITY_TWINS, utility_name
+    from .our_runs import UTILITY_EXPERIMENTS, UTILITY_TWINS, twin_name
 
     own = UTILITY_TWINS
-    pairs = [own, *(tuple(utility_name(n, u) for n in own) for u in UTILITY_EXPERIMENTS)]
+    pairs = [own, *(tuple(twin_name(n, u) for n in own) for u in UTILITY_EXPERIMENTS)]
     return _twin_columns(caches, pairs, lambda exp, w: f"`{exp.runs[0].planner_name(w)}`")
 
 
@@ -312,10 +312,10 @@ def evidence_markdown(caches: Mapping[str, Caches]) -> list[str]:
     """Beyond eq. (1) counted frame by frame, per world: scene 1's two experiments in pipeline
     mode with each look counted once (:data:`~.our_runs.EVIDENCE_EXPERIMENTS`) beside the
     paper's count."""
-    from .our_runs import EVIDENCE_EXPERIMENTS, evidence_name
+    from .our_runs import EVIDENCE_EXPERIMENTS, twin_name
 
     own = tuple(next(iter(EVIDENCE_EXPERIMENTS.values())))  # the paper's count of the same experiments
-    pairs = [own, *(tuple(evidence_name(n, e) for n in twins) for e, twins in EVIDENCE_EXPERIMENTS.items())]
+    pairs = [own, *(tuple(twin_name(n, e) for n in twins) for e, twins in EVIDENCE_EXPERIMENTS.items())]
     return [
         "## Beyond eq. (1) frame by frame: each look counted once (`--evidence look`)",
         "",

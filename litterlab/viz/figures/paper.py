@@ -7,7 +7,7 @@ from matplotlib.figure import Figure
 
 from ...detect.rules import DETECTION_THRESHOLD
 from ...experiments.caches import Caches
-from ...experiments.our_runs import Results, evidence_name, rule_twin_name, twin_of, utility_name
+from ...experiments.our_runs import Results, twin_name, twin_of
 from ...experiments.paper_numbers import PAPER_FUSION_SPEEDUP, PAPER_POINTS, speedup_text
 from ...experiments.stats import count_text, false_find_quartiles, found_stats, quartiles
 from ...mapping.observe import DEFAULT_EVIDENCE
@@ -226,14 +226,14 @@ for _rule in _TWIN_RULES:
     _register_found(
         f"active_vs_lawnmower_{_rule}",
         f"Active mapping vs lawnmower, scene 1, the {_rule} rule (beyond the paper)",
-        rule_twin_name("scene1_active_vs_lawnmower", _rule),
+        twin_name("scene1_active_vs_lawnmower", _rule),
         f"Active mapping vs lawnmower, scene 1, {_TWIN_WORDS[_rule][0]}",
         worlds=_twin_worlds(_rule),
     )
     _register_found(
         f"active_comparison_{_rule}",
         f"Fused vs single-sensor active mapping, 3 m grid, the {_rule} rule (beyond the paper)",
-        rule_twin_name("scene1_sensor_sets", _rule),
+        twin_name("scene1_sensor_sets", _rule),
         f"Active mapping: fused vs sonar-only vs camera-only, 3 m grid, {_TWIN_WORDS[_rule][1]}",
         worlds=_twin_worlds(_rule),
     )
@@ -241,25 +241,25 @@ for _rule in _TWIN_RULES:
 _register_found(
     "active_vs_lawnmower_gain",
     "Active mapping (expected-gain utility, beyond the paper) vs lawnmower, scene 1",
-    utility_name("scene1_active_vs_lawnmower", "gain"),
+    twin_name("scene1_active_vs_lawnmower", "gain"),
     "Active mapping (active-gain) vs lawnmower, camera + sonar, scene 1",
 )
 _register_found(
     "active_comparison_gain",
     "Fused vs single-sensor active mapping, 3 m grid, the expected-gain utility (beyond the paper)",
-    utility_name("scene1_sensor_sets", "gain"),
+    twin_name("scene1_sensor_sets", "gain"),
     "Active mapping (active-gain): fused vs sonar-only vs camera-only, 3 m grid",
 )
 _register_found(
     "active_vs_lawnmower_look",
     "Active mapping vs lawnmower, scene 1, each look counted once (beyond the paper)",
-    evidence_name("scene1_active_vs_lawnmower", "look"),
+    twin_name("scene1_active_vs_lawnmower", "look"),
     "Active mapping vs lawnmower, camera + sonar, scene 1, looks counted instead of frames",
 )
 _register_found(
     "active_comparison_look",
     "Fused vs single-sensor active mapping, 3 m grid, each look counted once (beyond the paper)",
-    evidence_name("scene1_sensor_sets", "look"),
+    twin_name("scene1_sensor_sets", "look"),
     "Active mapping, looks counted instead of frames: fused vs sonar-only vs camera-only, 3 m grid",
 )
 
