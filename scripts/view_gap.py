@@ -25,7 +25,8 @@ Per sensor it prints these rates over all such frames, over those with the centr
 over those without, and the frames with the centre in view by range band: so the gap splits into
 frames the sweeps never count (partial views), a search's geometries against the sweeps' (overlap
 against ``t_centre``) and the map's per-voxel reading against the sweeps' overlap (voxel against
-overlap). A diagnosis: it writes nothing.
+overlap). A diagnosis: it writes nothing, unless ``--save PATH`` asks for the records (with the
+poses they were taken from) in an ``.npz``, for ``scripts/scene_factors.py --poses PATH``.
 """
 
 from __future__ import annotations
@@ -42,8 +43,12 @@ from litterlab.mapping.calibrate import table_extent
 from litterlab.mapping.observe import mask_measurements
 
 #: Columns of a record: frame, object, centre in view, shown, overlap, voxel hit, t_centre,
-#: t_voxel, range of the centre (m).
-COLUMNS = ("frame", "object", "centre", "shown", "overlap", "voxel", "t_centre", "t_voxel", "range")
+#: t_voxel, range of the centre (m), and the UUV's pose (x, y, z in m, yaw in rad), which
+#: ``scripts/scene_factors.py --poses`` renders again.
+COLUMNS = (
+    *("frame", "object", "centre", "shown", "overlap", "voxel", "t_centre", "t_voxel", "range"),
+    *("x", "y", "z", "yaw"),
+)
 
 
 class GapLog:
@@ -91,6 +96,8 @@ class GapLog:
         shown = truth.any(axis=(1, 2))
         overlap = (truth & mask[None]).any(axis=(1, 2)) if mask is not None else np.zeros(objs.size, bool)
         cols = [np.full(objs.size, self._frame), objs, centre, shown, overlap, voxel, t_centre, t_voxel, r]
+        cols += [np.full(objs.size, pose.x), np.full(objs.size, pose.y), np.full(objs.size, pose.z)]
+        cols.append(np.full(objs.size, pose.yaw))
         self.rows[m.sensor.name].append(np.stack(cols, axis=1).astype(float))
 
     def __enter__(self) -> GapLog:
@@ -141,6 +148,7 @@ def main(argv: list[str] | None = None) -> dict[str, np.ndarray]:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     add_search_args(ap, max_distance=150.0)
     ap.add_argument("--seeds", default="0,1,2", help="comma-separated episode seeds")
+    ap.add_argument("--save", default=None, help="write the records to this .npz (one array per sensor)")
     a = ap.parse_args(argv)
     a.measurement = "pipeline"
     sensors = sensors_of(ap, a)
@@ -164,6 +172,9 @@ def main(argv: list[str] | None = None) -> dict[str, np.ndarray]:
         for lo, hi in itertools.pairwise(edges):
             k = centre & (r >= lo) & (r < hi)
             print(line(f"centre in, {lo}-{hi} m", rates(rows[k])))
+    if a.save:
+        np.savez_compressed(a.save, columns=np.array(COLUMNS), world=a.world, scene=a.scene, **out)
+        print(f"  records written to {a.save}")
     return out
 
 

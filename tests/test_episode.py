@@ -577,3 +577,118 @@ def test_a_scene_name_in_place_of_a_scene_is_one_clear_error():
     for call in calls:
         with pytest.raises(ValueError, match=r"scene must be a Scene \(Scene.paper\('scene1'\)"):
             call()
+
+
+def test_the_view_gap_trace_books_each_frame_and_object_the_map_saw(load_script, monkeypatch, tmp_path, capsys):
+    """``scripts/view_gap.py`` (README "Why a search sees its objects less often than the
+    tables"): one record per pipeline frame and object with a voxel in view, in the order the
+    map was updated; its voxel hit is the map's own ``z`` on the object's voxels; a mask overlaps
+    only an object the frame shows; ``t_centre`` is set exactly where the centre is in view; the
+    saved file holds the same records; the pipeline's call is put back after."""
+    from litterlab.episode.measurement import PipelineMeasurement
+    from litterlab.mapping.observe import SensorUpdate
+
+    vg = load_script("view_gap")
+    original_update, original_call = SensorUpdate.update, PipelineMeasurement.__call__
+    seen: list[tuple[int, bool]] = []  # (object, hit) per update and object, as the map had them
+
+    def counting(su, idx, bins, z):
+        ids = np.full(su.vmap.size, -1)
+        for j, ix in enumerate(su.vmap.object_voxels):
+            ids[ix] = j
+        oid = ids[idx]
+        for j in np.unique(oid[oid >= 0]):
+            seen.append((int(j), bool(z[oid == j].any())))
+        original_update(su, idx, bins, z)
+
+    monkeypatch.setattr(SensorUpdate, "update", counting)
+    path = tmp_path / "gap.npz"
+    args = ["--world", "paper", "--sensors", "sonar", "--seeds", "0", "--max-distance", "4", "--save", str(path)]
+    out = vg.main(args)
+    assert PipelineMeasurement.__call__ is original_call
+    rows = out["sonar"]
+    col = {k: i for i, k in enumerate(vg.COLUMNS)}
+    assert len(rows) == len(seen) > 0
+    np.testing.assert_array_equal(rows[:, col["object"]], [j for j, _ in seen])
+    np.testing.assert_array_equal(rows[:, col["voxel"]], [h for _, h in seen])
+    assert np.all(rows[:, col["overlap"]] <= rows[:, col["shown"]])
+    assert np.array_equal(np.isfinite(rows[:, col["t_centre"]]), rows[:, col["centre"]] == 1)
+    key = rows[:, [col["frame"], col["object"]]]
+    assert len(np.unique(key, axis=0)) == len(rows)
+    with np.load(path) as f:
+        np.testing.assert_array_equal(f["sonar"], rows)
+        assert list(f["columns"]) == list(vg.COLUMNS)
+        assert str(f["world"]) == "paper"
+    assert "centre in view" in capsys.readouterr().out
+
+
+def test_the_scene_factors_versions_take_one_part_away_each(load_script, capsys):
+    """``scripts/scene_factors.py``: an object's versions of scene 1 hold it alone, then on a
+    flat floor, then without clutter; painting object 0 changes its albedo alone and is undone
+    after; a short run books a hit or a miss per version and view, in range of the bands."""
+    from litterlab.experiments.our_runs import experiment_scene
+    from litterlab.sim import camera
+    from litterlab.world import worlds
+
+    sf = load_script("scene_factors")
+    scene = worlds.get("seabed").scene(experiment_scene("scene1"))
+    v = sf.versions(scene, 5)
+    assert list(v) == list(sf.VERSIONS)
+    assert v["scene"] is scene
+    for name in ("alone", "alone, flat", "alone, bare"):
+        assert len(v[name].objects) == 1
+        assert v[name].objects[0].cls == scene.objects[5].cls
+    assert v["alone, flat"].seafloor.relief == 0.0
+    assert v["alone"].seafloor.relief == scene.seafloor.relief
+    assert scene.clutter
+    assert v["alone"].clutter
+    assert not v["alone, bare"].clutter
+    before = camera.object_albedo(v["alone"])
+    own = camera.object_albedo(scene)[5]
+    with sf.painted(own):
+        np.testing.assert_array_equal(camera.object_albedo(v["alone"])[0], own)
+        np.testing.assert_array_equal(camera.object_albedo(v["alone"])[1:], before[1:])
+    np.testing.assert_array_equal(camera.object_albedo(v["alone"]), before)
+    out = sf.main(["--world", "paper", "--views", "1", "--ranges", "12,16"])["rows"]
+    assert out.shape == (len(scene.objects), 4 + len(sf.VERSIONS))
+    assert set(np.unique(out[:, 3:-1])) <= {0.0, 1.0}
+    assert np.all((out[:, -1] >= 0) & (out[:, -1] <= 45))
+    assert np.all(out[:, 0] == 0)
+    assert "alone, flat" in capsys.readouterr().out
+    from litterlab.world.sensors import Pose
+
+    assert sf.aspect(Pose(10.0, 0.0, -18.0, 0.0), np.zeros(3)) == 0.0  # face-on from the east
+    assert sf.aspect(Pose(-10.0, -10.0, -18.0, 0.0), np.zeros(3)) == 45.0  # corner-on
+    assert sf.aspect(Pose(1.0, np.tan(np.radians(20.0)), -18.0, 0.0), np.zeros(3)) == pytest.approx(20.0)
+
+
+def test_the_repainted_sweeps_paint_the_target_alone(load_script):
+    """``scripts/sweep_colours.py``: a sweep painted in object 0's own colours is the shipped
+    sweep frame for frame; another colour changes what the camera detects; the rates per band
+    are the hits over the frames in each."""
+    from litterlab.experiments.calibration import run_sweeps
+    from litterlab.sim.camera import CUBE_COLOURS, SPHERE_COLOURS
+
+    sc = load_script("sweep_colours")
+    sf = load_script("scene_factors")
+
+    def colour(k):
+        return lambda scene: (CUBE_COLOURS if scene.objects[0].cls == "cube" else SPHERE_COLOURS)[k]
+
+    plain = run_sweeps("camera", seeds=(0,), stride=12, world="paper", progress=False)
+    with sf.painted(colour(0)):
+        same = run_sweeps("camera", seeds=(0,), stride=12, world="paper", progress=False)
+    with sf.painted(colour(2)):
+        other = run_sweeps("camera", seeds=(0,), stride=12, world="paper", progress=False)
+    assert plain.present.sum() > 20
+    np.testing.assert_array_equal(same.detected, plain.detected)
+    np.testing.assert_array_equal(other.ranges, plain.ranges)
+    assert not np.array_equal(other.detected, plain.detected)
+    r = np.array([1.0, 2.5, 2.6, 3.5, 7.0])
+    hit = np.array([True, True, False, True, False])
+    rates = sc.band_rates(r, hit)
+    assert rates[0] == 1.0
+    assert rates[1] == 0.5
+    assert rates[2] == 1.0
+    assert rates[5] == 0.0
+    assert np.isnan(rates[3])
