@@ -662,10 +662,11 @@ def test_the_scene_factors_versions_take_one_part_away_each(load_script, capsys)
     assert sf.aspect(Pose(1.0, np.tan(np.radians(20.0)), -18.0, 0.0), np.zeros(3)) == pytest.approx(20.0)
 
 
-def test_the_repainted_sweeps_paint_the_target_alone(load_script):
+def test_the_repainted_sweeps_paint_the_target_alone(load_script, tmp_path):
     """``scripts/sweep_colours.py``: a sweep painted in object 0's own colours is the shipped
-    sweep frame for frame; another colour changes what the camera detects; the rates per band
-    are the hits over the frames in each."""
+    sweep frame for frame; another colour changes what the camera detects; ``--write`` merges
+    the seeds' sweeps, each in its colour, into one record whose tables load as a what-if's; the
+    rates per band are the hits over the frames in each."""
     from litterlab.experiments.calibration import run_sweeps
     from litterlab.sim.camera import CUBE_COLOURS, SPHERE_COLOURS
 
@@ -684,6 +685,20 @@ def test_the_repainted_sweeps_paint_the_target_alone(load_script):
     np.testing.assert_array_equal(same.detected, plain.detected)
     np.testing.assert_array_equal(other.ranges, plain.ranges)
     assert not np.array_equal(other.detected, plain.detected)
+    # --write: the seeds' sweeps, each in its colour, merged into one record and its tables
+    models = sc.write_tables("paper", [0, 1], 16, str(tmp_path))
+    from litterlab.mapping.calibrate import Sweep
+    from litterlab.mapping.sensor_models import tables_in
+
+    record = Sweep.load(tmp_path / "sweep_camera.npz")
+    parts = [run_sweeps("camera", seeds=(s,), stride=16, world="paper", progress=False) for s in (0, 1)]
+    assert record.seeds == [0, 1]
+    assert record.present.size == sum(p.present.size for p in parts)
+    np.testing.assert_array_equal(record.ranges, np.concatenate([p.ranges for p in parts]))
+    np.testing.assert_array_equal(record.detected[: parts[0].present.size], parts[0].detected)  # seed 0: colour 0
+    loaded = tables_in(tmp_path, ["camera"], world="paper")["camera"]
+    assert "colour k mod 4" in loaded.meta["what_if"]
+    np.testing.assert_array_equal(loaded.flat_tp, models["paper"].flat_tp)
     r = np.array([1.0, 2.5, 2.6, 3.5, 7.0])
     hit = np.array([True, True, False, True, False])
     rates = sc.band_rates(r, hit)

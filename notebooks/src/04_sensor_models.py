@@ -207,6 +207,25 @@ for ax, (mode, r) in zip(axes, runs.items(), strict=True):
     ax.set_title(f"{mode} mode after 12 m")
 
 # %% [markdown]
+# ## What a table averages over
+#
+# A table is `P(z = 1 | object, range, bearing)` over whatever the sweeps vary, and a sweep has
+# one target, object 0 of its scene, seen from every side. A search sees other objects from its
+# own views, and two things the tables average away come back (README, "Why a search sees its
+# objects less often than the tables say"):
+#
+# - **colour**: the simulator picks an object's albedo by its index, so every sweep target is the
+#   red cube or the orange sphere. The paper camera detects scene 1's other colours far less: a
+#   sweep repainted in all four colours gives `t̂` about 0.55–0.6 at 2.5–4 m where the shipped
+#   table says 0.96–0.99 (`scripts/sweep_colours.py`);
+# - **aspect**: scene 1's cubes lie square to the axes, and so do the planners' grids. Beyond
+#   12 m most of a search's sonar frames of a cube see it face-on, where the seabed sonar detects
+#   a lone cube in a third of the views it detects it corner-on (`scripts/scene_factors.py`).
+#
+# The map's own reading (a voxel centre inside a kept mask) is not the gap: it agrees with the
+# sweeps' (a kept mask overlapping the object) within a point (`scripts/view_gap.py`). The
+# shipped tables stay as the paper's method builds them.
+#
 # ## The paper's T, inferred once
 #
 # The paper degrades its near-ideal detectors by raising `T` and does not say by how much. The
