@@ -1,7 +1,8 @@
 """What the episode diagnostics share: the options of one search and running it.
 
 ``scripts/forgetting.py``, ``scripts/decision_scores.py`` and ``scripts/object_evidence.py``
-each watch a search with an episode observer (``scripts/look_outcomes.py`` its map's looks);
+each watch a search with an episode observer (``scripts/look_outcomes.py`` its map's looks,
+``scripts/view_gap.py`` its pipeline frames);
 this module spells their common options once (``--world``, ``--scene``,
 ``--measurement``, ``--planner``, ``--spacing``, ``--sensors``, ``--max-distance``,
 ``--sonar-rate``, ``--evidence``) and runs the search as all of them do. ``--scene`` is scene 1 by default, or
@@ -21,6 +22,7 @@ beyond the paper, ``run_episode(evidence="look")``; ``litterlab episode --eviden
 from __future__ import annotations
 
 import argparse
+import math
 import re
 
 from litterlab.episode import run_episode
@@ -92,6 +94,12 @@ def planner_name(a: argparse.Namespace) -> str:
 def planner_of(a: argparse.Namespace):
     """The planner :func:`planner_name` at ``--spacing``."""
     return make_planner(planner_name(a), spacing=a.spacing)
+
+
+def all_found_text(res) -> str:
+    """Where a search found all its objects, ``"23.8 m"``, or ``"never"``."""
+    d = res.distance_all_found
+    return f"{d:.1f} m" if d is not None and math.isfinite(d) else "never"
 
 
 def run_search(

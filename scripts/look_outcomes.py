@@ -31,7 +31,7 @@ import argparse
 from collections import defaultdict
 
 import numpy as np
-from _search import add_search_args, planner_name, planner_of, run_search, seeds_of, sensors_of
+from _search import add_search_args, all_found_text, planner_name, planner_of, run_search, seeds_of, sensors_of
 
 from litterlab.mapping.observe import SensorUpdate
 
@@ -170,7 +170,7 @@ def main(argv: list[str] | None = None) -> dict[str, np.ndarray]:
         for seed in seeds_of(ap, a):
             res = run_search(a, sensors, planner_of(a), seed, None)
             log.flush()
-            done.append(f"{res.distance_all_found:.1f} m" if np.isfinite(res.distance_all_found) else "never")
+            done.append(all_found_text(res))
     print(f"{a.world} {a.measurement} {planner_name(a)} {'+'.join(sensors)}, all found at: {', '.join(done)}")
     out = {name: np.concatenate(parts) for name, parts in log.looks.items()}
     for name, rows in out.items():

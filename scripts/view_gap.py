@@ -36,7 +36,7 @@ import itertools
 from collections import defaultdict
 
 import numpy as np
-from _search import add_search_args, planner_name, planner_of, run_search, seeds_of, sensors_of
+from _search import add_search_args, all_found_text, planner_name, planner_of, run_search, seeds_of, sensors_of
 
 from litterlab.episode.measurement import PipelineMeasurement
 from litterlab.mapping.calibrate import table_extent
@@ -157,7 +157,7 @@ def main(argv: list[str] | None = None) -> dict[str, np.ndarray]:
         for seed in seeds_of(ap, a):
             res = run_search(a, sensors, planner_of(a), seed, None)
             log._ids.clear()
-            done.append(f"{res.distance_all_found:.1f} m" if np.isfinite(res.distance_all_found) else "never")
+            done.append(all_found_text(res))
     print(f"{a.world} pipeline {planner_name(a)} {'+'.join(sensors)} ({a.evidence}), all found at: {', '.join(done)}")
     out = {}
     for name in sensors:
