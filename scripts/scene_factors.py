@@ -15,10 +15,10 @@ ahead at a bearing drawn within 80 % of the half fan (its centre in view and ins
 and per pose one frame seed, each view is rendered in four versions of the scene:
 
 * ``scene``: as the world has it (what a search sees);
-* ``own colour``: the object without the others (no neighbour's echo, shadow or pixels), in its
-  own colour (the simulator picks an object's albedo by its index in the scene);
-* ``alone``: the same, in the colour of object 0, as the sweeps' lone target always is (the
-  sonar's echo does not depend on the colour: for it the two are one);
+* ``own colour``: the object without the others (no neighbour's echo, shadow or pixels), in the
+  colour it has in the scene (its ``colour``, or the simulator's pick by its index there);
+* ``alone``: the same, in the colour of object 0, as the shipped sweeps' lone target always is
+  (the sonar's echo does not depend on the colour: for it the two are one);
 * ``alone, flat``: and the floor's relief set to 0;
 * ``alone, bare``: and, on a floor with clutter, the clutter taken away (relief kept).
 
@@ -40,7 +40,6 @@ alone and on a flat or bare floor, apart from the choice of views. A diagnosis: 
 from __future__ import annotations
 
 import argparse
-import contextlib
 import dataclasses
 import itertools
 import math
@@ -53,53 +52,28 @@ from litterlab.detect.rules import FIXED_RULES, kept_mask
 from litterlab.experiments.our_runs import experiment_scene
 from litterlab.mapping.calibrate import table_extent
 from litterlab.mapping.sensor_models import SensorModel
-from litterlab.sim import camera, render_camera, render_sonar
+from litterlab.sim import render_camera, render_sonar
 from litterlab.world import worlds
-from litterlab.world.scene import Scene
+from litterlab.world.scene import N_COLOURS, Scene
 from litterlab.world.sensors import Pose, make_sensor
 
 #: The versions of the scene, in the order they are printed (module docstring).
 VERSIONS = ("scene", "own colour", "alone", "alone, flat", "alone, bare")
 
 
-@contextlib.contextmanager
-def painted(colour):
-    """Render object 0 of every scene in ``colour``: an albedo row, or a function of the scene
-    giving one (None: as the simulator picks it, by index). The simulator's
-    :func:`~litterlab.sim.camera.object_albedo` is swapped while the context lasts (a diagnosis'
-    device, not a setting): the camera's ``own colour`` version here, the repainted sweeps of
-    ``scripts/sweep_colours.py``."""
-    if colour is None:
-        yield
-        return
-    original = camera.object_albedo
-
-    def albedo(scene: Scene) -> np.ndarray:
-        out = original(scene)
-        if scene.objects:
-            out[0] = colour(scene) if callable(colour) else colour
-        return out
-
-    camera.object_albedo = albedo
-    try:
-        yield
-    finally:
-        camera.object_albedo = original
-
-
 def versions(scene: Scene, j: int) -> dict[str, Scene]:
-    """Object ``j``'s versions of ``scene`` (:data:`VERSIONS`; ``own colour`` is ``alone``,
-    painted at render time); a floor without clutter has no ``alone, bare`` of its own (it is
-    ``alone``)."""
-    alone = dataclasses.replace(scene, objects=[scene.objects[j]])
+    """Object ``j``'s versions of ``scene`` (:data:`VERSIONS`); a floor without clutter has no
+    ``alone, bare`` of its own (it is ``alone``)."""
+    obj = scene.objects[j]
+    own = obj.colour if obj.colour is not None else j % N_COLOURS  # the simulator's pick in the scene
+    alone = dataclasses.replace(scene, objects=[dataclasses.replace(obj, colour=None)])  # object 0's colour
     d = alone.to_dict()
     d["seafloor"] = {**d["seafloor"], "relief": 0.0}
-    flat = Scene.from_dict(d)
     return {
         "scene": scene,
-        "own colour": alone,
+        "own colour": dataclasses.replace(scene, objects=[dataclasses.replace(obj, colour=own)]),
         "alone": alone,
-        "alone, flat": flat,
+        "alone, flat": Scene.from_dict(d),
         "alone, bare": alone.without_clutter(),
     }
 
@@ -197,9 +171,7 @@ def main(argv: list[str] | None = None) -> dict[str, np.ndarray]:
         r, th = sensor.range_bearing(pose, scene.object_centers()[j][None])
         hits = []
         for name in VERSIONS:
-            own_colour = camera.object_albedo(scene)[j] if name == "own colour" and a.sensor == "camera" else None
-            with painted(own_colour):
-                frame = render(scenes[name], pose, seed=seed, world=w)
+            frame = render(scenes[name], pose, seed=seed, world=w)
             mask = kept_mask(det(frame.image), w.rule, threshold=threshold)
             own = 0 if name != "scene" else j  # the object's index in that version's scene
             hits.append(bool(mask is not None and (mask & (frame.instance == own)).any()))

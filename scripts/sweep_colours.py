@@ -10,21 +10,18 @@ scene, and the simulator picks an object's albedo by its index
 sphere, while scene 1's objects come in four colours per class. ``scripts/scene_factors.py``
 measured what that does: in the paper world a lone object of scene 1 seen from 2-4 m is detected
 in 85 % of views painted as object 0 and in 52 % in its own colour. This reruns the camera's
-sweeps (every ``--stride``-th stand-off, the shipped seeds) once per colour, the target painted
-in it (the albedo of object 0 swapped for the time of the sweep, as ``scene_factors.py`` paints),
-and prints the target-present frames' detection rate per range band (the world's rule at its T
-and, for ``"validated"``, at the shipped tables' threshold) for each colour, for the four pooled
-(what the tables would be with the colours in the proportions of a scene that cycles through
-them), and for the shipped sweep record. A what-if: it writes nothing, and the shipped tables stay
-as they are (README "Why a search sees its objects less often than the tables").
+sweeps (every ``--stride``-th stand-off, the shipped seeds) once per colour, every target in it
+(``run_sweeps(paint=K)``, :data:`~litterlab.experiments.calibration.PAINTS`), and prints the
+target-present frames' detection rate per range band (the world's rule at its T and, for
+``"validated"``, at the shipped tables' threshold) for each colour, for the four pooled (what the
+tables would be with the colours in the proportions of a scene that cycles through them), and for
+the shipped sweep record. A what-if: it writes nothing, and the shipped tables stay as they are
+(README "Why a search sees its objects less often than the tables say").
 
 ``--write DIR`` builds instead colour-faithful camera tables, a what-if for ``litterlab episode
---tables DIR`` and ``litterlab compare --tables DIR``: the k-th seed's sweeps (both classes) with
-the target painted in its class's colour k mod 4, so the shipped four seeds sweep each colour
-once, merged into one sweep record; the tables under every rule at the world's T, as ``litterlab
-calibrate --out DIR`` writes them (the validated ones at the shipped threshold, copied beside
-them: it was chosen on the validation split, whose objects come in every colour), with
-``meta["world"]`` and ``meta["what_if"]`` saying what they are.
+--tables DIR`` and ``litterlab compare --tables DIR``: ``litterlab calibrate --sensor camera
+--paint cycle --out DIR`` at ``--stride``, the k-th seed's target in its class's colour k mod 4,
+so the shipped four seeds sweep each colour once (``meta["paint"]`` says so).
 """
 
 from __future__ import annotations
@@ -33,16 +30,13 @@ import argparse
 import itertools
 
 import numpy as np
-from scene_factors import painted
 
-from litterlab._util.io import atomic_write_text, ensure_folder
 from litterlab.detect.rules import FIXED_RULES
-from litterlab.detect.thresholds import threshold_at, threshold_path
-from litterlab.experiments.calibration import CALIBRATION_SEEDS, output_paths, run_sweeps
-from litterlab.mapping.calibrate import Sweep, sweep_path, tables_from_sweep
+from litterlab.experiments.calibration import CALIBRATION_SEEDS, calibrate, output_paths, run_sweeps
+from litterlab.mapping.calibrate import Sweep, sweep_path
 from litterlab.mapping.sensor_models import SensorModel
-from litterlab.sim.camera import CUBE_COLOURS, SPHERE_COLOURS
 from litterlab.world import worlds
+from litterlab.world.scene import N_COLOURS
 
 #: Range bands of the printed rates (m, slant range from the camera).
 BANDS = (0.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0)
@@ -68,62 +62,6 @@ def band_rates(r: np.ndarray, hit: np.ndarray) -> list[float]:
     return out
 
 
-def class_colour(k: int):
-    """Object 0 of a scene in colour ``k`` of its class (a :func:`painted` colour)."""
-
-    def colour(scene):
-        return (CUBE_COLOURS if scene.objects[0].cls == "cube" else SPHERE_COLOURS)[k % len(CUBE_COLOURS)]
-
-    return colour
-
-
-def merged(sweeps: list[Sweep]) -> Sweep:
-    """One sweep record of several of one sensor, temperature and rule, frames in order."""
-    first = sweeps[0]
-
-    def cat(get):
-        return np.concatenate([get(s) for s in sweeps])
-
-    return Sweep(
-        first.sensor,
-        cat(lambda s: s.ranges),
-        cat(lambda s: s.bearings),
-        cat(lambda s: s.present),
-        cat(lambda s: s.detected),
-        [x for s in sweeps for x in s.seeds],
-        first.temperature,
-        {key: cat(lambda s, key=key: s.detected_at[key]) for key in first.detected_at},
-        first.rule,
-        {t: cat(lambda s, t=t: s.confidence_at[t]) for t in first.confidence_at},
-        first.threshold,
-    )
-
-
-def write_tables(world: str, seeds: list[int], stride: int, out: str) -> dict[str, SensorModel]:
-    """Colour-faithful camera tables for ``world`` in folder ``out`` (module docstring)."""
-    w = worlds.get(world)
-    t = float(w.temperature["camera"])
-    files = output_paths("camera", w, out)
-    ensure_folder(files["sweep"])
-    parts = []
-    for k, seed in enumerate(seeds):
-        with painted(class_colour(k)):
-            parts.append(run_sweeps("camera", seeds=(seed,), stride=stride, world=w, progress=True))
-    sweep = merged(parts)
-    models = {rule: tables_from_sweep(sweep.at(t, rule), t) for rule in FIXED_RULES}
-    tau = threshold_at("camera", w, t)
-    if tau is not None:
-        models["validated"] = tables_from_sweep(sweep.at(t, "validated", tau), t)
-        atomic_write_text(files["threshold"], threshold_path("camera", w).read_text())
-    what = f"camera sweeps, seed k's target in its class's colour k mod 4 (scripts/sweep_colours.py), stride {stride}"
-    sweep.save(files["sweep"])
-    for rule, model in models.items():
-        model.meta["world"] = w.name
-        model.meta["what_if"] = what
-        model.save(files["tables"][rule])
-    return models
-
-
 def main(argv: list[str] | None = None) -> dict[str, list[float]]:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--world", default="paper", choices=worlds.names())
@@ -138,15 +76,14 @@ def main(argv: list[str] | None = None) -> dict[str, list[float]]:
     except ValueError:
         ap.error(f"--seeds {a.seeds!r}: comma-separated integers")
     if a.write:
-        models = write_tables(a.world, seeds, a.stride, a.write)
+        models = calibrate("camera", seeds, stride=a.stride, world=a.world, out=a.write, paint="cycle")
         for rule in models:
             print(f"  {rule}: {output_paths('camera', a.world, a.write)['tables'][rule]}")
         return {}
     out: dict[str, list[float]] = {}
     r_all, h_all = [], []
-    for k in range(len(CUBE_COLOURS)):
-        with painted(class_colour(k)):
-            sweep = run_sweeps("camera", seeds=seeds, stride=a.stride, world=a.world, progress=False)
+    for k in range(N_COLOURS):
+        sweep = run_sweeps("camera", seeds=seeds, stride=a.stride, world=a.world, progress=False, paint=k)
         r, h = present_hits(sweep, a.world)
         out[" / ".join(COLOUR_NAMES[k])] = band_rates(r, h)
         r_all.append(r)

@@ -623,82 +623,75 @@ def test_the_view_gap_trace_books_each_frame_and_object_the_map_saw(load_script,
 
 
 def test_the_scene_factors_versions_take_one_part_away_each(load_script, capsys):
-    """``scripts/scene_factors.py``: an object's versions of scene 1 hold it alone, then on a
-    flat floor, then without clutter; painting object 0 changes its albedo alone and is undone
-    after; a short run books a hit or a miss per version and view, in range of the bands."""
+    """``scripts/scene_factors.py``: an object's versions of scene 1 hold it alone in its own
+    colour, then in object 0's, then on a flat floor, then without clutter; a short run books a
+    hit or a miss per version and view, in range of the bands; the aspect is 0 face-on to 45
+    corner-on."""
     from litterlab.experiments.our_runs import experiment_scene
     from litterlab.sim import camera
     from litterlab.world import worlds
+    from litterlab.world.sensors import Pose
 
     sf = load_script("scene_factors")
     scene = worlds.get("seabed").scene(experiment_scene("scene1"))
     v = sf.versions(scene, 5)
     assert list(v) == list(sf.VERSIONS)
     assert v["scene"] is scene
-    for name in ("alone", "alone, flat", "alone, bare"):
+    for name in ("own colour", "alone", "alone, flat", "alone, bare"):
         assert len(v[name].objects) == 1
-        assert v[name].objects[0].cls == scene.objects[5].cls
+        assert v[name].objects[0].center == scene.objects[5].center
     assert v["alone, flat"].seafloor.relief == 0.0
     assert v["alone"].seafloor.relief == scene.seafloor.relief
     assert scene.clutter
     assert v["alone"].clutter
     assert not v["alone, bare"].clutter
-    before = camera.object_albedo(v["alone"])
-    own = camera.object_albedo(scene)[5]
-    with sf.painted(own):
-        np.testing.assert_array_equal(camera.object_albedo(v["alone"])[0], own)
-        np.testing.assert_array_equal(camera.object_albedo(v["alone"])[1:], before[1:])
-    np.testing.assert_array_equal(camera.object_albedo(v["alone"]), before)
+    own, first = camera.object_albedo(v["own colour"])[0], camera.object_albedo(v["alone"])[0]
+    np.testing.assert_array_equal(own, camera.object_albedo(scene)[5])  # sphere 5: the white one
+    np.testing.assert_array_equal(first, camera.SPHERE_COLOURS[0])  # as a sweep's target
     out = sf.main(["--world", "paper", "--views", "1", "--ranges", "12,16"])["rows"]
     assert out.shape == (len(scene.objects), 4 + len(sf.VERSIONS))
     assert set(np.unique(out[:, 3:-1])) <= {0.0, 1.0}
     assert np.all((out[:, -1] >= 0) & (out[:, -1] <= 45))
     assert np.all(out[:, 0] == 0)
     assert "alone, flat" in capsys.readouterr().out
-    from litterlab.world.sensors import Pose
-
     assert sf.aspect(Pose(10.0, 0.0, -18.0, 0.0), np.zeros(3)) == 0.0  # face-on from the east
     assert sf.aspect(Pose(-10.0, -10.0, -18.0, 0.0), np.zeros(3)) == 45.0  # corner-on
     assert sf.aspect(Pose(1.0, np.tan(np.radians(20.0)), -18.0, 0.0), np.zeros(3)) == pytest.approx(20.0)
 
 
-def test_the_repainted_sweeps_paint_the_target_alone(load_script, tmp_path):
-    """``scripts/sweep_colours.py``: a sweep painted in object 0's own colours is the shipped
-    sweep frame for frame; another colour changes what the camera detects; ``--write`` merges
-    the seeds' sweeps, each in its colour, into one record whose tables load as a what-if's; the
-    rates per band are the hits over the frames in each."""
-    from litterlab.experiments.calibration import run_sweeps
-    from litterlab.sim.camera import CUBE_COLOURS, SPHERE_COLOURS
-
-    sc = load_script("sweep_colours")
-    sf = load_script("scene_factors")
-
-    def colour(k):
-        return lambda scene: (CUBE_COLOURS if scene.objects[0].cls == "cube" else SPHERE_COLOURS)[k]
-
-    plain = run_sweeps("camera", seeds=(0,), stride=12, world="paper", progress=False)
-    with sf.painted(colour(0)):
-        same = run_sweeps("camera", seeds=(0,), stride=12, world="paper", progress=False)
-    with sf.painted(colour(2)):
-        other = run_sweeps("camera", seeds=(0,), stride=12, world="paper", progress=False)
-    assert plain.present.sum() > 20
-    np.testing.assert_array_equal(same.detected, plain.detected)
-    np.testing.assert_array_equal(other.ranges, plain.ranges)
-    assert not np.array_equal(other.detected, plain.detected)
-    # --write: the seeds' sweeps, each in its colour, merged into one record and its tables
-    models = sc.write_tables("paper", [0, 1], 16, str(tmp_path))
-    from litterlab.mapping.calibrate import Sweep
+def test_the_sweeps_paint_their_target_as_asked(load_script, tmp_path):
+    """A sweep's ``paint`` (``litterlab calibrate --paint``, ``scripts/sweep_colours.py``): painted
+    in object 0's own colour a sweep is the shipped one frame for frame; another colour changes
+    what the camera detects; ``"cycle"`` paints the k-th seed's target in colour k, its tables
+    written to a what-if folder that says so, and refused over the shipped ones; the colour
+    script's rates per band are the hits over the frames in each."""
+    from litterlab.experiments.calibration import calibrate, check_paint, run_sweeps
     from litterlab.mapping.sensor_models import tables_in
 
-    record = Sweep.load(tmp_path / "sweep_camera.npz")
-    parts = [run_sweeps("camera", seeds=(s,), stride=16, world="paper", progress=False) for s in (0, 1)]
-    assert record.seeds == [0, 1]
-    assert record.present.size == sum(p.present.size for p in parts)
-    np.testing.assert_array_equal(record.ranges, np.concatenate([p.ranges for p in parts]))
-    np.testing.assert_array_equal(record.detected[: parts[0].present.size], parts[0].detected)  # seed 0: colour 0
+    sc = load_script("sweep_colours")
+
+    def sweep(seeds=(0,), paint="index"):
+        return run_sweeps("camera", seeds=seeds, stride=12, world="paper", progress=False, paint=paint)
+
+    plain = sweep()
+    assert plain.present.sum() > 20
+    np.testing.assert_array_equal(sweep(paint=0).detected, plain.detected)
+    other = sweep(paint=2)
+    np.testing.assert_array_equal(other.ranges, plain.ranges)
+    assert not np.array_equal(other.detected, plain.detected)
+    cycled = sweep((0, 1), "cycle")
+    n0 = plain.present.size
+    np.testing.assert_array_equal(cycled.detected[:n0], plain.detected)  # seed 0 in colour 0
+    np.testing.assert_array_equal(cycled.detected[n0:], sweep((1,), 1).detected)  # seed 1 in colour 1
+    models = calibrate("camera", (0, 1), progress=False, stride=12, world="paper", out=tmp_path, paint="cycle")
     loaded = tables_in(tmp_path, ["camera"], world="paper")["camera"]
-    assert "colour k mod 4" in loaded.meta["what_if"]
+    assert loaded.meta["paint"] == "cycle"
     np.testing.assert_array_equal(loaded.flat_tp, models["paper"].flat_tp)
+    with pytest.raises(ValueError, match="what-if: give out"):
+        calibrate("camera", (0,), progress=False, stride=12, world="paper", paint="cycle")
+    for bad in ("rainbow", 4, -1, True):
+        with pytest.raises(ValueError, match="paint must be one of"):
+            check_paint(bad)
     r = np.array([1.0, 2.5, 2.6, 3.5, 7.0])
     hit = np.array([True, True, False, True, False])
     rates = sc.band_rates(r, hit)

@@ -118,7 +118,10 @@ def _obj(**kw):
         (lambda d: _with(d, objects=[_obj(center=[float("inf"), 9])]), "center x"),
         (lambda d: _with(d, objects=[_obj(center="here")]), "center"),
         (lambda d: _with(d, objects=[_obj(), _obj(center=[14.2, 6.1])]), "overlap"),
-        (lambda d: _with(d, objects=[_obj(colour="red")]), "unknown keys"),
+        (lambda d: _with(d, objects=[_obj(hue="red")]), "unknown keys"),
+        (lambda d: _with(d, objects=[_obj(colour="red")]), r"objects\[0\]\.colour"),
+        (lambda d: _with(d, objects=[_obj(colour=4)]), r"colour must be in \[0, 3\]"),
+        (lambda d: _with(d, objects=[_obj(colour=1.5)]), "colour"),
         (lambda d: _with(d, objects="none"), "objects must be a list"),
         (lambda d: _with(d, extra=1), "unknown keys"),
         (lambda d: _with(d, bounds=[[38, 5], [0, 24]]), "bounds"),
@@ -138,6 +141,22 @@ def _obj(**kw):
 def test_bad_scenes_are_clear_errors(small_dict, change, message):
     with pytest.raises(ValueError, match=message):
         ll.Scene.from_dict(change(small_dict))
+
+
+def test_an_objects_colour_is_its_own_or_its_index(small_dict):
+    """An object's optional ``colour`` picks its camera albedo from its class's palette and
+    round-trips through the JSON; without one the simulator picks by index, as before, and the
+    JSON has no such key (so every scene's cache key stays as it was)."""
+    from litterlab.sim.camera import CUBE_COLOURS, object_albedo
+
+    d = _with(small_dict, objects=[_obj(), _obj(center=[20.0, 9.0]), _obj(center=[26.0, 9.0], colour=3)])
+    s = ll.Scene.from_dict(d)
+    assert [o.colour for o in s.objects] == [None, None, 3]
+    np.testing.assert_array_equal(object_albedo(s)[:3], CUBE_COLOURS[[0, 1, 3]])
+    out = s.to_dict()["objects"]
+    assert "colour" not in out[0]
+    assert out[2]["colour"] == 3
+    assert ll.Scene.from_dict(s.to_dict()).objects[2].colour == 3
 
 
 def test_bad_json_file(tmp_path):

@@ -45,6 +45,13 @@ def add(sub) -> None:
         help="write the tables, sweep record and threshold into this folder instead of over the shipped ones "
         "(`litterlab episode --tables DIR` reads them)",
     )
+    p.add_argument(
+        "--paint",
+        default="index",
+        metavar="index|cycle|K",
+        help="the camera's sweep targets: index (default, as shipped: object 0's colour), cycle (the k-th seed's "
+        "in its class's colour k mod 4, a what-if) or K (every one in colour K); other than index needs --out",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -65,6 +72,7 @@ def run(args: argparse.Namespace) -> int:
         val_frames=args.val_frames,
         weights=args.weights,
         out=args.out,
+        paint=args.paint,
     )
     written = output_paths(args.sensor, args.world, args.out)["tables"]
     for rule, m in models.items():

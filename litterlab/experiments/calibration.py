@@ -51,7 +51,7 @@ from ..mapping.observe import mask_lookup, mask_measurements
 from ..mapping.sensor_models import SensorModel, default_path, tables_file
 from ..world import worlds
 from ..world.clutter import DEFAULT_DENSITY
-from ..world.scene import Scene
+from ..world.scene import N_COLOURS, Scene
 from ..world.sensors import Pose, check_sensor, make_sensor
 from ..world.worlds import DEFAULT_WORLD, World
 
@@ -92,6 +92,34 @@ def sweep_poses(
     return poses
 
 
+#: How a sweep paints its target (what the camera sees of it; the sonar's echo has no colour):
+#: ``"index"`` as the simulator picks object 0's colour, the first of its class (the shipped
+#: sweeps), or ``"cycle"``, the k-th seed's target in its class's colour k mod
+#: :data:`~litterlab.world.scene.N_COLOURS`, so four seeds sweep every colour once (a what-if,
+#: README "Why a search sees its objects less often than the tables say"); an int paints every
+#: target in that colour.
+PAINTS = ("index", "cycle")
+
+
+def check_paint(paint: object) -> str | int:
+    """``paint`` if it names a way to paint a sweep's target (:data:`PAINTS`, or a colour index),
+    else one clear ``ValueError``."""
+    if isinstance(paint, str) and paint in PAINTS:
+        return paint
+    if isinstance(paint, str) and paint.isdigit():
+        paint = int(paint)
+    if isinstance(paint, int) and not isinstance(paint, bool) and 0 <= paint < N_COLOURS:
+        return paint
+    raise ValueError(f"paint must be one of {PAINTS} or a colour index 0-{N_COLOURS - 1}, got {paint!r}")
+
+
+def target_colour(paint: str | int, k: int) -> int | None:
+    """The colour of the ``k``-th seed's target under ``paint`` (None: the simulator's pick)."""
+    if paint == "index":
+        return None
+    return k % N_COLOURS if paint == "cycle" else int(paint)
+
+
 def run_sweeps(
     sensor: str,
     seeds=CALIBRATION_SEEDS,
@@ -100,10 +128,12 @@ def run_sweeps(
     stride: int = 1,
     clutter_density: float | None = None,
     world: str | World = DEFAULT_WORLD,
+    paint: str | int = "index",
 ) -> Sweep:
     """Target-present and empty sweeps for both classes, one per seed and class, in ``world``
     (its detector, water and echo chain), on floors with natural clutter at ``clutter_density``
-    (items per m²; default the world's: none in the paper's, the default density on the seabed).
+    (items per m²; default the world's: none in the paper's, the default density on the seabed),
+    the target painted as ``paint`` says (:data:`PAINTS`).
 
     A target-present frame is a hit when a kept instance overlaps the target's ground-truth
     pixels or cells (a sphere's sonar echo lies ahead of its centre); an empty frame's ``z`` is
@@ -112,6 +142,7 @@ def run_sweeps(
     from ..sim import render_camera, render_sonar
 
     check_sensor(sensor)
+    paint = check_paint(paint)
     wld = worlds.get(world)
     if clutter_density is None:
         clutter_density = DEFAULT_DENSITY if wld.clutter else 0.0
@@ -120,7 +151,9 @@ def run_sweeps(
     s = make_sensor(sensor)
     render = render_camera if sensor == "camera" else render_sonar
     jobs = []
-    for seed in seeds:
+    for k, seed in enumerate(seeds):
+        colour = target_colour(paint, k)
+        paint_as: dict = {} if colour is None else {"colour": colour}
         for klass in ("cube", "sphere"):
             rng = np.random.default_rng([v.positive_int("seed", seed, 0, 2**32 - 1), 0 if klass == "cube" else 1])
             floor: dict = {"z": FLOOR, "relief": float(rng.uniform(0.0, 0.3)), "seed": int(rng.integers(2**31))}
@@ -132,7 +165,9 @@ def run_sweeps(
                     "bounds": [[-34, 34], [-34, 34]],
                     "depth": DEPTH,
                     "seafloor": floor,
-                    "objects": [{"class": klass, "center": list(TARGET_XY), "size": float(rng.uniform(0.4, 0.6))}],
+                    "objects": [
+                        {"class": klass, "center": list(TARGET_XY), "size": float(rng.uniform(0.4, 0.6)), **paint_as}
+                    ],
                 }
             )
             empty = dataclasses.replace(present, objects=[])  # same floor, same clutter, no target
@@ -227,6 +262,7 @@ def calibrate(
     val_frames: int | None = None,
     weights: str | Path | None = None,
     out: str | Path | None = None,
+    paint: str | int = "index",
 ) -> dict[str, SensorModel]:
     """``world``'s sweeps and the tables under every detection rule, ``{rule: SensorModel}``;
     with ``save``, the sweep record and ``data/worlds/WORLD/sensor_models/SENSOR_RULE.npz``
@@ -244,7 +280,12 @@ def calibrate(
     shipped tables stay the shipped detector's. Tables written there name their world in
     ``meta["world"]`` and a what-if's weights in ``meta["weights"]``
     (:func:`~litterlab.mapping.sensor_models.tables_in` reads them back).
+
+    ``paint`` other than ``"index"`` (:data:`PAINTS`) sweeps the targets in other colours than
+    the shipped sweeps' (a what-if: it needs ``out`` too, and its tables say so in
+    ``meta["paint"]``).
     """
+    paint = check_paint(paint)
     wld = worlds.get(world)
     t = float(wld.temperature[check_sensor(sensor)])
     seeds = tuple(v.positive_int("seeds", s, 0, 2**32 - 1) for s in seeds)  # checked before any frame
@@ -252,6 +293,13 @@ def calibrate(
     if weights is not None and from_sweep:
         raise ValueError(
             "from_sweep rebins the shipped detector's sweep record; weights (a what-if) needs sweeps of its own"
+        )
+    if paint != "index" and from_sweep:
+        raise ValueError("from_sweep rebins the shipped sweep record; paint (a what-if) needs sweeps of its own")
+    if paint != "index" and save and out is None:
+        raise ValueError(
+            f"paint={paint!r} is a what-if: give out, a folder for its tables (the shipped ones stay the shipped "
+            "sweeps')"
         )
     if weights is not None and save and out is None:
         raise ValueError(
@@ -275,7 +323,7 @@ def calibrate(
     else:
         shipped_tau = False
         tau = choose_threshold(sensor, wld, val_frames, save, progress, weights, files["threshold"])["threshold"]
-        sweep = run_sweeps(sensor, seeds, det, progress, stride=stride, world=wld)
+        sweep = run_sweeps(sensor, seeds, det, progress, stride=stride, world=wld, paint=paint)
     models = {rule: tables_from_sweep(sweep.at(t, rule), t) for rule in FIXED_RULES}
     if tau is not None and sweep.confidence_at:
         models["validated"] = tables_from_sweep(sweep.at(t, "validated", tau), t)
@@ -291,6 +339,8 @@ def calibrate(
             model.meta["world"] = wld.name
             if weights is not None:
                 model.meta["weights"] = str(weights)
+            if paint != "index":
+                model.meta["paint"] = paint
     if save:
         sweep.save(files["sweep"])
         for rule, model in models.items():

@@ -32,7 +32,7 @@ import numpy as np
 
 from .._util import validate as v
 from ..world import worlds
-from ..world.scene import Scene
+from ..world.scene import N_COLOURS, Scene
 from ..world.sensors import Camera, Pose
 from ..world.worlds import DEFAULT_WORLD, World
 from .raycast import raycast_scene
@@ -55,9 +55,11 @@ SAND = np.array([0.62, 0.55, 0.40], dtype=np.float32)
 #: Natural clutter by material: grey-brown rock, pale shell and gravel; both mottled by texture,
 #: so that up close a rock reads as stone, not as a plastic crate's flat colour.
 CLUTTER_ALBEDO = {"rock": np.array([0.36, 0.34, 0.30], np.float32), "shell": np.array([0.78, 0.74, 0.66], np.float32)}
-#: Litter colours: plastic crates and buoys, picked per object from its index.
+#: Litter colours: plastic crates and buoys, :data:`~litterlab.world.scene.N_COLOURS` per class,
+#: picked per object by its ``colour`` or else from its index (:func:`object_albedo`).
 CUBE_COLOURS = np.array([[0.85, 0.20, 0.15], [0.15, 0.35, 0.80], [0.90, 0.80, 0.20], [0.20, 0.65, 0.30]], np.float32)
 SPHERE_COLOURS = np.array([[0.95, 0.55, 0.10], [0.92, 0.92, 0.88], [0.85, 0.25, 0.55], [0.30, 0.75, 0.80]], np.float32)
+assert len(CUBE_COLOURS) == len(SPHERE_COLOURS) == N_COLOURS
 READ_NOISE, SHOT_NOISE = 0.012, 0.02
 
 
@@ -126,8 +128,12 @@ def _corner_hashes(xi: np.ndarray, yi: np.ndarray) -> tuple[np.ndarray, np.ndarr
 
 
 def object_albedo(scene: Scene) -> np.ndarray:
-    """(n_objects + 1, 3) albedo per object, last row unused (background)."""
-    rows = [(CUBE_COLOURS if o.cls == "cube" else SPHERE_COLOURS)[j % 4] for j, o in enumerate(scene.objects)]
+    """(n_objects + 1, 3) albedo per object, last row unused (background): an object's own
+    ``colour`` of its class's palette, or by its index in the scene (``index % N_COLOURS``)."""
+    rows = [
+        (CUBE_COLOURS if o.cls == "cube" else SPHERE_COLOURS)[j % N_COLOURS if o.colour is None else o.colour]
+        for j, o in enumerate(scene.objects)
+    ]
     return np.array([*rows, SAND], dtype=np.float32).reshape(-1, 3)
 
 

@@ -46,7 +46,10 @@ PAPER_BOUNDS_XY = ((5.0, 38.0), (0.0, 24.0))
 #: Largest number of objects accepted in one scene.
 MAX_OBJECTS = 1000
 _SCENE_KEYS = {"name", "bounds", "depth", "seafloor", "objects"}
-_OBJECT_KEYS = {"class", "center", "size"}
+_OBJECT_KEYS = {"class", "center", "size", "colour"}
+#: Colours per litter class in the camera's palette (:data:`~litterlab.sim.camera.CUBE_COLOURS`,
+#: :data:`~litterlab.sim.camera.SPHERE_COLOURS`): an object's optional ``colour`` indexes them.
+N_COLOURS = 4
 
 
 @dataclass(frozen=True)
@@ -60,11 +63,15 @@ class LitterObject:
         Centre of the object (m); it rests on the seafloor unless placed otherwise.
     size : float
         Edge (cube) or diameter (sphere), m.
+    colour : int, optional
+        Its colour in the camera's palette of its class, 0 to :data:`N_COLOURS` - 1; default
+        (None) the simulator's pick by the object's index in its scene, ``index % N_COLOURS``.
     """
 
     cls: str
     center: tuple[float, float, float]
     size: float
+    colour: int | None = None
 
     def contains(self, points: np.ndarray) -> np.ndarray:
         """Which of ``points`` (N, 3) lie inside the object's true volume (boundary included).
@@ -81,7 +88,10 @@ class LitterObject:
         return (d * d).sum(axis=-1) <= half * half + 1e-9
 
     def to_dict(self) -> dict:
-        return {"class": self.cls, "center": list(self.center), "size": self.size}
+        d = {"class": self.cls, "center": list(self.center), "size": self.size}
+        if self.colour is not None:
+            d["colour"] = self.colour
+        return d
 
 
 @dataclass
@@ -428,7 +438,10 @@ def _parse_object(i: int, o, floor: Seafloor) -> LitterObject:
             )
     else:
         z = floor_z + size / 2  # resting on the seafloor
-    return LitterObject(cls=klass, center=(x, y, z), size=size)
+    colour = o.get("colour")
+    if colour is not None:
+        colour = v.positive_int(f"{where}.colour", colour, 0, N_COLOURS - 1)
+    return LitterObject(cls=klass, center=(x, y, z), size=size, colour=colour)
 
 
 def _overlapping_pair(objects: list[LitterObject]) -> tuple[int, int] | None:
