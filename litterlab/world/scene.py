@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike
 from .._util import validate as v
 from .._util.io import atomic_write_text
 from .._util.paths import data_dir
-from ._keys import check_keys
+from ._keys import check_keys, overlapping_pair, parse_bounds
 from .clutter import ClutterItem
 from .seafloor import Seafloor
 
@@ -39,8 +39,6 @@ SIZE_RANGE = (0.2, 2.0)
 VOXEL_SIZE = 0.2
 #: Voxel layers of the map's band above the known floor (ours: 0.6 m at 0.2 m voxels).
 BAND_LAYERS = 3
-#: Largest search area (m^2): a survey 64x the paper's (264 x 192 m, 3.8 M voxels; the band < 4.5 M).
-MAX_AREA = 60_000.0
 #: The paper's search area, the unit of the survey-sized scenes (``survey:AREA``).
 PAPER_BOUNDS_XY = ((5.0, 38.0), (0.0, 24.0))
 #: Largest number of objects accepted in one scene.
@@ -189,7 +187,7 @@ class Scene:
         name = d.get("name", "unnamed")
         if not isinstance(name, str):
             raise ValueError(f"name must be a string, got {name!r}")
-        bounds = _parse_bounds(d["bounds"])
+        bounds = parse_bounds(d["bounds"])
         floor = Seafloor.from_dict(d.get("seafloor", {"z": -21.0}), base_dir)
         depth = v.finite("depth", d.get("depth", -18.0), -11_000.0, 0.0)
         objs = d["objects"]
@@ -258,7 +256,7 @@ class Scene:
             raise ValueError(f"per_cluster must be (min, max) with min <= max, got {per_cluster}")
         cluster_radius, margin = v.finite("cluster_radius", cluster_radius, 0, 100), v.finite("margin", margin, 0, 100)
         size = v.finite("size", size, *SIZE_RANGE)
-        (x0, x1), (y0, y1) = _parse_bounds(bounds)
+        (x0, x1), (y0, y1) = parse_bounds(bounds)
         rng = np.random.default_rng(seed)
         pad = margin + cluster_radius
         if x1 - x0 <= 2 * pad or y1 - y0 <= 2 * pad:
@@ -369,7 +367,7 @@ class Scene:
                     f"objects[{i}] ({o.cls}, size {o.size:g} m) holds no voxel centre of the "
                     f"{VOXEL_SIZE:g} m map; make it larger (a sphere needs about {VOXEL_SIZE * math.sqrt(3):.2f} m)"
                 )
-        pair = _overlapping_pair(self.objects)
+        pair = overlapping_pair(self.objects)
         if pair is not None:
             raise ValueError(f"objects[{pair[0]}] and objects[{pair[1]}] overlap")
 
@@ -400,20 +398,6 @@ def band_cells_inside(
     return ix[c.ravel()[inside]], iy[r.ravel()[inside]], k.ravel()[inside]
 
 
-def _parse_bounds(b) -> tuple[tuple[float, float], tuple[float, float]]:
-    try:
-        (x0, x1), (y0, y1) = b
-    except (TypeError, ValueError):
-        raise ValueError(f"bounds must be [[x_min, x_max], [y_min, y_max]], got {b!r}") from None
-    x0, x1 = v.finite("bounds x_min", x0, -1e6, 1e6), v.finite("bounds x_max", x1, -1e6, 1e6)
-    y0, y1 = v.finite("bounds y_min", y0, -1e6, 1e6), v.finite("bounds y_max", y1, -1e6, 1e6)
-    if not (x1 - x0 >= 2.0 and y1 - y0 >= 2.0):
-        raise ValueError(f"bounds must span at least 2 m each way with min < max, got {b!r}")
-    if (x1 - x0) * (y1 - y0) > MAX_AREA:
-        raise ValueError(f"bounds cover {(x1 - x0) * (y1 - y0):.0f} m^2; at most {MAX_AREA:.0f} m^2 is supported")
-    return (x0, x1), (y0, y1)
-
-
 def _parse_object(i: int, o, floor: Seafloor) -> LitterObject:
     where = f"objects[{i}]"
     if not isinstance(o, dict):
@@ -442,22 +426,3 @@ def _parse_object(i: int, o, floor: Seafloor) -> LitterObject:
     if colour is not None:
         colour = v.positive_int(f"{where}.colour", colour, 0, N_COLOURS - 1)
     return LitterObject(cls=klass, center=(x, y, z), size=size, colour=colour)
-
-
-def _overlapping_pair(objects: list[LitterObject]) -> tuple[int, int] | None:
-    """First overlapping pair (i > j), vectorised: bounding boxes, exact for two spheres."""
-    if len(objects) < 2:
-        return None
-    c = np.array([o.center for o in objects])
-    s = np.array([o.size for o in objects])
-    sphere = np.array([o.cls == "sphere" for o in objects])
-    reach = (s[:, None] + s[None, :]) / 2
-    d = np.abs(c[:, None, :] - c[None, :, :])
-    hit = (d < reach[..., None]).all(axis=-1)
-    both = sphere[:, None] & sphere[None, :]
-    hit &= ~both | (np.sqrt((d * d).sum(axis=-1)) < reach)
-    hit &= np.tri(len(objects), k=-1, dtype=bool)
-    if not hit.any():
-        return None
-    i, j = np.argwhere(hit)[0]
-    return int(i), int(j)
