@@ -9,7 +9,8 @@ this module spells their common options once (``--world``, ``--scene``,
 ``scene2`` or a held-out layout ``random-SEED``, named as the experiments name them
 (:func:`~litterlab.experiments.our_runs.experiment_scene`; ``scripts/object_views.py`` reads it
 with :func:`scene_name` too). Not a script itself (the leading underscore): the scripts import it
-from their own folder.
+from their own folder. :func:`object_ids` gives the traces that look at object voxels frame by
+frame each voxel's object, once per map.
 
 ``--sonar-rate`` samples the sonar at another rate than the paper's 20 Hz (a what-if), through
 ``run_episode(rates=...)``: ``litterlab episode --rates sonar=5`` runs one such search from the
@@ -24,6 +25,9 @@ from __future__ import annotations
 import argparse
 import math
 import re
+import weakref
+
+import numpy as np
 
 from litterlab.episode import run_episode
 from litterlab.episode.loop import checked_rate
@@ -94,6 +98,21 @@ def planner_name(a: argparse.Namespace) -> str:
 def planner_of(a: argparse.Namespace):
     """The planner :func:`planner_name` at ``--spacing``."""
     return make_planner(planner_name(a), spacing=a.spacing)
+
+
+_OBJECT_IDS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def object_ids(vmap) -> np.ndarray:
+    """Per voxel of ``vmap``, the index of the object it lies in, -1 outside every object: worked
+    out once per map (and forgotten with it), for the traces that ask it of every frame."""
+    ids = _OBJECT_IDS.get(vmap)
+    if ids is None:
+        ids = np.full(vmap.size, -1, dtype=np.int64)
+        for j, ix in enumerate(vmap.object_voxels):
+            ids[ix] = j
+        _OBJECT_IDS[vmap] = ids
+    return ids
 
 
 def all_found_text(res) -> str:

@@ -31,7 +31,16 @@ import argparse
 from collections import defaultdict
 
 import numpy as np
-from _search import add_search_args, all_found_text, planner_name, planner_of, run_search, seeds_of, sensors_of
+from _search import (
+    add_search_args,
+    all_found_text,
+    object_ids,
+    planner_name,
+    planner_of,
+    run_search,
+    seeds_of,
+    sensors_of,
+)
 
 from litterlab.mapping.observe import SensorUpdate
 
@@ -44,25 +53,7 @@ class LookLog:
         self.looks: dict[str, list[np.ndarray]] = defaultdict(list)
         self.frames: dict[str, list[np.ndarray]] = defaultdict(list)  # this search's object frames
         self.hits: dict[str, list[np.ndarray]] = defaultdict(list)  # per search: hit rates, t_hat
-        self._objects: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # per SensorUpdate: ids, inside
         self._original = SensorUpdate.update
-
-    def _voxels(self, su: SensorUpdate) -> tuple[np.ndarray, np.ndarray]:
-        """Per voxel of ``su``'s map, the object it lies in (or -1), and whether it lies in one
-        (worked out once per sensor and search)."""
-        key = id(su)
-        if key not in self._objects:
-            ids = np.full(su.vmap.size, -1, dtype=np.int64)
-            for j, ix in enumerate(su.vmap.object_voxels):
-                ids[ix] = j
-            self._objects[key] = ids, ids >= 0
-        return self._objects[key]
-
-    def _object_id(self, su: SensorUpdate) -> np.ndarray:
-        return self._voxels(su)[0]
-
-    def _is_object(self, su: SensorUpdate) -> np.ndarray:
-        return self._voxels(su)[1]
 
     def _record(self, su: SensorUpdate, idx: np.ndarray) -> None:
         """The looks of ``idx`` (object voxels whose look has frames) as they stand."""
@@ -82,7 +73,8 @@ class LookLog:
         log = self
 
         def update(su: SensorUpdate, idx: np.ndarray, bins: np.ndarray, z: np.ndarray) -> None:
-            sel = log._is_object(su)[idx]
+            ids = object_ids(su.vmap)[idx]
+            sel = ids >= 0
             obj = idx[sel]
             # a look ends where its voxel comes in another bin or after a sample that missed it
             ended = obj[(su._bin[obj] != bins[sel]) | (su._seen[obj] != su._sample - 1)]
@@ -92,8 +84,7 @@ class LookLog:
             k = sel & informative
             if k.any():  # this frame's object voxels: (frame, voxel, object, z, t_hat)
                 log._frame += 1
-                ids = log._object_id(su)[idx[k]]
-                cols = [np.full(ids.size, log._frame), idx[k], ids, z[k], m.flat_tp[bins[k]]]
+                cols = [np.full(int(k.sum()), log._frame), idx[k], ids[k], z[k], m.flat_tp[bins[k]]]
                 log.frames[type(su.sensor).__name__].append(np.stack(cols, axis=1).astype(float))
             log._original(su, idx, bins, z)
             log._live[id(su)] = su
@@ -108,7 +99,7 @@ class LookLog:
     def flush(self) -> None:
         """Count the looks still open (call after each search)."""
         for su in self._live.values():
-            self._record(su, np.flatnonzero(self._is_object(su)))
+            self._record(su, np.flatnonzero(object_ids(su.vmap) >= 0))
             # each object's voxel of the largest log-odds at the end: the one its found rule reads
             lo = su.vmap.logodds
             self.best.update(int(ix[np.argmax(lo[ix])]) for ix in su.vmap.object_voxels)
@@ -121,7 +112,6 @@ class LookLog:
         self.frames.clear()
         self.best.clear()
         self._live.clear()
-        self._objects.clear()
 
     def __exit__(self, *exc) -> None:
         SensorUpdate.update = self._original  # type: ignore[method-assign]

@@ -168,14 +168,15 @@ def main(argv: list[str] | None = None) -> dict[str, np.ndarray]:
     for b, j, pose in jobs:
         scenes = cached.setdefault(j, versions(scene, j))
         seed = int(rng.integers(2**31))
-        r, th = sensor.range_bearing(pose, scene.object_centers()[j][None])
+        centre = scene.object_centers()[j]
+        r, th = sensor.range_bearing(pose, centre[None])
         hits = []
         for name in VERSIONS:
             frame = render(scenes[name], pose, seed=seed, world=w)
             mask = kept_mask(det(frame.image), w.rule, threshold=threshold)
             own = 0 if name != "scene" else j  # the object's index in that version's scene
             hits.append(bool(mask is not None and (mask & (frame.instance == own)).any()))
-        rows.append([b, j, float(model.tp(r, th)[0]), *hits, aspect(pose, scene.object_centers()[j])])
+        rows.append([b, j, float(model.tp(r, th)[0]), *hits, aspect(pose, centre)])
     out = np.array(rows, dtype=float).reshape(-1, 4 + len(VERSIONS))
     where = f"a search's views ({a.poses}), by range" if taken else "views by horizontal distance"
     print(f"{a.world} {a.scene} {a.sensor}: {where}, where a kept mask overlaps the object")

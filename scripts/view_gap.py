@@ -36,7 +36,16 @@ import itertools
 from collections import defaultdict
 
 import numpy as np
-from _search import add_search_args, all_found_text, planner_name, planner_of, run_search, seeds_of, sensors_of
+from _search import (
+    add_search_args,
+    all_found_text,
+    object_ids,
+    planner_name,
+    planner_of,
+    run_search,
+    seeds_of,
+    sensors_of,
+)
 
 from litterlab.episode.measurement import PipelineMeasurement
 from litterlab.mapping.calibrate import table_extent
@@ -56,24 +65,14 @@ class GapLog:
 
     def __init__(self) -> None:
         self.rows: dict[str, list[np.ndarray]] = defaultdict(list)
-        self._ids: dict[int, np.ndarray] = {}
         self._frame = 0
         self._original = PipelineMeasurement.__call__
-
-    def _object_id(self, m: PipelineMeasurement) -> np.ndarray:
-        """Per voxel of ``m``'s map, the object it lies in (-1: none), once per measurement."""
-        if id(m) not in self._ids:
-            ids = np.full(m.vmap.size, -1, dtype=np.int64)
-            for j, ix in enumerate(m.vmap.object_voxels):
-                ids[ix] = j
-            self._ids[id(m)] = ids
-        return self._ids[id(m)]
 
     def record(self, m: PipelineMeasurement, pose) -> None:
         """The records of ``m``'s last frame, taken from ``pose`` (nothing if no object in view)."""
         # the voxels this frame informed: the same query as in_view's, without counting a sample
         idx, bins = m.view.query(m.sensor, pose, m.reach, m.model, m._in_table)
-        oid = self._object_id(m)[idx]
+        oid = object_ids(m.vmap)[idx]
         sel = oid >= 0
         if not sel.any():
             return
@@ -156,7 +155,6 @@ def main(argv: list[str] | None = None) -> dict[str, np.ndarray]:
     with GapLog() as log:
         for seed in seeds_of(ap, a):
             res = run_search(a, sensors, planner_of(a), seed, None)
-            log._ids.clear()
             done.append(all_found_text(res))
     print(f"{a.world} pipeline {planner_name(a)} {'+'.join(sensors)} ({a.evidence}), all found at: {', '.join(done)}")
     out = {}
